@@ -1,0 +1,3 @@
+#pragma once
+// Network north calibration (Nowak et al. 2019).
+#include "fmcwnet/core.hpp"

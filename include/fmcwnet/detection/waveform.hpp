@@ -1,0 +1,43 @@
+#pragma once
+// FMCW waveform and receive array (Choi 2018, section 2; corrected per conventions.md).
+
+#include <string>
+
+namespace fmcwnet::detection {
+
+enum class Sampling { kComplex, kReal };
+
+struct Waveform {
+  double carrier_hz = 24.025e9;        // start frequency of the chirp
+  double bandwidth_hz = 200e6;
+  double chirp_s = 204.8e-6;           // T_sym, sampled part of the ramp
+  double chirp_interval_s = 250e-6;    // T_PRI
+  double sample_rate_hz = 12.5e6;      // f_s = 1/T_s
+  int samples_per_chirp = 2560;        // N
+  int chirps_per_frame = 64;           // P
+  int rx = 2;                          // L
+  double element_spacing_m = 0.0;      // d; 0 = one wavelength
+  Sampling sampling = Sampling::kComplex;
+
+  // Derived quantities (SI).
+  double slope_hz_per_s() const { return bandwidth_hz / chirp_s; }  // S = B / T_sym (eq. (1) erratum)
+  double wavelength_m() const;
+  double spacing_m() const { return element_spacing_m > 0.0 ? element_spacing_m : wavelength_m(); }
+  double sample_period_s() const { return 1.0 / sample_rate_hz; }
+  double sampled_bandwidth_hz() const { return slope_hz_per_s() * samples_per_chirp / sample_rate_hz; }
+  double range_resolution_m() const;     // c / (2 B_sampled)
+  double max_range_m() const;            // beat frequency at f_s (complex) or f_s/2 (real)
+  double velocity_resolution_mps() const;  // lambda / (2 P T_PRI)
+  double max_velocity_mps() const;         // +- lambda / (4 T_PRI)
+  double field_of_view_rad() const;        // +- asin(lambda / (2 d))
+  double frame_duration_s() const { return chirps_per_frame * chirp_interval_s; }
+
+  // Throws InvalidInput naming the field when the combination is not a valid radar.
+  void validate() const;
+};
+
+// The paper's radar: 24.025-24.225 GHz, 12.5 MHz ADC, two elements spaced lambda (+-30 deg).
+// Chirp timing (unstated in the paper) chosen so that 1.5 km fits: see docs/detection.md.
+Waveform choi2018_waveform();
+
+}  // namespace fmcwnet::detection

@@ -1,0 +1,5 @@
+#pragma once
+// Everything: include this, or one concept's umbrella header.
+#include "fmcwnet/calibration.hpp"
+#include "fmcwnet/core.hpp"
+#include "fmcwnet/detection.hpp"

@@ -1,0 +1,8 @@
+// Calibration bindings (Nowak 2019). Heavy calls release the GIL.
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+namespace fmcwnet::python {
+void bind_calibration(py::module_& /*m*/) {}
+}  // namespace fmcwnet::python

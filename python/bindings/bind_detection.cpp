@@ -1,0 +1,8 @@
+// Detection bindings (Choi 2018). Heavy calls release the GIL.
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+namespace fmcwnet::python {
+void bind_detection(py::module_& /*m*/) {}
+}  // namespace fmcwnet::python

@@ -1,0 +1,66 @@
+#include "fmcwnet/detection/waveform.hpp"
+
+#include <cmath>
+
+#include "fmcwnet/core/angles.hpp"
+#include "fmcwnet/core/error.hpp"
+
+namespace fmcwnet::detection {
+
+double Waveform::wavelength_m() const { return kSpeedOfLight / carrier_hz; }
+
+double Waveform::range_resolution_m() const { return kSpeedOfLight / (2.0 * sampled_bandwidth_hz()); }
+
+double Waveform::max_range_m() const {
+  const double max_beat_hz = sampling == Sampling::kComplex ? sample_rate_hz : 0.5 * sample_rate_hz;
+  return max_beat_hz * kSpeedOfLight / (2.0 * slope_hz_per_s());  // f_b = 2 S R / c
+}
+
+double Waveform::velocity_resolution_mps() const {
+  return wavelength_m() / (2.0 * chirps_per_frame * chirp_interval_s);
+}
+
+double Waveform::max_velocity_mps() const { return wavelength_m() / (4.0 * chirp_interval_s); }
+
+double Waveform::field_of_view_rad() const {
+  const double r = wavelength_m() / (2.0 * spacing_m());  // |d sin(phi) / lambda| < 1/2
+  return r >= 1.0 ? 0.5 * kPi : std::asin(r);
+}
+
+void Waveform::validate() const {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  FMCWNET_REQUIRE(positive(carrier_hz), "waveform.carrier_hz must be positive and finite, got " << carrier_hz);
+  FMCWNET_REQUIRE(positive(bandwidth_hz), "waveform.bandwidth_hz must be positive and finite, got " << bandwidth_hz);
+  FMCWNET_REQUIRE(positive(chirp_s), "waveform.chirp_s must be positive and finite, got " << chirp_s);
+  FMCWNET_REQUIRE(positive(chirp_interval_s),
+                  "waveform.chirp_interval_s must be positive and finite, got " << chirp_interval_s);
+  FMCWNET_REQUIRE(chirp_interval_s >= chirp_s, "waveform.chirp_interval_s (" << chirp_interval_s
+                                                  << ") must be at least waveform.chirp_s (" << chirp_s << ")");
+  FMCWNET_REQUIRE(positive(sample_rate_hz),
+                  "waveform.sample_rate_hz must be positive and finite, got " << sample_rate_hz);
+  FMCWNET_REQUIRE(samples_per_chirp >= 2, "waveform.samples_per_chirp must be at least 2, got " << samples_per_chirp);
+  FMCWNET_REQUIRE(chirps_per_frame >= 1, "waveform.chirps_per_frame must be at least 1, got " << chirps_per_frame);
+  FMCWNET_REQUIRE(rx >= 1, "waveform.rx must be at least 1, got " << rx);
+  FMCWNET_REQUIRE(std::isfinite(element_spacing_m) && element_spacing_m >= 0.0,
+                  "waveform.element_spacing_m must be >= 0 (0 = one wavelength), got " << element_spacing_m);
+  const double sampled_s = samples_per_chirp / sample_rate_hz;
+  FMCWNET_REQUIRE(sampled_s <= chirp_s * (1.0 + 1e-9),
+                  "waveform.samples_per_chirp / sample_rate_hz (" << sampled_s << " s) exceeds waveform.chirp_s ("
+                                                                  << chirp_s << " s)");
+  FMCWNET_REQUIRE(carrier_hz > bandwidth_hz, "waveform.bandwidth_hz (" << bandwidth_hz
+                                                 << ") must be below waveform.carrier_hz (" << carrier_hz << ")");
+  // Two or more elements: spacing above lambda/2 folds the +-90 deg half-space; the stated field
+  // of view is asin(lambda / (2 d)), which must be a real angle.
+  if (rx >= 2) {
+    FMCWNET_REQUIRE(spacing_m() >= 0.0 && wavelength_m() / (2.0 * spacing_m()) > 0.0,
+                    "waveform.element_spacing_m gives no unambiguous field of view");
+  }
+}
+
+Waveform choi2018_waveform() {
+  Waveform w;  // the defaults are the paper's radar
+  w.element_spacing_m = kSpeedOfLight / w.carrier_hz;
+  return w;
+}
+
+}  // namespace fmcwnet::detection

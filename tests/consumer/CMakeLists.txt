@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.18)
+project(fmcwnet_consumer LANGUAGES CXX)
+find_package(fmcwnet 0.1 REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE fmcwnet::fmcwnet)
