@@ -6,13 +6,17 @@
 namespace py = pybind11;
 
 namespace fmcwnet::python {
-void bind_calibration(py::module_& m);
-void bind_detection(py::module_& m);
+void bind_calibration(py::module_& m);        // bind_calibration.cpp (paper method, simulation)
+void bind_calibration_batch(py::module_& m);  // bind_calibration_batch.cpp (batch ML solve)
+void bind_detection(py::module_& m);          // bind_detection.cpp (MUSIC, simulation)
+void bind_detection_fft(py::module_& m);      // bind_detection_fft.cpp (FFT chain, CFAR, CRB, zoom)
 }  // namespace fmcwnet::python
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "fmcwnet C++ core (Eigen, FFTW, GeographicLib). Use the fmcwnet package, not this module.";
   m.attr("__version__") = fmcwnet::version();
   fmcwnet::python::bind_calibration(m);
+  fmcwnet::python::bind_calibration_batch(m);
   fmcwnet::python::bind_detection(m);
+  fmcwnet::python::bind_detection_fft(m);
 }

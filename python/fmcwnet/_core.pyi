@@ -1,6 +1,10 @@
-# Type stubs of the compiled _core module. Each concept keeps its own section.
+# Type stubs of the compiled _core module. Each binding file keeps its own section.
 __version__: str
 
-# --- calibration (Nowak 2019) ---
+# --- calibration (bind_calibration.cpp) ---
 
-# --- detection (Choi 2018) ---
+# --- calibration batch (bind_calibration_batch.cpp) ---
+
+# --- detection (bind_detection.cpp) ---
+
+# --- detection fft (bind_detection_fft.cpp) ---

@@ -47,4 +47,10 @@ struct Detection {
   double power_db = 0.0;
 };
 
+// What every detector returns (MUSIC paper/zoom modes and the FFT + CFAR chain).
+struct DetectionResult {
+  int model_order = 0;                // K (MDL/AIC or given); the FFT chain: number of detections
+  std::vector<Detection> detections;  // strongest first
+};
+
 }  // namespace fmcwnet::detection
