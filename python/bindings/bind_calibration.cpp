@@ -1,8 +1,409 @@
-// Calibration bindings (Nowak 2019). Heavy calls release the GIL.
+// Calibration bindings (Nowak 2019): the paper's method, the flight simulator and the Monte Carlo.
+// numpy in and out; heavy calls release the GIL. Stubs: the calibration section of _core.pyi.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <variant>
+
+#include "fmcwnet/calibration/calibrate.hpp"
+#include "fmcwnet/calibration/geodesy.hpp"
+#include "fmcwnet/calibration/layout.hpp"
+#include "fmcwnet/calibration/montecarlo.hpp"
+#include "fmcwnet/calibration/simulate.hpp"
+#include "fmcwnet/core/error.hpp"
 
 namespace py = pybind11;
 
 namespace fmcwnet::python {
-void bind_calibration(py::module_& /*m*/) {}
+namespace {
+
+namespace fc = fmcwnet::calibration;
+using RowsX3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using RowsX2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+using Vec = Eigen::VectorXd;
+using VecI64 = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>;
+using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+template <typename T>
+py::array_t<T> to_array(const std::vector<T>& v) {
+  return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+
+py::array_t<double> to_array(const std::vector<double>& v, py::ssize_t rows, py::ssize_t cols) {
+  py::array_t<double> a({rows, cols});
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+VecI64 to_i64(const Eigen::VectorXi& v) { return v.cast<std::int64_t>(); }
+
+std::vector<fc::RadarSite> make_sites(const Eigen::Ref<const RowsX3>& enu,
+                                      const Eigen::Ref<const Vec>& north_offset,
+                                      const std::optional<Vec>& height) {
+  FMCWNET_REQUIRE(north_offset.size() == enu.rows(),
+                  "north_offset_rad: one value per site expected (" << enu.rows() << "), got "
+                                                                    << north_offset.size());
+  FMCWNET_REQUIRE(!height || height->size() == enu.rows(),
+                  "site_height_m: one value per site expected (" << enu.rows() << "), got "
+                                                                 << height->size());
+  std::vector<fc::RadarSite> sites(static_cast<std::size_t>(enu.rows()));
+  for (Eigen::Index i = 0; i < enu.rows(); ++i) {
+    fc::RadarSite& s = sites[std::size_t(i)];
+    s.enu_m = enu.row(i).transpose();
+    s.north_offset_rad = north_offset[i];
+    if (height) s.height_m = (*height)[i];
+  }
+  return sites;
+}
+
+fc::Layout make_layout(const std::string& name, const std::vector<std::string>& ids,
+                       const Eigen::Ref<const RowsX3>& enu, const Eigen::Ref<const RowsX2>& wp,
+                       double speed, double height, double detection_range) {
+  FMCWNET_REQUIRE(ids.size() == static_cast<std::size_t>(enu.rows()),
+                  "layout: radar_ids needs one id per site (" << enu.rows() << "), got "
+                                                              << ids.size());
+  fc::Layout l;
+  l.name = name;
+  l.sites.resize(ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    l.sites[i].id = ids[i];
+    l.sites[i].enu_m = enu.row(Eigen::Index(i)).transpose();
+  }
+  l.waypoints_en_m = wp.transpose();
+  l.speed_mps = speed;
+  l.height_m = height;
+  l.detection_range_m = detection_range;
+  fc::validate(l);
+  return l;
+}
+
+RowsX3 site_matrix(const std::vector<fc::RadarSite>& sites) {
+  RowsX3 m(static_cast<Eigen::Index>(sites.size()), 3);
+  for (std::size_t i = 0; i < sites.size(); ++i) m.row(Eigen::Index(i)) = sites[i].enu_m;
+  return m;
+}
+
+std::vector<std::string> site_ids(const std::vector<fc::RadarSite>& sites) {
+  std::vector<std::string> ids;
+  for (const auto& s : sites) ids.push_back(s.id);
+  return ids;
+}
+
+fc::CalibrationResult run_calibrate(const Eigen::Ref<const RowsX3>& site_enu,
+                                    const Eigen::Ref<const Vec>& north_offset,
+                                    const Eigen::Ref<const Vec>& time_s,
+                                    const Eigen::Ref<const VecI64>& radar,
+                                    const Eigen::Ref<const Vec>& range_m,
+                                    const Eigen::Ref<const Vec>& azimuth_rad,
+                                    const std::optional<Vec>& elevation_rad,
+                                    const std::optional<fc::CalibrationOptions>& options,
+                                    const std::optional<Vec>& site_height) {
+  const std::vector<fc::RadarSite> sites = make_sites(site_enu, north_offset, site_height);
+  const Eigen::Index p = time_s.size();
+  auto same = [p](Eigen::Index size, const char* field) {
+    FMCWNET_REQUIRE(size == p, field << ": one value per plot expected (" << p << "), got "
+                                     << size);
+  };
+  same(radar.size(), "radar");
+  same(range_m.size(), "range_m");
+  same(azimuth_rad.size(), "azimuth_rad");
+  if (elevation_rad) same(elevation_rad->size(), "elevation_rad");
+  std::vector<fc::Plot> plots(static_cast<std::size_t>(p));
+  for (Eigen::Index k = 0; k < p; ++k) {
+    fc::Plot& q = plots[std::size_t(k)];
+    q.time_s = time_s[k];
+    FMCWNET_REQUIRE(radar[k] >= 0 && radar[k] < site_enu.rows(),
+                    "plot " << k << ": radar " << radar[k] << " is not a site index in [0, "
+                            << site_enu.rows() << ")");
+    q.radar = static_cast<int>(radar[k]);
+    q.range_m = range_m[k];
+    q.azimuth_rad = azimuth_rad[k];
+    q.elevation_rad = elevation_rad ? (*elevation_rad)[k] : fc::kNaN;
+  }
+  const fc::CalibrationOptions opt = options.value_or(fc::CalibrationOptions{});
+  py::gil_scoped_release release;
+  return fc::calibrate(sites, plots, opt);
+}
+
+py::dict flight_dict(const fc::SimulatedFlight& f) {
+  const auto p = static_cast<py::ssize_t>(f.plots.size());
+  py::array_t<double> t(p), r(p), a(p);
+  py::array_t<std::int64_t> radar(p);
+  for (py::ssize_t k = 0; k < p; ++k) {
+    const fc::Plot& q = f.plots[std::size_t(k)];
+    t.mutable_at(k) = q.time_s;
+    radar.mutable_at(k) = q.radar;
+    r.mutable_at(k) = q.range_m;
+    a.mutable_at(k) = q.azimuth_rad;
+  }
+  py::dict d;
+  d["time_s"] = t;
+  d["radar"] = radar;
+  d["range_m"] = r;
+  d["azimuth_rad"] = a;
+  d["true_range_m"] = to_array(f.true_range_m);
+  d["true_azimuth_rad"] = to_array(f.true_azimuth_rad);
+  d["drone_enu_m"] = RowsX3(f.drone_enu_m);
+  d["scan_phase_s"] = Vec(f.scan_phase_s);
+  return d;
+}
+
+py::dict stats_dict(const fc::ErrorStats& s) {
+  py::dict d;
+  d["mean_rad"] = s.mean_rad;
+  d["std_rad"] = s.std_rad;
+  d["best_rad"] = s.best_rad;
+  d["worst_rad"] = s.worst_rad;
+  d["above_6deg_fraction"] = s.above_6deg_fraction;
+  return d;
+}
+
+}  // namespace
+
+void bind_calibration(py::module_& m) {
+  py::class_<fc::CalibrationOptions>(m, "CalibrationOptions",
+                                     "Options of the paper's per-epoch method (Nowak 2019).")
+      .def(py::init<>())
+      .def_readwrite("assumed_elevation_rad", &fc::CalibrationOptions::assumed_elevation_rad)
+      .def_readwrite("drone_height_m", &fc::CalibrationOptions::drone_height_m)
+      .def_readwrite("min_radars", &fc::CalibrationOptions::min_radars)
+      .def_readwrite("max_gap_s", &fc::CalibrationOptions::max_gap_s)
+      .def_readwrite("gap_periods", &fc::CalibrationOptions::gap_periods)
+      .def_readwrite("min_gap_s", &fc::CalibrationOptions::min_gap_s)
+      .def_readwrite("max_iterations", &fc::CalibrationOptions::max_iterations)
+      .def_readwrite("convergence_m", &fc::CalibrationOptions::convergence_m)
+      .def_readwrite("max_hdop", &fc::CalibrationOptions::max_hdop)
+      .def_readwrite("min_epochs", &fc::CalibrationOptions::min_epochs)
+      .def("__repr__", [](const fc::CalibrationOptions& o) {
+        return "CalibrationOptions(assumed_elevation_rad=" +
+               std::to_string(o.assumed_elevation_rad) +
+               ", drone_height_m=" + std::to_string(o.drone_height_m) +
+               ", min_radars=" + std::to_string(o.min_radars) + ")";
+      });
+
+  py::class_<fc::CalibrationResult>(m, "CalibrationResult",
+                                    "Per-radar corrections and per-epoch data of one flight.")
+      .def_readonly("bias_rad", &fc::CalibrationResult::bias_rad)
+      .def_readonly("correction_rad", &fc::CalibrationResult::correction_rad)
+      .def_readonly("std_rad", &fc::CalibrationResult::std_rad)
+      .def_property_readonly("radar_epochs",
+                             [](const fc::CalibrationResult& r) { return to_i64(r.radar_epochs); })
+      .def_readonly("residual_rms_rad", &fc::CalibrationResult::residual_rms_rad)
+      .def_readonly("range_residual_rms_m", &fc::CalibrationResult::range_residual_rms_m)
+      .def_readonly("epochs", &fc::CalibrationResult::epochs)
+      .def_readonly("rejected_poor_geometry", &fc::CalibrationResult::rejected_poor_geometry)
+      .def_readonly("rejected_diverged", &fc::CalibrationResult::rejected_diverged)
+      .def_readonly("warnings", &fc::CalibrationResult::warnings)
+      .def_property_readonly("epoch_time_s",
+                             [](const fc::CalibrationResult& r) {
+                               return to_array(r.epoch_time_s);
+                             })
+      .def_property_readonly("epoch_reference_radar",
+                             [](const fc::CalibrationResult& r) {
+                               return VecI64(Eigen::Map<const Eigen::VectorXi>(
+                                   r.epoch_reference_radar.data(),
+                                   Eigen::Index(r.epoch_reference_radar.size()))
+                                                 .cast<std::int64_t>());
+                             })
+      .def_property_readonly("epoch_iterations",
+                             [](const fc::CalibrationResult& r) {
+                               return VecI64(Eigen::Map<const Eigen::VectorXi>(
+                                   r.epoch_iterations.data(),
+                                   Eigen::Index(r.epoch_iterations.size()))
+                                                 .cast<std::int64_t>());
+                             })
+      .def_property_readonly("drone_en_m",
+                             [](const fc::CalibrationResult& r) {
+                               return to_array(r.drone_en_m, r.epochs, 2);
+                             })
+      .def_property_readonly("epoch_bias_rad", [](const fc::CalibrationResult& r) {
+        return to_array(r.epoch_bias_rad, r.epochs, r.bias_rad.size());
+      });
+
+  m.def(
+      "geodetic_to_enu",
+      [](const Eigen::Ref<const Vec>& lat, const Eigen::Ref<const Vec>& lon,
+         const Eigen::Ref<const Vec>& h, int origin_index) {
+        const fc::EnuSites s = fc::geodetic_to_enu(lat, lon, h, origin_index);
+        return py::make_tuple(RowsX3(s.enu_m), s.north_offset_rad);
+      },
+      py::arg("lat_deg"), py::arg("lon_deg"), py::arg("height_m"), py::arg("origin_index") = 0,
+      "WGS84 sites -> (enu_m (n, 3), north_offset_rad (n,)) around site origin_index "
+      "(GeographicLib LocalCartesian; north_offset_rad = meridian convergence).");
+
+  m.def("calibrate", &run_calibrate, py::arg("site_enu_m"), py::arg("north_offset_rad"),
+        py::arg("time_s"), py::arg("radar"), py::arg("range_m"), py::arg("azimuth_rad"),
+        py::arg("elevation_rad") = py::none(), py::arg("options") = py::none(),
+        py::arg("site_height_m") = py::none(),
+        "The paper's method end to end (eqs. (5), (12)-(25), Nowak 2019). ValueError naming "
+        "the field and the 0-based plot index on bad input or when no common epoch exists.");
+
+  m.def(
+      "apply_corrections",
+      [](const Eigen::Ref<const Vec>& azimuth, const Eigen::Ref<const VecI64>& radar,
+         const Eigen::Ref<const Vec>& correction) {
+        FMCWNET_REQUIRE(radar.size() == azimuth.size(),
+                        "radar: one index per azimuth expected, got " << radar.size() << " for "
+                                                                      << azimuth.size());
+        Eigen::VectorXi r(radar.size());
+        for (Eigen::Index k = 0; k < radar.size(); ++k) {
+          FMCWNET_REQUIRE(radar[k] >= 0 && radar[k] < correction.size(),
+                          "plot " << k << ": radar " << radar[k] << " has no correction ("
+                                  << correction.size() << " radars)");
+          r[k] = static_cast<int>(radar[k]);
+        }
+        return fc::apply_corrections(azimuth, r, correction);
+      },
+      py::arg("azimuth_rad"), py::arg("radar"), py::arg("correction_rad"),
+      "eq. (24): wrap(azimuth + correction[radar]).");
+
+  py::class_<fc::Layout>(m, "Layout", "Radar sites (ENU) and a calibration route.")
+      .def(py::init(&make_layout), py::arg("name"), py::arg("radar_ids"), py::arg("site_enu_m"),
+           py::arg("waypoints_en_m"), py::arg("speed_mps") = 10.0, py::arg("height_m") = 20.0,
+           py::arg("detection_range_m") = 2500.0)
+      .def_readonly("name", &fc::Layout::name)
+      .def_property_readonly("radar_ids", [](const fc::Layout& l) { return site_ids(l.sites); })
+      .def_property_readonly("site_enu_m", [](const fc::Layout& l) { return site_matrix(l.sites); })
+      .def_property_readonly("waypoints_en_m",
+                             [](const fc::Layout& l) {
+                               return RowsX2(l.waypoints_en_m.transpose());
+                             })
+      .def_readonly("speed_mps", &fc::Layout::speed_mps)
+      .def_readonly("height_m", &fc::Layout::height_m)
+      .def_readonly("detection_range_m", &fc::Layout::detection_range_m)
+      .def_property_readonly("route_length_m",
+                             [](const fc::Layout& l) { return fc::Route(l).length_m(); })
+      .def_property_readonly("duration_s",
+                             [](const fc::Layout& l) { return fc::Route(l).duration_s(); })
+      .def(
+          "drone_enu_at",
+          [](const fc::Layout& l, const Eigen::Ref<const Vec>& t) {
+            const fc::Route route(l);
+            RowsX3 out(t.size(), 3);
+            int seg = 0;
+            for (Eigen::Index k = 0; k < t.size(); ++k)
+              out.row(k) = route.position(t[k], seg).transpose();
+            return out;
+          },
+          py::arg("time_s"), "(t,) -> (t, 3) drone position on the route (clamped to it).")
+      .def("__repr__", [](const fc::Layout& l) {
+        return "Layout('" + l.name + "', radars=" + std::to_string(l.sites.size()) +
+               ", waypoints=" + std::to_string(l.waypoints_en_m.cols()) + ")";
+      });
+
+  m.def("builtin_layout", &fc::builtin_layout, py::arg("name"),
+        "'triangle' or 'square' (identical to data/layouts/<name>.json).");
+  m.def("builtin_layout_names", &fc::builtin_layout_names);
+  m.def(
+      "check_route",
+      [](const fc::Layout& l, double step_s, double turn_window_s) {
+        const fc::RouteReport r = fc::check_route(l, step_s, turn_window_s);
+        py::dict d;
+        d["length_m"] = r.length_m;
+        d["duration_s"] = r.duration_s;
+        d["min_distance_m"] = r.min_distance_m;
+        d["max_distance_m"] = r.max_distance_m;
+        d["min_abs_radial_speed_mps"] = r.min_abs_radial_speed_mps;
+        d["min_radial_speed_mps"] = r.min_radial_speed_mps;
+        d["max_radial_speed_mps"] = r.max_radial_speed_mps;
+        return d;
+      },
+      py::arg("layout"), py::arg("step_s") = 0.1, py::arg("turn_window_s") = 5.0,
+      "The paper's route criteria measured on a layout's route (per-radar arrays).");
+
+  py::class_<fc::FlightScenario>(m, "FlightScenario",
+                                 "A layout plus per-radar sensor settings of one flight.")
+      .def(py::init([](const fc::Layout& layout, const Vec& rate, const Vec& sr, const Vec& sa,
+                       const Vec& bias, const std::optional<Vec>& phase) {
+             fc::FlightScenario s;
+             s.layout = layout;
+             s.scan_rate_hz = rate;
+             s.sigma_range_m = sr;
+             s.sigma_azimuth_rad = sa;
+             s.bias_rad = bias;
+             s.scan_phase_s = phase ? *phase : Vec::Constant(rate.size(), fc::kNaN);
+             fc::validate(s);
+             return s;
+           }),
+           py::arg("layout"), py::arg("scan_rate_hz"), py::arg("sigma_range_m"),
+           py::arg("sigma_azimuth_rad"), py::arg("bias_rad"), py::arg("scan_phase_s") = py::none())
+      .def_readonly("layout", &fc::FlightScenario::layout)
+      .def_readonly("scan_rate_hz", &fc::FlightScenario::scan_rate_hz)
+      .def_readonly("sigma_range_m", &fc::FlightScenario::sigma_range_m)
+      .def_readonly("sigma_azimuth_rad", &fc::FlightScenario::sigma_azimuth_rad)
+      .def_readonly("bias_rad", &fc::FlightScenario::bias_rad)
+      .def_readonly("scan_phase_s", &fc::FlightScenario::scan_phase_s);
+
+  m.def(
+      "simulate_flight",
+      [](const fc::FlightScenario& s, std::uint64_t seed) {
+        fc::SimulatedFlight f;
+        {
+          py::gil_scoped_release release;
+          f = fc::simulate_flight(s, seed);
+        }
+        py::dict d = flight_dict(f);
+        d["bias_rad"] = s.bias_rad;
+        return d;
+      },
+      py::arg("scenario"), py::arg("seed") = 1,
+      "Plots in the real-data format, sorted by time, plus the truth (see _core.pyi).");
+
+  py::class_<fc::MonteCarloResult>(m, "MonteCarloResult", "Per-run errors of the Monte Carlo.")
+      .def_readonly("layout", &fc::MonteCarloResult::layout)
+      .def_readonly("radar_ids", &fc::MonteCarloResult::radar_ids)
+      .def_readonly("runs", &fc::MonteCarloResult::runs)
+      .def_readonly("seed", &fc::MonteCarloResult::seed)
+      .def_readonly("elapsed_s", &fc::MonteCarloResult::elapsed_s)
+      .def_readonly("before_rad", &fc::MonteCarloResult::before_rad)
+      .def_readonly("after_rad", &fc::MonteCarloResult::after_rad)
+      .def_readonly("sigma_range_m", &fc::MonteCarloResult::sigma_range_m)
+      .def_readonly("sigma_azimuth_rad", &fc::MonteCarloResult::sigma_azimuth_rad)
+      .def_readonly("scan_rate_hz", &fc::MonteCarloResult::scan_rate_hz)
+      .def_property_readonly("epochs",
+                             [](const fc::MonteCarloResult& r) { return to_i64(r.epochs); })
+      .def(
+          "summary",
+          [](const fc::MonteCarloResult& r) {
+            py::list out;
+            for (const fc::RadarSummary& s : fc::summarize(r)) {
+              py::dict d;
+              d["before"] = stats_dict(s.before);
+              d["after"] = stats_dict(s.after);
+              d["worse_fraction"] = s.worse_fraction;
+              d["failed_runs"] = s.failed_runs;
+              out.append(d);
+            }
+            return out;
+          },
+          "Per radar: before/after mean, std, best (min |e|), worst (max |e|), fraction above "
+          "6 deg; the fraction of runs where the radar got worse.");
+
+  m.def(
+      "montecarlo",
+      [](const std::variant<fc::Layout, std::string>& layout, int runs, std::uint64_t seed,
+         int threads, const std::optional<fc::CalibrationOptions>& options) {
+        const fc::Layout l = std::holds_alternative<std::string>(layout)
+                                 ? fc::builtin_layout(std::get<std::string>(layout))
+                                 : std::get<fc::Layout>(layout);
+        fc::MonteCarloOptions o;
+        o.runs = runs;
+        o.seed = seed;
+        o.threads = threads;
+        if (options) o.calibration = *options;
+        py::gil_scoped_release release;
+        return fc::montecarlo(l, o);
+      },
+      py::arg("layout"), py::arg("runs") = 95000, py::arg("seed") = 1, py::arg("threads") = 0,
+      py::arg("options") = py::none(),
+      "Section 3 of the paper on a layout (or a built-in layout's name); run r uses "
+      "Rng(seed, r), so the numbers do not depend on the thread count.");
+}
+
 }  // namespace fmcwnet::python

@@ -49,17 +49,29 @@ void Waveform::validate() const {
                                                                   << chirp_s << " s)");
   FMCWNET_REQUIRE(carrier_hz > bandwidth_hz, "waveform.bandwidth_hz (" << bandwidth_hz
                                                  << ") must be below waveform.carrier_hz (" << carrier_hz << ")");
-  // Two or more elements: spacing above lambda/2 folds the +-90 deg half-space; the stated field
-  // of view is asin(lambda / (2 d)), which must be a real angle.
-  if (rx >= 2) {
-    FMCWNET_REQUIRE(spacing_m() >= 0.0 && wavelength_m() / (2.0 * spacing_m()) > 0.0,
-                    "waveform.element_spacing_m gives no unambiguous field of view");
+  if (stated_field_of_view_rad) {  // |d sin(phi) / lambda| < 1/2 over the stated field of view
+    const double fov = *stated_field_of_view_rad;
+    FMCWNET_REQUIRE(std::isfinite(fov) && fov > 0.0 && fov <= 0.5 * kPi,
+                    "waveform.stated_field_of_view_rad must be in (0, pi/2], got " << fov);
+    FMCWNET_REQUIRE(rx < 2 || fov <= field_of_view_rad() * (1.0 + 1e-12),
+                    "waveform.element_spacing_m (" << spacing_m() << " m) makes the stated field of view +-"
+                                                   << rad_to_deg(fov) << " deg ambiguous: the unambiguous one is +-"
+                                                   << rad_to_deg(field_of_view_rad()) << " deg");
+  }
+  if (required_max_range_m) {
+    const double r = *required_max_range_m;
+    FMCWNET_REQUIRE(std::isfinite(r) && r > 0.0, "waveform.required_max_range_m must be positive, got " << r);
+    FMCWNET_REQUIRE(r <= max_range_m(), "waveform.sample_rate_hz (" << sample_rate_hz
+                                            << " Hz) cannot hold the beat frequency of waveform.required_max_range_m ("
+                                            << r << " m): the maximum range is " << max_range_m() << " m");
   }
 }
 
 Waveform choi2018_waveform() {
   Waveform w;  // the defaults are the paper's radar
   w.element_spacing_m = kSpeedOfLight / w.carrier_hz;
+  w.stated_field_of_view_rad = deg_to_rad(30.0);
+  w.required_max_range_m = 1500.0;
   return w;
 }
 

@@ -18,6 +18,9 @@ struct RadarSite {
   // Azimuth of the site's true north in the common frame (meridian convergence): a bearing
   // measured from true north at the site equals (bearing in the frame) - north_offset_rad.
   double north_offset_rad = 0.0;
+  // Height in the vertical datum of a known drone height (ellipsoidal for geodetic sites); NaN =
+  // the up coordinate enu_m.z().
+  double height_m = kNaN;
   double sigma_range_m = kNaN;      // NaN = unknown
   double sigma_azimuth_rad = kNaN;  // NaN = unknown
 };

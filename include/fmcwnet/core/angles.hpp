@@ -15,6 +15,10 @@ constexpr double rad_to_deg(double rad) { return rad * (180.0 / kPi); }
 
 // Wraps an angle to (-pi, pi].
 inline double wrap_angle(double a) {
+  // Fast paths for |a| <= 3 pi (one exact subtraction, Sterbenz; same value as below).
+  if (a > -kPi && a <= kPi) return a;
+  if (a > kPi && a <= 3.0 * kPi) return a - 2.0 * kPi;
+  if (a <= -kPi && a > -3.0 * kPi) return a + 2.0 * kPi;
   double w = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
   if (w <= -kPi) w += 2.0 * kPi;
   return w;

@@ -1,6 +1,7 @@
 #pragma once
 // FMCW waveform and receive array (Choi 2018, section 2; corrected per conventions.md).
 
+#include <optional>
 #include <string>
 
 namespace fmcwnet::detection {
@@ -18,6 +19,9 @@ struct Waveform {
   int rx = 2;                          // L
   double element_spacing_m = 0.0;      // d; 0 = one wavelength
   Sampling sampling = Sampling::kComplex;
+  // Requirements the radar states; validate() rejects the waveform when it cannot meet them.
+  std::optional<double> stated_field_of_view_rad;  // +- half-angle; must not exceed asin(lambda / 2d)
+  std::optional<double> required_max_range_m;      // its beat frequency must fit the sample rate
 
   // Derived quantities (SI).
   double slope_hz_per_s() const { return bandwidth_hz / chirp_s; }  // S = B / T_sym (eq. (1) erratum)
@@ -37,7 +41,8 @@ struct Waveform {
 };
 
 // The paper's radar: 24.025-24.225 GHz, 12.5 MHz ADC, two elements spaced lambda (+-30 deg).
-// Chirp timing (unstated in the paper) chosen so that 1.5 km fits: see docs/detection.md.
+// Chirp timing (unstated in the paper) chosen so that 1.5 km fits: see docs/detection.md. States
+// the +-30 deg field of view and the 1.5 km range it must meet.
 Waveform choi2018_waveform();
 
 }  // namespace fmcwnet::detection

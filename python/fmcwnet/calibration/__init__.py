@@ -1,3 +1,29 @@
-"""calibration"""
+"""Network north calibration with a friend drone (Nowak et al. 2019).
 
-__all__: list = []
+Read the inputs, calibrate, write the corrections::
+
+    from fmcwnet.calibration import read_sites, read_plots, calibrate
+    sites = read_sites("SITES.csv")
+    plots = read_plots("PLOTS.csv", sites)
+    result = calibrate(sites, plots)          # Calibration: bias_rad, correction_rad, std_rad, ...
+    print(result.format_table())
+
+SI units inside (m, s, rad); degrees only in files and in names that say so. The heavy work runs
+in the C++ core (``fmcwnet._core``); :mod:`fmcwnet.calibration.reference` is an independent numpy
+implementation of the printed equations (tests, benchmark); :mod:`fmcwnet.calibration.plotting`
+draws the figures (matplotlib, imported only when used).
+"""
+
+from .flight import (PAPER_MAX_BIAS_DEG, PAPER_SCAN_RATES_HZ, PAPER_SIGMA_AZIMUTH_DEG, PAPER_SIGMA_RANGE_M,
+                     SimulatedFlight, draw_scenario, load_layout, read_truth, simulate_flight, write_flight)
+from .io import Plots, Sites, read_plots, read_sites, write_json, write_plots, write_sites
+from .montecarlo import ErrorStats, MonteCarloReport, montecarlo_report
+from .solve import Calibration, apply_corrections, calibrate, make_options
+
+__all__ = [
+    "Sites", "Plots", "read_sites", "read_plots", "write_sites", "write_plots", "write_json",
+    "Calibration", "calibrate", "apply_corrections", "make_options",
+    "load_layout", "draw_scenario", "SimulatedFlight", "simulate_flight", "write_flight", "read_truth",
+    "PAPER_SCAN_RATES_HZ", "PAPER_SIGMA_RANGE_M", "PAPER_SIGMA_AZIMUTH_DEG", "PAPER_MAX_BIAS_DEG",
+    "ErrorStats", "MonteCarloReport", "montecarlo_report",
+]

@@ -1,0 +1,152 @@
+// Speed of the conventional chain, CFAR, the full-data refinement and the zoom mode, with accuracy
+// counters beside the time (errors in CRB standard deviations, worst target; detections found).
+// Two configurations:
+//  - preset: the paper's radar (choi2018_waveform: N = 2560, P = 64, L = 2), experiment 3's two
+//    drones (339 m / 8.8 deg / +3.1 m/s, 247 m / -11.5 deg / -3.0 m/s) at -20 dB per sample;
+//  - reference: the MUSIC reference configuration of docs/detection.md (N = 256, P = 64, L = 2,
+//    targets 300 m / 10 deg / +4 m/s and 700 m / -15 deg / -6 m/s at 0 dB per sample).
+// complex64 cubes; zoom windows use a (128, 64, 32) grid and the (8, 8, 2) sub-array; frame_ratio
+// = wall time per frame / the frame's duration P T_PRI. Argument: threads (wall time throughout).
+#include <benchmark/benchmark.h>
+
+#include <fmcwnet/detection.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace fmcwnet::detection {
+namespace {
+
+struct Config {
+  Waveform waveform;
+  std::vector<Scatterer> targets;
+  CubeF cube;
+};
+
+Scatterer make(double r, double az_deg, double v, double snr_db) {
+  Scatterer s;
+  s.range_m = r;
+  s.azimuth_rad = deg_to_rad(az_deg);
+  s.radial_velocity_mps = v;
+  s.snr_db = snr_db;
+  return s;
+}
+
+Config make_config(bool preset) {
+  Config c;
+  c.waveform = choi2018_waveform();
+  if (preset) {
+    c.targets = {make(339.0, 8.8, 3.1, -20.0), make(247.0, -11.5, -3.0, -20.0)};
+  } else {
+    c.waveform.samples_per_chirp = 256;
+    c.waveform.required_max_range_m.reset();
+    c.targets = {make(300.0, 10.0, 4.0, 0.0), make(700.0, -15.0, -6.0, 0.0)};
+  }
+  SimulationOptions o;
+  o.targets = c.targets;
+  o.seed = 2024;
+  c.cube = cube_cast<float>(simulate_frame(c.waveform, o).cube);
+  return c;
+}
+
+const Config& config(bool preset) {
+  static const Config p = make_config(true), r = make_config(false);
+  return preset ? p : r;
+}
+
+// Worst error over the targets in CRB standard deviations (nearest detection in range); NaN-free:
+// a missing target reports 1e9.
+void accuracy(benchmark::State& state, const Config& c, const std::vector<Detection>& found) {
+  double er = 0.0, ev = 0.0, ea = 0.0;
+  for (const Scatterer& s : c.targets) {
+    Detection t;
+    t.azimuth_rad = s.azimuth_rad;
+    const CrbResult b = crb(c.waveform, t, s.snr_db);
+    const Detection* best = nullptr;
+    for (const Detection& d : found)
+      if (!best || std::abs(d.range_m - s.range_m) < std::abs(best->range_m - s.range_m)) best = &d;
+    if (!best) {
+      er = ev = ea = 1e9;
+      break;
+    }
+    er = std::max(er, std::abs(best->range_m - s.range_m) / b.range_m);
+    ev = std::max(ev, std::abs(best->radial_velocity_mps - s.radial_velocity_mps) / b.velocity_mps);
+    ea = std::max(ea, std::abs(best->azimuth_rad - s.azimuth_rad) / b.azimuth_rad);
+  }
+  state.counters["detections"] = static_cast<double>(found.size());
+  state.counters["range_err_crb"] = er;
+  state.counters["velocity_err_crb"] = ev;
+  state.counters["azimuth_err_crb"] = ea;
+}
+
+void frame_ratio(benchmark::State& state, const Config& c) {
+  // seconds / (iterations * frame duration): the time per frame over the frame's duration.
+  state.counters["frame_ratio"] = benchmark::Counter(
+      c.waveform.frame_duration_s(), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_RangeDopplerMap(benchmark::State& state, bool preset) {
+  const Config& c = config(preset);
+  for (auto _ : state) benchmark::DoNotOptimize(range_doppler_map(c.cube.view(), c.waveform));
+  frame_ratio(state, c);
+}
+
+void BM_Cfar(benchmark::State& state, bool preset, CfarKind kind) {
+  const Config& c = config(preset);
+  const RangeDopplerMap map = range_doppler_map(c.cube.view(), c.waveform);
+  CfarOptions o;
+  o.kind = kind;
+  o.threads = static_cast<int>(state.range(0));
+  std::size_t peaks = 0;
+  for (auto _ : state) peaks = cfar(map, o).peaks.size();
+  state.counters["peaks"] = static_cast<double>(peaks);
+}
+
+void BM_DetectFft(benchmark::State& state, bool preset) {
+  const Config& c = config(preset);
+  FftOptions o;
+  o.cfar.threads = static_cast<int>(state.range(0));
+  DetectionResult r;
+  for (auto _ : state) r = detect_fft(c.cube.view(), c.waveform, o);
+  accuracy(state, c, r.detections);
+  frame_ratio(state, c);
+}
+
+void BM_Refine(benchmark::State& state, bool preset) {
+  const Config& c = config(preset);
+  const DetectionResult coarse = detect_fft(c.cube.view(), c.waveform);
+  RefineOptions o;
+  o.threads = static_cast<int>(state.range(0));
+  RefineResult r;
+  for (auto _ : state) r = refine(c.cube.view(), c.waveform, coarse.detections, o);
+  accuracy(state, c, r.detections);
+  state.counters["sweeps"] = r.sweeps;
+}
+
+void BM_DetectZoom(benchmark::State& state, bool preset) {
+  const Config& c = config(preset);
+  ZoomOptions o;
+  o.music.grid = {128, 64, 32};
+  o.music.threads = o.coarse.cfar.threads = static_cast<int>(state.range(0));
+  DetectionResult r;
+  for (auto _ : state) r = detect_zoom(c.cube.view(), c.waveform, o);
+  accuracy(state, c, r.detections);
+  frame_ratio(state, c);
+}
+
+BENCHMARK_CAPTURE(BM_RangeDopplerMap, preset, true)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RangeDopplerMap, reference, false)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Cfar, ca_preset, true, CfarKind::kCellAveraging)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Cfar, os_preset, true, CfarKind::kOrderedStatistic)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Cfar, ca_reference, false, CfarKind::kCellAveraging)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DetectFft, preset, true)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DetectFft, reference, false)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Refine, preset, true)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Refine, reference, false)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DetectZoom, preset, true)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DetectZoom, reference, false)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace fmcwnet::detection
+
+BENCHMARK_MAIN();

@@ -1,0 +1,127 @@
+#pragma once
+// Batch maximum-likelihood north calibration: one robust weighted nonlinear least-squares solve
+// over every plot at its own time stamp (beyond Nowak 2019's per-epoch method; see
+// docs/calibration-batch.md). Unknowns: the drone trajectory (uniform cubic B-spline in east and
+// north), each radar's azimuth bias, and optionally each radar's clock offset and range bias and
+// the drone's constant height.
+//
+// Measurement model of plot k of radar i (frame ENU, site s_i, north offset o_i):
+//   range   = |p(t_k + clock_i) - s_i| + range_bias_i      (3D, p = (east, north, height))
+//   azimuth = wrap(atan2(de, dn) - o_i + bias_i)            (measured = true + bias, eq. (3))
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "fmcwnet/calibration/batch_spline.hpp"
+#include "fmcwnet/calibration/types.hpp"
+#include "fmcwnet/core/angles.hpp"
+
+namespace fmcwnet::calibration {
+
+// Friend drone positions logged by its own GNSS receiver (true time, common ENU frame), e.g. from
+// `--drone-track`: a prior on the trajectory. Empty = no track.
+struct DroneTrack {
+  Eigen::VectorXd time_s;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> enu_m;  // rows: east, north, up
+  bool empty() const { return time_s.size() == 0; }
+};
+
+struct BatchOptions {
+  // Trajectory: knot spacing of the spline and the motion prior (second differences of the control
+  // points, i.e. acceleration at the knots, with this standard deviation).
+  double knot_spacing_s = 1.0;
+  double acceleration_sigma_mps2 = 2.0;
+  double max_speed_mps = 30.0;  // initialization: speed gate linking epochs into one track
+
+  // Optional unknowns. Clock offsets are relative to radar 0 unless a drone track is given.
+  bool estimate_clock_offset = false;
+  bool estimate_range_bias = false;
+  // Drone height (frame up): estimated as one constant, or fixed at drone_height_m, or (estimate
+  // false and drone_height_m NaN) eq. (5): horizontal distance = range * cos(E) with E the measured
+  // elevation or assumed_elevation_rad.
+  bool estimate_height = true;
+  double drone_height_m = kNaN;  // fixed height, or the initial value when estimated
+  double assumed_elevation_rad = deg_to_rad(5.0);
+
+  // Robust loss and gating: Huber with threshold huber_k (in sigmas) on each normalized residual;
+  // a plot whose normalized (range, azimuth) distance exceeds gate_sigma is rejected.
+  double huber_k = 3.0;
+  double gate_sigma = 5.0;
+
+  // Drone track prior (when a track is given): per-axis standard deviations.
+  double track_sigma_m = 2.0;
+  double track_sigma_up_m = 4.0;
+
+  // Consistency check: warn when a chi-square exceeds its quantile at 1 - warn_probability.
+  double warn_probability = 1e-4;
+  int consistency_segments = 10;  // time segments per radar for the residual-drift test
+
+  int max_iterations = 50;      // Gauss-Newton / Levenberg-Marquardt per outer pass
+  int max_outer_iterations = 6; // noise re-estimation and gating passes
+};
+
+struct BatchRadarResult {
+  double bias_rad = 0.0;        // delta: measured = true + bias
+  double correction_rad = 0.0;  // c = -delta (eq. (23))
+  double std_rad = kNaN;        // standard error from the normal matrix
+  double crlb_rad = kNaN;       // Cramer-Rao bound of the bias at the estimate
+  double clock_offset_s = 0.0;  // true time = radar time + clock offset
+  double clock_offset_std_s = kNaN;
+  double range_bias_m = 0.0;  // measured range = true range + range bias
+  double range_bias_std_m = kNaN;
+  double sigma_range_m = kNaN;      // noise used: given by the site or estimated from residuals
+  double sigma_azimuth_rad = kNaN;
+  bool sigma_estimated = false;
+  int plots = 0;                    // plots of this radar in the input
+  int plots_used = 0;
+  int rejected_gate = 0;            // residual beyond gate_sigma: false plot or another target
+  int rejected_outside_track = 0;   // no friend track at that time
+  double residual_rms_range_m = kNaN;
+  double residual_rms_azimuth_rad = kNaN;
+  double chi2 = kNaN;  // sum of squared normalized residuals of the used plots
+  double chi2_dof = kNaN;
+  double drift_chi2 = kNaN;  // segment means of the normalized residuals (radar moved?)
+  int drift_dof = 0;
+};
+
+// Per-plot outcome, in input order.
+enum class PlotStatus : int { used = 0, gate = 1, outside_track = 2 };
+
+struct BatchResult {
+  std::vector<BatchRadarResult> radars;
+  SplineTrajectory trajectory;
+  double drone_height_m = kNaN;
+  double drone_height_std_m = kNaN;
+  std::vector<PlotStatus> plot_status;
+  int iterations = 0;
+  bool converged = false;
+  double chi2 = kNaN;
+  double chi2_dof = kNaN;
+  std::vector<std::string> warnings;
+};
+
+// The batch solve. Sites carry sigma_range_m / sigma_azimuth_rad when known (NaN: estimated from the
+// residuals, robust scale). Throws InvalidInput on bad input.
+BatchResult calibrate_batch(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
+                            const BatchOptions& options = {}, const DroneTrack& track = {});
+
+// Cramer-Rao lower bounds (standard deviations) of the batch model's parameters.
+struct BatchCrlb {
+  std::vector<double> bias_rad;
+  std::vector<double> clock_offset_s;  // NaN where not estimated
+  std::vector<double> range_bias_m;    // NaN where not estimated
+  double drone_height_m = kNaN;        // NaN where not estimated
+};
+
+// The bound for a layout, route, scan times and noise: the Fisher information of the batch model
+// at the true trajectory `truth` (time, east/north/up; the spline is fitted to it, the height is its
+// mean up), for plots at their time stamps (taken as true times; measured values are not used) with
+// each site's sigma_range_m and sigma_azimuth_rad (required). Same unknowns and motion prior as
+// calibrate_batch with `options`; `gnss` adds the drone-track prior.
+BatchCrlb crlb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
+               const DroneTrack& truth, const BatchOptions& options = {},
+               const DroneTrack& gnss = {});
+
+}  // namespace fmcwnet::calibration

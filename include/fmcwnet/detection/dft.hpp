@@ -1,0 +1,22 @@
+#pragma once
+// Batched complex DFTs through FFTW with cached plans. FFTW's planner is not thread-safe, so every
+// FFTW plan of the library is made here, under one mutex; executing a cached plan is thread-safe.
+// Plans use FFTW_ESTIMATE: deterministic (the same plan, hence the same bits, in every run).
+
+#include <complex>
+#include <vector>
+
+namespace fmcwnet::detection {
+
+enum class DftDirection {
+  kForward,  // X[k] = sum_n x[n] exp(-j 2 pi k n / n_total)
+  kInverse,  // x[n] = sum_k X[k] exp(+j 2 pi k n / n_total), unnormalized
+};
+
+// In place: `howmany` sequences of length n; element i of sequence b sits at data[b * dist + i * stride].
+void dft_batch(std::complex<double>* data, int n, int howmany, int stride, int dist, DftDirection dir);
+
+// In place: a contiguous row-major array of the given shape (rank 1 to 3), all axes transformed.
+void dft_nd(std::complex<double>* data, const std::vector<int>& shape, DftDirection dir);
+
+}  // namespace fmcwnet::detection

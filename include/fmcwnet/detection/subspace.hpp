@@ -1,0 +1,35 @@
+#pragma once
+// Eigen-decomposition of the smoothed autocorrelation into signal and noise subspaces (eq. (18),
+// Choi 2018) and the model order K by MDL (Wax & Kailath 1985, the paper's choice) or AIC.
+
+#include <Eigen/Dense>
+
+namespace fmcwnet::detection {
+
+enum class OrderRule { kMdl, kAic, kFixed };
+
+struct ModelOrderOptions {
+  OrderRule rule = OrderRule::kMdl;
+  int fixed = 1;  // K for kFixed, 1 <= K < L1 L2 L3
+};
+
+struct EigenDecomposition {
+  Eigen::VectorXd values;   // descending
+  Eigen::MatrixXcd vectors;  // columns, in the same order (orthonormal)
+};
+
+// Hermitian EVD (Eigen::SelfAdjointEigenSolver), sorted descending. Throws on non-finite input.
+EigenDecomposition hermitian_eig(const Eigen::MatrixXcd& R);
+
+// Information criteria on m eigenvalues (any order) from `snapshots` (effective) snapshots, with
+// g_k, a_k the geometric and arithmetic means of the m - k smallest eigenvalues:
+//   MDL(k) = -snapshots (m - k) ln(g_k / a_k) + k (2m - k) ln(snapshots) / 2,
+//   AIC(k) = -2 snapshots (m - k) ln(g_k / a_k) + 2 k (2m - k),
+// minimized over k = 0 .. m - 1. Eigenvalues below 1e-14 of the largest count as that floor.
+int mdl_order(const Eigen::VectorXd& eigenvalues, double snapshots);
+int aic_order(const Eigen::VectorXd& eigenvalues, double snapshots);
+
+// K by the rule (kFixed: options.fixed, checked against m).
+int model_order(const Eigen::VectorXd& eigenvalues, double snapshots, const ModelOrderOptions& o);
+
+}  // namespace fmcwnet::detection

@@ -1,0 +1,195 @@
+"""Simulated calibration flights (Nowak 2019, section 3): layouts, sensor settings, truth.json.
+
+A layout is a built-in name (``triangle``, ``square``; the same as data/layouts/<name>.json) or a
+JSON file of that format: ``{"name", "radars": [{"radar", "east_m", "north_m", "up_m"}],
+"route": {"waypoints_en_m": [[e, n], ...], "speed_mps", "height_m"}, "detection_range_m"}``.
+Each radar may also fix its sensor settings (``scan_rate_hz``, ``sigma_range_m``,
+``sigma_azimuth_deg``, ``bias_deg``, ``scan_phase_s``); those not given are drawn with the seed
+from the paper's sets (as in its Monte Carlo), the bias uniformly in +-15 deg.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Sequence, Union
+
+import numpy as np
+
+from .. import _core
+from ..errors import InputError
+from ..tables import read_json
+from .io import write_json, write_plots, write_sites
+
+__all__ = ["load_layout", "draw_scenario", "SimulatedFlight", "simulate_flight", "write_flight", "read_truth",
+           "PAPER_SCAN_RATES_HZ", "PAPER_SIGMA_RANGE_M", "PAPER_SIGMA_AZIMUTH_DEG", "PAPER_MAX_BIAS_DEG"]
+
+PathLike = Union[str, os.PathLike]
+
+# Section 3, points 2e-2h ("RMS azimuth 0.8 ... 1.4 m" means degrees: conventions.md).
+PAPER_SCAN_RATES_HZ = (2.0, 1.0, 1.5, 0.5)
+PAPER_SIGMA_RANGE_M = (0.6, 0.8, 1.0, 1.2)
+PAPER_SIGMA_AZIMUTH_DEG = (0.8, 1.0, 1.2, 1.4)
+PAPER_MAX_BIAS_DEG = 15.0
+
+_SENSOR_KEYS = ("scan_rate_hz", "sigma_range_m", "sigma_azimuth_deg", "bias_deg", "scan_phase_s")
+
+
+def _number(obj: Dict[str, Any], key: str, source: PathLike, where: str, default: Optional[float] = None,
+            positive: bool = False) -> float:
+    if key not in obj:
+        if default is None:
+            raise InputError("missing", source=source, field=f"{where}{key}")
+        return default
+    v = obj[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise InputError(f"not a finite number: {v!r}", source=source, field=f"{where}{key}")
+    if positive and not v > 0:
+        raise InputError(f"must be > 0, got {v!r}", source=source, field=f"{where}{key}")
+    return float(v)
+
+
+def load_layout(spec: PathLike) -> "tuple[_core.Layout, List[Dict[str, float]]]":
+    """A built-in layout name or a layout JSON file -> (``_core.Layout``, per-radar sensor settings
+    given in the file: a dict per radar, possibly empty)."""
+    text = os.fspath(spec)
+    if text in _core.builtin_layout_names() and not Path(text).is_file():
+        layout = _core.builtin_layout(text)
+        return layout, [{} for _ in layout.radar_ids]
+    if not Path(text).exists():
+        known = ", ".join(_core.builtin_layout_names())
+        raise InputError(f"unknown layout '{text}': neither a built-in one ({known}) nor a file", field="--layout")
+    doc = read_json(spec)
+    if not isinstance(doc, dict):
+        raise InputError("expected a JSON object", source=spec)
+    radars = doc.get("radars")
+    if not isinstance(radars, list) or len(radars) < 2:
+        raise InputError("need a list of at least 2 radars", source=spec, field="radars")
+    ids: List[str] = []
+    enu = np.zeros((len(radars), 3))
+    sensors: List[Dict[str, float]] = []
+    for i, r in enumerate(radars):
+        where = f"radars[{i}]."
+        if not isinstance(r, dict):
+            raise InputError("expected an object", source=spec, field=f"radars[{i}]")
+        rid = r.get("radar")
+        if not isinstance(rid, str) or not rid.strip():
+            raise InputError("missing or empty radar id", source=spec, field=f"{where}radar")
+        if rid.strip() in ids:
+            raise InputError(f"duplicate radar id '{rid.strip()}'", source=spec, field=f"{where}radar")
+        ids.append(rid.strip())
+        enu[i] = [_number(r, k, spec, where, 0.0 if k == "up_m" else None) for k in ("east_m", "north_m", "up_m")]
+        sensors.append({k: _number(r, k, spec, where, positive=k in ("scan_rate_hz",)) for k in _SENSOR_KEYS
+                        if k in r})
+        for k in ("sigma_range_m", "sigma_azimuth_deg"):
+            if k in sensors[-1] and sensors[-1][k] < 0:
+                raise InputError(f"must be >= 0, got {sensors[-1][k]!r}", source=spec, field=f"{where}{k}")
+    route = doc.get("route")
+    if not isinstance(route, dict):
+        raise InputError("missing route object", source=spec, field="route")
+    wp = route.get("waypoints_en_m")
+    try:
+        waypoints = np.asarray(wp, dtype=float)
+    except (TypeError, ValueError):
+        waypoints = np.empty((0,))
+    if waypoints.ndim != 2 or waypoints.shape[0] < 2 or waypoints.shape[1] != 2 or not np.all(np.isfinite(waypoints)):
+        raise InputError("need at least 2 [east, north] pairs of finite numbers", source=spec,
+                         field="route.waypoints_en_m")
+    if np.any(np.all(np.diff(waypoints, axis=0) == 0, axis=1)):
+        k = int(np.flatnonzero(np.all(np.diff(waypoints, axis=0) == 0, axis=1))[0]) + 1
+        raise InputError(f"waypoint {k} repeats waypoint {k - 1}", source=spec, field="route.waypoints_en_m")
+    layout = _core.Layout(str(doc.get("name", Path(text).stem)), ids, enu, waypoints,
+                          _number(route, "speed_mps", spec, "route.", 10.0, positive=True),
+                          _number(route, "height_m", spec, "route.", 20.0),
+                          _number(doc, "detection_range_m", spec, "", 2500.0, positive=True))
+    return layout, sensors
+
+
+def draw_scenario(layout: "_core.Layout", seed: int, sensors: Optional[Sequence[Dict[str, float]]] = None
+                  ) -> "_core.FlightScenario":
+    """Sensor settings for one flight: those in ``sensors`` (per radar), the others drawn with
+    ``seed`` from the paper's sets; scan phases not given are drawn by the simulator."""
+    n = len(layout.radar_ids)
+    sensors = list(sensors) if sensors is not None else [{} for _ in range(n)]
+    rng = np.random.default_rng(seed)
+    drawn = {"scan_rate_hz": rng.choice(PAPER_SCAN_RATES_HZ, n), "sigma_range_m": rng.choice(PAPER_SIGMA_RANGE_M, n),
+             "sigma_azimuth_deg": rng.choice(PAPER_SIGMA_AZIMUTH_DEG, n),
+             "bias_deg": rng.uniform(-PAPER_MAX_BIAS_DEG, PAPER_MAX_BIAS_DEG, n), "scan_phase_s": np.full(n, np.nan)}
+    value = {k: np.array([s.get(k, drawn[k][i]) for i, s in enumerate(sensors)], dtype=float) for k in _SENSOR_KEYS}
+    return _core.FlightScenario(layout, value["scan_rate_hz"], value["sigma_range_m"],
+                                np.deg2rad(value["sigma_azimuth_deg"]), np.deg2rad(value["bias_deg"]),
+                                value["scan_phase_s"])
+
+
+@dataclass
+class SimulatedFlight:
+    """One simulated flight: the scenario, its seed and the simulator's output arrays."""
+
+    scenario: "_core.FlightScenario"
+    seed: int
+    data: Dict[str, np.ndarray]  # see _core.simulate_flight
+
+    def truth(self) -> Dict[str, Any]:
+        """The truth.json payload."""
+        s, layout, d = self.scenario, self.scenario.layout, self.data
+        counts = np.bincount(d["radar"], minlength=len(layout.radar_ids))
+        radars = [{"radar": r, "bias_deg": math.degrees(s.bias_rad[i]), "sigma_range_m": float(s.sigma_range_m[i]),
+                   "sigma_azimuth_deg": math.degrees(s.sigma_azimuth_rad[i]), "scan_rate_hz": float(s.scan_rate_hz[i]),
+                   "scan_phase_s": float(d["scan_phase_s"][i]), "plots": int(counts[i])}
+                  for i, r in enumerate(layout.radar_ids)]
+        return {"layout": layout.name, "seed": self.seed, "radars": radars,
+                "route": {"waypoints_en_m": np.asarray(layout.waypoints_en_m).tolist(), "speed_mps": layout.speed_mps,
+                          "height_m": layout.height_m, "length_m": layout.route_length_m,
+                          "duration_s": layout.duration_s},
+                "detection_range_m": layout.detection_range_m,
+                "elevation": "not measured (2D radars); the drone flies at route.height_m in the sites' up coordinate"}
+
+
+def simulate_flight(layout: PathLike, seed: int = 1) -> SimulatedFlight:
+    """Simulate a calibration flight over ``layout`` (a built-in name or a layout JSON file)."""
+    lay, sensors = load_layout(layout)
+    scenario = draw_scenario(lay, seed, sensors)
+    try:
+        data = _core.simulate_flight(scenario, seed)
+    except ValueError as exc:
+        builtin = os.fspath(layout) in _core.builtin_layout_names()
+        raise InputError(str(exc), source=None if builtin else layout) from None
+    return SimulatedFlight(scenario=scenario, seed=seed, data={k: np.asarray(v) for k, v in data.items()})
+
+
+def write_flight(out_dir: PathLike, flight: SimulatedFlight, inputs: Sequence[Optional[PathLike]] = ()) -> List[Path]:
+    """Write ``sites.csv``, ``plots.csv`` and ``truth.json`` into ``out_dir``."""
+    out = Path(out_dir)
+    s, d = flight.scenario, flight.data
+    ids = list(s.layout.radar_ids)
+    paths = [out / "sites.csv", out / "plots.csv", out / "truth.json"]
+    for p in paths:
+        for given in inputs:
+            if given is not None and p.exists() and Path(given).exists() and p.resolve() == Path(given).resolve():
+                raise InputError("output would overwrite an input file; choose another directory", source=p)
+    write_sites(paths[0], ids, np.asarray(s.layout.site_enu_m), np.asarray(s.sigma_range_m),
+                np.asarray(s.sigma_azimuth_rad))
+    write_plots(paths[1], ids, d["time_s"], d["radar"], d["range_m"], d["azimuth_rad"])
+    write_json(paths[2], flight.truth())
+    return paths
+
+
+def read_truth(path: PathLike, radar: Sequence[str]) -> Dict[str, Any]:
+    """Read truth.json; returns ``{"bias_rad": (n,) in the order of radar, "route_en_m": (k, 2) or None}``."""
+    doc = read_json(path)
+    entries = doc.get("radars") if isinstance(doc, dict) else None
+    if not isinstance(entries, list):
+        raise InputError("missing list of radars", source=path, field="radars")
+    bias: Dict[str, float] = {}
+    for i, e in enumerate(entries):
+        if not isinstance(e, dict) or not isinstance(e.get("radar"), str):
+            raise InputError("expected an object with a radar id", source=path, field=f"radars[{i}]")
+        bias[e["radar"]] = math.radians(_number(e, "bias_deg", path, f"radars[{i}]."))
+    missing = [r for r in radar if r not in bias]
+    if missing:
+        raise InputError(f"no truth for radar '{missing[0]}'", source=path, field="radars")
+    route = doc.get("route", {}).get("waypoints_en_m") if isinstance(doc.get("route"), dict) else None
+    return {"bias_rad": np.array([bias[r] for r in radar]),
+            "route_en_m": None if route is None else np.asarray(route, dtype=float).reshape(-1, 2)}

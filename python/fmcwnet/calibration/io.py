@@ -1,0 +1,204 @@
+"""Reading SITES.csv and PLOTS.csv, writing corrections.json and simulated flights.
+
+Formats (docs/calibration.md): SITES.csv has ``radar`` and either ``lat_deg,lon_deg,height_m``
+(WGS84, ellipsoidal height) or ``east_m,north_m,up_m`` (one local ENU frame), optionally
+``sigma_range_m,sigma_azimuth_deg``. PLOTS.csv has ``time_s,radar,range_m,azimuth_deg`` (slant
+range, azimuth clockwise from the radar's own north), optionally ``elevation_deg``. Everything is
+converted to SI (m, s, rad) here; degrees stay at the file edges.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
+
+import numpy as np
+
+from .. import _core
+from ..errors import InputError
+from ..tables import ensure_output_path, read_csv_columns
+
+__all__ = ["Sites", "Plots", "read_sites", "read_plots", "write_sites", "write_plots", "write_json"]
+
+PathLike = Union[str, os.PathLike]
+
+_GEODETIC = ("lat_deg", "lon_deg", "height_m")
+_ENU = ("east_m", "north_m", "up_m")
+
+
+@dataclass
+class Sites:
+    """Radar sites in one ENU frame (SI units).
+
+    ``north_offset_rad[i]`` is the azimuth, in the frame, of true north at site ``i`` (meridian
+    convergence; zero for ENU input). ``geodetic`` tells the vertical datum of the input: ``True``
+    for lat/lon/height sites (``height_m`` ellipsoidal), ``False`` for ENU sites.
+    """
+
+    radar: List[str]
+    enu_m: np.ndarray  # (n, 3) east, north, up
+    north_offset_rad: np.ndarray  # (n,)
+    sigma_range_m: np.ndarray  # (n,), NaN = not given
+    sigma_azimuth_rad: np.ndarray  # (n,), NaN = not given
+    geodetic: bool = False
+    height_m: Optional[np.ndarray] = None  # (n,) ellipsoidal heights of geodetic input
+    source: Optional[str] = None
+    rows: Optional[np.ndarray] = None
+
+    def __len__(self) -> int:
+        return len(self.radar)
+
+    def index(self) -> Dict[str, int]:
+        """Radar id -> position in the site list."""
+        return {r: i for i, r in enumerate(self.radar)}
+
+
+@dataclass
+class Plots:
+    """Radar measurements ("plots"), SI units, in file order. ``radar`` indexes :class:`Sites`."""
+
+    time_s: np.ndarray
+    radar: np.ndarray  # int, index into Sites
+    range_m: np.ndarray  # slant range
+    azimuth_rad: np.ndarray  # clockwise from the radar's own (biased) north
+    elevation_rad: np.ndarray  # NaN = not measured (2D radar)
+    source: Optional[str] = None
+    rows: Optional[np.ndarray] = field(default=None, repr=False)
+
+    def __len__(self) -> int:
+        return int(self.time_s.size)
+
+
+def read_sites(path: PathLike, *, origin_index: int = 0) -> Sites:
+    """Read SITES.csv. Geodetic sites are converted to ENU around site ``origin_index``.
+
+    Raises :class:`~fmcwnet.InputError` naming the file, row and field for a missing column,
+    a non-numeric or non-finite value, a duplicate radar id, a latitude/longitude out of range,
+    a negative sigma, or fewer than 2 radars.
+    """
+    t = read_csv_columns(path, [], text=["radar"], optional_numeric=["sigma_range_m", "sigma_azimuth_deg"],
+                         alternatives=[_GEODETIC, _ENU])
+    rows = t["_rows"]
+    ids: List[str] = t["radar"]
+    first: Dict[str, int] = {}
+    for r, row in zip(ids, rows):
+        if r in first:
+            raise InputError(f"duplicate radar id '{r}' (first at row {first[r]})", source=path, row=int(row),
+                             field="radar")
+        first[r] = int(row)
+    if len(ids) < 2:
+        raise InputError(f"need at least 2 radars, found {len(ids)}", source=path, field="radar")
+    n = len(ids)
+    sigma_r = t.get("sigma_range_m", np.full(n, math.nan))
+    sigma_a = t.get("sigma_azimuth_deg", np.full(n, math.nan))
+    for name, values in (("sigma_range_m", sigma_r), ("sigma_azimuth_deg", sigma_a)):
+        bad = np.flatnonzero(values < 0)  # NaN (empty cell) = unknown
+        if bad.size:
+            raise InputError(f"must be >= 0, got {values[bad[0]]:g}", source=path, row=int(rows[bad[0]]), field=name)
+    geodetic = "lat_deg" in t
+    height = None
+    if geodetic:
+        lat, lon, height = t["lat_deg"], t["lon_deg"], t["height_m"]
+        for name, values, limit in (("lat_deg", lat, 90.0), ("lon_deg", lon, 180.0)):
+            bad = np.flatnonzero(np.abs(values) > limit)
+            if bad.size:
+                raise InputError(f"out of range [-{limit:g}, {limit:g}]: {values[bad[0]]:g}", source=path,
+                                 row=int(rows[bad[0]]), field=name)
+        enu, north = _core.geodetic_to_enu(lat, lon, height, origin_index)
+        enu = np.asarray(enu, dtype=float)
+        north = np.asarray(north, dtype=float)
+    else:
+        enu = np.column_stack([t["east_m"], t["north_m"], t["up_m"]])
+        north = np.zeros(n)
+    return Sites(radar=list(ids), enu_m=enu, north_offset_rad=north, sigma_range_m=sigma_r,
+                 sigma_azimuth_rad=np.deg2rad(sigma_a), geodetic=geodetic, height_m=height,
+                 source=os.fspath(path), rows=rows)
+
+
+def read_plots(path: PathLike, sites: Sites) -> Plots:
+    """Read PLOTS.csv against ``sites``; rows may be unsorted and interleaved.
+
+    Raises :class:`~fmcwnet.InputError` naming the file, row and field for a missing column,
+    a non-numeric or non-finite value, an unknown radar id, a non-positive range, an azimuth
+    outside [-360, 360] deg or an elevation outside (-90, 90) deg. (Two plots of one radar at
+    the same time are found by :func:`~fmcwnet.calibration.calibrate`.)
+    """
+    t = read_csv_columns(path, ["time_s", "range_m", "azimuth_deg"], text=["radar"],
+                         optional_numeric=["elevation_deg"])
+    rows = t["_rows"]
+    index = sites.index()
+    radar = np.empty(rows.size, dtype=np.int64)
+    for k, (r, row) in enumerate(zip(t["radar"], rows)):
+        i = index.get(r)
+        if i is None:
+            known = ", ".join(sites.radar)
+            where = f" of {sites.source}" if sites.source else ""
+            raise InputError(f"unknown radar '{r}' (the sites{where} are: {known})", source=path, row=int(row),
+                             field="radar")
+        radar[k] = i
+    rng, az = t["range_m"], t["azimuth_deg"]
+    elev = t.get("elevation_deg", np.full(rows.size, math.nan))
+    checks = (
+        ("range_m", rng, ~(rng > 0), "must be > 0"),
+        ("azimuth_deg", az, np.abs(az) > 360.0, "out of range [-360, 360]"),
+        ("elevation_deg", elev, np.abs(elev) >= 90.0, "out of range (-90, 90)"),
+    )
+    for name, values, bad_mask, what in checks:
+        bad = np.flatnonzero(bad_mask)
+        if bad.size:
+            raise InputError(f"{what}, got {values[bad[0]]:g}", source=path, row=int(rows[bad[0]]), field=name)
+    return Plots(time_s=t["time_s"], radar=radar, range_m=rng, azimuth_rad=np.deg2rad(az),
+                 elevation_rad=np.deg2rad(elev), source=os.fspath(path), rows=rows)
+
+
+def write_sites(path: PathLike, radar: Sequence[str], enu_m: np.ndarray, sigma_range_m: Optional[np.ndarray] = None,
+                sigma_azimuth_rad: Optional[np.ndarray] = None) -> Path:
+    """Write an ENU SITES.csv (``radar,east_m,north_m,up_m`` and the sigmas when given)."""
+    enu = np.asarray(enu_m, dtype=float).reshape(-1, 3)
+    header = ["radar", *_ENU]
+    cols: List[Iterable[Any]] = [radar, *(enu[:, k] for k in range(3))]
+    if sigma_range_m is not None and sigma_azimuth_rad is not None:
+        header += ["sigma_range_m", "sigma_azimuth_deg"]
+        cols += [np.asarray(sigma_range_m, float), np.rad2deg(np.asarray(sigma_azimuth_rad, float))]
+    return _write_csv(path, header, cols)
+
+
+def write_plots(path: PathLike, radar_names: Sequence[str], time_s: np.ndarray, radar: np.ndarray,
+                range_m: np.ndarray, azimuth_rad: np.ndarray, elevation_rad: Optional[np.ndarray] = None) -> Path:
+    """Write a PLOTS.csv; azimuths in degrees [0, 360). ``elevation_deg`` only if any is measured."""
+    names = [radar_names[int(i)] for i in np.asarray(radar)]
+    az = np.mod(np.rad2deg(np.asarray(azimuth_rad, float)), 360.0)
+    header = ["time_s", "radar", "range_m", "azimuth_deg"]
+    cols: List[Iterable[Any]] = [np.asarray(time_s, float), names, np.asarray(range_m, float), az]
+    if elevation_rad is not None and np.any(np.isfinite(elevation_rad)):
+        header.append("elevation_deg")
+        cols.append(np.rad2deg(np.asarray(elevation_rad, float)))
+    return _write_csv(path, header, cols)
+
+
+def _write_csv(path: PathLike, header: List[str], cols: List[Iterable[Any]]) -> Path:
+    out = ensure_output_path(path)
+    with open(out, "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        for values in zip(*cols):
+            w.writerow([v if isinstance(v, str) else _fmt(v) for v in values])
+    return out
+
+
+def _fmt(x: float) -> str:
+    return repr(float(x)) if math.isfinite(float(x)) else ""
+
+
+def write_json(path: PathLike, payload: Dict[str, Any], inputs: Iterable[Optional[PathLike]] = ()) -> Path:
+    """Write ``payload`` as indented JSON, refusing to overwrite one of ``inputs``."""
+    out = ensure_output_path(path, inputs)
+    with open(out, "w", encoding="utf-8") as fh:
+        json.dump(payload, fh, indent=2, allow_nan=False)
+        fh.write("\n")
+    return out

@@ -1,0 +1,185 @@
+"""The paper's calibration on read tables: :func:`calibrate` and its friendly :class:`Calibration`.
+
+A thin layer over ``_core.calibrate`` (Nowak 2019, eqs. (5), (12)-(25)): it passes the sites and
+plots as numpy arrays, maps the core's errors (which name 0-based plot indices) back to file rows,
+and keeps the per-radar results with the radar ids.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+from .. import _core
+from ..errors import InputError
+from .io import Plots, Sites
+
+__all__ = ["Calibration", "calibrate", "apply_corrections", "make_options"]
+
+METHOD = "paper"
+
+
+def make_options(*, assumed_elevation_rad: Optional[float] = None, drone_height_m: Optional[float] = None,
+                 min_radars: Optional[int] = None, radars: Optional[int] = None) -> "_core.CalibrationOptions":
+    """``CalibrationOptions`` with the given fields changed from the defaults.
+
+    ``min_radars`` defaults to the core's 3, lowered to the number of radars for a 2-radar
+    network (``radars``), where every epoch needs both.
+    """
+    o = _core.CalibrationOptions()
+    if assumed_elevation_rad is not None:
+        o.assumed_elevation_rad = float(assumed_elevation_rad)
+    if drone_height_m is not None:
+        o.drone_height_m = float(drone_height_m)
+    if min_radars is not None:
+        o.min_radars = int(min_radars)
+    elif radars is not None:
+        o.min_radars = min(o.min_radars, int(radars))
+    return o
+
+
+@dataclass
+class Calibration:
+    """Result of :func:`calibrate`, per radar in site order (SI units).
+
+    ``bias_rad`` is the constant azimuth error of eq. (12) (measured = true + bias, eq. 3);
+    ``correction_rad = -bias_rad`` (eq. 23) is added to measured azimuths (eq. 24). ``std_rad``
+    is its standard error, ``radar_epochs`` the epochs that used each radar, ``residual_rms_rad``
+    the RMS spread of the per-epoch errors about the bias. Per epoch: ``epoch_time_s``,
+    ``drone_en_m`` (m, 2) the estimated drone east/north (eq. 22), ``epoch_bias_rad`` (m, n).
+    """
+
+    radar: List[str]
+    bias_rad: np.ndarray
+    correction_rad: np.ndarray
+    std_rad: np.ndarray
+    radar_epochs: np.ndarray
+    residual_rms_rad: np.ndarray
+    range_residual_rms_m: np.ndarray
+    epochs: int
+    warnings: List[str]
+    epoch_time_s: np.ndarray
+    drone_en_m: np.ndarray
+    epoch_bias_rad: np.ndarray
+    epoch_iterations: np.ndarray
+    rejected_poor_geometry: int = 0
+    rejected_diverged: int = 0
+    method: str = METHOD
+    core: Any = field(default=None, repr=False)  # the _core.CalibrationResult
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The corrections.json payload (degrees; ``null`` for a radar without epochs)."""
+        radars = []
+        for i, r in enumerate(self.radar):
+            radars.append({"radar": r, "bias_deg": _deg(self.bias_rad[i]),
+                           "correction_deg": _deg(self.correction_rad[i]), "std_deg": _deg(self.std_rad[i]),
+                           "epochs": int(self.radar_epochs[i]), "residual_rms_deg": _deg(self.residual_rms_rad[i])})
+        return {"radars": radars, "method": self.method, "epochs": int(self.epochs), "warnings": list(self.warnings)}
+
+    def format_table(self, true_bias_rad: Optional[np.ndarray] = None) -> str:
+        """The table of corrections; with ``true_bias_rad`` also the truth and the error left."""
+        head = ["radar", "bias_deg", "correction_deg", "std_deg", "epochs", "residual_rms_deg"]
+        if true_bias_rad is not None:
+            head += ["true_bias_deg", "error_deg", "error/std"]
+        rows = []
+        for i, r in enumerate(self.radar):
+            row = [r, _f(self.bias_rad[i], 4, "+"), _f(self.correction_rad[i], 4, "+"), _f(self.std_rad[i], 4),
+                   str(int(self.radar_epochs[i])), _f(self.residual_rms_rad[i], 3)]
+            if true_bias_rad is not None:
+                err = _wrap(self.bias_rad[i] - true_bias_rad[i])
+                row += [_f(true_bias_rad[i], 4, "+"), _f(err, 4, "+"), f"{err / self.std_rad[i]:+.2f}"
+                        if self.std_rad[i] > 0 else "-"]
+            rows.append(row)
+        widths = [max(len(h), *(len(x[k]) for x in rows)) for k, h in enumerate(head)]
+        lines = ["  ".join(h.rjust(w) for h, w in zip(head, widths))]
+        lines += ["  ".join(x.rjust(w) for x, w in zip(row, widths)) for row in rows]
+        lines.append(f"method {self.method}, {self.epochs} epochs")
+        lines += [f"warning: {w}" for w in self.warnings]
+        return "\n".join(lines)
+
+
+def _wrap(a: float) -> float:
+    return math.remainder(float(a), 2.0 * math.pi)
+
+
+def _deg(x: float) -> Optional[float]:
+    return math.degrees(float(x)) if math.isfinite(float(x)) else None
+
+
+def _f(x: float, digits: int, sign: str = "") -> str:
+    """Radians as degrees text."""
+    return f"{math.degrees(float(x)):{sign}.{digits}f}" if math.isfinite(float(x)) else "nan"
+
+
+_PLOT_REF = re.compile(r"\bplot (\d+)\b")
+
+
+def _input_error(exc: ValueError, sites: Sites, plots: Plots) -> InputError:
+    """The core names plots and radars by their 0-based index; name the file rows and ids instead."""
+    message = _name_radars(str(exc), sites)
+    if plots.rows is None:  # built in memory: the core's plot indices are the caller's
+        return InputError(message, source=plots.source)
+    rows = plots.rows
+    first = _PLOT_REF.match(message)
+    row = int(rows[int(first.group(1))]) if first and int(first.group(1)) < rows.size else None
+    if row is not None:
+        message = message[first.end():].lstrip(": ")
+    message = _PLOT_REF.sub(lambda m: f"row {int(rows[int(m.group(1))])}" if int(m.group(1)) < rows.size
+                            else m.group(0), message)
+    column = re.match(r"(time_s|range_m|azimuth_rad|elevation_rad|radar)\b", message)
+    name = column.group(1).replace("_rad", "_deg") if column else None
+    return InputError(message, source=plots.source, row=row, field=name)
+
+
+def calibrate(sites: Sites, plots: Plots, *, options: Optional["_core.CalibrationOptions"] = None,
+              assumed_elevation_rad: Optional[float] = None, drone_height_m: Optional[float] = None) -> Calibration:
+    """Calibrate the network of ``sites`` from the friend drone's ``plots`` (the paper's method).
+
+    ``assumed_elevation_rad`` (default 5 deg) is used for plots without a measured elevation;
+    ``drone_height_m`` (in the sites' vertical datum: ellipsoidal height for geodetic sites, the
+    up coordinate for ENU sites) replaces elevations by the exact geometry. Raises
+    :class:`~fmcwnet.InputError` naming the plots file (and row) on bad input or when no epoch
+    is common to enough radars.
+    """
+    if options is None:
+        options = make_options(assumed_elevation_rad=assumed_elevation_rad, drone_height_m=drone_height_m,
+                               radars=len(sites))
+    elif assumed_elevation_rad is not None or drone_height_m is not None:
+        raise ValueError("give either options or assumed_elevation_rad/drone_height_m, not both")
+    try:
+        r = _core.calibrate(sites.enu_m, sites.north_offset_rad, plots.time_s, plots.radar, plots.range_m,
+                            plots.azimuth_rad, plots.elevation_rad, options,
+                            sites.height_m if sites.geodetic else None)
+    except ValueError as exc:
+        raise _input_error(exc, sites, plots) from None
+    n = len(sites)
+    warnings = [_name_radars(w, sites) for w in r.warnings]
+    return Calibration(radar=list(sites.radar), bias_rad=np.asarray(r.bias_rad),
+                       correction_rad=np.asarray(r.correction_rad), std_rad=np.asarray(r.std_rad),
+                       radar_epochs=np.asarray(r.radar_epochs),
+                       residual_rms_rad=np.asarray(r.residual_rms_rad),
+                       range_residual_rms_m=np.asarray(r.range_residual_rms_m), epochs=int(r.epochs),
+                       warnings=warnings, epoch_time_s=np.asarray(r.epoch_time_s),
+                       drone_en_m=np.asarray(r.drone_en_m).reshape(-1, 2),
+                       epoch_bias_rad=np.asarray(r.epoch_bias_rad).reshape(-1, n),
+                       epoch_iterations=np.asarray(r.epoch_iterations),
+                       rejected_poor_geometry=int(r.rejected_poor_geometry),
+                       rejected_diverged=int(r.rejected_diverged), core=r)
+
+
+def _name_radars(warning: str, sites: Sites) -> str:
+    """The core knows radars by index; give their ids."""
+    def name(m: "re.Match[str]") -> str:
+        i = int(m.group(1))
+        return f"radar {sites.radar[i]}" if i < len(sites) else m.group(0)
+
+    return re.sub(r"\bradar (\d+)\b", name, warning)
+
+
+def apply_corrections(plots: Plots, calibration: Calibration) -> np.ndarray:
+    """Corrected azimuths of ``plots`` (eq. 24): ``wrap(azimuth + correction[radar])``, radians."""
+    return np.asarray(_core.apply_corrections(plots.azimuth_rad, plots.radar, calibration.correction_rad))

@@ -1,0 +1,493 @@
+#include "fmcwnet/calibration/batch.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "fmcwnet/calibration/batch_init.hpp"
+#include "fmcwnet/calibration/batch_model.hpp"
+#include "fmcwnet/core/error.hpp"
+
+namespace fmcwnet::calibration {
+namespace {
+
+using namespace batch_detail;
+
+constexpr double kMadToSigma = 1.482602218505602;  // sigma = 1.4826 * median(|r|) (Gaussian)
+constexpr double kMinSigmaRange = 1e-6;            // m: floors for noise-free data
+constexpr double kMinSigmaAzimuth = 1e-9;          // rad
+constexpr double kMaxRejectedFraction = 0.2;       // warn above this share of gated plots
+constexpr int kMinUsedPlots = 10;
+// Inner convergence: an undamped step lowers the cost (a chi-square) by less than this; the
+// parameters are then within a few hundredths of their standard errors of the optimum.
+constexpr double kLooseDecrease = 0.1;
+constexpr double kTightDecrease = 1e-3;
+constexpr double kSigmaSettled = 0.02;  // outer convergence: relative change of the noise
+
+void validate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
+              const BatchOptions& o, const DroneTrack& track) {
+  FMCWNET_REQUIRE(sites.size() >= 2, "sites: at least 2 radars are needed, got " << sites.size());
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    const RadarSite& s = sites[i];
+    FMCWNET_REQUIRE(s.enu_m.allFinite(), "sites: row " << i << ": position must be finite");
+    FMCWNET_REQUIRE(std::isfinite(s.north_offset_rad), "sites: row " << i << ": north_offset must be finite");
+    FMCWNET_REQUIRE(std::isnan(s.sigma_range_m) || (std::isfinite(s.sigma_range_m) && s.sigma_range_m > 0),
+                    "sites: row " << i << ": sigma_range_m must be positive or unknown (NaN)");
+    FMCWNET_REQUIRE(std::isnan(s.sigma_azimuth_rad) ||
+                        (std::isfinite(s.sigma_azimuth_rad) && s.sigma_azimuth_rad > 0),
+                    "sites: row " << i << ": sigma_azimuth must be positive or unknown (NaN)");
+  }
+  FMCWNET_REQUIRE(!plots.empty(), "plots: no plots");
+  for (std::size_t k = 0; k < plots.size(); ++k) {
+    const Plot& p = plots[k];
+    FMCWNET_REQUIRE(p.radar >= 0 && p.radar < static_cast<int>(sites.size()),
+                    "plots: row " << k << ": radar index " << p.radar << " is not a site");
+    FMCWNET_REQUIRE(std::isfinite(p.time_s), "plots: row " << k << ": time_s must be finite");
+    FMCWNET_REQUIRE(std::isfinite(p.range_m) && p.range_m >= 0,
+                    "plots: row " << k << ": range_m must be finite and >= 0");
+    FMCWNET_REQUIRE(std::isfinite(p.azimuth_rad), "plots: row " << k << ": azimuth must be finite");
+    FMCWNET_REQUIRE(!std::isinf(p.elevation_rad), "plots: row " << k << ": elevation must be finite or NaN");
+  }
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  FMCWNET_REQUIRE(positive(o.knot_spacing_s), "options: knot_spacing_s must be positive");
+  FMCWNET_REQUIRE(positive(o.acceleration_sigma_mps2), "options: acceleration_sigma_mps2 must be positive");
+  FMCWNET_REQUIRE(positive(o.max_speed_mps), "options: max_speed_mps must be positive");
+  FMCWNET_REQUIRE(std::isfinite(o.huber_k) && o.huber_k >= 0, "options: huber_k must be >= 0 (0 = least squares)");
+  FMCWNET_REQUIRE(positive(o.gate_sigma), "options: gate_sigma must be positive");
+  FMCWNET_REQUIRE(positive(o.track_sigma_m) && positive(o.track_sigma_up_m),
+                  "options: track_sigma_m and track_sigma_up_m must be positive");
+  FMCWNET_REQUIRE(o.warn_probability > 0 && o.warn_probability < 1, "options: warn_probability must be in (0, 1)");
+  FMCWNET_REQUIRE(o.consistency_segments >= 2, "options: consistency_segments must be >= 2");
+  FMCWNET_REQUIRE(o.max_iterations >= 1 && o.max_outer_iterations >= 1,
+                  "options: max_iterations and max_outer_iterations must be >= 1");
+  FMCWNET_REQUIRE(std::isnan(o.drone_height_m) || std::isfinite(o.drone_height_m),
+                  "options: drone_height_m must be finite or NaN");
+  FMCWNET_REQUIRE(std::isfinite(o.assumed_elevation_rad) && std::abs(o.assumed_elevation_rad) < deg_to_rad(89.0),
+                  "options: assumed_elevation must be finite and below 89 degrees");
+  const auto [lo, hi] = std::minmax_element(plots.begin(), plots.end(),
+                                            [](const Plot& a, const Plot& b) { return a.time_s < b.time_s; });
+  FMCWNET_REQUIRE((hi->time_s - lo->time_s) / o.knot_spacing_s < 2e6,
+                  "options: knot_spacing_s too small for a flight of " << hi->time_s - lo->time_s << " s");
+  FMCWNET_REQUIRE(track.enu_m.rows() == track.time_s.size(),
+                  "drone track: " << track.time_s.size() << " times but " << track.enu_m.rows() << " positions");
+  FMCWNET_REQUIRE(track.time_s.allFinite() && track.enu_m.allFinite(), "drone track: values must be finite");
+  FMCWNET_REQUIRE(track.empty() || track.time_s.size() >= 2, "drone track: at least 2 samples are needed");
+}
+
+double median_abs(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  for (double& x : v) x = std::abs(x);
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+std::string radar_name(const std::vector<RadarSite>& sites, int i) {
+  return sites[i].id.empty() ? "radar " + std::to_string(i) : "radar " + sites[i].id;
+}
+
+class Solver {
+ public:
+  Solver(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
+         const BatchOptions& options, const DroneTrack& track)
+      : sites_(sites), plots_(plots), opt_(options), track_(track), nr_(static_cast<int>(sites.size())) {
+    order_.resize(plots_.size());
+    for (std::size_t n = 0; n < order_.size(); ++n) order_[n] = n;
+    std::stable_sort(order_.begin(), order_.end(),
+                     [&](std::size_t a, std::size_t b) { return plots_[a].time_s < plots_[b].time_s; });
+    model_.sites = &sites_;
+    model_.mode = height_mode(opt_);
+    model_.assumed_elevation_rad = opt_.assumed_elevation_rad;
+  }
+
+  // Only the Fisher-information path (crlb): a given state, all plots used with unit weights.
+  Solver& with_state(const State& state) {
+    state_ = state;
+    model_.layout = ParameterLayout::make(nr_, static_cast<int>(state.trajectory.control_m.rows()), opt_, !track_.empty());
+    status_.assign(plots_.size(), PlotStatus::used);
+    sigma_r_.resize(nr_);
+    sigma_a_.resize(nr_);
+    for (int i = 0; i < nr_; ++i) {
+      sigma_r_(i) = sites_[i].sigma_range_m;
+      sigma_a_(i) = sites_[i].sigma_azimuth_rad;
+    }
+    return *this;
+  }
+
+  Eigen::MatrixXd fisher_covariance() {
+    ArrowNormalEquations normal = make_normal();
+    build(state_, false, &normal);
+    FMCWNET_REQUIRE(normal.factorize(0.0), "crlb: the Fisher information is singular");
+    return normal.global_covariance();
+  }
+  const ParameterLayout& layout() const { return model_.layout; }
+
+  BatchResult run() {
+    const BatchInitialization init = initialize_batch(sites_, plots_, opt_, track_);
+    state_.trajectory = init.trajectory;
+    state_.bias_rad = init.bias_rad;
+    state_.clock_s = Eigen::VectorXd::Zero(nr_);
+    state_.range_bias_m = Eigen::VectorXd::Zero(nr_);
+    state_.height_m = init.height_m;
+    model_.layout = ParameterLayout::make(nr_, static_cast<int>(init.trajectory.control_m.rows()), opt_, !track_.empty());
+
+    // Plots outside the friend track's time span are not the friend drone's.
+    status_.assign(plots_.size(), PlotStatus::used);
+    const double t0 = state_.trajectory.t0_s, t1 = state_.trajectory.t_end_s();
+    for (std::size_t k = 0; k < plots_.size(); ++k)
+      if (plots_[k].time_s < t0 || plots_[k].time_s > t1) status_[k] = PlotStatus::outside_track;
+
+    // Noise: given by the sites, else a robust scale of the residuals (first from the
+    // initialization, then from each fit).
+    sigma_r_.resize(nr_);
+    sigma_a_.resize(nr_);
+    given_r_.resize(nr_);
+    given_a_.resize(nr_);
+    for (int i = 0; i < nr_; ++i) {
+      given_r_[i] = std::isfinite(sites_[i].sigma_range_m);
+      given_a_[i] = std::isfinite(sites_[i].sigma_azimuth_rad);
+      sigma_r_(i) = given_r_[i] ? sites_[i].sigma_range_m : kNaN;
+      sigma_a_(i) = given_a_[i] ? sites_[i].sigma_azimuth_rad : kNaN;
+    }
+    std::vector<double> leverage(2 * plots_.size(), 0.0);
+    compute_residuals();
+    estimate_sigma(leverage, true);
+    gate();
+
+    // Outer passes: fit (loosely), then re-estimate the noise and re-gate, until both settle;
+    // then fit tightly. The leverages (for the noise's degrees of freedom) barely move after the
+    // first fit.
+    BatchResult result;
+    bool settled = false;
+    for (int outer = 0; outer < opt_.max_outer_iterations && !settled; ++outer) {
+      gauss_newton(result.iterations, kLooseDecrease);
+      compute_leverage(leverage);
+      const Eigen::VectorXd old_r = sigma_r_, old_a = sigma_a_;
+      compute_residuals();
+      estimate_sigma(leverage, false);
+      const bool same_set = !gate();
+      const double change = std::max(((sigma_r_ - old_r).array() / old_r.array()).abs().maxCoeff(),
+                                     ((sigma_a_ - old_a).array() / old_a.array()).abs().maxCoeff());
+      settled = same_set && change < kSigmaSettled;
+    }
+    result.converged = gauss_newton(result.iterations, kTightDecrease) && settled;
+    compute_leverage(leverage);
+    compute_residuals();
+    finish(result, leverage);
+    return result;
+  }
+
+ private:
+  ArrowNormalEquations make_normal() const {
+    return ArrowNormalEquations(model_.layout.spline_params(), 7, model_.layout.globals);
+  }
+
+  // Huber cost (or Gaussian) of the used plots plus the priors; adds the normal equations.
+  double build(const State& state, bool huber, ArrowNormalEquations* normal) const {
+    if (normal) normal->set_zero();
+    double cost = 0.0;
+    const double k = huber ? opt_.huber_k : 0.0;
+    for (const std::size_t n : order_) {  // time order: consecutive rows share spline blocks
+      if (status_[n] != PlotStatus::used) continue;
+      const Plot& pl = plots_[n];
+      const PlotRows rows = evaluate_plot(model_, state, pl);
+      const double sig[2] = {sigma_r_(pl.radar), sigma_a_(pl.radar)};
+      for (int m = 0; m < (rows.azimuth_valid ? 2 : 1); ++m) {
+        const double z = rows.r[m] / sig[m], a = std::abs(z);
+        cost += (k > 0.0 && a > k) ? 2.0 * k * a - k * k : z * z;
+        if (normal)
+          normal->add_row(rows.first, rows.jb[m], 8, rows.gi[m], rows.jg[m], rows.ng[m],
+                          huber_weight(z, k) / (sig[m] * sig[m]), rows.r[m]);
+      }
+    }
+    return cost + add_priors(model_, state, opt_, track_, normal);
+  }
+
+  // Levenberg-Marquardt on the Huber cost (iteratively reweighted Gauss-Newton steps). Converged
+  // when an undamped step no longer lowers the cost measurably, or no step lowers it at all.
+  bool gauss_newton(int& iterations, double min_decrease) {
+    ArrowNormalEquations normal = make_normal(), trial_normal = make_normal();
+    double lambda = 1e-6;
+    double cost = build(state_, true, &normal);
+    for (int it = 0; it < opt_.max_iterations; ++it) {
+      ++iterations;
+      bool accepted = false;
+      double decrease = 0.0;
+      while (!accepted && lambda <= 1e6) {
+        if (normal.factorize(lambda)) {
+          State trial = state_;
+          trial.apply(model_.layout, normal.solve());
+          const double trial_cost = build(trial, true, &trial_normal);
+          if (trial_cost <= cost) {
+            decrease = cost - trial_cost;
+            cost = trial_cost;
+            state_ = std::move(trial);
+            std::swap(normal, trial_normal);
+            accepted = true;
+          }
+        }
+        if (!accepted) lambda *= 10.0;
+      }
+      if (!accepted) return true;  // at the numerical floor
+      const double used = lambda;
+      lambda = std::max(lambda / 10.0, 1e-9);
+      if (used <= 1e-2 && decrease <= min_decrease) return true;
+    }
+    return false;
+  }
+
+  // Leverage (diagonal of the hat matrix) of every used residual, for the degrees of freedom.
+  void compute_leverage(std::vector<double>& leverage) const {
+    ArrowNormalEquations normal = make_normal();
+    build(state_, true, &normal);
+    std::fill(leverage.begin(), leverage.end(), 0.0);
+    if (!normal.factorize(0.0)) return;
+    normal.compute_selected_inverse();
+    for (std::size_t n = 0; n < plots_.size(); ++n) {
+      if (status_[n] != PlotStatus::used) continue;
+      const Plot& pl = plots_[n];
+      const PlotRows rows = evaluate_plot(model_, state_, pl);
+      const double sig[2] = {sigma_r_(pl.radar), sigma_a_(pl.radar)};
+      for (int m = 0; m < (rows.azimuth_valid ? 2 : 1); ++m) {
+        const double w = huber_weight(rows.r[m] / sig[m], opt_.huber_k) / (sig[m] * sig[m]);
+        leverage[2 * n + m] = w * normal.inverse_quadratic_form(rows.first, rows.jb[m], 8, rows.gi[m],
+                                                                 rows.jg[m], rows.ng[m]);
+      }
+    }
+  }
+
+  // Unknown noise: sigma = 1.4826 * MAD of the used residuals, inflated by n / (n - leverage sum).
+  // `initial`: from the initialization, over all plots in the track span.
+  void estimate_sigma(const std::vector<double>& leverage, bool initial) {
+    std::vector<std::vector<double>> res_r(nr_), res_a(nr_);
+    std::vector<double> lev_r(nr_, 0.0), lev_a(nr_, 0.0);
+    for (std::size_t n = 0; n < plots_.size(); ++n) {
+      if (status_[n] != PlotStatus::used) continue;
+      const int i = plots_[n].radar;
+      res_r[i].push_back(res_r_[n]);
+      lev_r[i] += leverage[2 * n];
+      if (std::isfinite(res_a_[n])) {
+        res_a[i].push_back(res_a_[n]);
+        lev_a[i] += leverage[2 * n + 1];
+      }
+    }
+    auto scale = [&](const std::vector<double>& r, double lev, double floor, double fallback) {
+      const double n = static_cast<double>(r.size());
+      if (r.size() < 3) return fallback;
+      const double dof = std::max(n - lev, 1.0);
+      return std::max(kMadToSigma * median_abs(r) * std::sqrt(n / dof), floor);
+    };
+    for (int i = 0; i < nr_; ++i) {
+      // Initialization residuals include the initial track's errors: generous by design.
+      if (!given_r_[i]) sigma_r_(i) = scale(res_r[i], lev_r[i], kMinSigmaRange, initial ? 10.0 : sigma_r_(i));
+      if (!given_a_[i])
+        sigma_a_(i) = scale(res_a[i], lev_a[i], kMinSigmaAzimuth, initial ? deg_to_rad(2.0) : sigma_a_(i));
+    }
+  }
+
+  // Gate every plot of the track span against the current fit; true when the used set changed.
+  bool gate() {
+    bool changed = false;
+    for (std::size_t n = 0; n < plots_.size(); ++n) {
+      if (status_[n] == PlotStatus::outside_track) continue;
+      const int i = plots_[n].radar;
+      const double zr = res_r_[n] / sigma_r_(i);
+      const double za = std::isfinite(res_a_[n]) ? res_a_[n] / sigma_a_(i) : 0.0;
+      const PlotStatus s =
+          zr * zr + za * za <= opt_.gate_sigma * opt_.gate_sigma ? PlotStatus::used : PlotStatus::gate;
+      changed = changed || s != status_[n];
+      status_[n] = s;
+    }
+    return changed;
+  }
+
+  // Residuals of every plot in the track span at the current state (azimuth NaN where undefined).
+  void compute_residuals() {
+    res_r_.assign(plots_.size(), kNaN);
+    res_a_.assign(plots_.size(), kNaN);
+    for (std::size_t n = 0; n < plots_.size(); ++n) {
+      if (status_[n] == PlotStatus::outside_track) continue;
+      const PlotRows rows = evaluate_plot(model_, state_, plots_[n]);
+      res_r_[n] = rows.r[0];
+      if (rows.azimuth_valid) res_a_[n] = rows.r[1];
+    }
+  }
+
+  void finish(BatchResult& res, const std::vector<double>& leverage) {
+    const ParameterLayout& l = model_.layout;
+    ArrowNormalEquations normal = make_normal();
+    build(state_, true, &normal);
+    const bool ok = normal.factorize(0.0);
+    const Eigen::MatrixXd cov = ok ? normal.global_covariance() : Eigen::MatrixXd();
+    Eigen::MatrixXd fisher_cov;
+    build(state_, false, &normal);
+    if (normal.factorize(0.0)) fisher_cov = normal.global_covariance();
+    auto sd = [](const Eigen::MatrixXd& c, int g) { return (g >= 0 && c.size() > 0) ? std::sqrt(c(g, g)) : kNaN; };
+
+    res.trajectory = state_.trajectory;
+    res.plot_status = status_;
+    res.drone_height_m = model_.mode == HeightMode::elevation ? kNaN : state_.height_m;
+    res.drone_height_std_m = sd(cov, l.height);
+    res.radars.assign(nr_, BatchRadarResult{});
+    std::vector<double> lev(nr_, 0.0);
+    std::vector<std::vector<double>> zr(nr_), za(nr_);  // normalized residuals in time order
+    for (const std::size_t n : order_) {
+      const Plot& pl = plots_[n];
+      BatchRadarResult& r = res.radars[pl.radar];
+      ++r.plots;
+      if (status_[n] == PlotStatus::gate) ++r.rejected_gate;
+      if (status_[n] == PlotStatus::outside_track) ++r.rejected_outside_track;
+      if (status_[n] != PlotStatus::used) continue;
+      ++r.plots_used;
+      zr[pl.radar].push_back(res_r_[n] / sigma_r_(pl.radar));
+      za[pl.radar].push_back(res_a_[n] / sigma_a_(pl.radar));
+      lev[pl.radar] += leverage[2 * n] + leverage[2 * n + 1];
+    }
+    double chi2 = 0.0, dof = 0.0;
+    for (int i = 0; i < nr_; ++i) {
+      BatchRadarResult& r = res.radars[i];
+      const std::string name = radar_name(sites_, i);
+      r.bias_rad = state_.bias_rad(i);
+      r.correction_rad = -r.bias_rad;  // eq. (23)
+      r.std_rad = sd(cov, l.bias[i]);
+      r.crlb_rad = sd(fisher_cov, l.bias[i]);
+      r.clock_offset_s = state_.clock_s(i);
+      r.clock_offset_std_s = l.clock[i] >= 0 ? sd(cov, l.clock[i]) : (opt_.estimate_clock_offset ? 0.0 : kNaN);
+      r.range_bias_m = state_.range_bias_m(i);
+      r.range_bias_std_m = sd(cov, l.range_bias[i]);
+      r.sigma_range_m = sigma_r_(i);
+      r.sigma_azimuth_rad = sigma_a_(i);
+      r.sigma_estimated = !given_r_[i] || !given_a_[i];
+      double srr = 0.0, saa = 0.0, c2 = 0.0;
+      int na = 0;
+      for (std::size_t k = 0; k < zr[i].size(); ++k) {
+        srr += zr[i][k] * zr[i][k];
+        if (std::isfinite(za[i][k])) {
+          saa += za[i][k] * za[i][k];
+          ++na;
+        }
+      }
+      c2 = srr + saa;
+      const double nrows = static_cast<double>(zr[i].size() + na);
+      if (!zr[i].empty()) r.residual_rms_range_m = sigma_r_(i) * std::sqrt(srr / zr[i].size());
+      if (na > 0) r.residual_rms_azimuth_rad = sigma_a_(i) * std::sqrt(saa / na);
+      r.chi2 = c2;
+      r.chi2_dof = std::max(nrows - lev[i], 1.0);
+      chi2 += c2;
+      dof += r.chi2_dof;
+      drift_test(zr[i], za[i], r);
+
+      std::ostringstream w;
+      if (r.plots_used < kMinUsedPlots) {
+        w << name << ": only " << r.plots_used << " plots fit the friend track; its bias is unreliable";
+      } else if (r.chi2 > chi2_upper_quantile(r.chi2_dof, opt_.warn_probability)) {
+        w << name << ": residuals exceed the noise model (chi2 " << r.chi2 << " on " << r.chi2_dof
+          << " dof)";
+      } else if (r.drift_dof > 0 && r.drift_chi2 > chi2_upper_quantile(r.drift_dof, opt_.warn_probability)) {
+        w << name << ": residuals drift during the flight (segment chi2 " << r.drift_chi2 << " on "
+          << r.drift_dof << " dof): the radar may have moved, or its bias or clock changed";
+      }
+      if (!w.str().empty()) res.warnings.push_back(w.str());
+      const int span = r.plots - r.rejected_outside_track;
+      if (span > 0 && r.rejected_gate > kMaxRejectedFraction * span)
+        res.warnings.push_back(name + ": " + std::to_string(r.rejected_gate) + " of " + std::to_string(span) +
+                               " plots rejected by the gate (not the friend drone or not explained by the fit)");
+    }
+    res.chi2 = chi2;
+    res.chi2_dof = dof;
+    if (chi2 > chi2_upper_quantile(dof, opt_.warn_probability)) {
+      std::ostringstream w;
+      w << "the fit does not explain the data: chi2 " << chi2 << " on " << dof << " dof";
+      res.warnings.push_back(w.str());
+    }
+    if (!res.converged) res.warnings.push_back("the solve did not converge within max_iterations");
+    if (opt_.estimate_clock_offset && track_.empty() && res.radars[0].plots_used < kMinUsedPlots)
+      res.warnings.push_back("clock offsets are relative to radar 0, which has too few plots");
+  }
+
+  // Means of the normalized residuals over time segments: a radar that moved, or whose bias or
+  // clock changed, shifts them; under the noise model each scaled mean is N(0, 1).
+  void drift_test(const std::vector<double>& zr, const std::vector<double>& za, BatchRadarResult& r) const {
+    const int n = static_cast<int>(zr.size());
+    const int segments = std::min(opt_.consistency_segments, n / 20);
+    if (segments < 2) return;
+    double chi2 = 0.0;
+    for (int s = 0; s < segments; ++s) {
+      const int a = s * n / segments, b = (s + 1) * n / segments;
+      double sr = 0.0, sa = 0.0;
+      int na = 0;
+      for (int k = a; k < b; ++k) {
+        sr += zr[k];
+        if (std::isfinite(za[k])) {
+          sa += za[k];
+          ++na;
+        }
+      }
+      chi2 += sr * sr / (b - a) + (na > 0 ? sa * sa / na : 0.0);
+    }
+    r.drift_chi2 = chi2;
+    // Constant offsets are absorbed by the azimuth bias (and the range bias).
+    r.drift_dof = 2 * segments - 1 - (opt_.estimate_range_bias ? 1 : 0);
+  }
+
+  const std::vector<RadarSite>& sites_;
+  const std::vector<Plot>& plots_;
+  const BatchOptions& opt_;
+  const DroneTrack& track_;
+  const int nr_;
+  Model model_;
+  State state_;
+  std::vector<PlotStatus> status_;
+  std::vector<std::size_t> order_;  // plot indices by time
+  std::vector<double> res_r_, res_a_;  // residuals at the state, per plot
+  Eigen::VectorXd sigma_r_, sigma_a_;
+  std::vector<bool> given_r_, given_a_;
+};
+
+}  // namespace
+
+BatchResult calibrate_batch(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
+                            const BatchOptions& options, const DroneTrack& track) {
+  validate(sites, plots, options, track);
+  return Solver(sites, plots, options, track).run();
+}
+
+BatchCrlb crlb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
+               const DroneTrack& truth, const BatchOptions& options, const DroneTrack& gnss) {
+  validate(sites, plots, options, gnss);
+  FMCWNET_REQUIRE(truth.time_s.size() >= 2 && truth.enu_m.rows() == truth.time_s.size() &&
+                      truth.time_s.allFinite() && truth.enu_m.allFinite(),
+                  "crlb: the true track needs >= 2 finite samples");
+  for (std::size_t i = 0; i < sites.size(); ++i)
+    FMCWNET_REQUIRE(std::isfinite(sites[i].sigma_range_m) && std::isfinite(sites[i].sigma_azimuth_rad),
+                    "sites: row " << i << ": crlb needs sigma_range_m and sigma_azimuth");
+  const int nr = static_cast<int>(sites.size());
+  std::vector<double> times(truth.time_s.data(), truth.time_s.data() + truth.time_s.size());
+  std::vector<Eigen::Vector2d> points;
+  for (Eigen::Index k = 0; k < truth.time_s.size(); ++k) points.emplace_back(truth.enu_m(k, 0), truth.enu_m(k, 1));
+  double t_lo = truth.time_s.minCoeff(), t_hi = truth.time_s.maxCoeff();
+  for (const Plot& p : plots) {
+    t_lo = std::min(t_lo, p.time_s);
+    t_hi = std::max(t_hi, p.time_s);
+  }
+  batch_detail::State state;
+  state.trajectory = batch_detail::fit_spline(times, points, 0.01, t_lo, t_hi, options, 0.0);
+  state.bias_rad = Eigen::VectorXd::Zero(nr);
+  state.clock_s = Eigen::VectorXd::Zero(nr);
+  state.range_bias_m = Eigen::VectorXd::Zero(nr);
+  state.height_m = truth.enu_m.col(2).mean();
+  Solver solver(sites, plots, options, gnss);
+  const Eigen::MatrixXd cov = solver.with_state(state).fisher_covariance();
+  const batch_detail::ParameterLayout& l = solver.layout();
+  auto sd = [&](int g) { return g >= 0 ? std::sqrt(cov(g, g)) : kNaN; };
+  BatchCrlb out;
+  for (int i = 0; i < nr; ++i) {
+    out.bias_rad.push_back(sd(l.bias[i]));
+    out.clock_offset_s.push_back(sd(l.clock[i]));
+    out.range_bias_m.push_back(sd(l.range_bias[i]));
+  }
+  out.drone_height_m = sd(l.height);
+  return out;
+}
+
+}  // namespace fmcwnet::calibration

@@ -1,0 +1,117 @@
+#include "fmcwnet/detection/autocorrelation.hpp"
+
+#include <vector>
+
+namespace fmcwnet::detection {
+
+void check_subarray(const Subarray& s, int L, int P, int N, const char* where) {
+  FMCWNET_REQUIRE(s.L1 >= 1 && s.L1 <= N, where << ": subarray.L1 (fast time) must be in [1, N = " << N
+                                               << "], got " << s.L1);
+  FMCWNET_REQUIRE(s.L2 >= 1 && s.L2 <= P, where << ": subarray.L2 (chirps) must be in [1, P = " << P
+                                               << "], got " << s.L2);
+  FMCWNET_REQUIRE(s.L3 >= 1 && s.L3 <= L, where << ": subarray.L3 (antennas) must be in [1, L = " << L
+                                               << "], got " << s.L3);
+}
+
+namespace detail {
+namespace {
+
+using cd = std::complex<double>;
+
+struct Index3 {
+  int a3, a2, a1;
+};
+
+}  // namespace
+
+// Entry (i, j), i >= j, of sum_s y[s + a] conj(y[s + b]) with a = index i, b = index j
+// (autocorrelation.hpp): box S = [0, S3) x [0, S2) x [0, S1), S_k = extent - L_k + 1.
+Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<double> cube, const Subarray& s, int threads) {
+  const int m = s.size();
+  const int S3 = cube.L - s.L3 + 1, S2 = cube.P - s.L2 + 1, S1 = cube.N - s.L1 + 1;
+  auto split = [&](int i) { return Index3{i / (s.L1 * s.L2), (i / s.L1) % s.L2, i % s.L1}; };
+  auto index = [&](int a3, int a2, int a1) { return (a3 * s.L2 + a2) * s.L1 + a1; };
+  // Real and imaginary parts apart, so the fast-time sums vectorize as plain real dot products.
+  std::vector<double> re(cube.size()), im(cube.size());
+  for (std::size_t i = 0; i < cube.size(); ++i) {
+    re[i] = cube.data[i].real();
+    im[i] = cube.data[i].imag();
+  }
+  auto at = [&](int l, int p, int n) { return (static_cast<std::size_t>(l) * cube.P + p) * cube.N + n; };
+  // sum_{t < n} u[t] conj(v[t]) for the rows starting at flat offsets iu, iv.
+  auto row_dot = [&](std::size_t iu, std::size_t iv, int n) {
+    using A = Eigen::Map<const Eigen::ArrayXd>;
+    const A ur(&re[iu], n), ui(&im[iu], n), vr(&re[iv], n), vi(&im[iv], n);
+    return cd((ur * vr + ui * vi).sum(), (ui * vr - ur * vi).sum());
+  };
+  Eigen::MatrixXcd R = Eigen::MatrixXcd::Zero(m, m);
+
+  // 1. Full sums for min(a1, b1) = 0 and min(a2, b2) = 0.
+  std::vector<std::pair<int, int>> base;
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j <= i; ++j) {
+      const Index3 a = split(i), b = split(j);
+      if (std::min(a.a1, b.a1) == 0 && std::min(a.a2, b.a2) == 0) base.emplace_back(i, j);
+    }
+  parallel_for(base.size(), threads, [&](std::size_t e) {
+    const Index3 a = split(base[e].first), b = split(base[e].second);
+    cd acc = 0.0;
+    for (int s3 = 0; s3 < S3; ++s3)
+      for (int s2 = 0; s2 < S2; ++s2)
+        acc += row_dot(at(s3 + a.a3, s2 + a.a2, a.a1), at(s3 + b.a3, s2 + b.a2, b.a1), S1);
+    R(base[e].first, base[e].second) = acc;
+  });
+
+  // 2. Along chirps: R[a + e2, b + e2] = R[a, b] + (rows a2 + S2, b2 + S2) - (rows a2, b2) (0-based
+  //    from the new entry: last rows minus the rows that left), for min(a1, b1) = 0.
+  std::vector<std::pair<int, int>> chirp_chains;
+  for (const auto& ij : base) {
+    const Index3 a = split(ij.first), b = split(ij.second);
+    if (std::min(a.a1, b.a1) == 0 && a.a2 + 1 < s.L2 && b.a2 + 1 < s.L2) chirp_chains.push_back(ij);
+  }
+  parallel_for(chirp_chains.size(), threads, [&](std::size_t e) {
+    Index3 a = split(chirp_chains[e].first), b = split(chirp_chains[e].second);
+    cd value = R(chirp_chains[e].first, chirp_chains[e].second);
+    while (a.a2 + 1 < s.L2 && b.a2 + 1 < s.L2) {
+      cd face = 0.0;
+      for (int s3 = 0; s3 < S3; ++s3)
+        face += row_dot(at(s3 + a.a3, a.a2 + S2, a.a1), at(s3 + b.a3, b.a2 + S2, b.a1), S1) -
+                row_dot(at(s3 + a.a3, a.a2, a.a1), at(s3 + b.a3, b.a2, b.a1), S1);
+      ++a.a2;
+      ++b.a2;
+      value += face;
+      R(index(a.a3, a.a2, a.a1), index(b.a3, b.a2, b.a1)) = value;
+    }
+  });
+
+  // 3. Along fast time: R[a + e1, b + e1] = R[a, b] + samples (a1 + S1, b1 + S1) - samples (a1, b1),
+  //    summed over the (s3, s2) positions, from every entry with min(a1, b1) = 0.
+  std::vector<std::pair<int, int>> fast_chains;
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j <= i; ++j) {
+      const Index3 a = split(i), b = split(j);
+      if (std::min(a.a1, b.a1) == 0 && a.a1 + 1 < s.L1 && b.a1 + 1 < s.L1) fast_chains.emplace_back(i, j);
+    }
+  parallel_for(fast_chains.size(), threads, [&](std::size_t e) {
+    Index3 a = split(fast_chains[e].first), b = split(fast_chains[e].second);
+    cd value = R(fast_chains[e].first, fast_chains[e].second);
+    while (a.a1 + 1 < s.L1 && b.a1 + 1 < s.L1) {
+      double fr = 0.0, fi = 0.0;
+      for (int s3 = 0; s3 < S3; ++s3)
+        for (int s2 = 0; s2 < S2; ++s2) {
+          const std::size_t u1 = at(s3 + a.a3, s2 + a.a2, a.a1 + S1), v1 = at(s3 + b.a3, s2 + b.a2, b.a1 + S1);
+          const std::size_t u0 = at(s3 + a.a3, s2 + a.a2, a.a1), v0 = at(s3 + b.a3, s2 + b.a2, b.a1);
+          fr += re[u1] * re[v1] + im[u1] * im[v1] - re[u0] * re[v0] - im[u0] * im[v0];
+          fi += im[u1] * re[v1] - re[u1] * im[v1] - im[u0] * re[v0] + re[u0] * im[v0];
+        }
+      ++a.a1;
+      ++b.a1;
+      value += cd(fr, fi);
+      R(index(a.a3, a.a2, a.a1), index(b.a3, b.a2, b.a1)) = value;
+    }
+  });
+  return R;
+}
+
+}  // namespace detail
+}  // namespace fmcwnet::detection

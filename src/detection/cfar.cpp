@@ -1,0 +1,347 @@
+#include "fmcwnet/detection/cfar.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <functional>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <tuple>
+#include <utility>
+
+#include "fmcwnet/core/angles.hpp"
+#include "fmcwnet/core/error.hpp"
+#include "fmcwnet/core/parallel.hpp"
+
+namespace fmcwnet::detection {
+namespace {
+
+// Solves f(alpha) = target for a decreasing f with f(0) = 1, by bisection on log(alpha).
+double solve_decreasing(const std::function<double(double)>& f, double target) {
+  double lo = 0.0, hi = 1.0;
+  while (f(hi) > target) {
+    lo = hi;
+    hi *= 2.0;
+    FMCWNET_REQUIRE(hi < 1e300, "cfar: no threshold factor reaches pfa " << target);
+  }
+  for (int it = 0; it < 200 && hi - lo > 1e-13 * hi; ++it) {
+    const double mid = lo > 0.0 ? std::sqrt(lo * hi) : 0.5 * hi;
+    (f(mid) > target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// log of the Gamma(L, 1) survival function S_L(y) = exp(-y) sum_{i<L} y^i / i!.
+double log_survival(int L, double y) {
+  if (y <= 0.0) return 0.0;
+  double term = 1.0, s = 1.0;
+  for (int i = 1; i < L; ++i) {
+    term *= y / i;
+    s += term;
+  }
+  return -y + std::log(s);
+}
+
+// Grid of the density of the k-th smallest of M iid Gamma(L, 1) values (Simpson weights folded in).
+struct OrderDensity {
+  std::vector<double> y, weight;
+};
+
+OrderDensity order_density(int M, int k, int L) {
+  const double log_c = std::lgamma(M + 1.0) - std::lgamma(static_cast<double>(k)) - std::lgamma(M - k + 1.0);
+  auto log_density = [&](double y) {
+    const double log_s = log_survival(L, y);
+    const double F = -std::expm1(log_s);
+    if (!(F > 0.0)) return -std::numeric_limits<double>::infinity();
+    const double log_f = (L - 1) * std::log(y) - y - std::lgamma(static_cast<double>(L));
+    return log_c + (k - 1) * std::log(F) + (M - k) * log_s + log_f;
+  };
+  // Coarse scan for the support (log density within 60 of its peak), then Simpson on it.
+  double top = 1.0;
+  while (log_survival(L, top) > -120.0) top *= 1.5;
+  const int coarse = 4000;
+  std::vector<double> lv(coarse + 1);
+  double peak = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= coarse; ++i) peak = std::max(peak, lv[i] = log_density(top * i / coarse));
+  int lo = coarse, hi = 0;
+  for (int i = 0; i <= coarse; ++i)
+    if (lv[i] > peak - 60.0) {
+      lo = std::min(lo, i);
+      hi = std::max(hi, i);
+    }
+  const double a = top * std::max(lo - 1, 0) / coarse, b = top * std::min(hi + 1, coarse) / coarse;
+  const int n = 2000;  // even
+  const double h = (b - a) / n;
+  OrderDensity d;
+  for (int i = 0; i <= n; ++i) {
+    const double simpson = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+    d.y.push_back(a + i * h);
+    d.weight.push_back(simpson * h / 3.0 * std::exp(log_density(a + i * h)));
+  }
+  return d;
+}
+
+// Threshold factors are pure functions of (kind, pfa, cells, rank, elements): cached per process.
+double cached_factor(CfarKind kind, double pfa, double cells, int rank, int L) {
+  static std::mutex mutex;
+  static std::map<std::tuple<int, double, double, int, int>, double> cache;
+  const auto key = std::make_tuple(static_cast<int>(kind), pfa, cells, rank, L);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
+  }
+  const double alpha = kind == CfarKind::kCellAveraging ? ca_cfar_factor(pfa, cells, L)
+                                                         : os_cfar_factor(pfa, static_cast<int>(cells), rank, L);
+  std::lock_guard<std::mutex> lock(mutex);
+  return cache[key] = alpha;
+}
+
+// k-th smallest (0-based) of v[0..n), v is scratch. Quickselect with branchless partitions around
+// `guess` first (the previous cell's statistic: neighbouring cells share most training cells, so it
+// splits near k), then around medians of three.
+double select_kth(std::vector<double>& v, std::vector<double>& lo, std::vector<double>& hi, int k, double guess) {
+  int n = static_cast<int>(v.size());
+  double pivot = guess;
+  lo.resize(v.size());
+  hi.resize(v.size());
+  while (n > 16) {
+    int nl = 0, nh = 0;
+    for (int i = 0; i < n; ++i) {
+      const double x = v[i];
+      lo[nl] = x;
+      nl += x < pivot;
+      hi[nh] = x;
+      nh += x > pivot;
+    }
+    if (k < nl) {
+      std::copy(lo.begin(), lo.begin() + nl, v.begin());
+      n = nl;
+    } else if (k < n - nh) {
+      return pivot;
+    } else {
+      k -= n - nh;
+      std::copy(hi.begin(), hi.begin() + nh, v.begin());
+      n = nh;
+    }
+    const double a = v[0], b = v[n / 2], c = v[n - 1];
+    pivot = std::max(std::min(a, b), std::min(std::max(a, b), c));
+  }
+  std::sort(v.begin(), v.begin() + n);
+  return v[k];
+}
+
+struct Geometry {
+  int Gr, Gd, Tr, Td, E;  // E = Gd + Td: Doppler half-extent
+};
+
+// Squared magnitude of the noise correlation of two bins `lag` apart for a window w and FFT length n.
+std::vector<double> correlation(const std::vector<double>& w, int n, int lags) {
+  double norm = 0.0;
+  for (double x : w) norm += x * x;
+  std::vector<double> rho(lags + 1);
+  for (int d = 0; d <= lags; ++d) {
+    const std::complex<double> step = std::polar(1.0, -2.0 * kPi * d / n);
+    std::complex<double> s(0.0), e(1.0);
+    for (std::size_t i = 0; i < w.size(); ++i, e *= step) s += w[i] * w[i] * e;
+    rho[d] = std::norm(s) / (norm * norm);
+  }
+  return rho;
+}
+
+// sum_{i in [a0, a1], j in [b0, b1]} rho(i - j) for a symmetric (or circular) lag table.
+double pair_sum(const std::vector<double>& rho, int a0, int a1, int b0, int b1, int period) {
+  double s = 0.0;
+  for (int i = a0; i <= a1; ++i)
+    for (int j = b0; j <= b1; ++j) {
+      const int d = std::abs(i - j);
+      s += rho[period > 0 ? d % period : d];
+    }
+  return s;
+}
+
+}  // namespace
+
+double ca_cfar_pfa(double alpha, double M, int L) {
+  FMCWNET_REQUIRE(alpha >= 0.0 && M > 0.0 && L >= 1, "ca_cfar_pfa: invalid arguments");
+  const double t = alpha / M, ml = M * L;
+  double pfa = 0.0;
+  for (int i = 0; i < L; ++i)
+    pfa += std::exp(std::lgamma(ml + i) - std::lgamma(ml) - std::lgamma(i + 1.0) + i * std::log(t) -
+                    (ml + i) * std::log1p(t));
+  return alpha == 0.0 ? 1.0 : pfa;
+}
+
+double ca_cfar_factor(double pfa, double M, int L) {
+  FMCWNET_REQUIRE(pfa > 0.0 && pfa < 1.0, "cfar.pfa must be in (0, 1), got " << pfa);
+  FMCWNET_REQUIRE(M > 0.0 && L >= 1, "ca_cfar_factor: need training cells and elements");
+  if (L == 1) return M * (std::pow(pfa, -1.0 / M) - 1.0);  // (1 + alpha/M)^-M = pfa
+  return solve_decreasing([&](double a) { return ca_cfar_pfa(a, M, L); }, pfa);
+}
+
+double os_cfar_pfa(double alpha, int M, int k, int L) {
+  FMCWNET_REQUIRE(alpha >= 0.0 && M >= 1 && k >= 1 && k <= M && L >= 1, "os_cfar_pfa: invalid arguments");
+  if (L == 1) {  // Rohling: prod_{i<k} (M - i) / (M - i + alpha)
+    double pfa = 1.0;
+    for (int i = 0; i < k; ++i) pfa *= (M - i) / (M - i + alpha);
+    return pfa;
+  }
+  const OrderDensity d = order_density(M, k, L);
+  double pfa = 0.0;
+  for (std::size_t i = 0; i < d.y.size(); ++i) pfa += d.weight[i] * std::exp(log_survival(L, alpha * d.y[i]));
+  return pfa;
+}
+
+double os_cfar_factor(double pfa, int M, int k, int L) {
+  FMCWNET_REQUIRE(pfa > 0.0 && pfa < 1.0, "cfar.pfa must be in (0, 1), got " << pfa);
+  FMCWNET_REQUIRE(M >= 1 && k >= 1 && k <= M && L >= 1, "os_cfar_factor: invalid cells/rank");
+  if (L == 1) return solve_decreasing([&](double a) { return os_cfar_pfa(a, M, k, 1); }, pfa);
+  const OrderDensity d = order_density(M, k, L);
+  auto f = [&](double a) {
+    double s = 0.0;
+    for (std::size_t i = 0; i < d.y.size(); ++i) s += d.weight[i] * std::exp(log_survival(L, a * d.y[i]));
+    return s;
+  };
+  return solve_decreasing(f, pfa);
+}
+
+CfarResult cfar(const RangeDopplerMap& map, const CfarOptions& o) {
+  FMCWNET_REQUIRE(o.guard_range >= 0 && o.guard_doppler >= 0, "cfar guard cells must be >= 0");
+  FMCWNET_REQUIRE(o.train_range >= 0 && o.train_doppler >= 0, "cfar training cells must be >= 0");
+  FMCWNET_REQUIRE(o.train_range + o.train_doppler > 0, "cfar needs training cells (train_range + train_doppler > 0)");
+  FMCWNET_REQUIRE(o.pfa > 0.0 && o.pfa < 1.0, "cfar.pfa must be in (0, 1), got " << o.pfa);
+  FMCWNET_REQUIRE(o.os_rank_fraction > 0.0 && o.os_rank_fraction <= 1.0,
+                  "cfar.os_rank_fraction must be in (0, 1], got " << o.os_rank_fraction);
+  const Geometry g{o.guard_range, o.guard_doppler, o.train_range, o.train_doppler,
+                   o.guard_doppler + o.train_doppler};
+  const int Pf = map.doppler_bins, Nf = map.range_bins, K = map.valid_range_bins, L = map.elements;
+  FMCWNET_REQUIRE(2 * g.E + 1 <= Pf, "cfar: the Doppler window 2 (guard_doppler + train_doppler) + 1 = "
+                                         << 2 * g.E + 1 << " exceeds the " << Pf << " Doppler bins");
+  FMCWNET_REQUIRE(static_cast<std::size_t>(Pf) * Nf == map.power.size() && K >= 1,
+                  "cfar: the map is empty or inconsistent");
+  auto wrap_m = [Pf](int i) { return ((i % Pf) + Pf) % Pf; };
+  const int R = g.Gr + g.Tr;  // range half-extent
+
+  // Threshold factor per range-edge configuration (left, right extents available).
+  const std::vector<double> rho_r = correlation(map.range_window, Nf, 2 * R);
+  const std::vector<double> rho_d = correlation(map.doppler_window, Pf, Pf - 1);
+  std::map<std::pair<int, int>, std::pair<double, int>> factors;  // -> (alpha, training cells)
+  auto factor = [&](int a, int b) -> std::pair<double, int> {
+    auto it = factors.find({a, b});
+    if (it != factors.end()) return it->second;
+    // Training cells = outer rectangle minus guard rectangle (both separable in range x Doppler).
+    const int ga = std::min(g.Gr, a), gb = std::min(g.Gr, b);
+    const int M = (a + b + 1) * (2 * g.E + 1) - (ga + gb + 1) * (2 * g.Gd + 1);
+    double alpha = std::numeric_limits<double>::infinity();
+    if (M > 0 && o.kind == CfarKind::kCellAveraging) {
+      // sum_ij |rho_ij|^2 over training pairs = oo - 2 og + gg (o: outer, g: guard rectangle).
+      const double r_oo = pair_sum(rho_r, -a, b, -a, b, 0), r_og = pair_sum(rho_r, -a, b, -ga, gb, 0),
+                   r_gg = pair_sum(rho_r, -ga, gb, -ga, gb, 0);
+      const double d_oo = pair_sum(rho_d, -g.E, g.E, -g.E, g.E, Pf),
+                   d_og = pair_sum(rho_d, -g.E, g.E, -g.Gd, g.Gd, Pf),
+                   d_gg = pair_sum(rho_d, -g.Gd, g.Gd, -g.Gd, g.Gd, Pf);
+      const double s = r_oo * d_oo - 2.0 * r_og * d_og + r_gg * d_gg;
+      alpha = cached_factor(CfarKind::kCellAveraging, o.pfa, static_cast<double>(M) * M / s, 0, L);
+    } else if (M > 0) {
+      const int k = std::clamp(static_cast<int>(std::lround(o.os_rank_fraction * M)), 1, M);
+      alpha = cached_factor(CfarKind::kOrderedStatistic, o.pfa, M, k, L);
+    }
+    return factors[{a, b}] = {alpha, M};
+  };
+  std::vector<std::pair<double, int>> per_k(K);
+  for (int k = 0; k < K; ++k) per_k[k] = factor(std::min(R, k), std::min(R, K - 1 - k));
+
+  CfarResult res;
+  res.detected.assign(map.power.size(), 0);
+  res.threshold.assign(map.power.size(), 0.0);
+  // CA: column sums over the Doppler extent (all rows, and training rows only), then along range.
+  std::vector<double> outer, train;
+  if (o.kind == CfarKind::kCellAveraging) {
+    outer.assign(map.power.size(), 0.0);
+    train.assign(map.power.size(), 0.0);
+    for (int m = 0; m < Pf; ++m)
+      for (int dm = -g.E; dm <= g.E; ++dm) {
+        const double* src = &map.power[static_cast<std::size_t>(wrap_m(m + dm)) * Nf];
+        double* o_row = &outer[static_cast<std::size_t>(m) * Nf];
+        double* t_row = &train[static_cast<std::size_t>(m) * Nf];
+        const bool t = std::abs(dm) > g.Gd;
+        for (int k = 0; k < K; ++k) {
+          o_row[k] += src[k];
+          if (t) t_row[k] += src[k];
+        }
+      }
+  }
+  parallel_for(static_cast<std::size_t>(Pf), o.threads, [&](std::size_t mi) {
+    const int m = static_cast<int>(mi);
+    const std::size_t row = static_cast<std::size_t>(m) * Nf;
+    std::vector<double> values, lo, hi;
+    double guess = 0.0;
+    for (int k = 0; k < K; ++k) {
+      const auto [alpha, M] = per_k[k];
+      if (M == 0) continue;
+      const int a = std::min(R, k), b = std::min(R, K - 1 - k);
+      double stat;
+      if (o.kind == CfarKind::kCellAveraging) {
+        double s = 0.0;
+        for (int dk = -a; dk <= b; ++dk) s += (std::abs(dk) > g.Gr ? outer : train)[row + k + dk];
+        stat = s / M;
+      } else {
+        values.clear();
+        for (int dm = -g.E; dm <= g.E; ++dm) {
+          const double* src = &map.power[static_cast<std::size_t>(wrap_m(m + dm)) * Nf];
+          for (int dk = -a; dk <= b; ++dk)
+            if (std::abs(dk) > g.Gr || std::abs(dm) > g.Gd) values.push_back(src[k + dk]);
+        }
+        const int rank = std::clamp(static_cast<int>(std::lround(o.os_rank_fraction * M)), 1, M);
+        stat = guess = select_kth(values, lo, hi, rank - 1, guess);
+      }
+      res.threshold[row + k] = alpha * stat;
+      res.detected[row + k] = map.power[row + k] > alpha * stat ? 1 : 0;
+    }
+  });
+
+  // Clusters of 8-connected detected cells (Doppler wraps): one peak each.
+  std::vector<std::uint8_t> seen(map.power.size(), 0);
+  std::vector<std::pair<int, int>> stack;
+  for (int m0 = 0; m0 < Pf; ++m0)
+    for (int k0 = 0; k0 < K; ++k0) {
+      const std::size_t i0 = static_cast<std::size_t>(m0) * Nf + k0;
+      if (!res.detected[i0] || seen[i0]) continue;
+      CfarPeak peak;
+      peak.power = -1.0;
+      seen[i0] = 1;
+      stack.assign(1, {m0, k0});
+      while (!stack.empty()) {
+        const auto [m, k] = stack.back();
+        stack.pop_back();
+        const std::size_t i = static_cast<std::size_t>(m) * Nf + k;
+        ++peak.cells;
+        if (map.power[i] > peak.power) {
+          peak.power = map.power[i];
+          peak.threshold = res.threshold[i];
+          peak.doppler_bin = m;
+          peak.range_bin = k;
+        }
+        for (int dm = -1; dm <= 1; ++dm)
+          for (int dk = -1; dk <= 1; ++dk) {
+            const int mm = wrap_m(m + dm), kk = k + dk;
+            if (kk < 0 || kk >= K) continue;
+            const std::size_t j = static_cast<std::size_t>(mm) * Nf + kk;
+            if (res.detected[j] && !seen[j]) {
+              seen[j] = 1;
+              stack.emplace_back(mm, kk);
+            }
+          }
+      }
+      const FractionalCell c = interpolate_peak(map, peak.doppler_bin, peak.range_bin);
+      peak.doppler_index = c.doppler_index;
+      peak.range_index = c.range_index;
+      res.peaks.push_back(peak);
+    }
+  std::stable_sort(res.peaks.begin(), res.peaks.end(),
+                   [](const CfarPeak& a, const CfarPeak& b) { return a.power > b.power; });
+  return res;
+}
+
+}  // namespace fmcwnet::detection

@@ -1,0 +1,92 @@
+#include "fmcwnet/detection/clutter.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "fmcwnet/core/angles.hpp"
+#include "fmcwnet/core/error.hpp"
+#include "fmcwnet/detection/subspace.hpp"
+
+namespace fmcwnet::detection {
+namespace {
+
+using cd = std::complex<double>;
+using RowMat = Eigen::Matrix<cd, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Fraction of the energy of v (slow time, length P) within |nu| <= band (cycles per chirp), from a
+// 16x zero-padded DFT.
+double low_frequency_fraction(const Eigen::VectorXcd& v, double band) {
+  const int P = static_cast<int>(v.size()), n = 16 * P;
+  double inside = 0.0, total = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double nu = static_cast<double>(k) / n - (k >= n / 2 ? 1.0 : 0.0);
+    cd s = 0.0;
+    for (int p = 0; p < P; ++p) s += v(p) * std::polar(1.0, -2.0 * kPi * nu * p);
+    const double e = std::norm(s);
+    total += e;
+    if (std::abs(nu) <= band) inside += e;
+  }
+  return total > 0.0 ? inside / total : 0.0;
+}
+
+}  // namespace
+
+template <typename T>
+ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& o) {
+  FMCWNET_REQUIRE(cube.data != nullptr && cube.L >= 1 && cube.P >= 1 && cube.N >= 1, "clutter: empty cube");
+  FMCWNET_REQUIRE(std::isfinite(o.band_cycles) && o.band_cycles >= 0.0 && o.band_cycles < 0.5,
+                  "clutter.band_cycles must be in [0, 0.5) cycles per chirp, got " << o.band_cycles);
+  const int L = cube.L, P = cube.P, N = cube.N;
+  ClutterResult<T> r;
+  r.cube = Cube<T>(L, P, N);
+  std::vector<cd> work(cube.size());
+  for (std::size_t i = 0; i < cube.size(); ++i) work[i] = cd(cube.data[i]);
+  auto block = [&](int l) { return Eigen::Map<RowMat>(&work[static_cast<std::size_t>(l) * P * N], P, N); };
+
+  if (o.method != ClutterMitigation::kNone) {
+    FMCWNET_REQUIRE(P >= 2, "clutter mitigation needs at least 2 chirps, got P = " << P);
+    for (int l = 0; l < L; ++l) {  // section 6.1 erratum: the zero-Doppler part, per (l, n)
+      auto Y = block(l);
+      const Eigen::RowVectorXcd mean = Y.colwise().mean();
+      Y.rowwise() -= mean;
+    }
+  }
+  if (o.method == ClutterMitigation::kSubspace) {  // eqs. (23)-(24) after Tivive et al. [30]
+    Eigen::MatrixXcd C = Eigen::MatrixXcd::Zero(P, P);
+    for (int l = 0; l < L; ++l) {
+      const auto Y = block(l);
+      C.noalias() += Y * Y.adjoint();  // sum over n of x_{l,n} x_{l,n}^H
+    }
+    C /= static_cast<double>(L) * N;
+    const EigenDecomposition e = hermitian_eig(C);
+    std::vector<double> sorted(e.values.data(), e.values.data() + P);
+    std::nth_element(sorted.begin(), sorted.begin() + P / 2, sorted.end());
+    const double median = sorted[P / 2];
+    const double edge = std::pow(1.0 + std::sqrt(static_cast<double>(P) / (static_cast<double>(L) * N)), 2);
+    const double band = o.band_cycles > 0.0 ? o.band_cycles : 1.0 / P;
+    std::vector<int> chosen;
+    for (int i = 0; i < P; ++i)
+      if (e.values(i) > 2.0 * edge * median && low_frequency_fraction(e.vectors.col(i), band) >= 0.5)
+        chosen.push_back(i);
+    r.subspace_rank = static_cast<int>(chosen.size());
+    if (!chosen.empty()) {
+      Eigen::MatrixXcd Vc(P, r.subspace_rank);
+      for (int i = 0; i < r.subspace_rank; ++i) Vc.col(i) = e.vectors.col(chosen[i]);
+      for (int l = 0; l < L; ++l) {
+        auto Y = block(l);
+        const Eigen::MatrixXcd coeff = Vc.adjoint() * Y;
+        Y -= Vc * coeff;  // P_c = I - Vc Vc^H
+      }
+    }
+  }
+  for (std::size_t i = 0; i < work.size(); ++i) r.cube.data[i] = std::complex<T>(work[i]);
+  return r;
+}
+
+template ClutterResult<float> mitigate_clutter(CubeView<float>, const ClutterOptions&);
+template ClutterResult<double> mitigate_clutter(CubeView<double>, const ClutterOptions&);
+
+}  // namespace fmcwnet::detection

@@ -1,0 +1,81 @@
+#include "fmcwnet/detection/dft.hpp"
+
+#include <fftw3.h>
+
+#include <map>
+#include <mutex>
+#include <tuple>
+
+#include "fmcwnet/core/error.hpp"
+
+namespace fmcwnet::detection {
+namespace {
+
+// (shape..., howmany, stride, dist, sign, alignment class); shape padded with 0 to rank 3.
+using PlanKey = std::tuple<int, int, int, int, int, int, int, int>;
+
+class PlanCache {
+ public:
+  ~PlanCache() {
+    for (auto& kv : plans_) fftw_destroy_plan(kv.second);
+  }
+  // The plan for this layout, made on a scratch buffer (FFTW_ESTIMATE does not touch it, but the
+  // planner needs an array of the right alignment and in-place-ness).
+  fftw_plan get(const std::vector<int>& shape, int howmany, int stride, int dist, int sign,
+                std::complex<double>* data) {
+    const int aligned = fftw_alignment_of(reinterpret_cast<double*>(data)) == 0 ? 1 : 0;
+    int dims[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < shape.size(); ++i) dims[i] = shape[i];
+    const PlanKey key{dims[0], dims[1], dims[2], howmany, stride, dist, sign, aligned};
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = plans_.find(key);
+    if (it != plans_.end()) return it->second;
+    unsigned flags = FFTW_ESTIMATE;
+    if (!aligned) flags |= FFTW_UNALIGNED;
+    auto* buf = reinterpret_cast<fftw_complex*>(data);  // ESTIMATE plans never write the array
+    const fftw_plan plan =
+        fftw_plan_many_dft(static_cast<int>(shape.size()), shape.data(), howmany, buf, nullptr,
+                           stride, dist, buf, nullptr, stride, dist, sign, flags);
+    FMCWNET_REQUIRE(plan != nullptr, "FFTW could not plan a DFT of this layout");
+    plans_.emplace(key, plan);
+    return plan;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<PlanKey, fftw_plan> plans_;
+};
+
+PlanCache& cache() {
+  static PlanCache c;
+  return c;
+}
+
+void execute(const std::vector<int>& shape, int howmany, int stride, int dist, DftDirection dir,
+             std::complex<double>* data) {
+  const int sign = dir == DftDirection::kForward ? FFTW_FORWARD : FFTW_BACKWARD;
+  fftw_plan plan = cache().get(shape, howmany, stride, dist, sign, data);
+  auto* buf = reinterpret_cast<fftw_complex*>(data);
+  fftw_execute_dft(plan, buf, buf);  // new-array execute: thread-safe
+}
+
+}  // namespace
+
+void dft_batch(std::complex<double>* data, int n, int howmany, int stride, int dist,
+               DftDirection dir) {
+  FMCWNET_REQUIRE(n >= 1 && howmany >= 1 && stride >= 1 && dist >= 0,
+                  "dft_batch: invalid layout n=" << n << " howmany=" << howmany);
+  execute({n}, howmany, stride, dist, dir, data);
+}
+
+void dft_nd(std::complex<double>* data, const std::vector<int>& shape, DftDirection dir) {
+  FMCWNET_REQUIRE(!shape.empty() && shape.size() <= 3, "dft_nd: rank must be 1 to 3, got " << shape.size());
+  int total = 1;
+  for (int s : shape) {
+    FMCWNET_REQUIRE(s >= 1, "dft_nd: every axis must have at least one sample, got " << s);
+    total *= s;
+  }
+  execute(shape, 1, 1, total, dir, data);
+}
+
+}  // namespace fmcwnet::detection

@@ -1,0 +1,200 @@
+#include "fmcwnet/detection/music.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fmcwnet/core/angles.hpp"
+#include "fmcwnet/core/error.hpp"
+
+namespace fmcwnet::detection {
+namespace {
+
+using cd = std::complex<double>;
+
+cd cis(double cycles) { return std::polar(1.0, 2.0 * kPi * cycles); }
+
+// sum_{i < n} exp(j 2 pi delta i)
+cd dirichlet(double delta, int n) {
+  cd s = 0.0;
+  for (int i = 0; i < n; ++i) s += cis(delta * i);
+  return s;
+}
+
+void check_window(const Subarray& s, const Grid& grid, const char* where) {
+  check_grid(grid, where);
+  FMCWNET_REQUIRE(s.L1 > 1 || grid.Q == 1, where << ": grid.Q must be 1 when subarray.L1 is 1 (no range aperture)");
+  FMCWNET_REQUIRE(s.L2 > 1 || grid.G == 1, where << ": grid.G must be 1 when subarray.L2 is 1 (no Doppler aperture)");
+  FMCWNET_REQUIRE(s.L3 > 1 || grid.W == 1, where << ": grid.W must be 1 when subarray.L3 is 1 (no azimuth aperture)");
+  FMCWNET_REQUIRE(s.size() >= 2, where << ": the sub-array L1*L2*L3 must hold at least 2 samples");
+}
+
+MusicWindowOptions window_options(const Waveform& w, const MusicOptions& o) {
+  MusicWindowOptions wo;
+  wo.subarray = o.subarray;
+  wo.grid = o.grid;
+  wo.grid.fast_centered = false;  // the whole band: f_b in [0, f_s)
+  wo.model_order = o.model_order;
+  wo.forward_backward = o.forward_backward;
+  wo.real_sampling = w.sampling == Sampling::kReal;
+  wo.threads = o.threads;
+  return wo;
+}
+
+template <typename T>
+Cube<T> copy_cube(CubeView<T> v) {
+  Cube<T> c(v.L, v.P, v.N);
+  std::copy(v.data, v.data + v.size(), c.data.begin());
+  return c;
+}
+
+}  // namespace
+
+template <typename T>
+std::vector<cd> tone_amplitudes(CubeView<T> cube, const std::vector<NormalizedTone>& tones) {
+  const int K = static_cast<int>(tones.size());
+  if (K == 0) return {};
+  Eigen::MatrixXcd G(K, K);  // A^H A from the separable Dirichlet kernels
+  Eigen::VectorXcd h(K);     // A^H y
+  for (int j = 0; j < K; ++j)
+    for (int k = 0; k < K; ++k)
+      G(j, k) = dirichlet(tones[k].fast - tones[j].fast, cube.N) * dirichlet(tones[k].slow - tones[j].slow, cube.P) *
+                dirichlet(tones[k].spatial - tones[j].spatial, cube.L);
+  std::vector<cd> e(cube.N);
+  for (int k = 0; k < K; ++k) {
+    for (int n = 0; n < cube.N; ++n) e[n] = cis(-tones[k].fast * n);
+    cd acc = 0.0;
+    for (int l = 0; l < cube.L; ++l)
+      for (int p = 0; p < cube.P; ++p) {
+        const std::complex<T>* row = &cube(l, p, 0);
+        double re = 0.0, im = 0.0;  // sum e[n] y[n], written out (no complex-multiply calls)
+        for (int n = 0; n < cube.N; ++n) {
+          const double yr = row[n].real(), yi = row[n].imag();
+          re += e[n].real() * yr - e[n].imag() * yi;
+          im += e[n].real() * yi + e[n].imag() * yr;
+        }
+        const cd s(re, im);
+        acc += s * cis(-(tones[k].slow * p + tones[k].spatial * l));
+      }
+    h(k) = acc;
+  }
+  const Eigen::VectorXcd a = G.completeOrthogonalDecomposition().solve(h);  // pseudo-inverse if collinear
+  return std::vector<cd>(a.data(), a.data() + K);
+}
+
+template <typename T>
+MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions& o) {
+  FMCWNET_REQUIRE(cube.data != nullptr, "music_spectrum_peaks: empty cube");
+  check_subarray(o.subarray, cube.L, cube.P, cube.N, "music_spectrum_peaks");
+  check_window(o.subarray, o.grid, "music_spectrum_peaks");
+  FMCWNET_REQUIRE(o.max_peaks >= 0, "music_spectrum_peaks: max_peaks must be >= 0, got " << o.max_peaks);
+
+  AutocorrelationOptions ao;
+  ao.subarray = o.subarray;
+  ao.forward_backward = o.forward_backward;
+  ao.threads = o.threads;
+  const AutocorrelationResult ac = smoothed_autocorrelation(cube, ao);  // eqs. (16)-(17)
+  const EigenDecomposition eig = hermitian_eig(ac.R);                    // eq. (18)
+  MusicPeaksResult r;
+  r.eigenvalues = eig.values;
+  r.effective_snapshots = ac.effective_snapshots;
+  r.model_order = model_order(eig.values, ac.effective_snapshots, o.model_order);
+  if (r.model_order == 0) return r;
+  const Eigen::MatrixXcd Us = eig.vectors.leftCols(r.model_order);
+  int count = o.real_sampling ? (r.model_order + 1) / 2 : r.model_order;  // I only: mirrored pairs
+  if (o.max_peaks > 0) count = std::min(count, o.max_peaks);
+  const int q_end = o.real_sampling && !o.grid.fast_centered ? (o.grid.Q + 1) / 2 : 0;
+  // eqs. (20) corrected and (21): the K largest maxima, without storing the spectrum.
+  const std::vector<SpectrumPeak> peaks = music_peaks(Us, o.subarray, o.grid, count, q_end, o.threads);
+
+  std::vector<NormalizedTone> tones;
+  for (const auto& p : peaks) tones.push_back(p.tone);
+  const std::vector<cd> amp = tone_amplitudes(cube, tones);
+  for (std::size_t i = 0; i < peaks.size(); ++i) {
+    MusicPeak mp;
+    mp.window_tone = peaks[i].tone;
+    mp.tone = o.map.apply(peaks[i].tone);
+    mp.spectrum = peaks[i].value;
+    mp.amplitude = o.real_sampling ? 2.0 * amp[i] : amp[i];  // I = Re(a e^{j...}): half in each mirror
+    r.peaks.push_back(mp);
+  }
+  return r;
+}
+
+template <typename T>
+void check_music_input(CubeView<T> cube, const Waveform& w, const MusicOptions& o) {
+  w.validate();
+  FMCWNET_REQUIRE(cube.data != nullptr, "cube is empty");
+  FMCWNET_REQUIRE(cube.L == w.rx && cube.P == w.chirps_per_frame && cube.N == w.samples_per_chirp,
+                  "cube shape (" << cube.L << ", " << cube.P << ", " << cube.N << ") does not match the waveform (rx, "
+                                 << "chirps_per_frame, samples_per_chirp) = (" << w.rx << ", " << w.chirps_per_frame
+                                 << ", " << w.samples_per_chirp << ")");
+  for (std::size_t i = 0; i < cube.size(); ++i)
+    FMCWNET_REQUIRE(std::isfinite(cube.data[i].real()) && std::isfinite(cube.data[i].imag()),
+                    "cube has a non-finite sample at flat index " << i);
+  check_subarray(o.subarray, cube.L, cube.P, cube.N, "estimator");
+  check_window(o.subarray, o.grid, "estimator");
+  FMCWNET_REQUIRE(o.model_order.rule != OrderRule::kFixed ||
+                      (o.model_order.fixed >= 1 && o.model_order.fixed < o.subarray.size()),
+                  "estimator.model_order: a fixed K must be in [1, L1*L2*L3 - 1 = " << o.subarray.size() - 1
+                                                                                    << "], got " << o.model_order.fixed);
+  FMCWNET_REQUIRE(o.clutter == ClutterMitigation::kNone || cube.P >= 2,
+                  "estimator.clutter needs at least 2 chirps per frame");
+}
+
+template <typename T>
+MusicSpectrumResult music_frame_spectrum(CubeView<T> cube, const Waveform& w, const MusicOptions& o, bool direct) {
+  check_music_input(cube, w, o);
+  const Cube<T> data = o.clutter == ClutterMitigation::kNone
+                           ? copy_cube(cube)
+                           : mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0}).cube;
+  AutocorrelationOptions ao;
+  ao.subarray = o.subarray;
+  ao.forward_backward = o.forward_backward;
+  ao.threads = o.threads;
+  const AutocorrelationResult ac = smoothed_autocorrelation(data.view(), ao);
+  const EigenDecomposition eig = hermitian_eig(ac.R);
+  MusicSpectrumResult r;
+  r.eigenvalues = eig.values;
+  r.model_order = model_order(eig.values, ac.effective_snapshots, o.model_order);
+  r.signal_subspace = eig.vectors.leftCols(r.model_order);
+  Grid grid = o.grid;
+  grid.fast_centered = false;
+  r.spectrum = direct ? music_spectrum_direct(r.signal_subspace, o.subarray, grid, o.threads)
+                      : music_spectrum(r.signal_subspace, o.subarray, grid, o.threads);
+  return r;
+}
+
+template <typename T>
+DetectionResult detect_music(CubeView<T> cube, const Waveform& w, const MusicOptions& o) {
+  check_music_input(cube, w, o);
+  FMCWNET_REQUIRE(o.mode == MusicMode::kPaper, "estimator.mode \"zoom\" is run by detect_zoom (zoom.hpp)");
+  MusicPeaksResult peaks;
+  if (o.clutter == ClutterMitigation::kNone) {
+    peaks = music_spectrum_peaks(cube, window_options(w, o));
+  } else {
+    const Cube<T> clean = mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0}).cube;  // section 6.1
+    peaks = music_spectrum_peaks(clean.view(), window_options(w, o));
+  }
+  DetectionResult r;
+  r.model_order = peaks.model_order;
+  for (const MusicPeak& p : peaks.peaks) {
+    Detection d = target_of_tone(w, p.tone, false);  // eq. (22) corrected
+    d.power_db = 10.0 * std::log10(std::max(std::norm(p.amplitude), 1e-300));
+    r.detections.push_back(d);
+  }
+  std::stable_sort(r.detections.begin(), r.detections.end(),
+                   [](const Detection& a, const Detection& b) { return a.power_db > b.power_db; });
+  return r;
+}
+
+#define FMCWNET_MUSIC_INSTANTIATE(T)                                                                       \
+  template std::vector<cd> tone_amplitudes(CubeView<T>, const std::vector<NormalizedTone>&);               \
+  template MusicPeaksResult music_spectrum_peaks(CubeView<T>, const MusicWindowOptions&);                  \
+  template void check_music_input(CubeView<T>, const Waveform&, const MusicOptions&);                      \
+  template MusicSpectrumResult music_frame_spectrum(CubeView<T>, const Waveform&, const MusicOptions&, bool); \
+  template DetectionResult detect_music(CubeView<T>, const Waveform&, const MusicOptions&);
+FMCWNET_MUSIC_INSTANTIATE(float)
+FMCWNET_MUSIC_INSTANTIATE(double)
+#undef FMCWNET_MUSIC_INSTANTIATE
+
+}  // namespace fmcwnet::detection

@@ -1,0 +1,384 @@
+#include "fmcwnet/detection/music_spectrum.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "fmcwnet/core/angles.hpp"
+#include "fmcwnet/core/error.hpp"
+#include "fmcwnet/core/parallel.hpp"
+#include "fmcwnet/detection/dft.hpp"
+
+namespace fmcwnet::detection {
+namespace {
+
+using cd = std::complex<double>;
+
+cd cis(double cycles) { return std::polar(1.0, 2.0 * kPi * cycles); }
+
+int wrap_index(int i, int n) { return ((i % n) + n) % n; }
+
+// 1 / (||a||^2 - signal power), the noise-subspace projection floored at a relative 1e-15 (a
+// steering vector inside the signal subspace) so the spectrum stays finite.
+double pseudo_spectrum(double norm2, double signal) { return 1.0 / std::max(norm2 - signal, 1e-15 * norm2); }
+
+void check_inputs(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid, const char* where) {
+  FMCWNET_REQUIRE(s.L1 >= 1 && s.L2 >= 1 && s.L3 >= 1, where << ": sub-array sizes must be >= 1");
+  check_grid(grid, where);
+  FMCWNET_REQUIRE(Us.rows() == s.size(), where << ": Us has " << Us.rows() << " rows, the sub-array L1*L2*L3 = "
+                                               << s.size());
+  FMCWNET_REQUIRE(Us.cols() < s.size(), where << ": K = " << Us.cols() << " leaves no noise subspace (L1*L2*L3 = "
+                                              << s.size() << ")");
+  FMCWNET_REQUIRE(Us.allFinite(), where << ": Us has non-finite entries");
+}
+
+}  // namespace
+
+void check_grid(const Grid& grid, const char* where) {
+  FMCWNET_REQUIRE(grid.Q >= 1, where << ": grid.Q (range) must be >= 1, got " << grid.Q);
+  FMCWNET_REQUIRE(grid.G >= 1, where << ": grid.G (Doppler) must be >= 1, got " << grid.G);
+  FMCWNET_REQUIRE(grid.W >= 1, where << ": grid.W (azimuth) must be >= 1, got " << grid.W);
+}
+
+namespace {
+
+// The fast evaluation of music_spectrum.hpp, one range index (slab) at a time:
+// signal(q, out) writes f(q, g, w) = sum_k |u_k^H a|^2 for all (g, w) into out[g * W + w].
+class SpectrumKernel {
+ public:
+  SpectrumKernel(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid)
+      : s_(s), grid_(grid), n1_(2 * s.L1 - 1), n2_(2 * s.L2 - 1), n3_(2 * s.L3 - 1) {
+    const int m = s.size();
+    // c_m = sum_i Pi[i, i + m] over the 3D lag m = j - i, Pi = Us Us^H; stored [m3][m2][m1], each
+    // multiplied by exp(j 2 pi m . nu_0) so that grid index 0 is the first grid frequency.
+    const Eigen::MatrixXcd Pi = Us * Us.adjoint();
+    std::vector<cd> c(static_cast<std::size_t>(n1_) * n2_ * n3_, cd(0.0));
+    for (int j = 0; j < m; ++j) {
+      const int j1 = j % s.L1, j2 = (j / s.L1) % s.L2, j3 = j / (s.L1 * s.L2);
+      for (int i = 0; i < m; ++i) {
+        const int i1 = i % s.L1, i2 = (i / s.L1) % s.L2, i3 = i / (s.L1 * s.L2);
+        const int k1 = j1 - i1 + s.L1 - 1, k2 = j2 - i2 + s.L2 - 1, k3 = j3 - i3 + s.L3 - 1;
+        c[(static_cast<std::size_t>(k3) * n2_ + k2) * n1_ + k1] += Pi(i, j);
+      }
+    }
+    const double off1 = grid.fast(0.0), off2 = grid.slow(0.0), off3 = grid.spatial(0.0);
+    for (int k3 = 0; k3 < n3_; ++k3)
+      for (int k2 = 0; k2 < n2_; ++k2)
+        for (int k1 = 0; k1 < n1_; ++k1)
+          c[(static_cast<std::size_t>(k3) * n2_ + k2) * n1_ + k1] *=
+              cis(off1 * (k1 - s.L1 + 1) + off2 * (k2 - s.L2 + 1) + off3 * (k3 - s.L3 + 1));
+    // Fast time: one inverse DFT of length Q per (m3, m2) line -> A1[m3][m2][q].
+    const int Q = grid.Q;
+    a1_.assign(static_cast<std::size_t>(n3_) * n2_ * Q, cd(0.0));
+    for (int line = 0; line < n3_ * n2_; ++line)
+      for (int k1 = 0; k1 < n1_; ++k1)
+        a1_[static_cast<std::size_t>(line) * Q + wrap_index(k1 - s.L1 + 1, Q)] += c[static_cast<std::size_t>(line) * n1_ + k1];
+    dft_batch(a1_.data(), Q, n3_ * n2_, 1, Q, DftDirection::kInverse);
+    // Antenna lags m3 = 1 .. L3-1 on the W grid (the sum is Hermitian in m3: real output).
+    tw_.resize(static_cast<std::size_t>(s.L3) * grid.W);
+    for (int k = 0; k < s.L3; ++k)
+      for (int w = 0; w < grid.W; ++w) tw_[static_cast<std::size_t>(k) * grid.W + w] = cis(static_cast<double>(k) * w / grid.W);
+  }
+
+  // scratch: per-thread work space (resized here).
+  void signal(int q, double* out, std::vector<cd>& scratch) const {
+    const int G = grid_.G, W = grid_.W, Q = grid_.Q;
+    // Chirps: inverse DFTs of length G for the n3 antenna lags of this q -> B[g][m3].
+    scratch.assign(static_cast<std::size_t>(G) * n3_, cd(0.0));
+    for (int k3 = 0; k3 < n3_; ++k3)
+      for (int k2 = 0; k2 < n2_; ++k2)
+        scratch[static_cast<std::size_t>(wrap_index(k2 - s_.L2 + 1, G)) * n3_ + k3] +=
+            a1_[(static_cast<std::size_t>(k3) * n2_ + k2) * Q + q];
+    dft_batch(scratch.data(), G, n3_, n3_, 1, DftDirection::kInverse);
+    for (int g = 0; g < G; ++g) {
+      const cd* b = &scratch[static_cast<std::size_t>(g) * n3_ + (s_.L3 - 1)];  // b[k]: lag k in (-L3, L3)
+      double* dst = out + static_cast<std::size_t>(g) * W;
+      for (int w = 0; w < W; ++w) dst[w] = b[0].real();
+      for (int k = 1; k < s_.L3; ++k) {  // + 2 Re(b_k tw_k(w)), written out (no complex-multiply calls)
+        const double br = 2.0 * b[k].real(), bi = 2.0 * b[k].imag();
+        const cd* t = &tw_[static_cast<std::size_t>(k) * W];
+        for (int w = 0; w < W; ++w) dst[w] += br * t[w].real() - bi * t[w].imag();
+      }
+    }
+  }
+
+ private:
+  Subarray s_;
+  Grid grid_;
+  int n1_, n2_, n3_;  // lags per axis
+  std::vector<cd> a1_, tw_;
+};
+
+}  // namespace
+
+Spectrum music_spectrum(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid, int threads) {
+  check_inputs(Us, s, grid, "music_spectrum");
+  const SpectrumKernel kernel(Us, s, grid);
+  const double m = s.size();
+  const std::size_t slab = static_cast<std::size_t>(grid.G) * grid.W;
+  Spectrum out;
+  out.grid = grid;
+  out.values.resize(grid.size());
+  parallel_for(static_cast<std::size_t>(grid.Q), threads, [&](std::size_t q) {
+    std::vector<cd> scratch;
+    double* row = &out.values[q * slab];
+    kernel.signal(static_cast<int>(q), row, scratch);
+    for (std::size_t i = 0; i < slab; ++i) row[i] = pseudo_spectrum(m, row[i]);
+  });
+  return out;
+}
+
+Spectrum music_spectrum_direct(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid, int threads) {
+  check_inputs(Us, s, grid, "music_spectrum_direct");
+  const int m = s.size();
+  Spectrum out;
+  out.grid = grid;
+  out.values.resize(grid.size());
+  parallel_for(static_cast<std::size_t>(grid.Q), threads, [&](std::size_t qi) {
+    const int q = static_cast<int>(qi);
+    Eigen::VectorXcd a(m);
+    for (int g = 0; g < grid.G; ++g)
+      for (int w = 0; w < grid.W; ++w) {
+        const NormalizedTone nu = grid.tone(q, g, w);
+        for (int i3 = 0; i3 < s.L3; ++i3)  // eq. (19): a = s_w (x) s_g (x) s_q
+          for (int i2 = 0; i2 < s.L2; ++i2)
+            for (int i1 = 0; i1 < s.L1; ++i1)
+              a((i3 * s.L2 + i2) * s.L1 + i1) = cis(nu.fast * i1 + nu.slow * i2 + nu.spatial * i3);
+        const double signal = (Us.adjoint() * a).squaredNorm();
+        out.values[(static_cast<std::size_t>(q) * grid.G + g) * grid.W + w] = pseudo_spectrum(a.squaredNorm(), signal);
+      }
+  });
+  return out;
+}
+
+SignalPower signal_power(const Eigen::MatrixXcd& Us, const Subarray& s, const NormalizedTone& nu) {
+  const int m = s.size();
+  FMCWNET_REQUIRE(Us.rows() == m, "signal_power: Us has " << Us.rows() << " rows, expected " << m);
+  Eigen::VectorXcd e(m);
+  Eigen::Matrix3Xd x(3, m);
+  for (int i = 0; i < m; ++i) {
+    const int i1 = i % s.L1, i2 = (i / s.L1) % s.L2, i3 = i / (s.L1 * s.L2);
+    x.col(i) << i1, i2, i3;
+    e(i) = cis(nu.fast * i1 + nu.slow * i2 + nu.spatial * i3);
+  }
+  SignalPower r;
+  const double tpi = 2.0 * kPi;
+  for (int k = 0; k < Us.cols(); ++k) {
+    cd b = 0.0;
+    Eigen::Vector3cd db = Eigen::Vector3cd::Zero();
+    Eigen::Matrix3cd ddb = Eigen::Matrix3cd::Zero();
+    for (int i = 0; i < m; ++i) {
+      const cd wi = std::conj(Us(i, k)) * e(i);  // b = u^H a
+      b += wi;
+      db += wi * x.col(i).cast<cd>();
+      ddb += wi * (x.col(i) * x.col(i).transpose()).cast<cd>();
+    }
+    db *= cd(0.0, tpi);        // d/dnu of exp(j 2 pi nu.x) = j 2 pi x exp(...)
+    ddb *= -tpi * tpi;
+    r.value += std::norm(b);
+    for (int a = 0; a < 3; ++a) {
+      r.gradient(a) += 2.0 * (std::conj(b) * db(a)).real();
+      for (int c = 0; c < 3; ++c)
+        r.hessian(a, c) += 2.0 * (std::conj(db(a)) * db(c) + std::conj(b) * ddb(a, c)).real();
+    }
+  }
+  return r;
+}
+
+namespace {
+
+// Damped Newton ascent of the signal power (descent of the noise projection) from a grid cell,
+// over the axes that have an aperture and a grid, kept within one cell of the start.
+NormalizedTone refine(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid, NormalizedTone start) {
+  const bool active[3] = {s.L1 > 1 && grid.Q > 1, s.L2 > 1 && grid.G > 1, s.L3 > 1 && grid.W > 1};
+  const double cell[3] = {1.0 / grid.Q, 1.0 / grid.G, 1.0 / grid.W};
+  Eigen::Vector3d x0(start.fast, start.slow, start.spatial), x = x0;
+  auto tone = [](const Eigen::Vector3d& v) { return NormalizedTone{v(0), v(1), v(2)}; };
+  SignalPower f = signal_power(Us, s, tone(x));
+  for (int iter = 0; iter < 30; ++iter) {
+    std::vector<int> idx;
+    for (int a = 0; a < 3; ++a)
+      if (active[a]) idx.push_back(a);
+    if (idx.empty()) break;
+    const int n = static_cast<int>(idx.size());
+    Eigen::MatrixXd H(n, n);
+    Eigen::VectorXd g(n);
+    for (int i = 0; i < n; ++i) {
+      g(i) = f.gradient(idx[i]);
+      for (int j = 0; j < n; ++j) H(i, j) = f.hessian(idx[i], idx[j]);
+    }
+    Eigen::VectorXd step(n);
+    Eigen::LLT<Eigen::MatrixXd> llt(-H);  // concave here: Newton
+    if (llt.info() == Eigen::Success) {
+      step = llt.solve(g);
+    } else {  // not concave: a quarter cell uphill per axis
+      for (int i = 0; i < n; ++i) step(i) = (g(i) >= 0.0 ? 0.25 : -0.25) * cell[idx[i]];
+    }
+    Eigen::Vector3d delta = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) delta(idx[i]) = step(i);
+    bool improved = false;
+    for (int half = 0; half < 40 && !improved; ++half, delta *= 0.5) {
+      Eigen::Vector3d y = x + delta;
+      for (int a = 0; a < 3; ++a) y(a) = std::clamp(y(a), x0(a) - cell[a], x0(a) + cell[a]);
+      const SignalPower fy = signal_power(Us, s, tone(y));
+      if (fy.value > f.value) {
+        improved = true;
+        const double moved = (y - x).cwiseAbs().maxCoeff();
+        x = y;
+        f = fy;
+        if (moved < 1e-13) return tone(x);
+      }
+    }
+    if (!improved) break;
+  }
+  return tone(x);
+}
+
+}  // namespace
+
+namespace {
+
+struct Candidate {
+  double value;
+  std::size_t index;  // (q G + g) W + w
+};
+
+// Local maxima of a field given slab by slab (`slab(q)` -> G x W values of range index q, valid
+// until slab(q + 2) is asked), over q in [q0, q1): 26-neighbourhood, Doppler and azimuth wrap, range
+// does not; one maximum per plateau (>= towards smaller flat index, > towards larger). Keeps only
+// points that can be among the `count` largest maxima of the chunk.
+template <typename Slab>
+std::vector<Candidate> chunk_maxima(const Grid& grid, int q0, int q1, int count, Slab&& slab) {
+  const int Q = grid.Q, G = grid.G, W = grid.W;
+  std::vector<int> gm(G), gp(G), wm(W), wp(W);
+  for (int g = 0; g < G; ++g) gm[g] = wrap_index(g - 1, G), gp[g] = wrap_index(g + 1, G);
+  for (int w = 0; w < W; ++w) wm[w] = wrap_index(w - 1, W), wp[w] = wrap_index(w + 1, W);
+  std::vector<Candidate> found;
+  std::vector<int> hits(static_cast<std::size_t>(W) + 1);
+  double threshold = -std::numeric_limits<double>::infinity();
+  const double* prev = q0 > 0 ? slab(q0 - 1) : nullptr;
+  const double* cur = slab(q0);
+  for (int q = q0; q < q1; ++q) {
+    const double* next = q + 1 < Q ? slab(q + 1) : nullptr;
+    for (int g = 0; g < G; ++g) {
+      const int gs[3] = {gm[g], g, gp[g]};
+      const double* row = cur + static_cast<std::size_t>(g) * W;
+      // Test w against all 26 neighbours (azimuth maxima of the row are found first, below).
+      auto is_max = [&](int w) {
+        const double v = row[w];
+        if (v < threshold) return false;
+        const int self = g * W + w;
+        const int ws[3] = {wm[w], w, wp[w]};
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) {
+            const int other = gs[a] * W + ws[b];
+            if (other != self && !(other < self ? v >= cur[other] : v > cur[other])) return false;
+            if (prev && !(v >= prev[other])) return false;
+            if (next && !(v > next[other])) return false;
+          }
+        return true;
+      };
+      int n_hits = 0;  // interior maxima along azimuth, row[w] >= row[w-1] > ... > row[w+1]: branch-free
+      if (W <= 3) {
+        for (int w = 0; w < W; ++w) hits[n_hits++] = w;
+      } else {
+        hits[n_hits++] = 0;
+        bool rising = row[1] >= row[0];
+        for (int w = 1; w + 1 < W; ++w) {
+          const bool next_rising = row[w + 1] >= row[w];
+          hits[n_hits] = w;
+          n_hits += rising & !next_rising;
+          rising = next_rising;
+        }
+        hits[n_hits++] = W - 1;
+      }
+      for (int h = 0; h < n_hits; ++h) {
+        const int w = hits[h];
+        if (!is_max(w)) continue;
+        const double v = row[w];
+        found.push_back({v, (static_cast<std::size_t>(q) * G + g) * W + w});
+        if (static_cast<int>(found.size()) >= 2 * count + 16) {  // keep the chunk's best `count` (+ ties)
+          std::nth_element(found.begin(), found.begin() + (count - 1), found.end(),
+                           [](const Candidate& x, const Candidate& y) { return x.value > y.value; });
+          threshold = found[count - 1].value;
+          found.erase(std::remove_if(found.begin(), found.end(), [&](const Candidate& c) { return c.value < threshold; }),
+                      found.end());
+        }
+      }
+    }
+    prev = cur;
+    cur = next;
+  }
+  return found;
+}
+
+// The `count` largest maxima over [0, q_stop), chunk by chunk in parallel; deterministic.
+template <typename MakeSlab>
+std::vector<Candidate> grid_maxima(const Grid& grid, int q_stop, int count, int threads, MakeSlab&& make_slab) {
+  constexpr int kChunk = 32;
+  const int chunks = (q_stop + kChunk - 1) / kChunk;
+  std::vector<std::vector<Candidate>> per_chunk(static_cast<std::size_t>(chunks));
+  parallel_for(static_cast<std::size_t>(chunks), threads, [&](std::size_t c) {
+    const int q0 = static_cast<int>(c) * kChunk, q1 = std::min(q_stop, q0 + kChunk);
+    per_chunk[c] = chunk_maxima(grid, q0, q1, count, make_slab());
+  });
+  std::vector<Candidate> all;
+  for (const auto& v : per_chunk) all.insert(all.end(), v.begin(), v.end());
+  std::sort(all.begin(), all.end(), [](const Candidate& a, const Candidate& b) {
+    return a.value != b.value ? a.value > b.value : a.index < b.index;
+  });
+  if (static_cast<int>(all.size()) > count) all.resize(static_cast<std::size_t>(count));
+  return all;
+}
+
+std::vector<SpectrumPeak> refine_all(const std::vector<Candidate>& cand, const Eigen::MatrixXcd& Us,
+                                     const Subarray& s, const Grid& grid) {
+  std::vector<SpectrumPeak> peaks;
+  for (const Candidate& c : cand) {
+    SpectrumPeak p;
+    p.w = static_cast<int>(c.index % grid.W);
+    p.g = static_cast<int>((c.index / grid.W) % grid.G);
+    p.q = static_cast<int>(c.index / (static_cast<std::size_t>(grid.W) * grid.G));
+    p.tone = refine(Us, s, grid, grid.tone(p.q, p.g, p.w));
+    p.value = pseudo_spectrum(s.size(), signal_power(Us, s, p.tone).value);
+    peaks.push_back(p);
+  }
+  std::stable_sort(peaks.begin(), peaks.end(), [](const SpectrumPeak& a, const SpectrumPeak& b) { return a.value > b.value; });
+  return peaks;
+}
+
+int range_stop(const Grid& grid, int q_end) { return q_end > 0 ? std::min(q_end, grid.Q) : grid.Q; }
+
+}  // namespace
+
+std::vector<SpectrumPeak> spectrum_peaks(const Spectrum& sp, const Eigen::MatrixXcd& Us, const Subarray& s,
+                                         int count, int q_end) {
+  const Grid& grid = sp.grid;
+  check_inputs(Us, s, grid, "spectrum_peaks");
+  FMCWNET_REQUIRE(sp.values.size() == grid.size(), "spectrum_peaks: spectrum size does not match its grid");
+  if (count <= 0) return {};
+  const std::size_t slab = static_cast<std::size_t>(grid.G) * grid.W;
+  const auto cand = grid_maxima(grid, range_stop(grid, q_end), count, 0, [&] {
+    return [&](int q) { return &sp.values[static_cast<std::size_t>(q) * slab]; };
+  });
+  return refine_all(cand, Us, s, grid);
+}
+
+std::vector<SpectrumPeak> music_peaks(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid, int count,
+                                      int q_end, int threads) {
+  check_inputs(Us, s, grid, "music_peaks");
+  if (count <= 0) return {};
+  const SpectrumKernel kernel(Us, s, grid);
+  const std::size_t slab = static_cast<std::size_t>(grid.G) * grid.W;
+  // Maxima of the pseudo-spectrum are maxima of the signal power f (P = 1 / (||a||^2 - f)).
+  const auto cand = grid_maxima(grid, range_stop(grid, q_end), count, threads, [&] {
+    return [&kernel, slab, ring = std::vector<double>(3 * slab), scratch = std::vector<cd>()](int q) mutable {
+      double* out = &ring[static_cast<std::size_t>(q % 3) * slab];
+      kernel.signal(q, out, scratch);
+      return static_cast<const double*>(out);
+    };
+  });
+  return refine_all(cand, Us, s, grid);
+}
+
+}  // namespace fmcwnet::detection

@@ -1,0 +1,352 @@
+#include "fmcwnet/detection/refine.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "fmcwnet/core/angles.hpp"
+#include "fmcwnet/core/error.hpp"
+#include "fmcwnet/core/parallel.hpp"
+#include "fmcwnet/detection/clutter.hpp"
+#include "fmcwnet/detection/range_doppler.hpp"
+
+namespace fmcwnet::detection {
+namespace {
+
+using cd = std::complex<double>;
+using Freq = std::array<double, 3>;  // (w_r, w_d, w_s) rad per sample, chirp, element
+
+struct Eval {
+  double f = -std::numeric_limits<double>::infinity();  // log periodogram log(|u^H r|^2 / ||Pu||^2)
+  double grad[3] = {0.0, 0.0, 0.0};
+  double hess[3][3] = {{0.0}};
+  cd y_raw;        // u^H r with indices from 0 (the amplitude numerator)
+  double g = 0.0;  // ||P u||^2
+};
+
+// Residual cube and the periodogram of one sinusoid on it. Axis 0 = fast time (n), 1 = chirps (p),
+// 2 = elements (l); indices are centred in the sums (same |u^H r|, better-conditioned moments).
+class ToneFitter {
+ public:
+  ToneFitter(int L, int P, int N, bool projected, int threads)
+      : size_{N, P, L}, projected_(projected), threads_(threads),
+        r(static_cast<std::size_t>(L) * P * N) {}
+
+  int size(int axis) const { return size_[axis]; }
+  double centre(int axis) const { return 0.5 * (size_[axis] - 1); }
+
+  // ||P u||^2 = L N (P - |D|^2 / P), D = sum_p exp(j w_d p), and its first two derivatives.
+  std::array<double, 3> model_norm(double wd) const {
+    const int N = size_[0], P = size_[1], L = size_[2];
+    const double LN = static_cast<double>(L) * N;
+    if (!projected_) return {LN * P, 0.0, 0.0};
+    cd D(0.0), D1(0.0), D2(0.0);
+    for (int p = 0; p < P; ++p) {
+      const double x = p - centre(1);
+      const cd e = std::polar(1.0, wd * x);
+      D += e;
+      D1 += cd(0.0, x) * e;
+      D2 -= x * x * e;
+    }
+    const double h = std::norm(D), h1 = 2.0 * std::real(std::conj(D) * D1),
+                 h2 = 2.0 * std::real(std::conj(D) * D2) + 2.0 * std::norm(D1);
+    return {LN * (P - h / P), -LN * h1 / P, -LN * h2 / P};
+  }
+
+  Eval evaluate(const Freq& w, bool derivatives) const {
+    const int N = size_[0], P = size_[1], L = size_[2], order = derivatives ? 2 : 0;
+    std::vector<cd> en(N), fp(P), gl(L);
+    for (int n = 0; n < N; ++n) en[n] = std::polar(1.0, -w[0] * (n - centre(0)));
+    for (int p = 0; p < P; ++p) fp[p] = std::polar(1.0, -w[1] * (p - centre(1)));
+    for (int l = 0; l < L; ++l) gl[l] = std::polar(1.0, -w[2] * (l - centre(2)));
+    // Stage 1 (fast time): moments sum_n x^a r e per row.
+    const std::size_t rows = static_cast<std::size_t>(L) * P;
+    std::vector<std::array<cd, 3>> A(rows);
+    std::vector<double> xn(N);
+    for (int n = 0; n < N; ++n) xn[n] = n - centre(0);
+    parallel_for(rows, threads_, [&](std::size_t row) {
+      // Real arithmetic (std::complex products carry NaN checks that block the pipeline).
+      const double* x = reinterpret_cast<const double*>(&r[row * N]);
+      const double* e = reinterpret_cast<const double*>(en.data());
+      double s0r = 0.0, s0i = 0.0, s1r = 0.0, s1i = 0.0, s2r = 0.0, s2i = 0.0;
+      if (order == 0) {
+        for (int n = 0; n < N; ++n) {
+          s0r += x[2 * n] * e[2 * n] - x[2 * n + 1] * e[2 * n + 1];
+          s0i += x[2 * n] * e[2 * n + 1] + x[2 * n + 1] * e[2 * n];
+        }
+      } else {
+        for (int n = 0; n < N; ++n) {
+          const double tr = x[2 * n] * e[2 * n] - x[2 * n + 1] * e[2 * n + 1];
+          const double ti = x[2 * n] * e[2 * n + 1] + x[2 * n + 1] * e[2 * n];
+          const double a = xn[n], a2 = a * a;
+          s0r += tr;
+          s0i += ti;
+          s1r += a * tr;
+          s1i += a * ti;
+          s2r += a2 * tr;
+          s2i += a2 * ti;
+        }
+      }
+      A[row] = {cd(s0r, s0i), cd(s1r, s1i), cd(s2r, s2i)};
+    });
+    // Stages 2 (chirps) and 3 (elements): M[a][b][c] = sum x_n^a x_p^b x_l^c r exp(-j w.x), a+b+c <= order.
+    cd M[3][3][3] = {};
+    for (int l = 0; l < L; ++l) {
+      cd B[3][3] = {};
+      for (int p = 0; p < P; ++p) {
+        const double xp = p - centre(1);
+        const std::array<cd, 3>& a = A[static_cast<std::size_t>(l) * P + p];
+        for (int i = 0; i <= order; ++i) {
+          double pw = 1.0;
+          for (int j = 0; i + j <= order; ++j, pw *= xp) B[i][j] += pw * a[i] * fp[p];
+        }
+      }
+      const double xl = l - centre(2);
+      for (int i = 0; i <= order; ++i)
+        for (int j = 0; i + j <= order; ++j) {
+          double pw = 1.0;
+          for (int k = 0; i + j + k <= order; ++k, pw *= xl) M[i][j][k] += pw * B[i][j] * gl[l];
+        }
+    }
+    Eval e;
+    const std::array<double, 3> g = model_norm(w[1]);
+    e.g = std::max(g[0], 1e-12 * size_[0] * size_[1] * size_[2]);
+    const cd Y = M[0][0][0];
+    e.y_raw = Y * std::polar(1.0, -(w[0] * centre(0) + w[1] * centre(1) + w[2] * centre(2)));
+    const double y2 = std::max(std::norm(Y), std::numeric_limits<double>::min());
+    e.f = std::log(y2) - std::log(e.g);
+    if (!derivatives) return e;
+    // dY/dw_i = -j M(e_i), d2Y/dw_i dw_j = -M(e_i + e_j).
+    auto mom = [&](int i, int j) {
+      int idx[3] = {0, 0, 0};
+      ++idx[i];
+      if (j >= 0) ++idx[j];
+      return M[idx[0]][idx[1]][idx[2]];
+    };
+    cd Yi[3];
+    for (int i = 0; i < 3; ++i) Yi[i] = cd(0.0, -1.0) * mom(i, -1);
+    for (int i = 0; i < 3; ++i) e.grad[i] = 2.0 * std::real(std::conj(Y) * Yi[i]) / y2;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        e.hess[i][j] = 2.0 * std::real(std::conj(Y) * -mom(i, j) + std::conj(Yi[i]) * Yi[j]) / y2 -
+                       e.grad[i] * e.grad[j];
+    if (projected_) {  // - log ||P u||^2 depends on w_d only
+      const double d1 = g[1] / e.g;
+      e.grad[1] -= d1;
+      e.hess[1][1] -= g[2] / e.g - d1 * d1;
+    }
+    return e;
+  }
+
+  // r += a * P u(w), indices from 0.
+  void add(const Freq& w, cd a) {
+    const int N = size_[0], P = size_[1], L = size_[2];
+    std::vector<cd> en(N), fp(P);
+    for (int n = 0; n < N; ++n) en[n] = std::polar(1.0, w[0] * n);
+    cd mean(0.0);
+    for (int p = 0; p < P; ++p) mean += fp[p] = std::polar(1.0, w[1] * p);
+    mean /= static_cast<double>(P);
+    for (int l = 0; l < L; ++l) {
+      const cd al = a * std::polar(1.0, w[2] * l);
+      for (int p = 0; p < P; ++p) {
+        const cd c = al * (projected_ ? fp[p] - mean : fp[p]);
+        double* x = reinterpret_cast<double*>(&r[(static_cast<std::size_t>(l) * P + p) * N]);
+        const double* e = reinterpret_cast<const double*>(en.data());
+        const double cr = c.real(), ci = c.imag();
+        for (int n = 0; n < N; ++n) {
+          x[2 * n] += cr * e[2 * n] - ci * e[2 * n + 1];
+          x[2 * n + 1] += cr * e[2 * n + 1] + ci * e[2 * n];
+        }
+      }
+    }
+  }
+
+  // Damped Newton ascent of the log periodogram from w (axes with one sample stay fixed); the step
+  // is limited to half a bin per axis and halved until the periodogram does not decrease.
+  Eval maximize(Freq& w, int iterations, double tol_bins) const {
+    Eval e = evaluate(w, true);
+    std::vector<int> axes;
+    for (int i = 0; i < 3; ++i)
+      if (size_[i] >= 2) axes.push_back(i);
+    const int k = static_cast<int>(axes.size());
+    if (k == 0) return e;
+    for (int it = 0; it < iterations; ++it) {
+      Eigen::MatrixXd H(k, k);
+      Eigen::VectorXd G(k);
+      for (int a = 0; a < k; ++a) {
+        G(a) = e.grad[axes[a]];
+        for (int b = 0; b < k; ++b) H(a, b) = -e.hess[axes[a]][axes[b]];
+      }
+      Eigen::LLT<Eigen::MatrixXd> llt(H);
+      Eigen::VectorXd step(k);
+      if (llt.info() == Eigen::Success) {
+        step = llt.solve(G);
+      } else {  // not concave here: gradient step scaled by a tone's curvature 2 var(x)
+        for (int a = 0; a < k; ++a) {
+          const double n = size_[axes[a]];
+          step(a) = G(a) / (2.0 * (n * n - 1.0) / 12.0);
+        }
+      }
+      double scale = 1.0;
+      for (int a = 0; a < k; ++a) {
+        const double limit = kPi / size_[axes[a]];  // half a bin
+        if (std::abs(step(a)) * scale > limit) scale = limit / std::abs(step(a));
+      }
+      step *= scale;
+      bool accepted = false;
+      Freq trial = w;
+      Eval et;
+      for (int halving = 0; halving < 30 && !accepted; ++halving, step *= 0.5) {
+        trial = w;
+        for (int a = 0; a < k; ++a) trial[axes[a]] += step(a);
+        et = evaluate(trial, true);
+        accepted = et.f >= e.f;
+      }
+      if (!accepted) break;
+      double moved = 0.0;
+      for (int a = 0; a < k; ++a)
+        moved = std::max(moved, std::abs(trial[axes[a]] - w[axes[a]]) * size_[axes[a]] / (2.0 * kPi));
+      w = trial;
+      e = et;
+      if (moved < tol_bins) break;
+    }
+    return e;
+  }
+
+ private:
+  int size_[3];
+  bool projected_;
+  int threads_;
+
+ public:
+  std::vector<cd> r;  // residual [l][p][n]
+};
+
+struct Fit {
+  Freq w{0.0, 0.0, 0.0};
+  cd a{0.0};
+  double g = 0.0;
+  bool fitted = false;
+  double strength() const { return std::norm(a) * g; }
+};
+
+}  // namespace
+
+template <typename T>
+RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& initial,
+                    const RefineOptions& o) {
+  check_cube(cube, wf, "refine");
+  FMCWNET_REQUIRE(o.max_sweeps >= 1, "refine.max_sweeps must be >= 1, got " << o.max_sweeps);
+  FMCWNET_REQUIRE(o.newton_iterations >= 1, "refine.newton_iterations must be >= 1, got " << o.newton_iterations);
+  FMCWNET_REQUIRE(std::isfinite(o.tolerance_bins) && o.tolerance_bins > 0.0,
+                  "refine.tolerance_bins must be positive, got " << o.tolerance_bins);
+  FMCWNET_REQUIRE(std::isfinite(o.merge_bins) && o.merge_bins >= 0.0,
+                  "refine.merge_bins must be >= 0, got " << o.merge_bins);
+  FMCWNET_REQUIRE(!std::isnan(o.min_snr_db), "refine.min_snr_db must not be NaN");
+  for (std::size_t i = 0; i < initial.size(); ++i) {
+    const Detection& d = initial[i];
+    FMCWNET_REQUIRE(std::isfinite(d.range_m) && std::isfinite(d.radial_velocity_mps) &&
+                        std::isfinite(d.azimuth_rad),
+                    "refine: initial[" << i << "] has a non-finite range, velocity or azimuth");
+  }
+  const int L = cube.L, P = cube.P, N = cube.N;
+  ToneFitter fit(L, P, N, o.remove_chirp_mean, o.threads);
+  if (o.remove_chirp_mean) {  // section 6.1 mean removal; the model is projected to match
+    const Cube<T> clean = mitigate_clutter(cube, ClutterOptions{ClutterMitigation::kMean, 0.0}).cube;
+    for (std::size_t i = 0; i < clean.data.size(); ++i) fit.r[i] = cd(clean.data[i]);
+  } else {
+    for (std::size_t i = 0; i < cube.size(); ++i) fit.r[i] = cd(cube.data[i]);
+  }
+
+  std::vector<Fit> fits;
+  for (const Detection& d : initial) {
+    const NormalizedTone t = tone_of_target(wf, d, o.range_doppler_coupling);
+    Fit f;
+    f.w = {2.0 * kPi * t.fast, P > 1 ? 2.0 * kPi * t.slow : 0.0, L > 1 ? 2.0 * kPi * t.spatial : 0.0};
+    fits.push_back(f);
+  }
+  RefineResult res;
+  auto refine_one = [&](Fit& f) {
+    if (f.fitted) fit.add(f.w, f.a);  // back into the residual
+    const Freq old = f.w;
+    const Eval e = fit.maximize(f.w, o.newton_iterations, o.tolerance_bins);
+    f.a = e.y_raw / e.g;
+    f.g = e.g;
+    fit.add(f.w, -f.a);
+    f.fitted = true;
+    double moved = 0.0;
+    for (int i = 0; i < 3; ++i)
+      moved = std::max(moved, std::abs(f.w[i] - old[i]) * fit.size(i) / (2.0 * kPi));
+    return moved;
+  };
+  auto tone = [](const Fit& f) {
+    return NormalizedTone{f.w[0] / (2.0 * kPi), f.w[1] / (2.0 * kPi), f.w[2] / (2.0 * kPi)};
+  };
+  auto drop = [&](std::size_t i) {
+    fit.add(fits[i].w, fits[i].a);
+    fits.erase(fits.begin() + static_cast<std::ptrdiff_t>(i));
+  };
+  const double dof = static_cast<double>(L) * N * (o.remove_chirp_mean ? P - 1 : P);
+  auto noise_power = [&] {
+    double s = 0.0;
+    for (const cd& x : fit.r) s += std::norm(x);
+    return std::max(s / std::max(dof, 1.0), std::numeric_limits<double>::min());
+  };
+  auto merge_one = [&] {  // drop the weaker of one pair that converged onto the same target
+    for (std::size_t i = 0; i < fits.size(); ++i)
+      for (std::size_t j = i + 1; j < fits.size(); ++j)
+        if (bins_apart(tone(fits[i]), tone(fits[j]), N, P, L) < o.merge_bins) {
+          drop(fits[i].strength() < fits[j].strength() ? i : j);
+          return true;
+        }
+    return false;
+  };
+  auto drop_weakest = [&] {  // drop the weakest fit below the SNR floor
+    const double s2 = noise_power();
+    std::size_t weakest = fits.size();
+    for (std::size_t i = 0; i < fits.size(); ++i)
+      if (10.0 * std::log10(std::max(fits[i].strength() / s2, 1e-300)) < o.min_snr_db &&
+          (weakest == fits.size() || fits[i].strength() < fits[weakest].strength()))
+        weakest = i;
+    if (weakest == fits.size()) return false;
+    drop(weakest);
+    return true;
+  };
+  // Sweeps until nothing moves; after each, at most one merge or one drop (then sweep again).
+  bool converged = false;
+  for (int s = 0; s < o.max_sweeps && !fits.empty(); ++s) {
+    ++res.sweeps;
+    double moved = 0.0;
+    for (Fit& f : fits) moved = std::max(moved, refine_one(f));
+    if (merge_one() || drop_weakest()) continue;
+    if (moved < o.tolerance_bins) {
+      converged = true;
+      break;
+    }
+  }
+  while (!converged && drop_weakest()) continue;  // out of sweeps: still apply the floor
+  res.noise_power = noise_power();
+  std::stable_sort(fits.begin(), fits.end(), [](const Fit& a, const Fit& b) { return std::norm(a.a) > std::norm(b.a); });
+  for (const Fit& f : fits) {
+    auto centred = [](double c) { return c - std::floor(c + 0.5); };
+    const double fast = f.w[0] / (2.0 * kPi);
+    NormalizedTone t{fast - std::floor(fast), centred(f.w[1] / (2.0 * kPi)), centred(f.w[2] / (2.0 * kPi))};
+    Detection d = target_of_tone(wf, t, o.range_doppler_coupling);
+    d.power_db = 10.0 * std::log10(std::max(std::norm(f.a), 1e-300));
+    res.detections.push_back(d);
+    res.amplitudes.push_back(f.a);
+    res.tones.push_back(t);
+    res.snr_db.push_back(10.0 * std::log10(std::max(f.strength() / res.noise_power, 1e-300)));
+  }
+  return res;
+}
+
+template RefineResult refine<float>(CubeView<float>, const Waveform&, const std::vector<Detection>&,
+                                    const RefineOptions&);
+template RefineResult refine<double>(CubeView<double>, const Waveform&, const std::vector<Detection>&,
+                                     const RefineOptions&);
+
+}  // namespace fmcwnet::detection

@@ -1,0 +1,239 @@
+#include "fmcwnet/detection/zoom.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fmcwnet/core/angles.hpp"
+#include "fmcwnet/core/error.hpp"
+#include "fmcwnet/core/parallel.hpp"
+#include "fmcwnet/detection/clutter.hpp"
+
+namespace fmcwnet::detection {
+namespace {
+
+using cd = std::complex<double>;
+
+// Mixed taps h[t] exp(-j 2 pi nu t) and the per-output phase exp(-j 2 pi nu m D).
+struct MixedFilter {
+  std::vector<cd> taps, phase;
+};
+MixedFilter mixed_filter(const std::vector<double>& h, const Decimation& d, double nu) {
+  MixedFilter f;
+  for (std::size_t t = 0; t < h.size(); ++t) f.taps.push_back(h[t] * std::polar(1.0, -2.0 * kPi * nu * double(t)));
+  for (int m = 0; m < d.outputs; ++m) {
+    const double c = nu * m * d.factor;
+    f.phase.push_back(std::polar(1.0, -2.0 * kPi * (c - std::round(c))));
+  }
+  return f;
+}
+
+}  // namespace
+
+int lowpass_length(int D, double A) {
+  FMCWNET_REQUIRE(D >= 1, "zoom decimation must be >= 1, got " << D);
+  FMCWNET_REQUIRE(std::isfinite(A) && A >= 21.0 && A <= 150.0, "zoom.stopband_db must be in [21, 150], got " << A);
+  if (D == 1) return 1;
+  const double df = 0.5 / D;  // Kaiser's estimate for a transition 1/(4D) .. 3/(4D)
+  const int T = static_cast<int>(std::ceil((A - 7.95) / (2.285 * 2.0 * kPi * df))) + 1;
+  return T % 2 == 0 ? T + 1 : T;
+}
+
+std::vector<double> lowpass_taps(int D, double A) {
+  const int T = lowpass_length(D, A);
+  if (D == 1) return {1.0};
+  const double fc = 0.5 / D;  // cut-off between passband 1/(4D) and stopband 3/(4D)
+  const double beta = A > 50.0 ? 0.1102 * (A - 8.7) : 0.5842 * std::pow(A - 21.0, 0.4) + 0.07886 * (A - 21.0);
+  const double c = 0.5 * (T - 1), i0 = std::cyl_bessel_i(0.0, beta);
+  std::vector<double> h(T);
+  double sum = 0.0;
+  for (int t = 0; t < T; ++t) {
+    const double x = t - c, r = x / c;
+    const double sinc = x == 0.0 ? 1.0 : std::sin(2.0 * kPi * fc * x) / (2.0 * kPi * fc * x);
+    sum += h[t] = 2.0 * fc * sinc * std::cyl_bessel_i(0.0, beta * std::sqrt(std::max(0.0, 1.0 - r * r))) / i0;
+  }
+  for (double& x : h) x /= sum;
+  return h;
+}
+
+Decimation decimation(int samples, int D, double A) {
+  Decimation d;
+  d.factor = D;
+  d.taps = lowpass_length(D, A);
+  d.outputs = d.taps <= samples ? (samples - d.taps) / D + 1 : 0;
+  return d;
+}
+
+ZoomPlan plan_zoom(int N, int P, int L, const ZoomOptions& o) {
+  const Subarray& s = o.music.subarray;
+  FMCWNET_REQUIRE(o.range_decimation >= 0 && o.doppler_decimation >= 0,
+                  "zoom decimations must be >= 0 (0 = automatic)");
+  FMCWNET_REQUIRE(std::isfinite(o.snapshot_ratio) && o.snapshot_ratio > 0.0,
+                  "zoom.snapshot_ratio must be positive, got " << o.snapshot_ratio);
+  check_subarray(s, L, P, N, "zoom");
+  auto checked = [&](int samples, int D, int sub, const char* axis) {
+    const Decimation d = decimation(samples, D, o.stopband_db);
+    FMCWNET_REQUIRE(d.outputs >= sub, "zoom." << axis << " " << D << " leaves " << d.outputs << " of " << samples
+                                              << " samples, fewer than the sub-array (" << sub << ")");
+    return d;
+  };
+  if (o.range_decimation > 0 && o.doppler_decimation > 0)
+    return {checked(N, o.range_decimation, s.L1, "range_decimation"),
+            checked(P, o.doppler_decimation, s.L2, "doppler_decimation")};
+  const double need = o.snapshot_ratio * s.size() / ((L - s.L3 + 1) * (o.music.forward_backward ? 2.0 : 1.0));
+  ZoomPlan best{decimation(N, 1, o.stopband_db), decimation(P, 1, o.stopband_db)};
+  double best_aperture = -1.0;
+  const int r_lo = o.range_decimation > 0 ? o.range_decimation : 1;
+  const int r_hi = o.range_decimation > 0 ? o.range_decimation : std::max(1, N / s.L1);
+  const int d_lo = o.doppler_decimation > 0 ? o.doppler_decimation : 1;
+  const int d_hi = o.doppler_decimation > 0 ? o.doppler_decimation : std::max(1, P / s.L2);
+  for (int dr = r_lo; dr <= r_hi; ++dr) {
+    const Decimation f = decimation(N, dr, o.stopband_db);
+    if (f.outputs < s.L1) continue;
+    for (int dd = d_lo; dd <= d_hi; ++dd) {
+      const Decimation g = decimation(P, dd, o.stopband_db);
+      if (g.outputs < s.L2) continue;
+      const double snapshots = static_cast<double>(f.outputs - s.L1 + 1) * (g.outputs - s.L2 + 1);
+      const double aperture = (static_cast<double>(s.L1) * dr / N) * (static_cast<double>(s.L2) * dd / P);
+      if (snapshots >= need && aperture > best_aperture) {
+        best = {f, g};
+        best_aperture = aperture;
+      }
+    }
+  }
+  if (o.range_decimation > 0) best.fast = checked(N, o.range_decimation, s.L1, "range_decimation");
+  if (o.doppler_decimation > 0) best.slow = checked(P, o.doppler_decimation, s.L2, "doppler_decimation");
+  return best;
+}
+
+template <typename T>
+ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Decimation& fd,
+                       const Decimation& sd, double A) {
+  FMCWNET_REQUIRE(cube.data != nullptr, "zoom_window: empty cube");
+  FMCWNET_REQUIRE(fd.outputs >= 1 && (fd.outputs - 1) * fd.factor + fd.taps <= cube.N,
+                  "zoom_window: the fast-time decimation does not fit the " << cube.N << " samples");
+  FMCWNET_REQUIRE(sd.outputs >= 1 && (sd.outputs - 1) * sd.factor + sd.taps <= cube.P,
+                  "zoom_window: the chirp decimation does not fit the " << cube.P << " chirps");
+  const int L = cube.L, P = cube.P, N1 = fd.outputs, P1 = sd.outputs;
+  const MixedFilter ff = mixed_filter(lowpass_taps(fd.factor, A), fd, centre.fast);
+  const MixedFilter sf = mixed_filter(lowpass_taps(sd.factor, A), sd, centre.slow);
+  FMCWNET_REQUIRE(static_cast<int>(ff.taps.size()) == fd.taps && static_cast<int>(sf.taps.size()) == sd.taps,
+                  "zoom_window: decimation plans do not match stopband_db");
+  // Fast time: (L, P, N) -> (L, P, N1).
+  std::vector<cd> tmp(static_cast<std::size_t>(L) * P * N1);
+  for (int l = 0; l < L; ++l)
+    for (int p = 0; p < P; ++p) {
+      const std::complex<T>* row = &cube(l, p, 0);
+      cd* out = &tmp[(static_cast<std::size_t>(l) * P + p) * N1];
+      for (int m = 0; m < N1; ++m) {
+        const T* x = reinterpret_cast<const T*>(row + static_cast<std::size_t>(m) * fd.factor);
+        const double* h = reinterpret_cast<const double*>(ff.taps.data());
+        double sr = 0.0, si = 0.0;  // real arithmetic: no NaN checks in the product
+        for (int t = 0; t < fd.taps; ++t) {
+          sr += h[2 * t] * x[2 * t] - h[2 * t + 1] * x[2 * t + 1];
+          si += h[2 * t] * x[2 * t + 1] + h[2 * t + 1] * x[2 * t];
+        }
+        out[m] = cd(sr, si) * ff.phase[m];
+      }
+    }
+  // Chirps: (L, P, N1) -> (L, P1, N1).
+  ZoomWindow w;
+  w.cube = CubeD(L, P1, N1);
+  for (int l = 0; l < L; ++l)
+    for (int m = 0; m < P1; ++m) {
+      cd* out = &w.cube(l, m, 0);
+      for (int t = 0; t < sd.taps; ++t) {
+        const cd c = sf.taps[t] * sf.phase[m];
+        const cd* in = &tmp[(static_cast<std::size_t>(l) * P + m * sd.factor + t) * N1];
+        for (int n = 0; n < N1; ++n) out[n] += c * in[n];
+      }
+    }
+  w.map.offset = {centre.fast, centre.slow, 0.0};
+  w.map.scale = {1.0 / fd.factor, 1.0 / sd.factor, 1.0};
+  w.fast_passband = fd.factor > 1 ? 0.25 : 0.5;
+  w.slow_passband = sd.factor > 1 ? 0.25 : 0.5;
+  return w;
+}
+
+template <typename T>
+DetectionResult detect_zoom(CubeView<T> cube, const Waveform& wf, const ZoomOptions& o) {
+  MusicOptions mo = o.music;
+  mo.mode = MusicMode::kPaper;  // the checks of the window estimator
+  check_music_input(cube, wf, mo);
+  FMCWNET_REQUIRE(o.max_cells >= 1, "zoom.max_cells must be >= 1, got " << o.max_cells);
+  FMCWNET_REQUIRE(o.max_peaks_per_cell >= 1, "zoom.max_peaks_per_cell must be >= 1, got " << o.max_peaks_per_cell);
+  const Subarray& sa = o.music.subarray;
+  const ZoomPlan plan = plan_zoom(cube.N, cube.P, cube.L, o);
+  const bool coupling = o.coarse.range_doppler_coupling;
+
+  // Clutter mitigation of the whole frame (section 6.1), then the coarse range-Doppler CFAR.
+  Cube<T> mitigated;
+  if (o.music.clutter != ClutterMitigation::kNone)
+    mitigated = mitigate_clutter(cube, ClutterOptions{o.music.clutter, 0.0}).cube;
+  const CubeView<T> data = o.music.clutter != ClutterMitigation::kNone ? mitigated.view() : cube;
+  const RangeDopplerMap map = range_doppler_map(data, wf, o.coarse.map);
+  const CfarResult coarse = cfar(map, o.coarse.cfar);
+  const std::size_t cells = std::min<std::size_t>(coarse.peaks.size(), static_cast<std::size_t>(o.max_cells));
+
+  // Per cell: window, MUSIC, passband peaks (or the coarse peak when MUSIC keeps none).
+  std::vector<std::vector<NormalizedTone>> found(cells);
+  parallel_for(cells, o.music.threads, [&](std::size_t i) {
+    const CfarPeak& peak = coarse.peaks[i];
+    const NormalizedTone centre{map.fast_cycles(peak.range_index), map.slow_cycles(peak.doppler_index), 0.0};
+    const ZoomWindow win = zoom_window(data, centre, plan.fast, plan.slow, o.stopband_db);
+    MusicWindowOptions wo;
+    wo.subarray = sa;
+    wo.grid = o.music.grid;
+    wo.grid.fast_centered = true;  // the window is mixed down to the cell
+    wo.model_order = o.music.model_order;
+    wo.forward_backward = o.music.forward_backward;
+    wo.map = win.map;
+    wo.max_peaks = o.max_peaks_per_cell;
+    wo.threads = 1;  // cells run in parallel
+    const MusicPeaksResult r = music_spectrum_peaks(win.cube.view(), wo);
+    for (const MusicPeak& p : r.peaks)
+      if (std::abs(p.window_tone.fast) <= win.fast_passband && std::abs(p.window_tone.slow) <= win.slow_passband)
+        found[i].push_back(p.tone);
+    if (found[i].empty()) {
+      const Detection d = detection_of_peak(map, peak, wf, coupling);
+      found[i].push_back(tone_of_target(wf, d, coupling));
+    }
+  });
+
+  // Initial targets, strongest cell first, duplicates (same target from two cells) dropped.
+  RefineOptions ro = o.refine;
+  ro.remove_chirp_mean = ro.remove_chirp_mean || o.music.clutter != ClutterMitigation::kNone ||
+                         o.coarse.map.remove_chirp_mean;
+  ro.range_doppler_coupling = coupling;
+  std::vector<NormalizedTone> tones;
+  for (const auto& cell : found)
+    for (const NormalizedTone& t : cell) {
+      bool duplicate = false;
+      for (const NormalizedTone& u : tones) duplicate |= bins_apart(t, u, cube.N, cube.P, cube.L) < ro.merge_bins;
+      if (!duplicate) tones.push_back(t);
+    }
+  std::vector<Detection> initial;
+  for (const NormalizedTone& t : tones) initial.push_back(target_of_tone(wf, t, coupling));
+  const RefineResult fit = refine(data, wf, initial, ro);
+  DetectionResult res;
+  res.detections = fit.detections;
+  res.model_order = static_cast<int>(res.detections.size());
+  return res;
+}
+
+template <typename T>
+DetectionResult detect_zoom(CubeView<T> cube, const Waveform& wf, const MusicOptions& music) {
+  ZoomOptions o;
+  o.music = music;
+  return detect_zoom(cube, wf, o);
+}
+
+#define FMCWNET_ZOOM_INSTANTIATE(T)                                                                     \
+  template ZoomWindow zoom_window(CubeView<T>, const NormalizedTone&, const Decimation&, const Decimation&, \
+                                  double);                                                              \
+  template DetectionResult detect_zoom(CubeView<T>, const Waveform&, const ZoomOptions&);              \
+  template DetectionResult detect_zoom(CubeView<T>, const Waveform&, const MusicOptions&);
+FMCWNET_ZOOM_INSTANTIATE(float)
+FMCWNET_ZOOM_INSTANTIATE(double)
+#undef FMCWNET_ZOOM_INSTANTIATE
+
+}  // namespace fmcwnet::detection
