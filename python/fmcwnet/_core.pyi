@@ -310,9 +310,12 @@ def autocorrelation(
     subarray: tuple[int, int, int] = (8, 8, 2),
     forward_backward: bool = False,
     threads: int = 0,
+    method: str = "structured",
 ) -> AutocorrelationResult:
     """Smoothed 3D autocorrelation, eqs. (16)-(17), normalized by M; L2 = L3 = 1 gives eq. (8) and
-    L2 = 1 eq. (12) (each summed over the chirps/elements the cube holds)."""
+    L2 = 1 eq. (12) (each summed over the chirps/elements the cube holds). method "structured"
+    (block-Hankel face updates, the fast default) or "hermitian_product" (R = Y Y^H by blocks):
+    the same matrix."""
 
 def model_order(eigenvalues: NDArray[np.float64], snapshots: float, rule: str = "mdl") -> int:
     """MDL or AIC (Wax-Kailath 1985) on eigenvalues in any order."""
@@ -352,6 +355,7 @@ class Detection:
 class DetectionResult:
     model_order: int
     detections: list[Detection]  # strongest first
+    def __init__(self) -> None: ...
     def to_dict(self) -> dict[str, object]:
         """{"model_order": K, "detections": [{"range_m", "azimuth_deg", "radial_velocity_mps", "power_db"}]}"""
 

@@ -18,9 +18,10 @@ constexpr double kMinSigmaRange = 1e-6;            // m: floors for noise-free d
 constexpr double kMinSigmaAzimuth = 1e-9;          // rad
 constexpr double kMaxRejectedFraction = 0.2;       // warn above this share of gated plots
 constexpr int kMinUsedPlots = 10;
+constexpr double kMinRedundancy = 0.05;  // 1 - leverage floor when studentizing residuals
 // Inner convergence: an undamped step lowers the cost (a chi-square) by less than this; the
 // parameters are then within a few hundredths of their standard errors of the optimum.
-constexpr double kLooseDecrease = 0.1;
+constexpr double kLooseDecrease = 1.0;
 constexpr double kTightDecrease = 1e-3;
 constexpr double kSigmaSettled = 0.02;  // outer convergence: relative change of the noise
 
@@ -53,6 +54,8 @@ void validate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plot
   FMCWNET_REQUIRE(positive(o.acceleration_sigma_mps2), "options: acceleration_sigma_mps2 must be positive");
   FMCWNET_REQUIRE(positive(o.max_speed_mps), "options: max_speed_mps must be positive");
   FMCWNET_REQUIRE(std::isfinite(o.huber_k) && o.huber_k >= 0, "options: huber_k must be >= 0 (0 = least squares)");
+  FMCWNET_REQUIRE(std::isfinite(o.acceleration_huber_k) && o.acceleration_huber_k >= 0,
+                  "options: acceleration_huber_k must be >= 0 (0 = Gaussian)");
   FMCWNET_REQUIRE(positive(o.gate_sigma), "options: gate_sigma must be positive");
   FMCWNET_REQUIRE(positive(o.track_sigma_m) && positive(o.track_sigma_up_m),
                   "options: track_sigma_m and track_sigma_up_m must be positive");
@@ -256,32 +259,26 @@ class Solver {
     }
   }
 
-  // Unknown noise: sigma = 1.4826 * MAD of the used residuals, inflated by n / (n - leverage sum).
-  // `initial`: from the initialization, over all plots in the track span.
+  // Unknown noise: sigma = 1.4826 * MAD of the used residuals, each studentized by its leverage
+  // h (r / sqrt(1 - h) has the noise's variance): variance component estimation with a robust
+  // scale. `initial`: from the initialization (no leverage yet), over all plots in the span.
   void estimate_sigma(const std::vector<double>& leverage, bool initial) {
     std::vector<std::vector<double>> res_r(nr_), res_a(nr_);
-    std::vector<double> lev_r(nr_, 0.0), lev_a(nr_, 0.0);
     for (std::size_t n = 0; n < plots_.size(); ++n) {
       if (status_[n] != PlotStatus::used) continue;
       const int i = plots_[n].radar;
-      res_r[i].push_back(res_r_[n]);
-      lev_r[i] += leverage[2 * n];
-      if (std::isfinite(res_a_[n])) {
-        res_a[i].push_back(res_a_[n]);
-        lev_a[i] += leverage[2 * n + 1];
-      }
+      res_r[i].push_back(res_r_[n] / std::sqrt(std::max(1.0 - leverage[2 * n], kMinRedundancy)));
+      if (std::isfinite(res_a_[n]))
+        res_a[i].push_back(res_a_[n] / std::sqrt(std::max(1.0 - leverage[2 * n + 1], kMinRedundancy)));
     }
-    auto scale = [&](const std::vector<double>& r, double lev, double floor, double fallback) {
-      const double n = static_cast<double>(r.size());
-      if (r.size() < 3) return fallback;
-      const double dof = std::max(n - lev, 1.0);
-      return std::max(kMadToSigma * median_abs(r) * std::sqrt(n / dof), floor);
+    auto scale = [&](const std::vector<double>& r, double floor, double fallback) {
+      return r.size() < 3 ? fallback : std::max(kMadToSigma * median_abs(r), floor);
     };
     for (int i = 0; i < nr_; ++i) {
       // Initialization residuals include the initial track's errors: generous by design.
-      if (!given_r_[i]) sigma_r_(i) = scale(res_r[i], lev_r[i], kMinSigmaRange, initial ? 10.0 : sigma_r_(i));
+      if (!given_r_[i]) sigma_r_(i) = scale(res_r[i], kMinSigmaRange, initial ? 10.0 : sigma_r_(i));
       if (!given_a_[i])
-        sigma_a_(i) = scale(res_a[i], lev_a[i], kMinSigmaAzimuth, initial ? deg_to_rad(2.0) : sigma_a_(i));
+        sigma_a_(i) = scale(res_a[i], kMinSigmaAzimuth, initial ? deg_to_rad(2.0) : sigma_a_(i));
     }
   }
 

@@ -129,16 +129,18 @@ double add_priors(const Model& model, const State& state, const BatchOptions& op
   const SplineTrajectory& tr = state.trajectory;
   const int m = static_cast<int>(tr.control_m.rows());
   double cost = 0.0;
-  // Motion prior: acceleration at knot k ~ (c_{k-1} - 2 c_k + c_{k+1}) / dt^2.
+  // Motion prior: acceleration at knot k ~ (c_{k-1} - 2 c_k + c_{k+1}) / dt^2, Huber on its norm
+  // so that the rare sharp turns of a calibration route cost linearly.
   const double s = 1.0 / (tr.knot_spacing_s * tr.knot_spacing_s * options.acceleration_sigma_mps2);
+  const double hk = options.acceleration_huber_k;
   for (int k = 1; k + 1 < m; ++k) {
-    for (int a = 0; a < 2; ++a) {
-      const double r = -s * (tr.control_m(k - 1, a) - 2.0 * tr.control_m(k, a) + tr.control_m(k + 1, a));
-      cost += r * r;
-      if (normal) {
-        const double jb[5] = {s, 0.0, -2.0 * s, 0.0, s};
-        normal->add_row(2 * (k - 1) + a, jb, 5, nullptr, nullptr, 0, 1.0, r);
-      }
+    const Eigen::Vector2d r =
+        -s * (tr.control_m.row(k - 1) - 2.0 * tr.control_m.row(k) + tr.control_m.row(k + 1)).transpose();
+    const double z = r.norm();
+    cost += (hk > 0.0 && z > hk) ? 2.0 * hk * z - hk * hk : z * z;
+    if (normal) {
+      const double jb[5] = {s, 0.0, -2.0 * s, 0.0, s}, w = huber_weight(z, hk);
+      for (int a = 0; a < 2; ++a) normal->add_row(2 * (k - 1) + a, jb, 5, nullptr, nullptr, 0, w, r(a));
     }
   }
   // Drone track prior: the GNSS positions at true time (the frame's time axis).

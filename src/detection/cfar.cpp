@@ -49,7 +49,8 @@ struct OrderDensity {
 };
 
 OrderDensity order_density(int M, int k, int L) {
-  const double log_c = std::lgamma(M + 1.0) - std::lgamma(static_cast<double>(k)) - std::lgamma(M - k + 1.0);
+  const double log_c =
+      std::lgamma(M + 1.0) - std::lgamma(static_cast<double>(k)) - std::lgamma(M - k + 1.0);
   auto log_density = [&](double y) {
     const double log_s = log_survival(L, y);
     const double F = -std::expm1(log_s);
@@ -92,8 +93,9 @@ double cached_factor(CfarKind kind, double pfa, double cells, int rank, int L) {
     const auto it = cache.find(key);
     if (it != cache.end()) return it->second;
   }
-  const double alpha = kind == CfarKind::kCellAveraging ? ca_cfar_factor(pfa, cells, L)
-                                                         : os_cfar_factor(pfa, static_cast<int>(cells), rank, L);
+  const double alpha = kind == CfarKind::kCellAveraging
+                           ? ca_cfar_factor(pfa, cells, L)
+                           : os_cfar_factor(pfa, static_cast<int>(cells), rank, L);
   std::lock_guard<std::mutex> lock(mutex);
   return cache[key] = alpha;
 }
@@ -101,7 +103,8 @@ double cached_factor(CfarKind kind, double pfa, double cells, int rank, int L) {
 // k-th smallest (0-based) of v[0..n), v is scratch. Quickselect with branchless partitions around
 // `guess` first (the previous cell's statistic: neighbouring cells share most training cells, so it
 // splits near k), then around medians of three.
-double select_kth(std::vector<double>& v, std::vector<double>& lo, std::vector<double>& hi, int k, double guess) {
+double select_kth(std::vector<double>& v, std::vector<double>& lo, std::vector<double>& hi, int k,
+                  double guess) {
   int n = static_cast<int>(v.size());
   double pivot = guess;
   lo.resize(v.size());
@@ -136,7 +139,8 @@ struct Geometry {
   int Gr, Gd, Tr, Td, E;  // E = Gd + Td: Doppler half-extent
 };
 
-// Squared magnitude of the noise correlation of two bins `lag` apart for a window w and FFT length n.
+// Squared magnitude of the noise correlation of two bins `lag` apart for a window w and FFT length
+// n.
 std::vector<double> correlation(const std::vector<double>& w, int n, int lags) {
   double norm = 0.0;
   for (double x : w) norm += x * x;
@@ -181,7 +185,8 @@ double ca_cfar_factor(double pfa, double M, int L) {
 }
 
 double os_cfar_pfa(double alpha, int M, int k, int L) {
-  FMCWNET_REQUIRE(alpha >= 0.0 && M >= 1 && k >= 1 && k <= M && L >= 1, "os_cfar_pfa: invalid arguments");
+  FMCWNET_REQUIRE(alpha >= 0.0 && M >= 1 && k >= 1 && k <= M && L >= 1,
+                  "os_cfar_pfa: invalid arguments");
   if (L == 1) {  // Rohling: prod_{i<k} (M - i) / (M - i + alpha)
     double pfa = 1.0;
     for (int i = 0; i < k; ++i) pfa *= (M - i) / (M - i + alpha);
@@ -189,7 +194,8 @@ double os_cfar_pfa(double alpha, int M, int k, int L) {
   }
   const OrderDensity d = order_density(M, k, L);
   double pfa = 0.0;
-  for (std::size_t i = 0; i < d.y.size(); ++i) pfa += d.weight[i] * std::exp(log_survival(L, alpha * d.y[i]));
+  for (std::size_t i = 0; i < d.y.size(); ++i)
+    pfa += d.weight[i] * std::exp(log_survival(L, alpha * d.y[i]));
   return pfa;
 }
 
@@ -200,7 +206,8 @@ double os_cfar_factor(double pfa, int M, int k, int L) {
   const OrderDensity d = order_density(M, k, L);
   auto f = [&](double a) {
     double s = 0.0;
-    for (std::size_t i = 0; i < d.y.size(); ++i) s += d.weight[i] * std::exp(log_survival(L, a * d.y[i]));
+    for (std::size_t i = 0; i < d.y.size(); ++i)
+      s += d.weight[i] * std::exp(log_survival(L, a * d.y[i]));
     return s;
   };
   return solve_decreasing(f, pfa);
@@ -209,15 +216,17 @@ double os_cfar_factor(double pfa, int M, int k, int L) {
 CfarResult cfar(const RangeDopplerMap& map, const CfarOptions& o) {
   FMCWNET_REQUIRE(o.guard_range >= 0 && o.guard_doppler >= 0, "cfar guard cells must be >= 0");
   FMCWNET_REQUIRE(o.train_range >= 0 && o.train_doppler >= 0, "cfar training cells must be >= 0");
-  FMCWNET_REQUIRE(o.train_range + o.train_doppler > 0, "cfar needs training cells (train_range + train_doppler > 0)");
+  FMCWNET_REQUIRE(o.train_range + o.train_doppler > 0,
+                  "cfar needs training cells (train_range + train_doppler > 0)");
   FMCWNET_REQUIRE(o.pfa > 0.0 && o.pfa < 1.0, "cfar.pfa must be in (0, 1), got " << o.pfa);
   FMCWNET_REQUIRE(o.os_rank_fraction > 0.0 && o.os_rank_fraction <= 1.0,
                   "cfar.os_rank_fraction must be in (0, 1], got " << o.os_rank_fraction);
   const Geometry g{o.guard_range, o.guard_doppler, o.train_range, o.train_doppler,
                    o.guard_doppler + o.train_doppler};
   const int Pf = map.doppler_bins, Nf = map.range_bins, K = map.valid_range_bins, L = map.elements;
-  FMCWNET_REQUIRE(2 * g.E + 1 <= Pf, "cfar: the Doppler window 2 (guard_doppler + train_doppler) + 1 = "
-                                         << 2 * g.E + 1 << " exceeds the " << Pf << " Doppler bins");
+  FMCWNET_REQUIRE(2 * g.E + 1 <= Pf,
+                  "cfar: the Doppler window 2 (guard_doppler + train_doppler) + 1 = "
+                      << 2 * g.E + 1 << " exceeds the " << Pf << " Doppler bins");
   FMCWNET_REQUIRE(static_cast<std::size_t>(Pf) * Nf == map.power.size() && K >= 1,
                   "cfar: the map is empty or inconsistent");
   auto wrap_m = [Pf](int i) { return ((i % Pf) + Pf) % Pf; };
@@ -236,7 +245,8 @@ CfarResult cfar(const RangeDopplerMap& map, const CfarOptions& o) {
     double alpha = std::numeric_limits<double>::infinity();
     if (M > 0 && o.kind == CfarKind::kCellAveraging) {
       // sum_ij |rho_ij|^2 over training pairs = oo - 2 og + gg (o: outer, g: guard rectangle).
-      const double r_oo = pair_sum(rho_r, -a, b, -a, b, 0), r_og = pair_sum(rho_r, -a, b, -ga, gb, 0),
+      const double r_oo = pair_sum(rho_r, -a, b, -a, b, 0),
+                   r_og = pair_sum(rho_r, -a, b, -ga, gb, 0),
                    r_gg = pair_sum(rho_r, -ga, gb, -ga, gb, 0);
       const double d_oo = pair_sum(rho_d, -g.E, g.E, -g.E, g.E, Pf),
                    d_og = pair_sum(rho_d, -g.E, g.E, -g.Gd, g.Gd, Pf),

@@ -69,7 +69,8 @@ void dft_batch(std::complex<double>* data, int n, int howmany, int stride, int d
 }
 
 void dft_nd(std::complex<double>* data, const std::vector<int>& shape, DftDirection dir) {
-  FMCWNET_REQUIRE(!shape.empty() && shape.size() <= 3, "dft_nd: rank must be 1 to 3, got " << shape.size());
+  FMCWNET_REQUIRE(!shape.empty() && shape.size() <= 3,
+                  "dft_nd: rank must be 1 to 3, got " << shape.size());
   int total = 1;
   for (int s : shape) {
     FMCWNET_REQUIRE(s >= 1, "dft_nd: every axis must have at least one sample, got " << s);

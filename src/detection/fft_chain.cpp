@@ -21,7 +21,8 @@ Detection detection_of_peak(const RangeDopplerMap& map, const CfarPeak& peak, co
 
 template <typename T>
 DetectionResult detect_fft(CubeView<T> cube, const Waveform& w, const FftOptions& o) {
-  FMCWNET_REQUIRE(o.max_detections >= 0, "fft.max_detections must be >= 0, got " << o.max_detections);
+  FMCWNET_REQUIRE(o.max_detections >= 0,
+                  "fft.max_detections must be >= 0, got " << o.max_detections);
   const RangeDopplerMap map = range_doppler_map(cube, w, o.map);
   const CfarResult c = cfar(map, o.cfar);
   DetectionResult r;

@@ -5,6 +5,7 @@
 
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
+#include "fmcwnet/detection/zoom.hpp"
 
 namespace fmcwnet::detection {
 namespace {
@@ -93,13 +94,13 @@ MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions
   ao.forward_backward = o.forward_backward;
   ao.threads = o.threads;
   const AutocorrelationResult ac = smoothed_autocorrelation(cube, ao);  // eqs. (16)-(17)
-  const EigenDecomposition eig = hermitian_eig(ac.R);                    // eq. (18)
+  const HermitianEigensystem eig(ac.R);                                  // eq. (18)
   MusicPeaksResult r;
-  r.eigenvalues = eig.values;
+  r.eigenvalues = eig.values();
   r.effective_snapshots = ac.effective_snapshots;
-  r.model_order = model_order(eig.values, ac.effective_snapshots, o.model_order);
+  r.model_order = model_order(eig.values(), ac.effective_snapshots, o.model_order);
   if (r.model_order == 0) return r;
-  const Eigen::MatrixXcd Us = eig.vectors.leftCols(r.model_order);
+  const Eigen::MatrixXcd Us = eig.leading_vectors(r.model_order);
   int count = o.real_sampling ? (r.model_order + 1) / 2 : r.model_order;  // I only: mirrored pairs
   if (o.max_peaks > 0) count = std::min(count, o.max_peaks);
   const int q_end = o.real_sampling && !o.grid.fast_centered ? (o.grid.Q + 1) / 2 : 0;
@@ -152,11 +153,11 @@ MusicSpectrumResult music_frame_spectrum(CubeView<T> cube, const Waveform& w, co
   ao.forward_backward = o.forward_backward;
   ao.threads = o.threads;
   const AutocorrelationResult ac = smoothed_autocorrelation(data.view(), ao);
-  const EigenDecomposition eig = hermitian_eig(ac.R);
+  const HermitianEigensystem eig(ac.R);
   MusicSpectrumResult r;
-  r.eigenvalues = eig.values;
-  r.model_order = model_order(eig.values, ac.effective_snapshots, o.model_order);
-  r.signal_subspace = eig.vectors.leftCols(r.model_order);
+  r.eigenvalues = eig.values();
+  r.model_order = model_order(eig.values(), ac.effective_snapshots, o.model_order);
+  r.signal_subspace = eig.leading_vectors(r.model_order);
   Grid grid = o.grid;
   grid.fast_centered = false;
   r.spectrum = direct ? music_spectrum_direct(r.signal_subspace, o.subarray, grid, o.threads)
@@ -166,8 +167,8 @@ MusicSpectrumResult music_frame_spectrum(CubeView<T> cube, const Waveform& w, co
 
 template <typename T>
 DetectionResult detect_music(CubeView<T> cube, const Waveform& w, const MusicOptions& o) {
+  if (o.mode == MusicMode::kZoom) return detect_zoom(cube, w, o);  // zoom.hpp
   check_music_input(cube, w, o);
-  FMCWNET_REQUIRE(o.mode == MusicMode::kPaper, "estimator.mode \"zoom\" is run by detect_zoom (zoom.hpp)");
   MusicPeaksResult peaks;
   if (o.clutter == ClutterMitigation::kNone) {
     peaks = music_spectrum_peaks(cube, window_options(w, o));

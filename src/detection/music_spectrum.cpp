@@ -42,61 +42,71 @@ void check_grid(const Grid& grid, const char* where) {
 
 namespace {
 
-// The fast evaluation of music_spectrum.hpp, one range index (slab) at a time:
-// signal(q, out) writes f(q, g, w) = sum_k |u_k^H a|^2 for all (g, w) into out[g * W + w].
+// The fast evaluation of music_spectrum.hpp, one range index (slab) at a time. Only antenna lags
+// m3 >= 0 are carried (the sum is Hermitian in m3 after the fast-time and chirp transforms):
+// coefficients(q, B) gives B[g][k], k = 0 .. L3-1, and f(q, g, w) = Re B[g][0] +
+// 2 sum_{k >= 1} Re(B[g][k] exp(j 2 pi k w / W)).
 class SpectrumKernel {
  public:
   SpectrumKernel(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid)
-      : s_(s), grid_(grid), n1_(2 * s.L1 - 1), n2_(2 * s.L2 - 1), n3_(2 * s.L3 - 1) {
+      : s_(s), grid_(grid), n1_(2 * s.L1 - 1), n2_(2 * s.L2 - 1) {
     const int m = s.size();
-    // c_m = sum_i Pi[i, i + m] over the 3D lag m = j - i, Pi = Us Us^H; stored [m3][m2][m1], each
-    // multiplied by exp(j 2 pi m . nu_0) so that grid index 0 is the first grid frequency.
+    // c_m = sum_i Pi[i, i + m] over the 3D lag m = j - i (m3 >= 0), Pi = Us Us^H; stored
+    // [m3][m2][m1], each times exp(j 2 pi m . nu_0) so that grid index 0 is the first grid frequency.
     const Eigen::MatrixXcd Pi = Us * Us.adjoint();
-    std::vector<cd> c(static_cast<std::size_t>(n1_) * n2_ * n3_, cd(0.0));
+    std::vector<cd> c(static_cast<std::size_t>(n1_) * n2_ * s.L3, cd(0.0));
     for (int j = 0; j < m; ++j) {
       const int j1 = j % s.L1, j2 = (j / s.L1) % s.L2, j3 = j / (s.L1 * s.L2);
       for (int i = 0; i < m; ++i) {
         const int i1 = i % s.L1, i2 = (i / s.L1) % s.L2, i3 = i / (s.L1 * s.L2);
-        const int k1 = j1 - i1 + s.L1 - 1, k2 = j2 - i2 + s.L2 - 1, k3 = j3 - i3 + s.L3 - 1;
+        if (j3 < i3) continue;
+        const int k1 = j1 - i1 + s.L1 - 1, k2 = j2 - i2 + s.L2 - 1, k3 = j3 - i3;
         c[(static_cast<std::size_t>(k3) * n2_ + k2) * n1_ + k1] += Pi(i, j);
       }
     }
     const double off1 = grid.fast(0.0), off2 = grid.slow(0.0), off3 = grid.spatial(0.0);
-    for (int k3 = 0; k3 < n3_; ++k3)
+    for (int k3 = 0; k3 < s.L3; ++k3)
       for (int k2 = 0; k2 < n2_; ++k2)
         for (int k1 = 0; k1 < n1_; ++k1)
           c[(static_cast<std::size_t>(k3) * n2_ + k2) * n1_ + k1] *=
-              cis(off1 * (k1 - s.L1 + 1) + off2 * (k2 - s.L2 + 1) + off3 * (k3 - s.L3 + 1));
+              cis(off1 * (k1 - s.L1 + 1) + off2 * (k2 - s.L2 + 1) + off3 * k3);
     // Fast time: one inverse DFT of length Q per (m3, m2) line -> A1[m3][m2][q].
     const int Q = grid.Q;
-    a1_.assign(static_cast<std::size_t>(n3_) * n2_ * Q, cd(0.0));
-    for (int line = 0; line < n3_ * n2_; ++line)
+    a1_.assign(static_cast<std::size_t>(s.L3) * n2_ * Q, cd(0.0));
+    for (int line = 0; line < s.L3 * n2_; ++line)
       for (int k1 = 0; k1 < n1_; ++k1)
         a1_[static_cast<std::size_t>(line) * Q + wrap_index(k1 - s.L1 + 1, Q)] += c[static_cast<std::size_t>(line) * n1_ + k1];
-    dft_batch(a1_.data(), Q, n3_ * n2_, 1, Q, DftDirection::kInverse);
-    // Antenna lags m3 = 1 .. L3-1 on the W grid (the sum is Hermitian in m3: real output).
+    dft_batch(a1_.data(), Q, s.L3 * n2_, 1, Q, DftDirection::kInverse);
     tw_.resize(static_cast<std::size_t>(s.L3) * grid.W);
     for (int k = 0; k < s.L3; ++k)
       for (int w = 0; w < grid.W; ++w) tw_[static_cast<std::size_t>(k) * grid.W + w] = cis(static_cast<double>(k) * w / grid.W);
   }
 
-  // scratch: per-thread work space (resized here).
-  void signal(int q, double* out, std::vector<cd>& scratch) const {
-    const int G = grid_.G, W = grid_.W, Q = grid_.Q;
-    // Chirps: inverse DFTs of length G for the n3 antenna lags of this q -> B[g][m3].
-    scratch.assign(static_cast<std::size_t>(G) * n3_, cd(0.0));
-    for (int k3 = 0; k3 < n3_; ++k3)
+  const Subarray& subarray() const { return s_; }
+  const cd* twiddles(int k) const { return &tw_[static_cast<std::size_t>(k) * grid_.W]; }
+
+  // Chirps: inverse DFTs of length G of the L3 antenna lags of this q -> B[g][m3] (G x L3).
+  void coefficients(int q, cd* B) const {
+    const int G = grid_.G, L3 = s_.L3;
+    std::fill(B, B + static_cast<std::size_t>(G) * L3, cd(0.0));
+    for (int k3 = 0; k3 < L3; ++k3)
       for (int k2 = 0; k2 < n2_; ++k2)
-        scratch[static_cast<std::size_t>(wrap_index(k2 - s_.L2 + 1, G)) * n3_ + k3] +=
-            a1_[(static_cast<std::size_t>(k3) * n2_ + k2) * Q + q];
-    dft_batch(scratch.data(), G, n3_, n3_, 1, DftDirection::kInverse);
+        B[static_cast<std::size_t>(wrap_index(k2 - s_.L2 + 1, G)) * L3 + k3] +=
+            a1_[(static_cast<std::size_t>(k3) * n2_ + k2) * grid_.Q + q];
+    dft_batch(B, G, L3, L3, 1, DftDirection::kInverse);
+  }
+
+  // f(q, g, w) for all (g, w) into out[g * W + w]; B: G x L3 scratch.
+  void signal(int q, double* out, cd* B) const {
+    coefficients(q, B);
+    const int G = grid_.G, W = grid_.W;
     for (int g = 0; g < G; ++g) {
-      const cd* b = &scratch[static_cast<std::size_t>(g) * n3_ + (s_.L3 - 1)];  // b[k]: lag k in (-L3, L3)
+      const cd* b = &B[static_cast<std::size_t>(g) * s_.L3];
       double* dst = out + static_cast<std::size_t>(g) * W;
       for (int w = 0; w < W; ++w) dst[w] = b[0].real();
       for (int k = 1; k < s_.L3; ++k) {  // + 2 Re(b_k tw_k(w)), written out (no complex-multiply calls)
         const double br = 2.0 * b[k].real(), bi = 2.0 * b[k].imag();
-        const cd* t = &tw_[static_cast<std::size_t>(k) * W];
+        const cd* t = twiddles(k);
         for (int w = 0; w < W; ++w) dst[w] += br * t[w].real() - bi * t[w].imag();
       }
     }
@@ -105,7 +115,7 @@ class SpectrumKernel {
  private:
   Subarray s_;
   Grid grid_;
-  int n1_, n2_, n3_;  // lags per axis
+  int n1_, n2_;  // lags along fast time and chirps
   std::vector<cd> a1_, tw_;
 };
 
@@ -120,9 +130,9 @@ Spectrum music_spectrum(const Eigen::MatrixXcd& Us, const Subarray& s, const Gri
   out.grid = grid;
   out.values.resize(grid.size());
   parallel_for(static_cast<std::size_t>(grid.Q), threads, [&](std::size_t q) {
-    std::vector<cd> scratch;
+    std::vector<cd> B(static_cast<std::size_t>(grid.G) * s.L3);
     double* row = &out.values[q * slab];
-    kernel.signal(static_cast<int>(q), row, scratch);
+    kernel.signal(static_cast<int>(q), row, B.data());
     for (std::size_t i = 0; i < slab; ++i) row[i] = pseudo_spectrum(m, row[i]);
   });
   return out;
@@ -243,59 +253,111 @@ struct Candidate {
   std::size_t index;  // (q G + g) W + w
 };
 
-// Local maxima of a field given slab by slab (`slab(q)` -> G x W values of range index q, valid
-// until slab(q + 2) is asked), over q in [q0, q1): 26-neighbourhood, Doppler and azimuth wrap, range
-// does not; one maximum per plateau (>= towards smaller flat index, > towards larger). Keeps only
-// points that can be among the `count` largest maxima of the chunk.
+// A range slab of stored values (spectrum_peaks): value(g, w), and the azimuth maxima of a row by
+// a scan: row[w] >= row[w-1] and row[w] > row[w+1] (interior, branch-free) plus both ends.
+struct ValueSlab {
+  const double* v = nullptr;
+  int W = 0;
+  double value(int g, int w) const { return v[static_cast<std::size_t>(g) * W + w]; }
+  int row_candidates(int g, int* hits) const {
+    const double* row = v + static_cast<std::size_t>(g) * W;
+    int n = 0;
+    if (W <= 3) {
+      for (int w = 0; w < W; ++w) hits[n++] = w;
+      return n;
+    }
+    hits[n++] = 0;
+    bool rising = row[1] >= row[0];
+    for (int w = 1; w + 1 < W; ++w) {
+      const bool next_rising = row[w + 1] >= row[w];
+      hits[n] = w;
+      n += rising & !next_rising;
+      rising = next_rising;
+    }
+    hits[n++] = W - 1;
+    return n;
+  }
+};
+
+// A range slab as SpectrumKernel coefficients B[g][k] (music_peaks): f is evaluated where it is
+// compared. Along azimuth f = b0 + 2 |b1| cos(2 pi w / W + arg b1) when L3 = 2: the row's maxima are
+// the grid points either side of w = -arg(b1) W / (2 pi); with L3 = 1 the row is flat (the plateau's
+// maximum is its last index); L3 > 2 scans the evaluated row.
+struct CoefficientSlab {
+  const SpectrumKernel* kernel = nullptr;
+  const cd* B = nullptr;
+  int W = 0, L3 = 0;
+  mutable std::vector<double> row;  // L3 > 2 scan buffer
+  double value(int g, int w) const {
+    const cd* b = B + static_cast<std::size_t>(g) * L3;
+    double f = b[0].real();
+    for (int k = 1; k < L3; ++k) {
+      const cd t = kernel->twiddles(k)[w];
+      f += 2.0 * (b[k].real() * t.real() - b[k].imag() * t.imag());
+    }
+    return f;
+  }
+  int row_candidates(int g, int* hits) const {
+    const cd* b = B + static_cast<std::size_t>(g) * L3;
+    if (W <= 3) {
+      for (int w = 0; w < W; ++w) hits[w] = w;
+      return W;
+    }
+    if (L3 == 1 || (L3 == 2 && b[1] == cd(0.0))) {
+      hits[0] = W - 1;
+      return 1;
+    }
+    if (L3 == 2) {
+      double wc = -std::arg(b[1]) * W / (2.0 * kPi);
+      wc -= W * std::floor(wc / W);
+      const int lo = static_cast<int>(std::floor(wc)) % W;
+      hits[0] = lo;
+      hits[1] = (lo + 1) % W;
+      return 2;
+    }
+    row.resize(static_cast<std::size_t>(W));
+    for (int w = 0; w < W; ++w) row[w] = value(g, w);
+    return ValueSlab{row.data(), W}.row_candidates(0, hits);
+  }
+};
+
+// Local maxima over q in [q0, q1): 26-neighbourhood, Doppler and azimuth wrap, range does not; one
+// maximum per plateau (>= towards a smaller flat index, > towards a larger). `slab(q)` returns the
+// slab of range index q, valid while q-1 .. q+1 are in use. Keeps only points that can be among
+// the chunk's `count` largest maxima.
 template <typename Slab>
 std::vector<Candidate> chunk_maxima(const Grid& grid, int q0, int q1, int count, Slab&& slab) {
   const int Q = grid.Q, G = grid.G, W = grid.W;
-  std::vector<int> gm(G), gp(G), wm(W), wp(W);
+  std::vector<int> gm(G), gp(G), wm(W), wp(W), hits(static_cast<std::size_t>(W) + 1);
   for (int g = 0; g < G; ++g) gm[g] = wrap_index(g - 1, G), gp[g] = wrap_index(g + 1, G);
   for (int w = 0; w < W; ++w) wm[w] = wrap_index(w - 1, W), wp[w] = wrap_index(w + 1, W);
   std::vector<Candidate> found;
-  std::vector<int> hits(static_cast<std::size_t>(W) + 1);
   double threshold = -std::numeric_limits<double>::infinity();
-  const double* prev = q0 > 0 ? slab(q0 - 1) : nullptr;
-  const double* cur = slab(q0);
+  const auto* prev = q0 > 0 ? &slab(q0 - 1) : nullptr;
+  const auto* cur = &slab(q0);
   for (int q = q0; q < q1; ++q) {
-    const double* next = q + 1 < Q ? slab(q + 1) : nullptr;
+    const auto* next = q + 1 < Q ? &slab(q + 1) : nullptr;
     for (int g = 0; g < G; ++g) {
       const int gs[3] = {gm[g], g, gp[g]};
-      const double* row = cur + static_cast<std::size_t>(g) * W;
-      // Test w against all 26 neighbours (azimuth maxima of the row are found first, below).
-      auto is_max = [&](int w) {
-        const double v = row[w];
-        if (v < threshold) return false;
-        const int self = g * W + w;
-        const int ws[3] = {wm[w], w, wp[w]};
-        for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b) {
-            const int other = gs[a] * W + ws[b];
-            if (other != self && !(other < self ? v >= cur[other] : v > cur[other])) return false;
-            if (prev && !(v >= prev[other])) return false;
-            if (next && !(v > next[other])) return false;
-          }
-        return true;
-      };
-      int n_hits = 0;  // interior maxima along azimuth, row[w] >= row[w-1] > ... > row[w+1]: branch-free
-      if (W <= 3) {
-        for (int w = 0; w < W; ++w) hits[n_hits++] = w;
-      } else {
-        hits[n_hits++] = 0;
-        bool rising = row[1] >= row[0];
-        for (int w = 1; w + 1 < W; ++w) {
-          const bool next_rising = row[w + 1] >= row[w];
-          hits[n_hits] = w;
-          n_hits += rising & !next_rising;
-          rising = next_rising;
-        }
-        hits[n_hits++] = W - 1;
-      }
+      const int n_hits = cur->row_candidates(g, hits.data());
       for (int h = 0; h < n_hits; ++h) {
         const int w = hits[h];
-        if (!is_max(w)) continue;
-        const double v = row[w];
+        const double v = cur->value(g, w);
+        if (v < threshold) continue;
+        const int self = g * W + w;
+        const int ws[3] = {wm[w], w, wp[w]};
+        bool is_max = true;
+        for (int a = 0; a < 3 && is_max; ++a)
+          for (int c = 0; c < 3 && is_max; ++c) {
+            const int other = gs[a] * W + ws[c];
+            if (other != self) {
+              const double u = cur->value(gs[a], ws[c]);
+              is_max = other < self ? v >= u : v > u;
+            }
+            if (is_max && prev) is_max = v >= prev->value(gs[a], ws[c]);
+            if (is_max && next) is_max = v > next->value(gs[a], ws[c]);
+          }
+        if (!is_max) continue;
         found.push_back({v, (static_cast<std::size_t>(q) * G + g) * W + w});
         if (static_cast<int>(found.size()) >= 2 * count + 16) {  // keep the chunk's best `count` (+ ties)
           std::nth_element(found.begin(), found.begin() + (count - 1), found.end(),
@@ -359,7 +421,11 @@ std::vector<SpectrumPeak> spectrum_peaks(const Spectrum& sp, const Eigen::Matrix
   if (count <= 0) return {};
   const std::size_t slab = static_cast<std::size_t>(grid.G) * grid.W;
   const auto cand = grid_maxima(grid, range_stop(grid, q_end), count, 0, [&] {
-    return [&](int q) { return &sp.values[static_cast<std::size_t>(q) * slab]; };
+    return [&, ring = std::vector<ValueSlab>(3)](int q) mutable -> const ValueSlab& {
+      ValueSlab& v = ring[static_cast<std::size_t>(q % 3)];
+      v = ValueSlab{&sp.values[static_cast<std::size_t>(q) * slab], grid.W};
+      return v;
+    };
   });
   return refine_all(cand, Us, s, grid);
 }
@@ -369,13 +435,19 @@ std::vector<SpectrumPeak> music_peaks(const Eigen::MatrixXcd& Us, const Subarray
   check_inputs(Us, s, grid, "music_peaks");
   if (count <= 0) return {};
   const SpectrumKernel kernel(Us, s, grid);
-  const std::size_t slab = static_cast<std::size_t>(grid.G) * grid.W;
+  const std::size_t slab = static_cast<std::size_t>(grid.G) * s.L3;
   // Maxima of the pseudo-spectrum are maxima of the signal power f (P = 1 / (||a||^2 - f)).
   const auto cand = grid_maxima(grid, range_stop(grid, q_end), count, threads, [&] {
-    return [&kernel, slab, ring = std::vector<double>(3 * slab), scratch = std::vector<cd>()](int q) mutable {
-      double* out = &ring[static_cast<std::size_t>(q % 3) * slab];
-      kernel.signal(q, out, scratch);
-      return static_cast<const double*>(out);
+    return [&, coeff = std::vector<cd>(3 * slab), ring = std::vector<CoefficientSlab>(3)](int q) mutable
+           -> const CoefficientSlab& {
+      const std::size_t r = static_cast<std::size_t>(q % 3);
+      cd* B = &coeff[r * slab];
+      kernel.coefficients(q, B);
+      ring[r].kernel = &kernel;
+      ring[r].B = B;
+      ring[r].W = grid.W;
+      ring[r].L3 = s.L3;
+      return ring[r];
     };
   });
   return refine_all(cand, Us, s, grid);

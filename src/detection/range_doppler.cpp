@@ -52,10 +52,17 @@ std::vector<double> window_coefficients(Window window, int n) {
   for (int i = 0; i < n; ++i) {
     const double x = 2.0 * kPi * i / (n - 1);
     switch (window) {
-      case Window::kRectangular: break;
-      case Window::kHann: w[i] = 0.5 - 0.5 * std::cos(x); break;
-      case Window::kHamming: w[i] = 0.54 - 0.46 * std::cos(x); break;
-      case Window::kBlackman: w[i] = 0.42 - 0.5 * std::cos(x) + 0.08 * std::cos(2.0 * x); break;
+      case Window::kRectangular:
+        break;
+      case Window::kHann:
+        w[i] = 0.5 - 0.5 * std::cos(x);
+        break;
+      case Window::kHamming:
+        w[i] = 0.54 - 0.46 * std::cos(x);
+        break;
+      case Window::kBlackman:
+        w[i] = 0.42 - 0.5 * std::cos(x) + 0.08 * std::cos(2.0 * x);
+        break;
     }
   }
   return w;
@@ -65,21 +72,24 @@ template <typename T>
 void check_cube(CubeView<T> cube, const Waveform& w, const char* where) {
   w.validate();
   FMCWNET_REQUIRE(cube.data != nullptr || cube.size() == 0, where << ": cube has no data");
-  FMCWNET_REQUIRE(cube.L == w.rx && cube.P == w.chirps_per_frame && cube.N == w.samples_per_chirp,
-                  where << ": cube shape (" << cube.L << ", " << cube.P << ", " << cube.N
-                        << ") does not match the waveform (rx, chirps_per_frame, samples_per_chirp) = ("
-                        << w.rx << ", " << w.chirps_per_frame << ", " << w.samples_per_chirp << ")");
+  FMCWNET_REQUIRE(
+      cube.L == w.rx && cube.P == w.chirps_per_frame && cube.N == w.samples_per_chirp,
+      where << ": cube shape (" << cube.L << ", " << cube.P << ", " << cube.N
+            << ") does not match the waveform (rx, chirps_per_frame, samples_per_chirp) = (" << w.rx
+            << ", " << w.chirps_per_frame << ", " << w.samples_per_chirp << ")");
   for (std::size_t i = 0; i < cube.size(); ++i) {
     const std::complex<T> y = cube.data[i];
     if (!std::isfinite(y.real()) || !std::isfinite(y.imag())) {
       const std::size_t n = i % cube.N, p = (i / cube.N) % cube.P, l = i / (cube.N * cube.P);
-      FMCWNET_REQUIRE(false, where << ": cube sample (" << l << ", " << p << ", " << n << ") is not finite");
+      FMCWNET_REQUIRE(
+          false, where << ": cube sample (" << l << ", " << p << ", " << n << ") is not finite");
     }
   }
 }
 
 template <typename T>
-RangeDopplerMap range_doppler_map(CubeView<T> cube, const Waveform& w, const RangeDopplerOptions& o) {
+RangeDopplerMap range_doppler_map(CubeView<T> cube, const Waveform& w,
+                                  const RangeDopplerOptions& o) {
   check_cube(cube, w, "range_doppler_map");
   FMCWNET_REQUIRE(o.range_padding >= 1 && o.range_padding <= 64,
                   "range_doppler.range_padding must be in [1, 64], got " << o.range_padding);
@@ -103,7 +113,8 @@ RangeDopplerMap range_doppler_map(CubeView<T> cube, const Waveform& w, const Ran
   // Rows p < P of each element's plane: windowed, zero-padded samples of the (optionally
   // mean-removed, section 6.1) cube.
   Cube<T> clean;
-  if (o.remove_chirp_mean) clean = mitigate_clutter(cube, ClutterOptions{ClutterMitigation::kMean, 0.0}).cube;
+  if (o.remove_chirp_mean)
+    clean = mitigate_clutter(cube, ClutterOptions{ClutterMitigation::kMean, 0.0}).cube;
   const CubeView<T> data = o.remove_chirp_mean ? clean.view() : cube;
   map.spectrum.assign(static_cast<std::size_t>(L) * plane, cd(0.0));
   for (int l = 0; l < L; ++l)
@@ -131,7 +142,8 @@ FractionalCell interpolate_peak(const RangeDopplerMap& map, int m, int k) {
   const int Pf = map.doppler_bins;
   auto wrap_m = [Pf](int i) { return ((i % Pf) + Pf) % Pf; };
   FractionalCell c{static_cast<double>(m), static_cast<double>(k)};
-  const bool rect_r = map.options.range_window == Window::kRectangular && map.options.range_padding == 1;
+  const bool rect_r =
+      map.options.range_window == Window::kRectangular && map.options.range_padding == 1;
   const bool rect_d =
       map.options.doppler_window == Window::kRectangular && map.options.doppler_padding == 1;
   const double tiny = std::numeric_limits<double>::min();
@@ -151,7 +163,8 @@ FractionalCell interpolate_peak(const RangeDopplerMap& map, int m, int k) {
 
 double phase_comparison_cycles(const RangeDopplerMap& map, int m, int k) {
   cd acc(0.0);
-  for (int l = 0; l + 1 < map.elements; ++l) acc += map.at(l + 1, m, k) * std::conj(map.at(l, m, k));
+  for (int l = 0; l + 1 < map.elements; ++l)
+    acc += map.at(l + 1, m, k) * std::conj(map.at(l, m, k));
   return acc == cd(0.0) ? 0.0 : std::arg(acc) / (2.0 * kPi);
 }
 

@@ -19,6 +19,10 @@ namespace {
 using cd = std::complex<double>;
 using Freq = std::array<double, 3>;  // (w_r, w_d, w_s) rad per sample, chirp, element
 
+struct Moments {
+  cd M[3][3][3] = {};
+};
+
 struct Eval {
   double f = -std::numeric_limits<double>::infinity();  // log periodogram log(|u^H r|^2 / ||Pu||^2)
   double grad[3] = {0.0, 0.0, 0.0};
@@ -32,10 +36,32 @@ struct Eval {
 class ToneFitter {
  public:
   ToneFitter(int L, int P, int N, bool projected, int threads)
-      : size_{N, P, L}, projected_(projected), threads_(threads),
+      : size_{N, P, L},
+        projected_(projected),
+        threads_(threads),
         r(static_cast<std::size_t>(L) * P * N) {}
 
   int size(int axis) const { return size_[axis]; }
+  bool projected() const { return projected_; }
+
+  // sum_x x^q exp(j d x) over the centred indices of an axis, q = 0, 1, 2.
+  std::array<cd, 3> axis_sums(int axis, double d) const {
+    std::array<cd, 3> s{cd(0.0), cd(0.0), cd(0.0)};
+    for (int t = 0; t < size_[axis]; ++t) {
+      const double x = t - centre(axis);
+      const cd e = std::polar(1.0, d * x);
+      s[0] += e;
+      s[1] += x * e;
+      s[2] += x * x * e;
+    }
+    return s;
+  }
+
+  double residual_norm() const {
+    double s = 0.0;
+    for (const cd& x : r) s += std::norm(x);
+    return s;
+  }
   double centre(int axis) const { return 0.5 * (size_[axis] - 1); }
 
   // ||P u||^2 = L N (P - |D|^2 / P), D = sum_p exp(j w_d p), and its first two derivatives.
@@ -56,8 +82,9 @@ class ToneFitter {
     return {LN * (P - h / P), -LN * h1 / P, -LN * h2 / P};
   }
 
-  Eval evaluate(const Freq& w, bool derivatives) const {
-    const int N = size_[0], P = size_[1], L = size_[2], order = derivatives ? 2 : 0;
+  // M[a][b][c] = sum x_n^a x_p^b x_l^c r exp(-j w.x) over the cube (centred x), a + b + c <= order.
+  Moments moments(const Freq& w, int order) const {
+    const int N = size_[0], P = size_[1], L = size_[2];
     std::vector<cd> en(N), fp(P), gl(L);
     for (int n = 0; n < N; ++n) en[n] = std::polar(1.0, -w[0] * (n - centre(0)));
     for (int p = 0; p < P; ++p) fp[p] = std::polar(1.0, -w[1] * (p - centre(1)));
@@ -77,6 +104,15 @@ class ToneFitter {
           s0r += x[2 * n] * e[2 * n] - x[2 * n + 1] * e[2 * n + 1];
           s0i += x[2 * n] * e[2 * n + 1] + x[2 * n + 1] * e[2 * n];
         }
+      } else if (order == 1) {
+        for (int n = 0; n < N; ++n) {
+          const double tr = x[2 * n] * e[2 * n] - x[2 * n + 1] * e[2 * n + 1];
+          const double ti = x[2 * n] * e[2 * n + 1] + x[2 * n + 1] * e[2 * n];
+          s0r += tr;
+          s0i += ti;
+          s1r += xn[n] * tr;
+          s1i += xn[n] * ti;
+        }
       } else {
         for (int n = 0; n < N; ++n) {
           const double tr = x[2 * n] * e[2 * n] - x[2 * n + 1] * e[2 * n + 1];
@@ -92,8 +128,9 @@ class ToneFitter {
       }
       A[row] = {cd(s0r, s0i), cd(s1r, s1i), cd(s2r, s2i)};
     });
-    // Stages 2 (chirps) and 3 (elements): M[a][b][c] = sum x_n^a x_p^b x_l^c r exp(-j w.x), a+b+c <= order.
-    cd M[3][3][3] = {};
+    // Stages 2 (chirps) and 3 (elements).
+    Moments mo;
+    auto& M = mo.M;
     for (int l = 0; l < L; ++l) {
       cd B[3][3] = {};
       for (int p = 0; p < P; ++p) {
@@ -111,6 +148,12 @@ class ToneFitter {
           for (int k = 0; i + j + k <= order; ++k, pw *= xl) M[i][j][k] += pw * B[i][j] * gl[l];
         }
     }
+    return mo;
+  }
+
+  Eval evaluate(const Freq& w, bool derivatives) const {
+    const Moments mo = moments(w, derivatives ? 2 : 0);
+    const auto& M = mo.M;
     Eval e;
     const std::array<double, 3> g = model_norm(w[1]);
     e.g = std::max(g[0], 1e-12 * size_[0] * size_[1] * size_[2]);
@@ -208,7 +251,8 @@ class ToneFitter {
       if (!accepted) break;
       double moved = 0.0;
       for (int a = 0; a < k; ++a)
-        moved = std::max(moved, std::abs(trial[axes[a]] - w[axes[a]]) * size_[axes[a]] / (2.0 * kPi));
+        moved =
+            std::max(moved, std::abs(trial[axes[a]] - w[axes[a]]) * size_[axes[a]] / (2.0 * kPi));
       w = trial;
       e = et;
       if (moved < tol_bins) break;
@@ -233,6 +277,106 @@ struct Fit {
   double strength() const { return std::norm(a) * g; }
 };
 
+// Joint Levenberg-Marquardt (Gauss-Newton) on all targets at once: frequencies and complex
+// amplitudes of r = y - sum_k b_k P u~_k (u~ with centred indices, b_k = a_k exp(j w_k.c)). The
+// normal matrix Re(D^H D) has closed-form entries (products over the axes of sums of x^q exp(j d
+// x), the slow-time factor projected), Re(D^H r) is the first-order moments of the residual at each
+// w_k: one pass per target. Polishes what cyclic RELAX converges to slowly when targets are closer
+// than the resolution.
+void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, double tol_bins) {
+  const int K = static_cast<int>(fits.size());
+  std::vector<int> axes;
+  for (int i = 0; i < 3; ++i)
+    if (fit.size(i) >= 2) axes.push_back(i);
+  const int na = static_cast<int>(axes.size()), per = na + 2, dim = K * per;
+  if (K < 2 || na == 0) return;
+  auto phase_c = [&](const Freq& w) {
+    return w[0] * fit.centre(0) + w[1] * fit.centre(1) + w[2] * fit.centre(2);
+  };
+  const int P = fit.size(1);
+  double cost = fit.residual_norm(), lambda = 1e-3;
+  for (int it = 0; it < iterations; ++it) {
+    std::vector<cd> b(K);
+    for (int k = 0; k < K; ++k) b[k] = fits[k].a * std::polar(1.0, phase_c(fits[k].w));
+    // Column j of target k: (coefficient, x-power axis or -1): j b v_{k,a} for w_a, v_k for Re b, j
+    // v_k for Im b.
+    auto coef = [&](int k, int s) {
+      return s < na ? cd(0.0, 1.0) * b[k] : (s == na ? cd(1.0) : cd(0.0, 1.0));
+    };
+    auto power_axis = [&](int s) { return s < na ? axes[s] : -1; };
+    Eigen::VectorXd g(dim);
+    for (int k = 0; k < K; ++k) {
+      const Moments mo = fit.moments(fits[k].w, 1);
+      for (int s = 0; s < per; ++s) {
+        const int ax = power_axis(s);
+        int idx[3] = {0, 0, 0};
+        if (ax >= 0) ++idx[ax];
+        g(k * per + s) = std::real(std::conj(coef(k, s)) * mo.M[idx[0]][idx[1]][idx[2]]);
+      }
+    }
+    // T_q(w) per target and axis (for the projected slow-time factor).
+    std::vector<std::array<std::array<cd, 3>, 3>> T(K);
+    for (int k = 0; k < K; ++k)
+      for (int ax = 0; ax < 3; ++ax) T[k][ax] = fit.axis_sums(ax, fits[k].w[ax]);
+    Eigen::MatrixXd H(dim, dim);
+    for (int k = 0; k < K; ++k)
+      for (int l = 0; l < K; ++l) {
+        // F[ax][q1][q2] = <x^q1 u_k, x^q2 u_l> on axis ax.
+        cd F[3][2][2];
+        for (int ax = 0; ax < 3; ++ax) {
+          const std::array<cd, 3> S = fit.axis_sums(ax, fits[l].w[ax] - fits[k].w[ax]);
+          for (int q1 = 0; q1 < 2; ++q1)
+            for (int q2 = 0; q2 < 2; ++q2) {
+              F[ax][q1][q2] = S[q1 + q2];
+              if (ax == 1 && fit.projected())
+                F[ax][q1][q2] -= std::conj(T[k][1][q1]) * T[l][1][q2] / double(P);
+            }
+        }
+        for (int s = 0; s < per; ++s)
+          for (int t = 0; t < per; ++t) {
+            cd v = std::conj(coef(k, s)) * coef(l, t);
+            for (int ax = 0; ax < 3; ++ax)
+              v *= F[ax][power_axis(s) == ax ? 1 : 0][power_axis(t) == ax ? 1 : 0];
+            H(k * per + s, l * per + t) = std::real(v);
+          }
+      }
+    bool accepted = false;
+    while (!accepted && lambda < 1e8) {
+      Eigen::MatrixXd A = H;
+      A.diagonal() *= 1.0 + lambda;
+      const Eigen::VectorXd step = A.ldlt().solve(g);
+      std::vector<Fit> trial = fits;
+      double moved = 0.0;
+      for (int k = 0; k < K; ++k) {
+        for (int s = 0; s < na; ++s) {
+          trial[k].w[axes[s]] += step(k * per + s);
+          moved = std::max(moved, std::abs(step(k * per + s)) * fit.size(axes[s]) / (2.0 * kPi));
+        }
+        const cd nb = b[k] + cd(step(k * per + na), step(k * per + na + 1));
+        trial[k].a = nb * std::polar(1.0, -phase_c(trial[k].w));
+        trial[k].g = fit.model_norm(trial[k].w[1])[0];
+        fit.add(fits[k].w, fits[k].a);
+        fit.add(trial[k].w, -trial[k].a);
+      }
+      const double c = fit.residual_norm();
+      if (c <= cost) {
+        accepted = true;
+        cost = c;
+        fits = trial;
+        lambda = std::max(lambda / 3.0, 1e-9);
+        if (moved < tol_bins) return;
+      } else {
+        for (int k = 0; k < K; ++k) {
+          fit.add(trial[k].w, trial[k].a);
+          fit.add(fits[k].w, -fits[k].a);
+        }
+        lambda *= 4.0;
+      }
+    }
+    if (!accepted) return;
+  }
+}
+
 }  // namespace
 
 template <typename T>
@@ -240,7 +384,8 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
                     const RefineOptions& o) {
   check_cube(cube, wf, "refine");
   FMCWNET_REQUIRE(o.max_sweeps >= 1, "refine.max_sweeps must be >= 1, got " << o.max_sweeps);
-  FMCWNET_REQUIRE(o.newton_iterations >= 1, "refine.newton_iterations must be >= 1, got " << o.newton_iterations);
+  FMCWNET_REQUIRE(o.newton_iterations >= 1,
+                  "refine.newton_iterations must be >= 1, got " << o.newton_iterations);
   FMCWNET_REQUIRE(std::isfinite(o.tolerance_bins) && o.tolerance_bins > 0.0,
                   "refine.tolerance_bins must be positive, got " << o.tolerance_bins);
   FMCWNET_REQUIRE(std::isfinite(o.merge_bins) && o.merge_bins >= 0.0,
@@ -255,7 +400,8 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
   const int L = cube.L, P = cube.P, N = cube.N;
   ToneFitter fit(L, P, N, o.remove_chirp_mean, o.threads);
   if (o.remove_chirp_mean) {  // section 6.1 mean removal; the model is projected to match
-    const Cube<T> clean = mitigate_clutter(cube, ClutterOptions{ClutterMitigation::kMean, 0.0}).cube;
+    const Cube<T> clean =
+        mitigate_clutter(cube, ClutterOptions{ClutterMitigation::kMean, 0.0}).cube;
     for (std::size_t i = 0; i < clean.data.size(); ++i) fit.r[i] = cd(clean.data[i]);
   } else {
     for (std::size_t i = 0; i < cube.size(); ++i) fit.r[i] = cd(cube.data[i]);
@@ -265,7 +411,8 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
   for (const Detection& d : initial) {
     const NormalizedTone t = tone_of_target(wf, d, o.range_doppler_coupling);
     Fit f;
-    f.w = {2.0 * kPi * t.fast, P > 1 ? 2.0 * kPi * t.slow : 0.0, L > 1 ? 2.0 * kPi * t.spatial : 0.0};
+    f.w = {2.0 * kPi * t.fast, P > 1 ? 2.0 * kPi * t.slow : 0.0,
+           L > 1 ? 2.0 * kPi * t.spatial : 0.0};
     fits.push_back(f);
   }
   RefineResult res;
@@ -315,25 +462,34 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
     drop(weakest);
     return true;
   };
-  // Sweeps until nothing moves; after each, at most one merge or one drop (then sweep again).
-  bool converged = false;
-  for (int s = 0; s < o.max_sweeps && !fits.empty(); ++s) {
-    ++res.sweeps;
-    double moved = 0.0;
-    for (Fit& f : fits) moved = std::max(moved, refine_one(f));
-    if (merge_one() || drop_weakest()) continue;
-    if (moved < o.tolerance_bins) {
-      converged = true;
-      break;
+  // Rounds of: RELAX sweeps until nothing moves (after each sweep at most one merge or one drop,
+  // then sweep again), the joint Gauss-Newton polish, and a last merge / drop check.
+  for (std::size_t round = 0; round <= initial.size(); ++round) {
+    bool converged = false;
+    for (int s = 0; s < o.max_sweeps && !fits.empty(); ++s) {
+      ++res.sweeps;
+      double moved = 0.0;
+      for (Fit& f : fits) moved = std::max(moved, refine_one(f));
+      if (merge_one() || drop_weakest()) continue;
+      // With several targets the joint step finishes what RELAX converges to slowly.
+      if (moved < (fits.size() > 1 ? std::max(o.tolerance_bins, 1e-2) : o.tolerance_bins)) {
+        converged = true;
+        break;
+      }
     }
+    if (fits.size() > 1) joint_refine(fit, fits, 4 * o.newton_iterations, o.tolerance_bins);
+    if (!merge_one() && !drop_weakest()) break;
+    if (!converged && round == initial.size()) break;
   }
-  while (!converged && drop_weakest()) continue;  // out of sweeps: still apply the floor
+  while (drop_weakest()) continue;
   res.noise_power = noise_power();
-  std::stable_sort(fits.begin(), fits.end(), [](const Fit& a, const Fit& b) { return std::norm(a.a) > std::norm(b.a); });
+  std::stable_sort(fits.begin(), fits.end(),
+                   [](const Fit& a, const Fit& b) { return std::norm(a.a) > std::norm(b.a); });
   for (const Fit& f : fits) {
     auto centred = [](double c) { return c - std::floor(c + 0.5); };
     const double fast = f.w[0] / (2.0 * kPi);
-    NormalizedTone t{fast - std::floor(fast), centred(f.w[1] / (2.0 * kPi)), centred(f.w[2] / (2.0 * kPi))};
+    NormalizedTone t{fast - std::floor(fast), centred(f.w[1] / (2.0 * kPi)),
+                     centred(f.w[2] / (2.0 * kPi))};
     Detection d = target_of_tone(wf, t, o.range_doppler_coupling);
     d.power_db = 10.0 * std::log10(std::max(std::norm(f.a), 1e-300));
     res.detections.push_back(d);
@@ -346,7 +502,7 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
 
 template RefineResult refine<float>(CubeView<float>, const Waveform&, const std::vector<Detection>&,
                                     const RefineOptions&);
-template RefineResult refine<double>(CubeView<double>, const Waveform&, const std::vector<Detection>&,
-                                     const RefineOptions&);
+template RefineResult refine<double>(CubeView<double>, const Waveform&,
+                                     const std::vector<Detection>&, const RefineOptions&);
 
 }  // namespace fmcwnet::detection

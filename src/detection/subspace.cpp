@@ -43,15 +43,26 @@ int minimize_criterion(const Eigen::VectorXd& eigenvalues, double snapshots, dou
 
 }  // namespace
 
-EigenDecomposition hermitian_eig(const Eigen::MatrixXcd& R) {
+HermitianEigensystem::HermitianEigensystem(const Eigen::MatrixXcd& R) {
   FMCWNET_REQUIRE(R.rows() == R.cols() && R.rows() >= 1, "hermitian_eig: R must be square and non-empty");
   FMCWNET_REQUIRE(R.allFinite(), "hermitian_eig: R has non-finite entries");
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> es(R);  // ascending
+  tri_.compute(R);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
+  es.computeFromTridiagonal(tri_.diagonal(), tri_.subDiagonal(), Eigen::ComputeEigenvectors);  // ascending
   FMCWNET_REQUIRE(es.info() == Eigen::Success, "hermitian_eig: the eigen-decomposition did not converge");
-  EigenDecomposition d;
-  d.values = es.eigenvalues().reverse();
-  d.vectors = es.eigenvectors().rowwise().reverse();
-  return d;
+  values_ = es.eigenvalues().reverse();
+  tri_vectors_ = es.eigenvectors().rowwise().reverse();
+}
+
+Eigen::MatrixXcd HermitianEigensystem::leading_vectors(int count) const {
+  FMCWNET_REQUIRE(count >= 0 && count <= values_.size(),
+                  "hermitian_eig: " << count << " eigenvectors asked of " << values_.size());
+  return tri_.matrixQ() * tri_vectors_.leftCols(count).cast<std::complex<double>>();
+}
+
+EigenDecomposition hermitian_eig(const Eigen::MatrixXcd& R) {
+  const HermitianEigensystem e(R);
+  return {e.values(), e.leading_vectors(static_cast<int>(e.values().size()))};
 }
 
 int mdl_order(const Eigen::VectorXd& eigenvalues, double snapshots) {  // Wax & Kailath 1985, MDL

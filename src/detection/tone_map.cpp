@@ -7,7 +7,9 @@
 
 namespace fmcwnet::detection {
 namespace {
-double wrap_centered(double x) { return x - std::floor(x + 0.5); }  // to [-1/2, 1/2)
+double wrap_centered(double x) {
+  return x - std::floor(x + 0.5);
+}  // to [-1/2, 1/2)
 }  // namespace
 
 NormalizedTone tone_of_target(const Waveform& w, const Detection& t, bool coupling) {

@@ -19,7 +19,8 @@ struct MixedFilter {
 };
 MixedFilter mixed_filter(const std::vector<double>& h, const Decimation& d, double nu) {
   MixedFilter f;
-  for (std::size_t t = 0; t < h.size(); ++t) f.taps.push_back(h[t] * std::polar(1.0, -2.0 * kPi * nu * double(t)));
+  for (std::size_t t = 0; t < h.size(); ++t)
+    f.taps.push_back(h[t] * std::polar(1.0, -2.0 * kPi * nu * double(t)));
   for (int m = 0; m < d.outputs; ++m) {
     const double c = nu * m * d.factor;
     f.phase.push_back(std::polar(1.0, -2.0 * kPi * (c - std::round(c))));
@@ -31,7 +32,8 @@ MixedFilter mixed_filter(const std::vector<double>& h, const Decimation& d, doub
 
 int lowpass_length(int D, double A) {
   FMCWNET_REQUIRE(D >= 1, "zoom decimation must be >= 1, got " << D);
-  FMCWNET_REQUIRE(std::isfinite(A) && A >= 21.0 && A <= 150.0, "zoom.stopband_db must be in [21, 150], got " << A);
+  FMCWNET_REQUIRE(std::isfinite(A) && A >= 21.0 && A <= 150.0,
+                  "zoom.stopband_db must be in [21, 150], got " << A);
   if (D == 1) return 1;
   const double df = 0.5 / D;  // Kaiser's estimate for a transition 1/(4D) .. 3/(4D)
   const int T = static_cast<int>(std::ceil((A - 7.95) / (2.285 * 2.0 * kPi * df))) + 1;
@@ -42,14 +44,16 @@ std::vector<double> lowpass_taps(int D, double A) {
   const int T = lowpass_length(D, A);
   if (D == 1) return {1.0};
   const double fc = 0.5 / D;  // cut-off between passband 1/(4D) and stopband 3/(4D)
-  const double beta = A > 50.0 ? 0.1102 * (A - 8.7) : 0.5842 * std::pow(A - 21.0, 0.4) + 0.07886 * (A - 21.0);
+  const double beta =
+      A > 50.0 ? 0.1102 * (A - 8.7) : 0.5842 * std::pow(A - 21.0, 0.4) + 0.07886 * (A - 21.0);
   const double c = 0.5 * (T - 1), i0 = std::cyl_bessel_i(0.0, beta);
   std::vector<double> h(T);
   double sum = 0.0;
   for (int t = 0; t < T; ++t) {
     const double x = t - c, r = x / c;
     const double sinc = x == 0.0 ? 1.0 : std::sin(2.0 * kPi * fc * x) / (2.0 * kPi * fc * x);
-    sum += h[t] = 2.0 * fc * sinc * std::cyl_bessel_i(0.0, beta * std::sqrt(std::max(0.0, 1.0 - r * r))) / i0;
+    sum += h[t] =
+        2.0 * fc * sinc * std::cyl_bessel_i(0.0, beta * std::sqrt(std::max(0.0, 1.0 - r * r))) / i0;
   }
   for (double& x : h) x /= sum;
   return h;
@@ -72,14 +76,16 @@ ZoomPlan plan_zoom(int N, int P, int L, const ZoomOptions& o) {
   check_subarray(s, L, P, N, "zoom");
   auto checked = [&](int samples, int D, int sub, const char* axis) {
     const Decimation d = decimation(samples, D, o.stopband_db);
-    FMCWNET_REQUIRE(d.outputs >= sub, "zoom." << axis << " " << D << " leaves " << d.outputs << " of " << samples
-                                              << " samples, fewer than the sub-array (" << sub << ")");
+    FMCWNET_REQUIRE(d.outputs >= sub,
+                    "zoom." << axis << " " << D << " leaves " << d.outputs << " of " << samples
+                            << " samples, fewer than the sub-array (" << sub << ")");
     return d;
   };
   if (o.range_decimation > 0 && o.doppler_decimation > 0)
     return {checked(N, o.range_decimation, s.L1, "range_decimation"),
             checked(P, o.doppler_decimation, s.L2, "doppler_decimation")};
-  const double need = o.snapshot_ratio * s.size() / ((L - s.L3 + 1) * (o.music.forward_backward ? 2.0 : 1.0));
+  const double need =
+      o.snapshot_ratio * s.size() / ((L - s.L3 + 1) * (o.music.forward_backward ? 2.0 : 1.0));
   ZoomPlan best{decimation(N, 1, o.stopband_db), decimation(P, 1, o.stopband_db)};
   double best_aperture = -1.0;
   const int r_lo = o.range_decimation > 0 ? o.range_decimation : 1;
@@ -93,7 +99,8 @@ ZoomPlan plan_zoom(int N, int P, int L, const ZoomOptions& o) {
       const Decimation g = decimation(P, dd, o.stopband_db);
       if (g.outputs < s.L2) continue;
       const double snapshots = static_cast<double>(f.outputs - s.L1 + 1) * (g.outputs - s.L2 + 1);
-      const double aperture = (static_cast<double>(s.L1) * dr / N) * (static_cast<double>(s.L2) * dd / P);
+      const double aperture =
+          (static_cast<double>(s.L1) * dr / N) * (static_cast<double>(s.L2) * dd / P);
       if (snapshots >= need && aperture > best_aperture) {
         best = {f, g};
         best_aperture = aperture;
@@ -101,7 +108,8 @@ ZoomPlan plan_zoom(int N, int P, int L, const ZoomOptions& o) {
     }
   }
   if (o.range_decimation > 0) best.fast = checked(N, o.range_decimation, s.L1, "range_decimation");
-  if (o.doppler_decimation > 0) best.slow = checked(P, o.doppler_decimation, s.L2, "doppler_decimation");
+  if (o.doppler_decimation > 0)
+    best.slow = checked(P, o.doppler_decimation, s.L2, "doppler_decimation");
   return best;
 }
 
@@ -109,15 +117,17 @@ template <typename T>
 ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Decimation& fd,
                        const Decimation& sd, double A) {
   FMCWNET_REQUIRE(cube.data != nullptr, "zoom_window: empty cube");
-  FMCWNET_REQUIRE(fd.outputs >= 1 && (fd.outputs - 1) * fd.factor + fd.taps <= cube.N,
-                  "zoom_window: the fast-time decimation does not fit the " << cube.N << " samples");
+  FMCWNET_REQUIRE(
+      fd.outputs >= 1 && (fd.outputs - 1) * fd.factor + fd.taps <= cube.N,
+      "zoom_window: the fast-time decimation does not fit the " << cube.N << " samples");
   FMCWNET_REQUIRE(sd.outputs >= 1 && (sd.outputs - 1) * sd.factor + sd.taps <= cube.P,
                   "zoom_window: the chirp decimation does not fit the " << cube.P << " chirps");
   const int L = cube.L, P = cube.P, N1 = fd.outputs, P1 = sd.outputs;
   const MixedFilter ff = mixed_filter(lowpass_taps(fd.factor, A), fd, centre.fast);
   const MixedFilter sf = mixed_filter(lowpass_taps(sd.factor, A), sd, centre.slow);
-  FMCWNET_REQUIRE(static_cast<int>(ff.taps.size()) == fd.taps && static_cast<int>(sf.taps.size()) == sd.taps,
-                  "zoom_window: decimation plans do not match stopband_db");
+  FMCWNET_REQUIRE(
+      static_cast<int>(ff.taps.size()) == fd.taps && static_cast<int>(sf.taps.size()) == sd.taps,
+      "zoom_window: decimation plans do not match stopband_db");
   // Fast time: (L, P, N) -> (L, P, N1).
   std::vector<cd> tmp(static_cast<std::size_t>(L) * P * N1);
   for (int l = 0; l < L; ++l)
@@ -160,7 +170,8 @@ DetectionResult detect_zoom(CubeView<T> cube, const Waveform& wf, const ZoomOpti
   mo.mode = MusicMode::kPaper;  // the checks of the window estimator
   check_music_input(cube, wf, mo);
   FMCWNET_REQUIRE(o.max_cells >= 1, "zoom.max_cells must be >= 1, got " << o.max_cells);
-  FMCWNET_REQUIRE(o.max_peaks_per_cell >= 1, "zoom.max_peaks_per_cell must be >= 1, got " << o.max_peaks_per_cell);
+  FMCWNET_REQUIRE(o.max_peaks_per_cell >= 1,
+                  "zoom.max_peaks_per_cell must be >= 1, got " << o.max_peaks_per_cell);
   const Subarray& sa = o.music.subarray;
   const ZoomPlan plan = plan_zoom(cube.N, cube.P, cube.L, o);
   const bool coupling = o.coarse.range_doppler_coupling;
@@ -172,13 +183,15 @@ DetectionResult detect_zoom(CubeView<T> cube, const Waveform& wf, const ZoomOpti
   const CubeView<T> data = o.music.clutter != ClutterMitigation::kNone ? mitigated.view() : cube;
   const RangeDopplerMap map = range_doppler_map(data, wf, o.coarse.map);
   const CfarResult coarse = cfar(map, o.coarse.cfar);
-  const std::size_t cells = std::min<std::size_t>(coarse.peaks.size(), static_cast<std::size_t>(o.max_cells));
+  const std::size_t cells =
+      std::min<std::size_t>(coarse.peaks.size(), static_cast<std::size_t>(o.max_cells));
 
   // Per cell: window, MUSIC, passband peaks (or the coarse peak when MUSIC keeps none).
   std::vector<std::vector<NormalizedTone>> found(cells);
   parallel_for(cells, o.music.threads, [&](std::size_t i) {
     const CfarPeak& peak = coarse.peaks[i];
-    const NormalizedTone centre{map.fast_cycles(peak.range_index), map.slow_cycles(peak.doppler_index), 0.0};
+    const NormalizedTone centre{map.fast_cycles(peak.range_index),
+                                map.slow_cycles(peak.doppler_index), 0.0};
     const ZoomWindow win = zoom_window(data, centre, plan.fast, plan.slow, o.stopband_db);
     MusicWindowOptions wo;
     wo.subarray = sa;
@@ -191,7 +204,8 @@ DetectionResult detect_zoom(CubeView<T> cube, const Waveform& wf, const ZoomOpti
     wo.threads = 1;  // cells run in parallel
     const MusicPeaksResult r = music_spectrum_peaks(win.cube.view(), wo);
     for (const MusicPeak& p : r.peaks)
-      if (std::abs(p.window_tone.fast) <= win.fast_passband && std::abs(p.window_tone.slow) <= win.slow_passband)
+      if (std::abs(p.window_tone.fast) <= win.fast_passband &&
+          std::abs(p.window_tone.slow) <= win.slow_passband)
         found[i].push_back(p.tone);
     if (found[i].empty()) {
       const Detection d = detection_of_peak(map, peak, wf, coupling);
@@ -208,7 +222,8 @@ DetectionResult detect_zoom(CubeView<T> cube, const Waveform& wf, const ZoomOpti
   for (const auto& cell : found)
     for (const NormalizedTone& t : cell) {
       bool duplicate = false;
-      for (const NormalizedTone& u : tones) duplicate |= bins_apart(t, u, cube.N, cube.P, cube.L) < ro.merge_bins;
+      for (const NormalizedTone& u : tones)
+        duplicate |= bins_apart(t, u, cube.N, cube.P, cube.L) < ro.merge_bins;
       if (!duplicate) tones.push_back(t);
     }
   std::vector<Detection> initial;
@@ -227,10 +242,10 @@ DetectionResult detect_zoom(CubeView<T> cube, const Waveform& wf, const MusicOpt
   return detect_zoom(cube, wf, o);
 }
 
-#define FMCWNET_ZOOM_INSTANTIATE(T)                                                                     \
-  template ZoomWindow zoom_window(CubeView<T>, const NormalizedTone&, const Decimation&, const Decimation&, \
-                                  double);                                                              \
-  template DetectionResult detect_zoom(CubeView<T>, const Waveform&, const ZoomOptions&);              \
+#define FMCWNET_ZOOM_INSTANTIATE(T)                                                       \
+  template ZoomWindow zoom_window(CubeView<T>, const NormalizedTone&, const Decimation&,  \
+                                  const Decimation&, double);                             \
+  template DetectionResult detect_zoom(CubeView<T>, const Waveform&, const ZoomOptions&); \
   template DetectionResult detect_zoom(CubeView<T>, const Waveform&, const MusicOptions&);
 FMCWNET_ZOOM_INSTANTIATE(float)
 FMCWNET_ZOOM_INSTANTIATE(double)

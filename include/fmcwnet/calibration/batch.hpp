@@ -30,9 +30,11 @@ struct DroneTrack {
 
 struct BatchOptions {
   // Trajectory: knot spacing of the spline and the motion prior (second differences of the control
-  // points, i.e. acceleration at the knots, with this standard deviation).
+  // points, i.e. acceleration at the knots, with this standard deviation; Huber beyond
+  // acceleration_huber_k sigmas, 0 = Gaussian).
   double knot_spacing_s = 1.0;
-  double acceleration_sigma_mps2 = 2.0;
+  double acceleration_sigma_mps2 = 1.0;
+  double acceleration_huber_k = 2.0;
   double max_speed_mps = 30.0;  // initialization: speed gate linking epochs into one track
 
   // Optional unknowns. Clock offsets are relative to radar 0 unless a drone track is given.

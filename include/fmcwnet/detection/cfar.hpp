@@ -24,23 +24,23 @@ enum class CfarKind { kCellAveraging, kOrderedStatistic };
 
 struct CfarOptions {
   CfarKind kind = CfarKind::kCellAveraging;
-  int guard_range = 2;         // guard cells on each side of the cell under test
+  int guard_range = 2;  // guard cells on each side of the cell under test
   int guard_doppler = 2;
-  int train_range = 8;         // training cells beyond the guard, each side
+  int train_range = 8;  // training cells beyond the guard, each side
   int train_doppler = 4;
-  double pfa = 1e-6;           // false-alarm probability per cell
+  double pfa = 1e-6;               // false-alarm probability per cell
   double os_rank_fraction = 0.75;  // OS: k = round(fraction * M), at least 1
-  int threads = 0;             // 0 = all cores
+  int threads = 0;                 // 0 = all cores
 };
 
 struct CfarPeak {
-  int doppler_bin = 0;      // strongest cell of the cluster
+  int doppler_bin = 0;  // strongest cell of the cluster
   int range_bin = 0;
   double doppler_index = 0.0;  // off-grid peak (interpolate_peak), in map bins
   double range_index = 0.0;
-  double power = 0.0;       // map power of the strongest cell
-  double threshold = 0.0;   // its CFAR threshold
-  int cells = 0;            // cells in the cluster
+  double power = 0.0;      // map power of the strongest cell
+  double threshold = 0.0;  // its CFAR threshold
+  int cells = 0;           // cells in the cluster
 };
 
 struct CfarResult {

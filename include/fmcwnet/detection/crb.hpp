@@ -24,6 +24,7 @@ struct CrbResult {  // standard deviations; infinite on an axis with one sample
 std::array<double, 3> frequency_crb(int samples, int chirps, int elements, double snr);
 
 // target: its azimuth sets the Jacobian of sin(phi); range and velocity do not enter the bound.
-CrbResult crb(const Waveform& waveform, const Detection& target, double snr_db, bool coupling = false);
+CrbResult crb(const Waveform& waveform, const Detection& target, double snr_db,
+              bool coupling = false);
 
 }  // namespace fmcwnet::detection

@@ -13,8 +13,10 @@ enum class DftDirection {
   kInverse,  // x[n] = sum_k X[k] exp(+j 2 pi k n / n_total), unnormalized
 };
 
-// In place: `howmany` sequences of length n; element i of sequence b sits at data[b * dist + i * stride].
-void dft_batch(std::complex<double>* data, int n, int howmany, int stride, int dist, DftDirection dir);
+// In place: `howmany` sequences of length n; element i of sequence b sits at data[b * dist + i *
+// stride].
+void dft_batch(std::complex<double>* data, int n, int howmany, int stride, int dist,
+               DftDirection dir);
 
 // In place: a contiguous row-major array of the given shape (rank 1 to 3), all axes transformed.
 void dft_nd(std::complex<double>* data, const std::vector<int>& shape, DftDirection dir);

@@ -24,6 +24,7 @@ Detection detection_of_peak(const RangeDopplerMap& map, const CfarPeak& peak,
                             const Waveform& waveform, bool coupling);
 
 template <typename T>
-DetectionResult detect_fft(CubeView<T> cube, const Waveform& waveform, const FftOptions& options = {});
+DetectionResult detect_fft(CubeView<T> cube, const Waveform& waveform,
+                           const FftOptions& options = {});
 
 }  // namespace fmcwnet::detection

@@ -18,9 +18,9 @@ std::vector<double> window_coefficients(Window window, int n);
 struct RangeDopplerOptions {
   Window range_window = Window::kHann;
   Window doppler_window = Window::kHann;
-  int range_padding = 1;            // range FFT length = range_padding * N (zero-padding)
-  int doppler_padding = 1;          // Doppler FFT length = doppler_padding * P
-  bool remove_chirp_mean = false;   // stationary clutter: subtract the mean over chirps (sec. 6.1)
+  int range_padding = 1;           // range FFT length = range_padding * N (zero-padding)
+  int doppler_padding = 1;         // Doppler FFT length = doppler_padding * P
+  bool remove_chirp_mean = false;  // stationary clutter: subtract the mean over chirps (sec. 6.1)
 };
 
 struct RangeDopplerMap {
@@ -28,14 +28,16 @@ struct RangeDopplerMap {
   int doppler_bins = 0;      // P_fft; row m holds slow-time frequency (m - P_fft/2) / P_fft
   int range_bins = 0;        // N_fft; column k holds fast-time frequency k / N_fft
   int valid_range_bins = 0;  // N_fft (complex sampling) or N_fft / 2 (real sampling)
-  std::vector<std::complex<double>> spectrum;  // [l][m][k]
-  std::vector<double> power;                   // [m][k] = sum_l |spectrum[l][m][k]|^2
+  std::vector<std::complex<double>> spectrum;        // [l][m][k]
+  std::vector<double> power;                         // [m][k] = sum_l |spectrum[l][m][k]|^2
   RangeDopplerOptions options;                       // how it was made
   std::vector<double> range_window, doppler_window;  // the windows used (length N and P)
   double coherent_gain = 0.0;  // |spectrum| of a unit-amplitude tone on a bin centre
   double noise_gain = 0.0;     // E|spectrum|^2 per unit noise power per element
 
-  double power_at(int m, int k) const { return power[static_cast<std::size_t>(m) * range_bins + k]; }
+  double power_at(int m, int k) const {
+    return power[static_cast<std::size_t>(m) * range_bins + k];
+  }
   const std::complex<double>& at(int l, int m, int k) const {
     return spectrum[(static_cast<std::size_t>(l) * doppler_bins + m) * range_bins + k];
   }

@@ -22,27 +22,28 @@
 namespace fmcwnet::detection {
 
 struct RefineOptions {
-  int max_sweeps = 50;            // RELAX cycles over all targets
-  int newton_iterations = 20;     // per target and sweep
-  double tolerance_bins = 1e-6;   // converged when no frequency moves more than this (FFT bins)
+  int max_sweeps = 50;           // RELAX cycles over all targets
+  int newton_iterations = 20;    // per target and sweep
+  double tolerance_bins = 1e-6;  // converged when no frequency moves more than this (FFT bins)
   bool remove_chirp_mean = false;
   bool range_doppler_coupling = false;  // f_b = 2 S R / c + f_v (conventions.md)
-  double merge_bins = 0.25;       // two fits closer than this on every axis (bins) are one target
-  double min_snr_db = 13.0;       // drop fits with |a|^2 ||u||^2 / s2 below this (integrated SNR)
-  int threads = 1;                // threads for the passes over the cube (0 = all cores)
+  double merge_bins = 0.25;  // two fits closer than this on every axis (bins) are one target
+  double min_snr_db = 13.0;  // drop fits with |a|^2 ||u||^2 / s2 below this (integrated SNR)
+  int threads = 1;           // threads for the passes over the cube (0 = all cores)
 };
 
 struct RefineResult {
-  std::vector<Detection> detections;  // strongest first; power_db = 10 log10 |a|^2
+  std::vector<Detection> detections;             // strongest first; power_db = 10 log10 |a|^2
   std::vector<std::complex<double>> amplitudes;  // a of each detection (phase at l = p = n = 0)
-  std::vector<NormalizedTone> tones;  // fitted, cycles: fast in [0, 1), slow, spatial in [-1/2, 1/2)
-  std::vector<double> snr_db;                     // integrated SNR |a|^2 ||u||^2 / s2 of each
-  double noise_power = 0.0;                       // s2 estimated from the final residual
-  int sweeps = 0;                                 // RELAX sweeps run
+  std::vector<NormalizedTone>
+      tones;                   // fitted, cycles: fast in [0, 1), slow, spatial in [-1/2, 1/2)
+  std::vector<double> snr_db;  // integrated SNR |a|^2 ||u||^2 / s2 of each
+  double noise_power = 0.0;    // s2 estimated from the final residual
+  int sweeps = 0;              // RELAX sweeps run
 };
 
 template <typename T>
-RefineResult refine(CubeView<T> cube, const Waveform& waveform, const std::vector<Detection>& initial,
-                    const RefineOptions& options = {});
+RefineResult refine(CubeView<T> cube, const Waveform& waveform,
+                    const std::vector<Detection>& initial, const RefineOptions& options = {});
 
 }  // namespace fmcwnet::detection

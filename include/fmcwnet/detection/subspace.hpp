@@ -18,7 +18,23 @@ struct EigenDecomposition {
   Eigen::MatrixXcd vectors;  // columns, in the same order (orthonormal)
 };
 
-// Hermitian EVD (Eigen::SelfAdjointEigenSolver), sorted descending. Throws on non-finite input.
+// Hermitian EVD: Householder tridiagonalization R = Q T Q^H (Eigen::Tridiagonalization), the real
+// symmetric tridiagonal T solved with its eigenvectors (Eigen::SelfAdjointEigenSolver::
+// computeFromTridiagonal), and only the leading eigenvectors back-transformed, Q v (the signal
+// subspace needs K << m of them). Throws on non-finite input.
+class HermitianEigensystem {
+ public:
+  explicit HermitianEigensystem(const Eigen::MatrixXcd& R);
+  const Eigen::VectorXd& values() const { return values_; }  // descending
+  Eigen::MatrixXcd leading_vectors(int count) const;         // the `count` leading, as columns
+
+ private:
+  Eigen::Tridiagonalization<Eigen::MatrixXcd> tri_;
+  Eigen::VectorXd values_;
+  Eigen::MatrixXd tri_vectors_;  // eigenvectors of T, descending
+};
+
+// All of it, sorted descending.
 EigenDecomposition hermitian_eig(const Eigen::MatrixXcd& R);
 
 // Information criteria on m eigenvalues (any order) from `snapshots` (effective) snapshots, with

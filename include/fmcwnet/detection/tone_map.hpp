@@ -26,6 +26,7 @@ Detection target_of_tone(const Waveform& waveform, const NormalizedTone& tone, b
 
 // Distance of two tones in FFT bins of a (samples, chirps, elements) cube: the largest wrapped
 // difference over the axes with two or more samples, each times that axis' length.
-double bins_apart(const NormalizedTone& a, const NormalizedTone& b, int samples, int chirps, int elements);
+double bins_apart(const NormalizedTone& a, const NormalizedTone& b, int samples, int chirps,
+                  int elements);
 
 }  // namespace fmcwnet::detection

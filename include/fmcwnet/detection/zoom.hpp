@@ -62,9 +62,9 @@ int lowpass_length(int decimation, double stopband_db);
 std::vector<double> lowpass_taps(int decimation, double stopband_db);
 
 struct ZoomWindow {
-  CubeD cube;                   // (L, P', N')
-  FrequencyMap map;             // window tone -> frame tone: offset nu_c, scale 1 / D
-  double fast_passband = 0.5;   // |window tone| kept, cycles per window sample (1/4 when D > 1)
+  CubeD cube;                  // (L, P', N')
+  FrequencyMap map;            // window tone -> frame tone: offset nu_c, scale 1 / D
+  double fast_passband = 0.5;  // |window tone| kept, cycles per window sample (1/4 when D > 1)
   double slow_passband = 0.5;
 };
 

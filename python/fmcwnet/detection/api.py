@@ -146,14 +146,15 @@ def simulate_frame(radar: Radar, targets: Sequence[Target], clutter: Iterable[Ta
     ``adc_bits=12``, ``leakage_snr_db=50``, ``noise=False``).
     """
     w = radar.waveform
+    targets, clutter = list(targets), list(clutter)
     checked: List[Any] = []
     for kind, items in (("target", targets), ("clutter", clutter)):
         for i, t in enumerate(items, start=1):
             _check_scatterer(t, w, f"{kind} {i}", stationary=kind == "clutter")
             checked.append(_core.Scatterer(range_m=t.range_m, azimuth_rad=t.azimuth_rad,
                                            radial_velocity_mps=t.radial_velocity_mps, snr_db=t.snr_db))
-    n_targets = sum(1 for _ in targets)
-    opts = _core.SimulationOptions(targets=checked[:n_targets], clutter=checked[n_targets:], seed=seed, **options)
+    opts = _core.SimulationOptions(targets=checked[:len(targets)], clutter=checked[len(targets):], seed=seed,
+                                   **options)
     cube = _core.simulate_frame(w, opts).cube
     return np.ascontiguousarray(cube, dtype=dtype)
 

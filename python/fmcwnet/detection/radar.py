@@ -123,7 +123,7 @@ def radar_from_dict(doc: Any, source: Optional[str] = None) -> Radar:
         mode=v.choice(est["mode"], "estimator.mode", _MODES),
     )
     v.check_estimator(estimator, waveform)
-    fft = fft_config_from_dict(top.get("fft", {}), v) if "fft" in top else FftConfig()
+    fft = fft_config_from_dict(top["fft"], v) if "fft" in top else FftConfig()
     return Radar(waveform=waveform, estimator=estimator, fft=fft, source=source)
 
 

@@ -204,6 +204,19 @@ TEST(MusicSpectrum, StreamingPeaksEqualStoredSpectrumPeaks) {
       for (const auto& p : half) EXPECT_LT(p.q, g.Q / 2);
     }
   }
+  // Three antennas (L3 = 3: the azimuth rows are scanned, not solved).
+  const Waveform w3 = small_waveform(48, 12, 3);
+  const Subarray s3{5, 3, 3};
+  const Eigen::MatrixXcd U3 = signal_subspace(simulate_frame(w3, o).cube, s3, 3);
+  const Grid g3{60, 24, 20};
+  const auto stored = spectrum_peaks(music_spectrum(U3, s3, g3, 2), U3, s3, 5);
+  const auto streamed = music_peaks(U3, s3, g3, 5, 0, 2);
+  ASSERT_EQ(streamed.size(), stored.size());
+  for (std::size_t i = 0; i < stored.size(); ++i) {
+    EXPECT_EQ(streamed[i].q, stored[i].q);
+    EXPECT_EQ(streamed[i].g, stored[i].g);
+    EXPECT_EQ(streamed[i].w, stored[i].w);
+  }
 }
 
 TEST(MusicSpectrum, SignalPowerDerivativesMatchFiniteDifferences) {

@@ -48,8 +48,8 @@ inline Detection truth_of(const Scatterer& s) {
 
 // The beat contract of conventions.md written out directly (independent of the simulator):
 // y[l,p,n] = a exp(j 2 pi (f_b n T_s + f_v p T_PRI + (d / lambda) sin(phi) l)) + noise.
-inline CubeD contract_cube(const Waveform& w, const std::vector<Scatterer>& targets, double noise_power,
-                           std::uint64_t seed, bool add_noise = true) {
+inline CubeD contract_cube(const Waveform& w, const std::vector<Scatterer>& targets,
+                           double noise_power, std::uint64_t seed, bool add_noise = true) {
   CubeD cube(w.rx, w.chirps_per_frame, w.samples_per_chirp);
   for (const Scatterer& s : targets) {
     const double a = std::sqrt(noise_power * std::pow(10.0, s.snr_db / 10.0));
@@ -85,12 +85,14 @@ inline SimulationResult simulate(const Waveform& w, const std::vector<Scatterer>
 // `mean_removed` (the clutter-mitigated model). Independent of crb()'s closed form.
 inline std::vector<CrbResult> numeric_crb(const Waveform& w, const std::vector<Scatterer>& targets,
                                           bool coupling = false, bool mean_removed = false) {
-  const int L = w.rx, P = w.chirps_per_frame, N = w.samples_per_chirp, K = static_cast<int>(targets.size());
+  const int L = w.rx, P = w.chirps_per_frame, N = w.samples_per_chirp,
+            K = static_cast<int>(targets.size());
   const int M = L * P * N;
   Eigen::MatrixXcd D(M, 5 * K);
   for (int k = 0; k < K; ++k) {
     const Scatterer& s = targets[k];
-    const std::complex<double> a = std::polar(std::sqrt(std::pow(10.0, s.snr_db / 10.0)), s.phase_rad.value_or(0.0));
+    const std::complex<double> a =
+        std::polar(std::sqrt(std::pow(10.0, s.snr_db / 10.0)), s.phase_rad.value_or(0.0));
     const double fv = 2.0 * s.radial_velocity_mps / w.wavelength_m();
     const double fb = 2.0 * w.slope_hz_per_s() * s.range_m / kSpeedOfLight + (coupling ? fv : 0.0);
     const double sp = w.spacing_m() / w.wavelength_m() * std::sin(s.azimuth_rad);
@@ -103,7 +105,8 @@ inline std::vector<CrbResult> numeric_crb(const Waveform& w, const std::vector<S
           const std::complex<double> u = std::polar(1.0, 2.0 * kPi * (fb * t + fv * tp + sp * l));
           D(i, 5 * k + 0) = a * u * j2pi * (2.0 * w.slope_hz_per_s() / kSpeedOfLight) * t;
           D(i, 5 * k + 1) = a * u * j2pi * (2.0 / w.wavelength_m()) * (tp + (coupling ? t : 0.0));
-          D(i, 5 * k + 2) = a * u * j2pi * (w.spacing_m() / w.wavelength_m()) * std::cos(s.azimuth_rad) * double(l);
+          D(i, 5 * k + 2) = a * u * j2pi * (w.spacing_m() / w.wavelength_m()) *
+                            std::cos(s.azimuth_rad) * double(l);
           D(i, 5 * k + 3) = u;
           D(i, 5 * k + 4) = std::complex<double>(0.0, 1.0) * u;
         }
@@ -120,7 +123,8 @@ inline std::vector<CrbResult> numeric_crb(const Waveform& w, const std::vector<S
   const Eigen::MatrixXd C = (2.0 * (D.adjoint() * D).real()).inverse();
   std::vector<CrbResult> out(K);
   for (int k = 0; k < K; ++k)
-    out[k] = {std::sqrt(C(5 * k, 5 * k)), std::sqrt(C(5 * k + 1, 5 * k + 1)), std::sqrt(C(5 * k + 2, 5 * k + 2))};
+    out[k] = {std::sqrt(C(5 * k, 5 * k)), std::sqrt(C(5 * k + 1, 5 * k + 1)),
+              std::sqrt(C(5 * k + 2, 5 * k + 2))};
   return out;
 }
 

@@ -84,7 +84,8 @@ TEST(Cfar, RejectsBadOptions) {
 TEST(Cfar, OneClusterPerTargetAlsoAcrossTheDopplerWrap) {
   const Waveform w = small_waveform();
   // The second target sits on the Doppler edge (-v_max): its main lobe wraps around.
-  const Scatterer a = target(50.0, 0.0, 3.0, 0.0), b = target(120.0, 0.0, -w.max_velocity_mps(), 0.0);
+  const Scatterer a = target(50.0, 0.0, 3.0, 0.0),
+                  b = target(120.0, 0.0, -w.max_velocity_mps(), 0.0);
   const SimulationResult sim = simulate(w, {a, b}, 21);
   const RangeDopplerMap map = range_doppler_map<double>(sim.cube, w);
   const CfarResult r = cfar(map);
@@ -94,8 +95,10 @@ TEST(Cfar, OneClusterPerTargetAlsoAcrossTheDopplerWrap) {
     EXPECT_GT(p.power, p.threshold);
   }
   const double k_a = a.range_m / w.range_resolution_m(), k_b = b.range_m / w.range_resolution_m();
-  const double ka = std::min(std::abs(r.peaks[0].range_index - k_a), std::abs(r.peaks[1].range_index - k_a));
-  const double kb = std::min(std::abs(r.peaks[0].range_index - k_b), std::abs(r.peaks[1].range_index - k_b));
+  const double ka =
+      std::min(std::abs(r.peaks[0].range_index - k_a), std::abs(r.peaks[1].range_index - k_a));
+  const double kb =
+      std::min(std::abs(r.peaks[0].range_index - k_b), std::abs(r.peaks[1].range_index - k_b));
   EXPECT_LT(ka, 0.5);
   EXPECT_LT(kb, 0.5);
 }

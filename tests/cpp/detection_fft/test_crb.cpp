@@ -15,13 +15,15 @@ using testing::small_waveform;
 using testing::target;
 
 TEST(Crb, OneDimensionalSinusoidTextbookForm) {
-  // One chirp, one element: var(w) >= 6 / (SNR N (N^2 - 1)) (Rife & Boorstyn 1974), R = c w / (4 pi S T_s).
+  // One chirp, one element: var(w) >= 6 / (SNR N (N^2 - 1)) (Rife & Boorstyn 1974), R = c w / (4 pi
+  // S T_s).
   Waveform w = small_waveform();
   w.chirps_per_frame = 1;
   w.rx = 1;
   const double snr_db = 3.0, snr = std::pow(10.0, 0.3), N = w.samples_per_chirp;
   const double var_w = 6.0 / (snr * N * (N * N - 1.0));
-  const double sigma_r = std::sqrt(var_w) * kSpeedOfLight / (4.0 * kPi * w.slope_hz_per_s() * w.sample_period_s());
+  const double sigma_r =
+      std::sqrt(var_w) * kSpeedOfLight / (4.0 * kPi * w.slope_hz_per_s() * w.sample_period_s());
   const CrbResult b = crb(w, Detection{}, snr_db);
   EXPECT_NEAR(b.range_m / sigma_r, 1.0, 1e-12);
   EXPECT_TRUE(std::isinf(b.velocity_mps));

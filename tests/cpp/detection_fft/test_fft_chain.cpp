@@ -34,14 +34,16 @@ Tolerance fft_tolerance(const Waveform& w, const Scatterer& s) {
 // Phase comparison at one cell: the phase difference of two elements has a standard deviation of
 // about 1/sqrt(cell SNR) rad; map 5 of those to an azimuth.
 double azimuth_tolerance(const Waveform& w, const Scatterer& s, const RangeDopplerMap& map) {
-  const double snr_cell = std::pow(10.0, s.snr_db / 10.0) * map.coherent_gain * map.coherent_gain / map.noise_gain;
+  const double snr_cell =
+      std::pow(10.0, s.snr_db / 10.0) * map.coherent_gain * map.coherent_gain / map.noise_gain;
   const double sin_tol = 5.0 / std::sqrt(snr_cell) / (2.0 * kPi * w.spacing_m() / w.wavelength_m());
   return sin_tol / std::cos(s.azimuth_rad);
 }
 
 TEST(RangeDopplerMap, UnitToneOnABinHasTheCoherentGain) {
   const Waveform w = small_waveform();
-  const Scatterer s = target(40 * w.range_resolution_m(), 0.0, 5 * w.velocity_resolution_mps(), 0.0);
+  const Scatterer s =
+      target(40 * w.range_resolution_m(), 0.0, 5 * w.velocity_resolution_mps(), 0.0);
   const CubeD clean = contract_cube(w, {s}, 1.0, 1, false);  // |a| = 1, no noise
   const RangeDopplerMap map = range_doppler_map<double>(clean, w);
   const int m = map.doppler_bins / 2 + 5, k = 40;
@@ -92,7 +94,8 @@ TEST(DetectFft, FindsASimulatedTargetWithinItsResolutionTolerance) {
   EXPECT_NEAR(r.detections[0].range_m, s.range_m, tol.range_m);
   EXPECT_NEAR(r.detections[0].radial_velocity_mps, s.radial_velocity_mps, tol.velocity_mps);
   EXPECT_NEAR(r.detections[0].azimuth_rad, s.azimuth_rad, azimuth_tolerance(w, s, map));
-  // power_db estimates |a|^2 from the peak cell: within the Hann scalloping loss (1.42 dB per axis).
+  // power_db estimates |a|^2 from the peak cell: within the Hann scalloping loss (1.42 dB per
+  // axis).
   EXPECT_NEAR(r.detections[0].power_db, s.snr_db, 2.9);
 }
 
@@ -123,7 +126,8 @@ TEST(DetectFft, RangeDopplerCouplingIsRemovedWhenModelled) {
   const DetectionResult coupled = detect_fft<double>(sim.cube, w, f);
   ASSERT_EQ(plain.model_order, 1);
   ASSERT_EQ(coupled.model_order, 1);
-  const double shift = (2.0 * s.radial_velocity_mps / w.wavelength_m()) * kSpeedOfLight / (2.0 * w.slope_hz_per_s());
+  const double shift =
+      (2.0 * s.radial_velocity_mps / w.wavelength_m()) * kSpeedOfLight / (2.0 * w.slope_hz_per_s());
   const Tolerance tol = fft_tolerance(w, s);
   EXPECT_NEAR(plain.detections[0].range_m, s.range_m + shift, tol.range_m);
   EXPECT_NEAR(coupled.detections[0].range_m, s.range_m, tol.range_m);
@@ -138,7 +142,8 @@ TEST(DetectFft, ChirpMeanRemovalSuppressesStationaryClutter) {
   FftOptions f;
   const DetectionResult raw = detect_fft<double>(sim.cube, w, f);
   bool clutter_seen = false;
-  for (const Detection& d : raw.detections) clutter_seen |= std::abs(d.range_m - wall.range_m) < 1.0;
+  for (const Detection& d : raw.detections)
+    clutter_seen |= std::abs(d.range_m - wall.range_m) < 1.0;
   EXPECT_TRUE(clutter_seen);
   f.map.remove_chirp_mean = true;
   const DetectionResult clean = detect_fft<double>(sim.cube, w, f);

@@ -34,8 +34,9 @@ TEST(Refine, FromTheFftChainToTheCrb) {
   ASSERT_EQ(r.detections.size(), 1u);
   expect_within(r.detections[0], s, crb(w, truth_of(s), s.snr_db), 5.0);
   // The fitted amplitude is the simulated one (relative error ~ 1 / sqrt(integrated SNR)).
-  EXPECT_NEAR(std::abs(r.amplitudes[0] - sim.target_amplitudes[0]) / std::abs(sim.target_amplitudes[0]), 0.0,
-              5.0 / std::sqrt(std::pow(10.0, s.snr_db / 10.0) * sim.cube.data.size()));
+  EXPECT_NEAR(
+      std::abs(r.amplitudes[0] - sim.target_amplitudes[0]) / std::abs(sim.target_amplitudes[0]),
+      0.0, 5.0 / std::sqrt(std::pow(10.0, s.snr_db / 10.0) * sim.cube.data.size()));
   EXPECT_NEAR(r.noise_power, 1.0, 0.05);
 }
 
@@ -70,7 +71,8 @@ TEST(Refine, ProjectedModelStaysUnbiasedNearZeroDopplerUnderClutter) {
 
 TEST(Refine, SameResultOnOneAndTwoThreads) {
   const Waveform w = small_waveform();
-  const SimulationResult sim = simulate(w, {target(50.0, 3.0, 1.0, -5.0), target(51.0, -3.0, 1.5, -5.0)}, 2);
+  const SimulationResult sim =
+      simulate(w, {target(50.0, 3.0, 1.0, -5.0), target(51.0, -3.0, 1.5, -5.0)}, 2);
   const DetectionResult coarse = detect_fft<double>(sim.cube, w);
   RefineOptions o;
   o.threads = 1;

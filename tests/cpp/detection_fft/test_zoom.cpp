@@ -31,9 +31,12 @@ void expect_found(const DetectionResult& r, const std::vector<Scatterer>& truth,
   for (std::size_t k = 0; k < truth.size(); ++k) {
     const Detection* best = &r.detections[0];
     for (const Detection& d : r.detections)
-      if (std::abs(d.range_m - truth[k].range_m) < std::abs(best->range_m - truth[k].range_m)) best = &d;
+      if (std::abs(d.range_m - truth[k].range_m) < std::abs(best->range_m - truth[k].range_m))
+        best = &d;
     EXPECT_NEAR(best->range_m, truth[k].range_m, sigmas * bound[k].range_m + range_model_m) << k;
-    EXPECT_NEAR(best->radial_velocity_mps, truth[k].radial_velocity_mps, sigmas * bound[k].velocity_mps) << k;
+    EXPECT_NEAR(best->radial_velocity_mps, truth[k].radial_velocity_mps,
+                sigmas * bound[k].velocity_mps)
+        << k;
     EXPECT_NEAR(best->azimuth_rad, truth[k].azimuth_rad, sigmas * bound[k].azimuth_rad) << k;
   }
 }
@@ -43,8 +46,10 @@ TEST(ZoomWindow, IsAnExactSinusoidOfTheShiftedDecimatedFrequency) {
   const Scatterer s = target(61.3, 9.0, 2.7, 0.0);
   const CubeD cube = testing::contract_cube(w, {s}, 1.0, 1, false);
   const NormalizedTone tone = tone_of_target(w, truth_of(s), false);
-  const NormalizedTone centre{tone.fast + 0.9 / w.samples_per_chirp, tone.slow - 0.3 / w.chirps_per_frame, 0.0};
-  const Decimation fast = decimation(w.samples_per_chirp, 12, 50.0), slow = decimation(w.chirps_per_frame, 2, 50.0);
+  const NormalizedTone centre{tone.fast + 0.9 / w.samples_per_chirp,
+                              tone.slow - 0.3 / w.chirps_per_frame, 0.0};
+  const Decimation fast = decimation(w.samples_per_chirp, 12, 50.0),
+                   slow = decimation(w.chirps_per_frame, 2, 50.0);
   const ZoomWindow win = zoom_window<double>(cube, centre, fast, slow, 50.0);
   ASSERT_EQ(win.cube.N, fast.outputs);
   ASSERT_EQ(win.cube.P, slow.outputs);
@@ -74,7 +79,8 @@ TEST(ZoomPlan, SubArraySpansMoreOfTheFrameAndTheCovarianceIsFullRank) {
   const ZoomOptions z = zoom_options();
   const ZoomPlan plan = plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, z);
   const Subarray& s = z.music.subarray;
-  const double snapshots = double(plan.fast.outputs - s.L1 + 1) * (plan.slow.outputs - s.L2 + 1) * (w.rx - s.L3 + 1);
+  const double snapshots =
+      double(plan.fast.outputs - s.L1 + 1) * (plan.slow.outputs - s.L2 + 1) * (w.rx - s.L3 + 1);
   EXPECT_GE(snapshots, z.snapshot_ratio * s.size());
   // The paper's whole-band sub-array spans L1 / N = 0.3 % of a chirp; the zoomed one ~30 %.
   EXPECT_GT(double(s.L1) * plan.fast.factor / w.samples_per_chirp, 0.25);
@@ -106,7 +112,8 @@ TEST(DetectZoom, PaperExperimentsUnderStrongStationaryClutter) {
   const Waveform w = choi2018_waveform();
   // Walls and buildings 40 dB above the drones, Tx->Rx leakage 50 dB above; mean removal (6.1).
   std::vector<Scatterer> clutter;
-  for (double r : {150.0, 480.0, 790.0, 1210.0}) clutter.push_back(target(r, -20.0 + r / 100.0, 0.0, 20.0));
+  for (double r : {150.0, 480.0, 790.0, 1210.0})
+    clutter.push_back(target(r, -20.0 + r / 100.0, 0.0, 20.0));
   std::uint64_t seed = 50;
   for (const auto& truth : experiments()) {
     SimulationOptions o;
@@ -136,13 +143,15 @@ TEST(DetectZoom, PhysicalEchoWithCouplingAndMigration) {
   ZoomOptions z = zoom_options();
   z.coarse.range_doppler_coupling = true;
   const DetectionResult r = detect_zoom<double>(sim.cube, w, z);
-  const double migration = std::abs(truth[0].radial_velocity_mps) * (w.chirps_per_frame - 1) * w.chirp_interval_s / 2;
+  const double migration =
+      std::abs(truth[0].radial_velocity_mps) * (w.chirps_per_frame - 1) * w.chirp_interval_s / 2;
   expect_found(r, truth, {crb(w, truth_of(truth[0]), truth[0].snr_db, true)}, 5.0, migration);
 }
 
 TEST(DetectZoom, ResolvesTwoTargetsCloserThanTheFftResolution) {
   const Waveform w = small_waveform();  // 0.75 m range resolution
-  const std::vector<Scatterer> truth = {target(60.0, 5.0, 2.0, 20.0, 0.1), target(60.5, 5.0, 2.0, 20.0, 1.9)};
+  const std::vector<Scatterer> truth = {target(60.0, 5.0, 2.0, 20.0, 0.1),
+                                        target(60.5, 5.0, 2.0, 20.0, 1.9)};
   const SimulationResult sim = simulate(w, truth, 3);
   const DetectionResult fft = detect_fft<double>(sim.cube, w);
   int near_pair = 0;
@@ -179,7 +188,8 @@ TEST(DetectZoom, RmseWithinTwiceTheCrbAboveThreshold) {
 
 TEST(DetectZoom, SameResultOnOneAndTwoThreadsAndBadOptions) {
   const Waveform w = small_waveform();
-  const SimulationResult sim = simulate(w, {target(40.0, 3.0, 1.0, -5.0), target(130.0, -8.0, -6.0, -5.0)}, 2);
+  const SimulationResult sim =
+      simulate(w, {target(40.0, 3.0, 1.0, -5.0), target(130.0, -8.0, -6.0, -5.0)}, 2);
   ZoomOptions z = zoom_options();
   z.music.threads = 1;
   const DetectionResult one = detect_zoom<double>(sim.cube, w, z);
@@ -191,7 +201,8 @@ TEST(DetectZoom, SameResultOnOneAndTwoThreadsAndBadOptions) {
     EXPECT_EQ(one.detections[i].range_m, two.detections[i].range_m);
     EXPECT_EQ(one.detections[i].azimuth_rad, two.detections[i].azimuth_rad);
   }
-  const DetectionResult via_music = detect_zoom<double>(sim.cube, w, z.music);  // detect_music's "zoom"
+  const DetectionResult via_music =
+      detect_zoom<double>(sim.cube, w, z.music);  // detect_music's "zoom"
   EXPECT_EQ(via_music.model_order, 2);
   z.max_cells = 0;
   EXPECT_THROW(detect_zoom<double>(sim.cube, w, z), InvalidInput);
