@@ -24,6 +24,7 @@ constexpr double kMinRedundancy = 0.05;  // 1 - leverage floor when studentizing
 constexpr double kLooseDecrease = 1.0;
 constexpr double kTightDecrease = 1e-3;
 constexpr double kSigmaSettled = 0.02;  // outer convergence: relative change of the noise
+constexpr std::size_t kSettledFlips = 2;  // ... and plots changing gate status (or 0.1 %)
 
 void validate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
               const BatchOptions& o, const DroneTrack& track) {
@@ -108,6 +109,7 @@ class Solver {
     state_ = state;
     model_.layout = ParameterLayout::make(nr_, static_cast<int>(state.trajectory.control_m.rows()), opt_, !track_.empty());
     status_.assign(plots_.size(), PlotStatus::used);
+    motion_w_ = motion_weights(state_, opt_);
     sigma_r_.resize(nr_);
     sigma_a_.resize(nr_);
     for (int i = 0; i < nr_; ++i) {
@@ -152,30 +154,32 @@ class Solver {
       sigma_r_(i) = given_r_[i] ? sites_[i].sigma_range_m : kNaN;
       sigma_a_(i) = given_a_[i] ? sites_[i].sigma_azimuth_rad : kNaN;
     }
+    motion_w_ = motion_weights(state_, opt_);
+    normal_ = make_normal();
+    trial_ = make_normal();
     std::vector<double> leverage(2 * plots_.size(), 0.0);
-    compute_residuals();
+    compute_residuals(nullptr);
     estimate_sigma(leverage, true);
     gate();
 
-    // Outer passes: fit (loosely), then re-estimate the noise and re-gate, until both settle;
-    // then fit tightly. The leverages (for the noise's degrees of freedom) barely move after the
-    // first fit.
+    // Outer passes: fit (loosely), then re-estimate the noise, re-gate and reweight the motion
+    // prior, until noise and gating settle; then fit tightly.
     BatchResult result;
     bool settled = false;
     for (int outer = 0; outer < opt_.max_outer_iterations && !settled; ++outer) {
       gauss_newton(result.iterations, kLooseDecrease);
-      compute_leverage(leverage);
+      compute_residuals(&leverage);
       const Eigen::VectorXd old_r = sigma_r_, old_a = sigma_a_;
-      compute_residuals();
       estimate_sigma(leverage, false);
-      const bool same_set = !gate();
+      motion_w_ = motion_weights(state_, opt_);
+      const bool same_set = gate() <= std::max<std::size_t>(kSettledFlips, plots_.size() / 1000);
       const double change = std::max(((sigma_r_ - old_r).array() / old_r.array()).abs().maxCoeff(),
                                      ((sigma_a_ - old_a).array() / old_a.array()).abs().maxCoeff());
       settled = same_set && change < kSigmaSettled;
     }
-    result.converged = gauss_newton(result.iterations, kTightDecrease) && settled;
-    compute_leverage(leverage);
-    compute_residuals();
+    result.converged = gauss_newton(result.iterations, kTightDecrease);
+    result.settled = settled;
+    compute_residuals(&leverage);
     finish(result, leverage);
     return result;
   }
@@ -203,29 +207,29 @@ class Solver {
                           huber_weight(z, k) / (sig[m] * sig[m]), rows.r[m]);
       }
     }
-    return cost + add_priors(model_, state, opt_, track_, normal);
+    return cost + add_priors(model_, state, opt_, track_, motion_w_, normal);
   }
 
   // Levenberg-Marquardt on the Huber cost (iteratively reweighted Gauss-Newton steps). Converged
   // when an undamped step no longer lowers the cost measurably, or no step lowers it at all.
+  // Leaves normal_ built at the final state.
   bool gauss_newton(int& iterations, double min_decrease) {
-    ArrowNormalEquations normal = make_normal(), trial_normal = make_normal();
     double lambda = 1e-6;
-    double cost = build(state_, true, &normal);
+    double cost = build(state_, true, &normal_);
     for (int it = 0; it < opt_.max_iterations; ++it) {
       ++iterations;
       bool accepted = false;
       double decrease = 0.0;
       while (!accepted && lambda <= 1e6) {
-        if (normal.factorize(lambda)) {
+        if (normal_.factorize(lambda)) {
           State trial = state_;
-          trial.apply(model_.layout, normal.solve());
-          const double trial_cost = build(trial, true, &trial_normal);
+          trial.apply(model_.layout, normal_.solve());
+          const double trial_cost = build(trial, true, &trial_);
           if (trial_cost <= cost) {
             decrease = cost - trial_cost;
             cost = trial_cost;
             state_ = std::move(trial);
-            std::swap(normal, trial_normal);
+            std::swap(normal_, trial_);
             accepted = true;
           }
         }
@@ -239,22 +243,27 @@ class Solver {
     return false;
   }
 
-  // Leverage (diagonal of the hat matrix) of every used residual, for the degrees of freedom.
-  void compute_leverage(std::vector<double>& leverage) const {
-    ArrowNormalEquations normal = make_normal();
-    build(state_, true, &normal);
-    std::fill(leverage.begin(), leverage.end(), 0.0);
-    if (!normal.factorize(0.0)) return;
-    normal.compute_selected_inverse();
-    for (std::size_t n = 0; n < plots_.size(); ++n) {
-      if (status_[n] != PlotStatus::used) continue;
+  // Residuals of every plot in the track span at the state (azimuth NaN where undefined) and,
+  // given `leverage`, the leverage (hat-matrix diagonal) of every used residual from normal_
+  // (built at the state by gauss_newton), for the noise's degrees of freedom.
+  void compute_residuals(std::vector<double>* leverage) {
+    res_r_.assign(plots_.size(), kNaN);
+    res_a_.assign(plots_.size(), kNaN);
+    const bool lev = leverage && normal_.factorize(0.0);
+    if (leverage) std::fill(leverage->begin(), leverage->end(), 0.0);
+    if (lev) normal_.compute_selected_inverse();
+    for (const std::size_t n : order_) {
+      if (status_[n] == PlotStatus::outside_track) continue;
       const Plot& pl = plots_[n];
       const PlotRows rows = evaluate_plot(model_, state_, pl);
+      res_r_[n] = rows.r[0];
+      if (rows.azimuth_valid) res_a_[n] = rows.r[1];
+      if (!lev || status_[n] != PlotStatus::used) continue;
       const double sig[2] = {sigma_r_(pl.radar), sigma_a_(pl.radar)};
       for (int m = 0; m < (rows.azimuth_valid ? 2 : 1); ++m) {
         const double w = huber_weight(rows.r[m] / sig[m], opt_.huber_k) / (sig[m] * sig[m]);
-        leverage[2 * n + m] = w * normal.inverse_quadratic_form(rows.first, rows.jb[m], 8, rows.gi[m],
-                                                                 rows.jg[m], rows.ng[m]);
+        (*leverage)[2 * n + m] =
+            w * normal_.inverse_quadratic_form(rows.first, rows.jb[m], 8, rows.gi[m], rows.jg[m], rows.ng[m]);
       }
     }
   }
@@ -282,9 +291,9 @@ class Solver {
     }
   }
 
-  // Gate every plot of the track span against the current fit; true when the used set changed.
-  bool gate() {
-    bool changed = false;
+  // Gate every plot of the track span against the current fit; returns how many changed status.
+  std::size_t gate() {
+    std::size_t changed = 0;
     for (std::size_t n = 0; n < plots_.size(); ++n) {
       if (status_[n] == PlotStatus::outside_track) continue;
       const int i = plots_[n].radar;
@@ -292,33 +301,20 @@ class Solver {
       const double za = std::isfinite(res_a_[n]) ? res_a_[n] / sigma_a_(i) : 0.0;
       const PlotStatus s =
           zr * zr + za * za <= opt_.gate_sigma * opt_.gate_sigma ? PlotStatus::used : PlotStatus::gate;
-      changed = changed || s != status_[n];
+      changed += s != status_[n] ? 1 : 0;
       status_[n] = s;
     }
     return changed;
   }
 
-  // Residuals of every plot in the track span at the current state (azimuth NaN where undefined).
-  void compute_residuals() {
-    res_r_.assign(plots_.size(), kNaN);
-    res_a_.assign(plots_.size(), kNaN);
-    for (std::size_t n = 0; n < plots_.size(); ++n) {
-      if (status_[n] == PlotStatus::outside_track) continue;
-      const PlotRows rows = evaluate_plot(model_, state_, plots_[n]);
-      res_r_[n] = rows.r[0];
-      if (rows.azimuth_valid) res_a_[n] = rows.r[1];
-    }
-  }
-
   void finish(BatchResult& res, const std::vector<double>& leverage) {
     const ParameterLayout& l = model_.layout;
-    ArrowNormalEquations normal = make_normal();
-    build(state_, true, &normal);
-    const bool ok = normal.factorize(0.0);
-    const Eigen::MatrixXd cov = ok ? normal.global_covariance() : Eigen::MatrixXd();
+    // normal_: built at the final state and factorized undamped by compute_residuals.
+    const bool ok = normal_.factorize(0.0);
+    const Eigen::MatrixXd cov = ok ? normal_.global_covariance() : Eigen::MatrixXd();
     Eigen::MatrixXd fisher_cov;
-    build(state_, false, &normal);
-    if (normal.factorize(0.0)) fisher_cov = normal.global_covariance();
+    build(state_, false, &trial_);
+    if (trial_.factorize(0.0)) fisher_cov = trial_.global_covariance();
     auto sd = [](const Eigen::MatrixXd& c, int g) { return (g >= 0 && c.size() > 0) ? std::sqrt(c(g, g)) : kNaN; };
 
     res.trajectory = state_.trajectory;
@@ -435,8 +431,10 @@ class Solver {
   Model model_;
   State state_;
   std::vector<PlotStatus> status_;
+  std::vector<double> motion_w_;  // motion prior weights, updated between passes
   std::vector<std::size_t> order_;  // plot indices by time
   std::vector<double> res_r_, res_a_;  // residuals at the state, per plot
+  ArrowNormalEquations normal_{0, 7, 0}, trial_{0, 7, 0};  // at the state; scratch
   Eigen::VectorXd sigma_r_, sigma_a_;
   std::vector<bool> given_r_, given_a_;
 };

@@ -124,23 +124,36 @@ PlotRows evaluate_plot(const Model& model, const State& state, const Plot& plot)
   return rows;
 }
 
+std::vector<double> motion_weights(const State& state, const BatchOptions& options) {
+  const SplineTrajectory& tr = state.trajectory;
+  const int m = static_cast<int>(tr.control_m.rows());
+  const double s = 1.0 / (tr.knot_spacing_s * tr.knot_spacing_s * options.acceleration_sigma_mps2);
+  std::vector<double> w(std::max(m - 2, 0));
+  for (int k = 1; k + 1 < m; ++k) {
+    const double z =
+        s * (tr.control_m.row(k - 1) - 2.0 * tr.control_m.row(k) + tr.control_m.row(k + 1)).norm();
+    w[k - 1] = huber_weight(z, options.acceleration_huber_k);
+  }
+  return w;
+}
+
 double add_priors(const Model& model, const State& state, const BatchOptions& options,
-                  const DroneTrack& track, ArrowNormalEquations* normal) {
+                  const DroneTrack& track, const std::vector<double>& motion_weight,
+                  ArrowNormalEquations* normal) {
   const SplineTrajectory& tr = state.trajectory;
   const int m = static_cast<int>(tr.control_m.rows());
   double cost = 0.0;
-  // Motion prior: acceleration at knot k ~ (c_{k-1} - 2 c_k + c_{k+1}) / dt^2, Huber on its norm
-  // so that the rare sharp turns of a calibration route cost linearly.
+  // Motion prior: acceleration at knot k ~ (c_{k-1} - 2 c_k + c_{k+1}) / dt^2, weighted.
   const double s = 1.0 / (tr.knot_spacing_s * tr.knot_spacing_s * options.acceleration_sigma_mps2);
-  const double hk = options.acceleration_huber_k;
   for (int k = 1; k + 1 < m; ++k) {
-    const Eigen::Vector2d r =
-        -s * (tr.control_m.row(k - 1) - 2.0 * tr.control_m.row(k) + tr.control_m.row(k + 1)).transpose();
-    const double z = r.norm();
-    cost += (hk > 0.0 && z > hk) ? 2.0 * hk * z - hk * hk : z * z;
-    if (normal) {
-      const double jb[5] = {s, 0.0, -2.0 * s, 0.0, s}, w = huber_weight(z, hk);
-      for (int a = 0; a < 2; ++a) normal->add_row(2 * (k - 1) + a, jb, 5, nullptr, nullptr, 0, w, r(a));
+    const double w = motion_weight[k - 1];
+    for (int a = 0; a < 2; ++a) {
+      const double r = -s * (tr.control_m(k - 1, a) - 2.0 * tr.control_m(k, a) + tr.control_m(k + 1, a));
+      cost += w * r * r;
+      if (normal) {
+        const double jb[5] = {s, 0.0, -2.0 * s, 0.0, s};
+        normal->add_row(2 * (k - 1) + a, jb, 5, nullptr, nullptr, 0, w, r);
+      }
     }
   }
   // Drone track prior: the GNSS positions at true time (the frame's time axis).
@@ -200,7 +213,7 @@ SplineTrajectory fit_spline(const std::vector<double>& time_s,
         normal.add_row(2 * b.first, jb, 8, nullptr, nullptr, 0, weight[k], r);
       }
     }
-    add_priors(model, state, options, DroneTrack{}, &normal);
+    add_priors(model, state, options, DroneTrack{}, motion_weights(state, options), &normal);
     if (!normal.factorize(0.0)) break;
     state.apply(model.layout, normal.solve());
     for (std::size_t k = 0; k < points.size(); ++k) {

@@ -129,6 +129,7 @@ Eigen::MatrixXd ArrowNormalEquations::global_covariance() const {
 void ArrowNormalEquations::compute_selected_inverse() {
   // Full factor F = [L 0; W' Ls]; Z = H^-1 satisfies, for j >= i,
   //   Z(i,j) = (delta_ij / F(i,i) - sum_{k>i} F(k,i) Z(k,j)) / F(i,i).
+  zblock_first_ = -1;
   zd_ = global_covariance();
   zc_.setZero(n_, g_);
   zb_.setZero(b_ + 1, n_);
@@ -160,13 +161,24 @@ double ArrowNormalEquations::inverse_quadratic_form(int first, const double* jb,
                                                     const int* gi, const double* jg,
                                                     int ng) const {
   double s = 0.0;
-  for (int p = 0; p < len; ++p) {
-    if (jb[p] == 0.0) continue;
-    for (int q = 0; q < len; ++q) s += jb[p] * jb[q] * zband(first + p, first + q);
-    for (int q = 0; q < ng; ++q) s += 2.0 * jb[p] * jg[q] * zc_(first + p, gi[q]);
+  if (len == kBlock && first + kBlock <= n_) {  // rows in time order share the band block
+    if (first != zblock_first_) {
+      for (int p = 0; p < kBlock; ++p)
+        for (int q = 0; q <= p; ++q) zblock_(p, q) = zblock_(q, p) = zb_(p - q, first + q);
+      zblock_first_ = first;
+    }
+    const Eigen::Map<const Eigen::Matrix<double, kBlock, 1>> j(jb);
+    s = j.dot(zblock_ * j);
+  } else {
+    for (int p = 0; p < len; ++p)
+      for (int q = 0; q < len; ++q) s += jb[p] * jb[q] * zband(first + p, first + q);
   }
-  for (int p = 0; p < ng; ++p)
-    for (int q = 0; q < ng; ++q) s += jg[p] * jg[q] * zd_(gi[p], gi[q]);
+  for (int q = 0; q < ng; ++q) {
+    double c = 0.0;
+    for (int p = 0; p < len; ++p) c += jb[p] * zc_(first + p, gi[q]);
+    s += 2.0 * jg[q] * c;
+    for (int p = 0; p < ng; ++p) s += jg[p] * jg[q] * zd_(gi[p], gi[q]);
+  }
   return s;
 }
 

@@ -26,13 +26,14 @@ struct Index3 {
 
 // Entry (i, j), i >= j, of sum_s y[s + a] conj(y[s + b]) with a = index i, b = index j
 // (autocorrelation.hpp): box S = [0, S3) x [0, S2) x [0, S1), S_k = extent - L_k + 1.
-Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<double> cube, const Subarray& s, int threads) {
+template <typename T>
+Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<T> cube, const Subarray& s, int threads) {
   const int m = s.size();
   const int S3 = cube.L - s.L3 + 1, S2 = cube.P - s.L2 + 1, S1 = cube.N - s.L1 + 1;
   auto split = [&](int i) { return Index3{i / (s.L1 * s.L2), (i / s.L1) % s.L2, i % s.L1}; };
   auto index = [&](int a3, int a2, int a1) { return (a3 * s.L2 + a2) * s.L1 + a1; };
   // Real and imaginary parts apart, so the fast-time sums vectorize as plain real dot products.
-  std::vector<double> re(cube.size()), im(cube.size());
+  std::vector<T> re(cube.size()), im(cube.size());
   for (std::size_t i = 0; i < cube.size(); ++i) {
     re[i] = cube.data[i].real();
     im[i] = cube.data[i].imag();
@@ -40,9 +41,9 @@ Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<double> cube, const Su
   auto at = [&](int l, int p, int n) { return (static_cast<std::size_t>(l) * cube.P + p) * cube.N + n; };
   // sum_{t < n} u[t] conj(v[t]) for the rows starting at flat offsets iu, iv.
   auto row_dot = [&](std::size_t iu, std::size_t iv, int n) {
-    using A = Eigen::Map<const Eigen::ArrayXd>;
+    using A = Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>;
     const A ur(&re[iu], n), ui(&im[iu], n), vr(&re[iv], n), vi(&im[iv], n);
-    return cd((ur * vr + ui * vi).sum(), (ui * vr - ur * vi).sum());
+    return cd(static_cast<double>((ur * vr + ui * vi).sum()), static_cast<double>((ui * vr - ur * vi).sum()));
   };
   Eigen::MatrixXcd R = Eigen::MatrixXcd::Zero(m, m);
 
@@ -101,8 +102,8 @@ Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<double> cube, const Su
         for (int s2 = 0; s2 < S2; ++s2) {
           const std::size_t u1 = at(s3 + a.a3, s2 + a.a2, a.a1 + S1), v1 = at(s3 + b.a3, s2 + b.a2, b.a1 + S1);
           const std::size_t u0 = at(s3 + a.a3, s2 + a.a2, a.a1), v0 = at(s3 + b.a3, s2 + b.a2, b.a1);
-          fr += re[u1] * re[v1] + im[u1] * im[v1] - re[u0] * re[v0] - im[u0] * im[v0];
-          fi += im[u1] * re[v1] - re[u1] * im[v1] - im[u0] * re[v0] + re[u0] * im[v0];
+          fr += static_cast<double>(re[u1] * re[v1] + im[u1] * im[v1] - re[u0] * re[v0] - im[u0] * im[v0]);
+          fi += static_cast<double>(im[u1] * re[v1] - re[u1] * im[v1] - im[u0] * re[v0] + re[u0] * im[v0]);
         }
       ++a.a1;
       ++b.a1;
@@ -112,6 +113,9 @@ Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<double> cube, const Su
   });
   return R;
 }
+
+template Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<float>, const Subarray&, int);
+template Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<double>, const Subarray&, int);
 
 }  // namespace detail
 }  // namespace fmcwnet::detection

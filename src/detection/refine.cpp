@@ -462,24 +462,28 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
     drop(weakest);
     return true;
   };
+  // Targets within 2 bins of each other on every axis interact through their main lobes: RELAX
+  // converges slowly there and the joint step is needed; farther apart it converges in a few
+  // sweeps.
+  auto close_pair = [&] {
+    for (std::size_t i = 0; i < fits.size(); ++i)
+      for (std::size_t j = i + 1; j < fits.size(); ++j)
+        if (bins_apart(tone(fits[i]), tone(fits[j]), N, P, L) < 2.0) return true;
+    return false;
+  };
   // Rounds of: RELAX sweeps until nothing moves (after each sweep at most one merge or one drop,
   // then sweep again), the joint Gauss-Newton polish, and a last merge / drop check.
   for (std::size_t round = 0; round <= initial.size(); ++round) {
-    bool converged = false;
     for (int s = 0; s < o.max_sweeps && !fits.empty(); ++s) {
       ++res.sweeps;
       double moved = 0.0;
       for (Fit& f : fits) moved = std::max(moved, refine_one(f));
       if (merge_one() || drop_weakest()) continue;
-      // With several targets the joint step finishes what RELAX converges to slowly.
-      if (moved < (fits.size() > 1 ? std::max(o.tolerance_bins, 1e-2) : o.tolerance_bins)) {
-        converged = true;
-        break;
-      }
+      // Close pairs: the joint step finishes what RELAX converges to slowly.
+      if (moved < (close_pair() ? std::max(o.tolerance_bins, 1e-2) : o.tolerance_bins)) break;
     }
-    if (fits.size() > 1) joint_refine(fit, fits, 4 * o.newton_iterations, o.tolerance_bins);
+    if (close_pair()) joint_refine(fit, fits, 4 * o.newton_iterations, o.tolerance_bins);
     if (!merge_one() && !drop_weakest()) break;
-    if (!converged && round == initial.size()) break;
   }
   while (drop_weakest()) continue;
   res.noise_power = noise_power();

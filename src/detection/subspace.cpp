@@ -43,26 +43,98 @@ int minimize_criterion(const Eigen::VectorXd& eigenvalues, double snapshots, dou
 
 }  // namespace
 
+namespace {
+
+// Solves (T - lambda I) x = b in place for the symmetric tridiagonal T (diagonal d, off-diagonal
+// e) by Gaussian elimination with partial pivoting (LAPACK dgttrf/dgttrs); zero pivots are
+// replaced by `tiny` (inverse iteration wants the near-singular solve).
+void tridiagonal_solve(const Eigen::VectorXd& d, const Eigen::VectorXd& e, double lambda, double tiny,
+                       Eigen::VectorXd& b) {
+  const int n = static_cast<int>(d.size());
+  if (n == 1) {
+    const double p = d(0) - lambda;
+    b(0) /= std::abs(p) > tiny ? p : tiny;
+    return;
+  }
+  std::vector<double> dg(n), dl(n - 1), du(n - 1), du2(std::max(n - 2, 0), 0.0);
+  std::vector<bool> swapped(n - 1, false);
+  for (int i = 0; i < n; ++i) dg[i] = d(i) - lambda;
+  for (int i = 0; i + 1 < n; ++i) dl[i] = du[i] = e(i);
+  for (int i = 0; i + 1 < n; ++i) {
+    if (std::abs(dg[i]) >= std::abs(dl[i])) {
+      if (std::abs(dg[i]) < tiny) dg[i] = tiny;
+      const double f = dl[i] / dg[i];
+      dl[i] = f;
+      dg[i + 1] -= f * du[i];
+    } else {
+      const double f = dg[i] / dl[i];
+      dg[i] = dl[i];
+      dl[i] = f;
+      const double t = du[i];
+      du[i] = dg[i + 1];
+      dg[i + 1] = t - f * dg[i + 1];
+      if (i + 2 < n) {
+        du2[i] = du[i + 1];
+        du[i + 1] = -f * du[i + 1];
+      }
+      swapped[i] = true;
+    }
+  }
+  if (std::abs(dg[n - 1]) < tiny) dg[n - 1] = tiny;
+  for (int i = 0; i + 1 < n; ++i) {  // L
+    if (swapped[i]) {
+      const double t = b(i);
+      b(i) = b(i + 1);
+      b(i + 1) = t - dl[i] * b(i);
+    } else {
+      b(i + 1) -= dl[i] * b(i);
+    }
+  }
+  b(n - 1) /= dg[n - 1];  // U
+  b(n - 2) = (b(n - 2) - du[n - 2] * b(n - 1)) / dg[n - 2];
+  for (int i = n - 3; i >= 0; --i) b(i) = (b(i) - du[i] * b(i + 1) - du2[i] * b(i + 2)) / dg[i];
+}
+
+}  // namespace
+
 HermitianEigensystem::HermitianEigensystem(const Eigen::MatrixXcd& R) {
   FMCWNET_REQUIRE(R.rows() == R.cols() && R.rows() >= 1, "hermitian_eig: R must be square and non-empty");
   FMCWNET_REQUIRE(R.allFinite(), "hermitian_eig: R has non-finite entries");
   tri_.compute(R);
+  diag_ = tri_.diagonal();
+  sub_ = tri_.subDiagonal();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
-  es.computeFromTridiagonal(tri_.diagonal(), tri_.subDiagonal(), Eigen::ComputeEigenvectors);  // ascending
+  es.computeFromTridiagonal(diag_, sub_, Eigen::EigenvaluesOnly);  // ascending
   FMCWNET_REQUIRE(es.info() == Eigen::Success, "hermitian_eig: the eigen-decomposition did not converge");
   values_ = es.eigenvalues().reverse();
-  tri_vectors_ = es.eigenvectors().rowwise().reverse();
 }
 
 Eigen::MatrixXcd HermitianEigensystem::leading_vectors(int count) const {
-  FMCWNET_REQUIRE(count >= 0 && count <= values_.size(),
-                  "hermitian_eig: " << count << " eigenvectors asked of " << values_.size());
-  return tri_.matrixQ() * tri_vectors_.leftCols(count).cast<std::complex<double>>();
+  const int n = static_cast<int>(values_.size());
+  FMCWNET_REQUIRE(count >= 0 && count <= n, "hermitian_eig: " << count << " eigenvectors asked of " << n);
+  const double scale = std::max(values_.cwiseAbs().maxCoeff(), 1e-300);
+  const double tiny = 1e-15 * scale, cluster = 1e-3 * scale;
+  Eigen::MatrixXd V(n, count);
+  for (int k = 0; k < count; ++k) {
+    Eigen::VectorXd x(n);
+    for (int i = 0; i < n; ++i) x(i) = 1.0 + 0.5 * std::sin(1.0 + 0.7 * i + 0.3 * k);  // fixed start
+    for (int iter = 0; iter < 3; ++iter) {
+      tridiagonal_solve(diag_, sub_, values_(k), tiny, x);
+      for (int j = 0; j < k; ++j)  // keep a cluster of close eigenvalues orthonormal
+        if (std::abs(values_(j) - values_(k)) < cluster) x -= V.col(j).dot(x) * V.col(j);
+      x.normalize();
+    }
+    V.col(k) = x;
+  }
+  return tri_.matrixQ() * V.cast<std::complex<double>>();
 }
 
 EigenDecomposition hermitian_eig(const Eigen::MatrixXcd& R) {
-  const HermitianEigensystem e(R);
-  return {e.values(), e.leading_vectors(static_cast<int>(e.values().size()))};
+  FMCWNET_REQUIRE(R.rows() == R.cols() && R.rows() >= 1, "hermitian_eig: R must be square and non-empty");
+  FMCWNET_REQUIRE(R.allFinite(), "hermitian_eig: R has non-finite entries");
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> es(R);  // ascending
+  FMCWNET_REQUIRE(es.info() == Eigen::Success, "hermitian_eig: the eigen-decomposition did not converge");
+  return {es.eigenvalues().reverse(), es.eigenvectors().rowwise().reverse()};
 }
 
 int mdl_order(const Eigen::VectorXd& eigenvalues, double snapshots) {  // Wax & Kailath 1985, MDL

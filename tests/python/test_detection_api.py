@@ -99,8 +99,9 @@ def test_two_drones_like_experiment_3(radar):
             assert abs(math.radians(found["azimuth_deg"][i]) - t.azimuth_rad) < 8 * bound.azimuth_rad
 
 
-def test_clutter_masks_without_mitigation(radar):
-    # Section 6.1: a drone beside strong stationary clutter; mean removal over chirps finds it.
+def test_clutter_mitigation_keeps_the_drone(radar):
+    # Section 6.1: a drone beside 45 dB stronger stationary clutter; after mean removal over chirps
+    # the drone is found and no zero-Doppler return is left.
     target = Target(120.0, math.radians(5.0), 7.0, -5.0)
     clutter = [Target(60.0, 0.0, 0.0, 40.0), Target(140.0, math.radians(-10.0), 0.0, 40.0)]
     cube = simulate_frame(radar, [target], clutter, seed=4)
@@ -109,7 +110,9 @@ def test_clutter_masks_without_mitigation(radar):
         found = detect(cube, mitigated, method, mode=mode).detections
         near = np.abs(found["range_m"] - target.range_m) < 1.0
         assert near.sum() == 1, (method, found)
-        assert abs(found["radial_velocity_mps"][near][0] - target.radial_velocity_mps) < radar.waveform.velocity_resolution_mps
+        cell = radar.waveform.velocity_resolution_mps
+        assert abs(found["radial_velocity_mps"][near][0] - target.radial_velocity_mps) < cell
+        assert np.all(np.abs(found["radial_velocity_mps"]) > cell), (method, found)
 
 
 @pytest.mark.parametrize("method", ["music", "fft"])
@@ -170,7 +173,7 @@ def test_check_cube_keeps_good_cubes(radar, frame):
 
 
 @pytest.mark.parametrize("target,text", [
-    (Target(0.0), "outside (0"), (Target(500.0), "unambiguous range"),
+    (Target(0.0), r"outside \(0"), (Target(500.0), "unambiguous range"),
     (Target(50.0, math.radians(31.0)), "field of view"), (Target(50.0, 0.0, 40.0), "radial velocity"),
     (Target(50.0, 0.0, float("nan")), "finite"),
 ])
@@ -189,3 +192,28 @@ def test_simulate_is_seeded(radar):
     assert a.dtype == np.complex64 and a.shape == (2, 64, 256)
     np.testing.assert_array_equal(a, simulate_frame(radar, [TRUTH], seed=5))
     assert not np.array_equal(a, simulate_frame(radar, [TRUTH], seed=6))
+
+
+EXPERIMENTS = {  # Choi 2018, section 6.2 (Figs. 17-19)
+    "experiment 1": [Target(966.0, math.radians(13.5), -0.7, -20.0)],
+    "experiment 2": [Target(1005.0, math.radians(4.5), 3.4, -20.0)],
+    "experiment 3": [Target(339.0, math.radians(8.8), 3.1, -20.0), Target(247.0, math.radians(-11.5), -3.0, -20.0)],
+}
+
+
+@pytest.mark.parametrize("name", list(EXPERIMENTS))
+def test_choi2018_preset_finds_the_papers_drones_in_clutter(name):
+    # The shipped paper preset (zoom mode, subspace clutter mitigation) on the paper's drones beside
+    # strong stationary clutter and Tx->Rx leakage; -20 dB per sample is 35 dB integrated.
+    radar = load_radar(SMALL.parent / "choi2018.json")
+    targets = EXPERIMENTS[name]
+    clutter = [Target(150.0, 0.0, 0.0, 40.0), Target(600.0, math.radians(-5.0), 0.0, 35.0)]
+    cube = simulate_frame(radar, targets, clutter, seed=2, leakage_snr_db=50.0)
+    found = detect(cube, radar).detections
+    assert len(found) == len(targets), found
+    for t in targets:
+        bound = crb(radar, t)
+        i = int(np.argmin(np.abs(found["range_m"] - t.range_m)))
+        assert abs(found["range_m"][i] - t.range_m) < 8 * bound.range_m, found
+        assert abs(found["radial_velocity_mps"][i] - t.radial_velocity_mps) < 8 * bound.velocity_mps, found
+        assert abs(math.radians(found["azimuth_deg"][i]) - t.azimuth_rad) < 8 * bound.azimuth_rad, found

@@ -62,7 +62,7 @@ def test_reference_recovers_numpy_beat_model(small):
     w = small.waveform
     truth = (100.3, math.radians(12.0), 6.1, 1.0)
     cube = beat_cube(w, [truth], 0.1, seed=5)
-    ref = music_reference(cube, w, (8, 8, 2), (256, 64, 64), order="mdl")
+    ref = music_reference(cube, w, (8, 8, 2), (128, 32, 32), order="mdl")
     assert ref.model_order == 1
     res_r = w.range_resolution_m * w.samples_per_chirp / 8
     res_v = w.velocity_resolution_mps * w.chirps_per_frame / 8

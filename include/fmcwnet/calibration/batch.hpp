@@ -61,7 +61,7 @@ struct BatchOptions {
   int consistency_segments = 10;  // time segments per radar for the residual-drift test
 
   int max_iterations = 50;      // Gauss-Newton / Levenberg-Marquardt per outer pass
-  int max_outer_iterations = 6; // noise re-estimation and gating passes
+  int max_outer_iterations = 4;  // noise re-estimation, gating and motion-prior reweighting passes
 };
 
 struct BatchRadarResult {
@@ -97,8 +97,9 @@ struct BatchResult {
   double drone_height_m = kNaN;
   double drone_height_std_m = kNaN;
   std::vector<PlotStatus> plot_status;
-  int iterations = 0;
-  bool converged = false;
+  int iterations = 0;      // Gauss-Newton steps, all passes
+  bool converged = false;  // the last pass met its convergence test
+  bool settled = false;    // noise estimates and gating stopped changing (max_outer_iterations)
   double chi2 = kNaN;
   double chi2_dof = kNaN;
   std::vector<std::string> warnings;

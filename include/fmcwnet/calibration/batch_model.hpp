@@ -56,10 +56,16 @@ struct PlotRows {
 
 PlotRows evaluate_plot(const Model& model, const State& state, const Plot& plot);
 
-// Adds the motion prior (and, with a drone track, the track prior) to `normal` when it is not null;
-// returns their cost (sum of squared normalized residuals).
+// Weights of the motion prior's knots: Huber (acceleration_huber_k) at the state's
+// accelerations, so that the rare sharp turns of a calibration route cost linearly. Held fixed
+// within a Gauss-Newton pass and updated between passes (iteratively reweighted).
+std::vector<double> motion_weights(const State& state, const BatchOptions& options);
+
+// Adds the motion prior with `motion_weight` (and, with a drone track, the track prior) to
+// `normal` when it is not null; returns their cost (sum of squared normalized residuals).
 double add_priors(const Model& model, const State& state, const BatchOptions& options,
-                  const DroneTrack& track, ArrowNormalEquations* normal);
+                  const DroneTrack& track, const std::vector<double>& motion_weight,
+                  ArrowNormalEquations* normal);
 
 // Least-squares spline through 2D points (Huber-weighted with threshold huber_k sigmas when
 // huber_k > 0) under the motion prior, on control points covering [t_begin, t_end].

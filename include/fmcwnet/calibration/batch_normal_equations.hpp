@@ -58,6 +58,8 @@ class ArrowNormalEquations {
   Eigen::MatrixXd w_;       // L^-1 C
   Eigen::LLT<Eigen::MatrixXd> schur_;
   Eigen::MatrixXd zb_, zc_, zd_;  // selected inverse: band, border, corner
+  mutable int zblock_first_ = -1;  // dense copy of the last band block used
+  mutable Eigen::Matrix<double, kBlock, kBlock> zblock_;
 };
 
 }  // namespace fmcwnet::calibration

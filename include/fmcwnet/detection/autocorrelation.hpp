@@ -17,7 +17,8 @@
 //  - kStructured (default): Y is block-Hankel (sliding windows), so R[a + e, b + e] - R[a, b] is a
 //    sum over one face of the snapshot box: only entries with min(a1, b1) = min(a2, b2) = 0 are full
 //    sums over the M snapshots; the others follow by face updates along chirps, then along fast
-//    time, in double (about 7x fewer operations at the reference size, docs/detection.md).
+//    time (about 7x fewer operations at the reference size, docs/detection.md); products and the
+//    fast-time sums in the input precision, the rest in double.
 // Both give the same R on any thread count.
 
 #include <Eigen/Dense>
@@ -25,7 +26,6 @@
 #include <algorithm>
 #include <complex>
 #include <cstdint>
-#include <type_traits>
 #include <vector>
 
 #include "fmcwnet/core/error.hpp"
@@ -60,9 +60,10 @@ struct AutocorrelationResult {
 void check_subarray(const Subarray& s, int L, int P, int N, const char* where);
 
 namespace detail {
-// The kStructured evaluation on a double cube: the sums sum_s y[s + a] conj(y[s + b]) (not / M),
-// lower triangle filled.
-Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<double> cube, const Subarray& s, int threads);
+// The kStructured evaluation: the sums sum_s y[s + a] conj(y[s + b]) (not / M), lower triangle
+// filled; products and fast-time sums in T, everything else accumulated in double.
+template <typename T>
+Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<T> cube, const Subarray& s, int threads);
 
 // Columns [first, first + count) of the snapshot matrix Y (column index runs n fastest, then p, l).
 template <typename T>
@@ -94,12 +95,7 @@ AutocorrelationResult smoothed_autocorrelation(CubeView<T> cube, const Autocorre
   r.snapshots = static_cast<std::int64_t>(cube.N - s.L1 + 1) * (cube.P - s.L2 + 1) * (cube.L - s.L3 + 1);
 
   if (o.method == AutocorrelationMethod::kStructured) {
-    if constexpr (std::is_same_v<T, double>) {
-      r.R = detail::structured_autocorrelation_sums(cube, s, o.threads);
-    } else {
-      std::vector<std::complex<double>> y(cube.data, cube.data + cube.size());
-      r.R = detail::structured_autocorrelation_sums({y.data(), cube.L, cube.P, cube.N}, s, o.threads);
-    }
+    r.R = detail::structured_autocorrelation_sums(cube, s, o.threads);
   } else {
     constexpr int kBlock = 2048;  // snapshot columns per Hermitian product (fixed: deterministic)
     constexpr int kWave = 16;     // blocks computed concurrently, then added in block order

@@ -6,7 +6,9 @@
 // (analytic gradient and Hessian, three separable passes over the cube), and several targets
 // jointly by cyclic RELAX (Li & Stoica 1996): subtract the others' fitted sinusoids, refine one,
 // repeat until no frequency moves, so that targets closer than the FFT resolution are fitted as
-// two sinusoids instead of being pulled together.
+// two sinusoids instead of being pulled together; then a joint Levenberg-Marquardt step over all
+// frequencies and amplitudes (closed-form normal matrix) finishes what RELAX converges to slowly.
+// Fits that converge onto one target are merged, fits below min_snr_db dropped.
 //
 // With remove_chirp_mean the cube's mean over chirps (stationary clutter, section 6.1) is removed
 // first and the model becomes the projected sinusoid P u, P = I - 1 1^T / P along slow time, so the

@@ -18,10 +18,11 @@ struct EigenDecomposition {
   Eigen::MatrixXcd vectors;  // columns, in the same order (orthonormal)
 };
 
-// Hermitian EVD: Householder tridiagonalization R = Q T Q^H (Eigen::Tridiagonalization), the real
-// symmetric tridiagonal T solved with its eigenvectors (Eigen::SelfAdjointEigenSolver::
-// computeFromTridiagonal), and only the leading eigenvectors back-transformed, Q v (the signal
-// subspace needs K << m of them). Throws on non-finite input.
+// Hermitian EVD for the signal subspace: Householder tridiagonalization R = Q T Q^H
+// (Eigen::Tridiagonalization), the eigenvalues of the real symmetric tridiagonal T (implicit QR,
+// Eigen), and only the leading eigenvectors (the signal subspace needs K << m of them): inverse
+// iteration on T - lambda I (tridiagonal LU with partial pivoting), Gram-Schmidt within clusters of
+// close eigenvalues, back-transformed as Q v. Throws on non-finite input.
 class HermitianEigensystem {
  public:
   explicit HermitianEigensystem(const Eigen::MatrixXcd& R);
@@ -30,11 +31,11 @@ class HermitianEigensystem {
 
  private:
   Eigen::Tridiagonalization<Eigen::MatrixXcd> tri_;
+  Eigen::VectorXd diag_, sub_;  // T
   Eigen::VectorXd values_;
-  Eigen::MatrixXd tri_vectors_;  // eigenvectors of T, descending
 };
 
-// All of it, sorted descending.
+// The whole decomposition (Eigen::SelfAdjointEigenSolver), sorted descending.
 EigenDecomposition hermitian_eig(const Eigen::MatrixXcd& R);
 
 // Information criteria on m eigenvalues (any order) from `snapshots` (effective) snapshots, with

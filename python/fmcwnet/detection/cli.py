@@ -8,13 +8,14 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from pathlib import Path
 from typing import List
 
 import numpy as np
 
 from ..errors import InputError
 from ..tables import ensure_output_path
-from .api import METHODS, Target, detect, load_cube, simulate_frame
+from .api import METHODS, Target, check_cube, detect, load_cube, simulate_frame
 from .radar import load_radar
 
 __all__ = ["register", "format_table"]
@@ -57,7 +58,7 @@ def _detect(args: argparse.Namespace) -> int:
         raise InputError("-o and --plot name the same file", source=args.output)
     for out in outputs:
         ensure_output_path(out, inputs=[args.cube, args.radar])
-    cube = load_cube(args.cube)
+    cube = check_cube(load_cube(args.cube), radar, source=args.cube)  # errors name the file
     result = detect(cube, radar, args.method, maps=args.plot is not None)
     print(format_table(result.detections, result.model_order, f"{args.method} ({result.mode})"))
     if args.output is not None:
@@ -68,7 +69,7 @@ def _detect(args: argparse.Namespace) -> int:
         from .plotting import plot_detection_maps
 
         plot_detection_maps(args.plot, result.maps, result.detections,
-                            title=f"{args.cube}: {args.method} ({result.mode}), {len(result)} detection(s)")
+                            title=f"{Path(args.cube).name}: {args.method} ({result.mode}), {len(result)} detection(s)")
     return 0
 
 

@@ -47,7 +47,7 @@ def music_maps(cube: np.ndarray, radar: "Radar", threads: int = 0) -> DetectionM
                          azimuth_deg=azimuth[keep],
                          range_doppler=_db(spectrum.range_doppler()),
                          range_azimuth=_db(np.asarray(spectrum.range_azimuth())[:, keep]),
-                         label=f"MUSIC pseudo-spectrum (K = {spectrum.model_order})")
+                         label=f"whole-band MUSIC pseudo-spectrum, K = {spectrum.model_order}")
 
 
 def fft_maps(cube: np.ndarray, radar: "Radar", threads: int = 0, azimuth_bins: Optional[int] = None) -> DetectionMaps:

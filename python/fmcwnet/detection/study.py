@@ -122,7 +122,8 @@ def write_csv(path: str, points: Sequence[StudyPoint]) -> None:
 
 def plot_study(path: str, points: Sequence[StudyPoint], title: str = "") -> None:
     """RMSE (markers) and CRB (black line) against SNR for range, velocity and azimuth, plus the
-    hit fraction; log scale; matplotlib's Agg canvas only."""
+    hit fraction; log scale; matplotlib's Agg canvas only. RMSEs from fewer than half the frames
+    (below the detection threshold) are not drawn: a few lucky hits say nothing about accuracy."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -136,7 +137,8 @@ def plot_study(path: str, points: Sequence[StudyPoint], title: str = "") -> None
     for ax, (key, label) in zip(axes, quantities):
         for name in names:
             sel = [p for p in points if p.method == name]
-            ax.semilogy([p.snr_db for p in sel], [getattr(p, "rmse_" + key) for p in sel],
+            ax.semilogy([p.snr_db for p in sel],
+                        [getattr(p, "rmse_" + key) if p.hit_fraction >= 0.5 else np.nan for p in sel],
                         marker=markers[name], linestyle="-", label=name)
         sel = [p for p in points if p.method == names[0]]
         ax.semilogy([p.snr_db for p in sel], [getattr(p, "crb_" + key) for p in sel], "k-", lw=2, label="CRB")

@@ -68,8 +68,7 @@ TEST(Autocorrelation, EqualsSnapshotBySnapshotReference) {
       ao.threads = 1;  // thread count does not change a bit
       EXPECT_EQ((smoothed_autocorrelation(cube.view(), ao).R - r.R).norm(), 0.0);
       const AutocorrelationResult rf = smoothed_autocorrelation(cubef.view(), ao);
-      const double tol = method == AutocorrelationMethod::kStructured ? 1e-12 : 1e-5;  // float products
-      EXPECT_LT((rf.R - reference_autocorrelation(cubef, s)).norm(), tol * ref.norm());
+      EXPECT_LT((rf.R - reference_autocorrelation(cubef, s)).norm(), 1e-5 * ref.norm());  // float products
     }
   }
 }
@@ -137,6 +136,26 @@ TEST(ModelOrder, MdlAndAicCountTargets) {
   ev << 10.0, 1.0, 1.0, 1.0;
   EXPECT_EQ(model_order(ev, 100.0, {OrderRule::kFixed, 3}), 3);
   EXPECT_THROW(model_order(ev, 100.0, {OrderRule::kFixed, 4}), InvalidInput);
+}
+
+// The leading eigenvectors by inverse iteration: eigenpairs of R to 1e-10, orthonormal, the same
+// eigenvalues and signal subspace as the full solver, also for a pair of equal-power targets.
+TEST(Subspace, LeadingEigenvectorsByInverseIteration) {
+  const Waveform w = small_waveform(64, 16, 2);
+  SimulationOptions o;
+  o.targets = {target(9.0, 10.0, 4.0, 0.0), target(30.0, -15.0, -6.0, 0.0), target(20.0, 3.0, 1.0, -6.0)};
+  AutocorrelationOptions ao;
+  ao.subarray = {6, 4, 2};
+  const Eigen::MatrixXcd R = smoothed_autocorrelation(simulate_frame(w, o).cube.view(), ao).R;
+  const HermitianEigensystem e(R);
+  const EigenDecomposition full = hermitian_eig(R);
+  EXPECT_LT((e.values() - full.values).norm(), 1e-10 * full.values.norm());
+  const Eigen::MatrixXcd U = e.leading_vectors(5);
+  EXPECT_LT((U.adjoint() * U - Eigen::MatrixXcd::Identity(5, 5)).norm(), 1e-10);
+  EXPECT_LT((R * U - U * e.values().head(5).asDiagonal()).norm(), 1e-10 * R.norm());
+  const Eigen::MatrixXcd Pi = U.leftCols(3) * U.leftCols(3).adjoint();
+  const Eigen::MatrixXcd Pf = full.vectors.leftCols(3) * full.vectors.leftCols(3).adjoint();
+  EXPECT_LT((Pi - Pf).norm(), 1e-10);
 }
 
 double max_relative_difference(const Spectrum& a, const Spectrum& b) {
