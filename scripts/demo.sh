@@ -15,4 +15,11 @@ $fmcwnet calibrate "$out/flight/sites.csv" "$out/flight/plots.csv" -o "$out/flig
   --plot "$out/flight/report.png" --truth "$out/flight/truth.json"
 
 echo
+echo "== detection (Choi 2018): data/radars/small.json, two drones"
+$fmcwnet simulate-frame --radar data/radars/small.json --target 80,10,4.2,-5 --target 130,-15,-6.5,-5 \
+  --seed 5 -o "$out/frame.npy"
+$fmcwnet detect "$out/frame.npy" --radar data/radars/small.json -o "$out/detections.json" \
+  --plot "$out/maps.png"
+
+echo
 echo "outputs in $out/"

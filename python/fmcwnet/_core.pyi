@@ -161,6 +161,216 @@ def montecarlo(
     in +-15 deg, random scan phase; run r uses Rng(seed, r): same numbers on any thread count."""
 
 # --- calibration batch (bind_calibration_batch.cpp) ---
+# Batch maximum-likelihood calibration (issue 4, docs/calibration-batch.md): one robust solve over
+# every plot; its Cramer-Rao bound; realistic faults; the fault Monte Carlo (paper vs batch).
+# SI units; the frame is the sites' common ENU frame; radars are indices 0..n-1.
+from typing import TypedDict
+
+class BatchOptions:
+    """Options of the batch solve (C++ BatchOptions, fmcwnet/calibration/batch.hpp)."""
+
+    knot_spacing_s: float  # spline knot spacing; default 1.0
+    acceleration_sigma_mps2: float  # motion prior on the knots' acceleration; default 1.0
+    acceleration_huber_k: float  # Huber threshold of the motion prior in sigmas (0 = Gaussian); default 2
+    max_speed_mps: float  # initialization: speed gate linking epochs into one track; default 30
+    estimate_clock_offset: bool  # per-radar clock offsets (relative to radar 0 without a track); default False
+    estimate_range_bias: bool  # per-radar range biases; default False
+    estimate_height: bool  # one constant drone height (frame up); default True
+    drone_height_m: float  # fixed height (estimate_height False) or initial value; NaN = unknown
+    assumed_elevation_rad: float  # eq. (5) when estimate_height is False and drone_height_m NaN; default 5 deg
+    huber_k: float  # Huber threshold on normalized residuals (0 = least squares); default 3
+    gate_sigma: float  # plots beyond this normalized (range, azimuth) distance are rejected; default 5
+    track_sigma_m: float  # drone-track prior, east/north; default 2
+    track_sigma_up_m: float  # drone-track prior, up; default 4
+    warn_probability: float  # chi-square warnings at the 1 - p quantile; default 1e-4
+    consistency_segments: int  # time segments per radar of the drift test; default 10
+    max_iterations: int  # Gauss-Newton / LM steps per pass; default 50
+    max_outer_iterations: int  # noise / gating / motion-weight passes; default 4
+    def __init__(self) -> None: ...
+
+class BatchResult:
+    """Per-radar estimates (arrays of n) of one batch calibration."""
+
+    bias_rad: NDArray[np.float64]  # measured = true + bias
+    correction_rad: NDArray[np.float64]  # eq. (23): -bias
+    std_rad: NDArray[np.float64]  # standard error (normal matrix)
+    crlb_rad: NDArray[np.float64]  # Cramer-Rao bound at the estimate
+    clock_offset_s: NDArray[np.float64]  # true time = radar time + offset (0 when not estimated)
+    clock_offset_std_s: NDArray[np.float64]  # NaN when not estimated; 0 for the reference radar 0
+    range_bias_m: NDArray[np.float64]  # measured range = true + bias
+    range_bias_std_m: NDArray[np.float64]  # NaN when not estimated
+    sigma_range_m: NDArray[np.float64]  # noise used: given or estimated (robust, leverage-corrected)
+    sigma_azimuth_rad: NDArray[np.float64]
+    sigma_estimated: NDArray[np.bool_]
+    plots: NDArray[np.int64]  # input plots per radar
+    plots_used: NDArray[np.int64]
+    rejected_gate: NDArray[np.int64]  # beyond gate_sigma: false plot / other target / jump
+    rejected_outside_track: NDArray[np.int64]  # no friend track at that time
+    residual_rms_range_m: NDArray[np.float64]
+    residual_rms_azimuth_rad: NDArray[np.float64]
+    radar_chi2: NDArray[np.float64]  # normalized residuals of the used plots
+    radar_chi2_dof: NDArray[np.float64]
+    drift_chi2: NDArray[np.float64]  # segment means (radar moved?); NaN when too few plots
+    drift_dof: NDArray[np.int64]
+    drone_height_m: float  # NaN in the assumed-elevation mode
+    drone_height_std_m: float  # NaN when not estimated
+    plot_status: NDArray[np.int64]  # (p,) per input plot: 0 used, 1 gate, 2 outside_track
+    iterations: int
+    converged: bool
+    settled: bool
+    chi2: float
+    chi2_dof: float
+    warnings: list[str]
+    trajectory_t0_s: float
+    trajectory_t_end_s: float
+    trajectory_knot_spacing_s: float
+    trajectory_control_m: NDArray[np.float64]  # (segments + 3, 2) B-spline control points
+    def trajectory_at(self, time_s: NDArray[np.float64]) -> NDArray[np.float64]: ...  # (t, 2)
+
+def calibrate_batch(
+    site_enu_m: NDArray[np.float64],  # (n, 3)
+    north_offset_rad: NDArray[np.float64],  # (n,)
+    time_s: NDArray[np.float64],  # (p,)
+    radar: NDArray[np.int64],  # (p,)
+    range_m: NDArray[np.float64],  # (p,) slant range
+    azimuth_rad: NDArray[np.float64],  # (p,) from the radar's own north
+    elevation_rad: NDArray[np.float64] | None = None,  # (p,) NaN = not measured
+    sigma_range_m: NDArray[np.float64] | None = None,  # (n,) NaN / None = estimated
+    sigma_azimuth_rad: NDArray[np.float64] | None = None,  # (n,)
+    options: BatchOptions | None = None,
+    track_time_s: NDArray[np.float64] | None = None,  # (g,) drone GNSS log, true time
+    track_enu_m: NDArray[np.float64] | None = None,  # (g, 3) in the sites' frame
+    radar_ids: list[str] | None = None,  # names used in warnings
+) -> BatchResult: ...
+
+class CrlbDict(TypedDict):
+    bias_rad: NDArray[np.float64]  # (n,)
+    clock_offset_s: NDArray[np.float64]  # (n,) NaN where not estimated
+    range_bias_m: NDArray[np.float64]  # (n,) NaN where not estimated
+    drone_height_m: float  # NaN where not estimated
+
+def crlb(
+    site_enu_m: NDArray[np.float64],
+    north_offset_rad: NDArray[np.float64],
+    sigma_range_m: NDArray[np.float64],  # (n,) required
+    sigma_azimuth_rad: NDArray[np.float64],  # (n,) required
+    time_s: NDArray[np.float64],  # (p,) plot times, taken as true times
+    radar: NDArray[np.int64],  # (p,)
+    truth_time_s: NDArray[np.float64],  # (q,) true track
+    truth_enu_m: NDArray[np.float64],  # (q, 3); the height is its mean up
+    options: BatchOptions | None = None,
+    track_time_s: NDArray[np.float64] | None = None,
+    track_enu_m: NDArray[np.float64] | None = None,
+) -> CrlbDict: ...
+
+class FaultOptions:
+    """Realistic faults (C++ FaultOptions, fmcwnet/calibration/faults.hpp)."""
+
+    clock: bool  # clock offsets uniform in +-clock_offset_max_s
+    missed: bool  # missed plots (fraction uniform per radar) and track drops
+    false_plots: bool  # false plots uniform within the coverage
+    height: bool  # drone height uniform in [height_min_m, height_max_m], not told
+    site: bool  # reported sites off by N(0, site_sigma_m) per axis
+    range_bias: bool  # range bias uniform in +-range_bias_max_m
+    clock_offset_max_s: float  # 0.5
+    missed_min_fraction: float  # 0.10
+    missed_max_fraction: float  # 0.30
+    track_drops: int  # 3 per radar and flight
+    drop_min_s: float  # 5
+    drop_max_s: float  # 20
+    false_fraction: float  # 0.02
+    height_min_m: float  # 20
+    height_max_m: float  # 120
+    site_sigma_m: float  # 0.5
+    range_bias_max_m: float  # 2
+    def __init__(self) -> None: ...
+    def any(self) -> bool: ...
+
+def parse_faults(faults: str) -> FaultOptions: ...  # "clock,missed,false,height,site,range-bias" | "realistic" | "none"
+def fault_names(faults: FaultOptions) -> str: ...
+
+class FaultedFlightDict(TypedDict):
+    time_s: NDArray[np.float64]  # radar time stamps, sorted
+    radar: NDArray[np.int64]
+    range_m: NDArray[np.float64]
+    azimuth_rad: NDArray[np.float64]
+    false_plot: NDArray[np.bool_]
+    true_time_s: NDArray[np.float64]  # time stamp + clock offset
+    site_enu_m: NDArray[np.float64]  # (n, 3) as reported (site errors)
+    clock_offset_s: NDArray[np.float64]  # (n,)
+    range_bias_m: NDArray[np.float64]  # (n,)
+    drone_height_m: float
+
+def apply_faults(
+    layout: Layout,
+    time_s: NDArray[np.float64],
+    radar: NDArray[np.int64],
+    range_m: NDArray[np.float64],
+    azimuth_rad: NDArray[np.float64],
+    drone_enu_m: NDArray[np.float64],  # (p, 3) per clean plot (simulate_flight's drone_enu_m)
+    faults: FaultOptions | str = "realistic",
+    seed: int = 1,
+) -> FaultedFlightDict: ...
+
+class MethodStatsDict(TypedDict):
+    mean_rad: float
+    std_rad: float
+    rmse_rad: float
+    p99_rad: float  # 99th percentile of |error|
+    worst_rad: float  # max |error|
+    worse_fraction: float  # runs with |after| > |before|
+    max_worsening_rad: float  # max(|after| - |before|), 0 if never worse
+    failed_runs: int
+
+class FaultRadarSummaryDict(TypedDict):
+    paper: MethodStatsDict
+    batch: MethodStatsDict
+    crlb_rms_rad: float
+    rmse_over_crlb: float
+
+class FaultMonteCarloResult:
+    """Per-run (rows) and per-radar (columns) results of the fault Monte Carlo."""
+
+    layout: str
+    radar_ids: list[str]
+    faults: str
+    runs: int
+    first_run: int
+    seed: int
+    elapsed_s: float
+    before_rad: NDArray[np.float64]  # (runs, n) drawn bias
+    paper_rad: NDArray[np.float64]  # (runs, n) after the paper's method (NaN: none)
+    batch_rad: NDArray[np.float64]  # (runs, n) after the batch solve (NaN: none)
+    batch_std_rad: NDArray[np.float64]
+    crlb_rad: NDArray[np.float64]  # the batch model's bound at the truth
+    sigma_range_m: NDArray[np.float64]
+    sigma_azimuth_rad: NDArray[np.float64]
+    scan_rate_hz: NDArray[np.float64]
+    clock_offset_s: NDArray[np.float64]  # drawn (0 when off)
+    range_bias_m: NDArray[np.float64]
+    batch_clock_error_s: NDArray[np.float64]  # relative to radar 0; NaN when not estimated
+    batch_range_bias_error_m: NDArray[np.float64]
+    drone_height_m: NDArray[np.float64]  # (runs,)
+    batch_height_m: NDArray[np.float64]
+    batch_warnings: NDArray[np.int64]
+    batch_rejected: NDArray[np.int64]
+    false_plots: NDArray[np.int64]
+    false_plots_rejected: NDArray[np.int64]
+    def summary(self) -> list[FaultRadarSummaryDict]: ...
+
+def fault_montecarlo(
+    layout: Layout | str,
+    runs: int = 1000,
+    seed: int = 1,
+    threads: int = 0,
+    faults: FaultOptions | str = "realistic",
+    batch_options: BatchOptions | None = None,
+    calibration_options: CalibrationOptions | None = None,
+    first_run: int = 0,
+    fit_fault_unknowns: bool = True,
+    batch_knows_noise: bool = False,
+    compute_crlb: bool = True,
+) -> FaultMonteCarloResult: ...
 
 # --- detection (bind_detection.cpp) ---
 # Choi 2018 MUSIC engine and the frame simulator. SI units; cubes are numpy (L, P, N) arrays

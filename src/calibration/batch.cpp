@@ -19,10 +19,11 @@ constexpr double kMinSigmaAzimuth = 1e-9;          // rad
 constexpr double kMaxRejectedFraction = 0.2;       // warn above this share of gated plots
 constexpr int kMinUsedPlots = 10;
 constexpr double kMinRedundancy = 0.05;  // 1 - leverage floor when studentizing residuals
-// Inner convergence: an undamped step lowers the cost (a chi-square) by less than this; the
-// parameters are then within a few hundredths of their standard errors of the optimum.
+// Inner convergence: an undamped step would lower the cost (a chi-square) by less than this, i.e.
+// it moves the parameters by about sqrt(2 * this) standard errors (Gauss-Newton then converges
+// linearly at a small rate, so the remaining distance is a few hundredths of that).
 constexpr double kLooseDecrease = 1.0;
-constexpr double kTightDecrease = 1e-3;
+constexpr double kTightDecrease = 1e-2;
 constexpr double kSigmaSettled = 0.02;  // outer convergence: relative change of the noise
 constexpr std::size_t kSettledFlips = 2;  // ... and plots changing gate status (or 0.1 %)
 
@@ -211,22 +212,26 @@ class Solver {
   }
 
   // Levenberg-Marquardt on the Huber cost (iteratively reweighted Gauss-Newton steps). Converged
-  // when an undamped step no longer lowers the cost measurably, or no step lowers it at all.
-  // Leaves normal_ built at the final state.
+  // when the model predicts an undamped step to lower the cost by less than min_decrease (that
+  // last step is taken without evaluating it), or no step lowers it at all. Leaves normal_ built
+  // at the last evaluated state.
   bool gauss_newton(int& iterations, double min_decrease) {
     double lambda = 1e-6;
     double cost = build(state_, true, &normal_);
     for (int it = 0; it < opt_.max_iterations; ++it) {
       ++iterations;
       bool accepted = false;
-      double decrease = 0.0;
       while (!accepted && lambda <= 1e6) {
         if (normal_.factorize(lambda)) {
+          const Eigen::VectorXd step = normal_.solve();
           State trial = state_;
-          trial.apply(model_.layout, normal_.solve());
+          trial.apply(model_.layout, step);
+          if (lambda <= 1e-2 && step.dot(normal_.rhs()) <= min_decrease) {
+            state_ = std::move(trial);
+            return true;
+          }
           const double trial_cost = build(trial, true, &trial_);
           if (trial_cost <= cost) {
-            decrease = cost - trial_cost;
             cost = trial_cost;
             state_ = std::move(trial);
             std::swap(normal_, trial_);
@@ -236,9 +241,7 @@ class Solver {
         if (!accepted) lambda *= 10.0;
       }
       if (!accepted) return true;  // at the numerical floor
-      const double used = lambda;
       lambda = std::max(lambda / 10.0, 1e-9);
-      if (used <= 1e-2 && decrease <= min_decrease) return true;
     }
     return false;
   }
@@ -283,11 +286,14 @@ class Solver {
     auto scale = [&](const std::vector<double>& r, double floor, double fallback) {
       return r.size() < 3 ? fallback : std::max(kMadToSigma * median_abs(r), floor);
     };
+    // The initialization's residuals include its track errors: the first pass weights and gates
+    // with at least their scale, given noise or not.
     for (int i = 0; i < nr_; ++i) {
-      // Initialization residuals include the initial track's errors: generous by design.
-      if (!given_r_[i]) sigma_r_(i) = scale(res_r[i], kMinSigmaRange, initial ? 10.0 : sigma_r_(i));
-      if (!given_a_[i])
-        sigma_a_(i) = scale(res_a[i], kMinSigmaAzimuth, initial ? deg_to_rad(2.0) : sigma_a_(i));
+      const double er = scale(res_r[i], kMinSigmaRange, initial ? 10.0 : sigma_r_(i));
+      const double ea = scale(res_a[i], kMinSigmaAzimuth, initial ? deg_to_rad(2.0) : sigma_a_(i));
+      const double gr = sites_[i].sigma_range_m, ga = sites_[i].sigma_azimuth_rad;
+      sigma_r_(i) = given_r_[i] ? (initial ? std::max(gr, er) : gr) : er;
+      sigma_a_(i) = given_a_[i] ? (initial ? std::max(ga, ea) : ga) : ea;
     }
   }
 

@@ -62,6 +62,7 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
   validate(mc.calibration, static_cast<int>(n));
   validate(o.faults);
   FMCWNET_REQUIRE(mc.runs >= 1, "runs must be at least 1, got " << mc.runs);
+  FMCWNET_REQUIRE(o.first_run >= 0, "first_run must be >= 0, got " << o.first_run);
   FMCWNET_REQUIRE(!mc.sigma_range_set_m.empty() && !mc.sigma_azimuth_set_rad.empty() &&
                       !mc.scan_rate_set_hz.empty(),
                   "sigma_range_set_m, sigma_azimuth_set_rad and scan_rate_set_hz must not be empty");
@@ -72,6 +73,7 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
   for (const RadarSite& s : layout.sites) res.radar_ids.push_back(s.id);
   res.faults = fault_names(o.faults);
   res.runs = mc.runs;
+  res.first_run = o.first_run;
   res.seed = mc.seed;
   for (RunMatrix* m : {&res.before_rad, &res.paper_rad, &res.batch_rad, &res.batch_std_rad, &res.crlb_rad,
                        &res.sigma_range_m, &res.sigma_azimuth_rad, &res.scan_rate_hz, &res.clock_offset_s,
@@ -85,8 +87,9 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
   const Route route(layout);
   const auto start = std::chrono::steady_clock::now();
   parallel_for(static_cast<std::size_t>(mc.runs), mc.threads, [&](std::size_t run_index) {
-    const auto run = static_cast<Eigen::Index>(run_index);
-    Rng rng(mc.seed, run_index);
+    const auto run = static_cast<Eigen::Index>(run_index);  // row of the result
+    const std::uint64_t stream = static_cast<std::uint64_t>(o.first_run) + run_index;
+    Rng rng(mc.seed, stream);
     FlightScenario sc;
     sc.layout = layout;
     sc.scan_rate_hz.resize(n);
@@ -103,7 +106,7 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
     std::vector<Track> tracks;
     std::vector<TrackTruth> truth;
     simulate_tracks(sc, route, rng, tracks, &truth);
-    Rng fault_rng(mc.seed, kFaultStream + run_index);
+    Rng fault_rng(mc.seed, kFaultStream + stream);
     const FaultedFlight ff = apply_faults(layout, merge_tracks(tracks, truth), o.faults, fault_rng);
     res.drone_height_m(run) = ff.drone_height_m;
     for (Eigen::Index i = 0; i < n; ++i) {

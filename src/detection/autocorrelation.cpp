@@ -97,17 +97,18 @@ Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<T> cube, const Subarra
     Index3 a = split(fast_chains[e].first), b = split(fast_chains[e].second);
     cd value = R(fast_chains[e].first, fast_chains[e].second);
     while (a.a1 + 1 < s.L1 && b.a1 + 1 < s.L1) {
-      double fr = 0.0, fi = 0.0;
-      for (int s3 = 0; s3 < S3; ++s3)
-        for (int s2 = 0; s2 < S2; ++s2) {
-          const std::size_t u1 = at(s3 + a.a3, s2 + a.a2, a.a1 + S1), v1 = at(s3 + b.a3, s2 + b.a2, b.a1 + S1);
-          const std::size_t u0 = at(s3 + a.a3, s2 + a.a2, a.a1), v0 = at(s3 + b.a3, s2 + b.a2, b.a1);
-          fr += static_cast<double>(re[u1] * re[v1] + im[u1] * im[v1] - re[u0] * re[v0] - im[u0] * im[v0]);
-          fi += static_cast<double>(im[u1] * re[v1] - re[u1] * im[v1] - im[u0] * re[v0] + re[u0] * im[v0]);
+      T fr = 0, fi = 0;  // one face: S3 x S2 samples, stride N apart
+      for (int s3 = 0; s3 < S3; ++s3) {
+        std::size_t u0 = at(s3 + a.a3, a.a2, a.a1), v0 = at(s3 + b.a3, b.a2, b.a1);
+        for (int s2 = 0; s2 < S2; ++s2, u0 += cube.N, v0 += cube.N) {
+          const std::size_t u1 = u0 + S1, v1 = v0 + S1;
+          fr += re[u1] * re[v1] + im[u1] * im[v1] - re[u0] * re[v0] - im[u0] * im[v0];
+          fi += im[u1] * re[v1] - re[u1] * im[v1] - im[u0] * re[v0] + re[u0] * im[v0];
         }
+      }
       ++a.a1;
       ++b.a1;
-      value += cd(fr, fi);
+      value += cd(static_cast<double>(fr), static_cast<double>(fi));
       R(index(a.a3, a.a2, a.a1), index(b.a3, b.a2, b.a1)) = value;
     }
   });

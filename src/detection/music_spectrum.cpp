@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <atomic>
 #include <limits>
 
 #include "fmcwnet/core/angles.hpp"
@@ -258,6 +259,7 @@ struct Candidate {
 struct ValueSlab {
   const double* v = nullptr;
   int W = 0;
+  const double* bound = nullptr;  // per row: an upper bound of its values (here its maximum)
   double value(int g, int w) const { return v[static_cast<std::size_t>(g) * W + w]; }
   int row_candidates(int g, int* hits) const {
     const double* row = v + static_cast<std::size_t>(g) * W;
@@ -280,13 +282,14 @@ struct ValueSlab {
 };
 
 // A range slab as SpectrumKernel coefficients B[g][k] (music_peaks): f is evaluated where it is
-// compared. Along azimuth f = b0 + 2 |b1| cos(2 pi w / W + arg b1) when L3 = 2: the row's maxima are
+// compared, rows whose bound is below the value under test are passed without evaluation. Along azimuth f = b0 + 2 |b1| cos(2 pi w / W + arg b1) when L3 = 2: the row's maxima are
 // the grid points either side of w = -arg(b1) W / (2 pi); with L3 = 1 the row is flat (the plateau's
 // maximum is its last index); L3 > 2 scans the evaluated row.
 struct CoefficientSlab {
   const SpectrumKernel* kernel = nullptr;
   const cd* B = nullptr;
   int W = 0, L3 = 0;
+  const double* bound = nullptr;  // per row: b0 + 2 sum_k |b_k| >= every f of the row
   mutable std::vector<double> row;  // L3 > 2 scan buffer
   double value(int g, int w) const {
     const cd* b = B + static_cast<std::size_t>(g) * L3;
@@ -310,10 +313,15 @@ struct CoefficientSlab {
     if (L3 == 2) {
       double wc = -std::arg(b[1]) * W / (2.0 * kPi);
       wc -= W * std::floor(wc / W);
-      const int lo = static_cast<int>(std::floor(wc)) % W;
-      hits[0] = lo;
-      hits[1] = (lo + 1) % W;
-      return 2;
+      const int lo = static_cast<int>(std::floor(wc)) % W, hi = (lo + 1) % W;
+      const double vlo = value(g, lo), vhi = value(g, hi);
+      if (vlo == vhi) {
+        hits[0] = lo;
+        hits[1] = hi;
+        return 2;
+      }
+      hits[0] = vlo > vhi ? lo : hi;
+      return 1;
     }
     row.resize(static_cast<std::size_t>(W));
     for (int w = 0; w < W; ++w) row[w] = value(g, w);
@@ -325,8 +333,13 @@ struct CoefficientSlab {
 // maximum per plateau (>= towards a smaller flat index, > towards a larger). `slab(q)` returns the
 // slab of range index q, valid while q-1 .. q+1 are in use. Keeps only points that can be among
 // the chunk's `count` largest maxima.
+//
+// `shared` is the largest count-th best value any chunk has found: no point below it can be among
+// the `count` largest maxima of the grid, so skipping those cannot change the result (only the
+// work depends on the schedule).
 template <typename Slab>
-std::vector<Candidate> chunk_maxima(const Grid& grid, int q0, int q1, int count, Slab&& slab) {
+std::vector<Candidate> chunk_maxima(const Grid& grid, int q0, int q1, int count, std::atomic<double>& shared,
+                                    Slab&& slab) {
   const int Q = grid.Q, G = grid.G, W = grid.W;
   std::vector<int> gm(G), gp(G), wm(W), wp(W), hits(static_cast<std::size_t>(W) + 1);
   for (int g = 0; g < G; ++g) gm[g] = wrap_index(g - 1, G), gp[g] = wrap_index(g + 1, G);
@@ -337,7 +350,9 @@ std::vector<Candidate> chunk_maxima(const Grid& grid, int q0, int q1, int count,
   const auto* cur = &slab(q0);
   for (int q = q0; q < q1; ++q) {
     const auto* next = q + 1 < Q ? &slab(q + 1) : nullptr;
+    threshold = std::max(threshold, shared.load(std::memory_order_relaxed));
     for (int g = 0; g < G; ++g) {
+      if (cur->bound[g] < threshold) continue;  // no value of this row can qualify
       const int gs[3] = {gm[g], g, gp[g]};
       const int n_hits = cur->row_candidates(g, hits.data());
       for (int h = 0; h < n_hits; ++h) {
@@ -346,25 +361,32 @@ std::vector<Candidate> chunk_maxima(const Grid& grid, int q0, int q1, int count,
         if (v < threshold) continue;
         const int self = g * W + w;
         const int ws[3] = {wm[w], w, wp[w]};
+        // v against one neighbouring row (q + dq, gs[a]); a row bounded below v passes whole.
+        auto beats_row = [&](const auto* slab, int dq, int a) {
+          if (!slab || slab->bound[gs[a]] < v) return true;
+          for (int c = 0; c < 3; ++c) {
+            const int other = gs[a] * W + ws[c];
+            if (dq == 0 && other == self) continue;
+            const double u = slab->value(gs[a], ws[c]);
+            const bool earlier = dq < 0 || (dq == 0 && other < self);
+            if (earlier ? v < u : v <= u) return false;
+          }
+          return true;
+        };
         bool is_max = true;
         for (int a = 0; a < 3 && is_max; ++a)
-          for (int c = 0; c < 3 && is_max; ++c) {
-            const int other = gs[a] * W + ws[c];
-            if (other != self) {
-              const double u = cur->value(gs[a], ws[c]);
-              is_max = other < self ? v >= u : v > u;
-            }
-            if (is_max && prev) is_max = v >= prev->value(gs[a], ws[c]);
-            if (is_max && next) is_max = v > next->value(gs[a], ws[c]);
-          }
+          is_max = beats_row(cur, 0, a) && beats_row(prev, -1, a) && beats_row(next, 1, a);
         if (!is_max) continue;
         found.push_back({v, (static_cast<std::size_t>(q) * G + g) * W + w});
-        if (static_cast<int>(found.size()) >= 2 * count + 16) {  // keep the chunk's best `count` (+ ties)
+        if (static_cast<int>(found.size()) >= count) {  // keep the chunk's best `count` (+ ties)
           std::nth_element(found.begin(), found.begin() + (count - 1), found.end(),
                            [](const Candidate& x, const Candidate& y) { return x.value > y.value; });
-          threshold = found[count - 1].value;
+          threshold = std::max(threshold, found[count - 1].value);
           found.erase(std::remove_if(found.begin(), found.end(), [&](const Candidate& c) { return c.value < threshold; }),
                       found.end());
+          double seen = shared.load(std::memory_order_relaxed);
+          while (seen < threshold && !shared.compare_exchange_weak(seen, threshold, std::memory_order_relaxed)) {
+          }
         }
       }
     }
@@ -380,9 +402,10 @@ std::vector<Candidate> grid_maxima(const Grid& grid, int q_stop, int count, int 
   constexpr int kChunk = 32;
   const int chunks = (q_stop + kChunk - 1) / kChunk;
   std::vector<std::vector<Candidate>> per_chunk(static_cast<std::size_t>(chunks));
+  std::atomic<double> shared{-std::numeric_limits<double>::infinity()};
   parallel_for(static_cast<std::size_t>(chunks), threads, [&](std::size_t c) {
     const int q0 = static_cast<int>(c) * kChunk, q1 = std::min(q_stop, q0 + kChunk);
-    per_chunk[c] = chunk_maxima(grid, q0, q1, count, make_slab());
+    per_chunk[c] = chunk_maxima(grid, q0, q1, count, shared, make_slab());
   });
   std::vector<Candidate> all;
   for (const auto& v : per_chunk) all.insert(all.end(), v.begin(), v.end());
@@ -421,10 +444,14 @@ std::vector<SpectrumPeak> spectrum_peaks(const Spectrum& sp, const Eigen::Matrix
   if (count <= 0) return {};
   const std::size_t slab = static_cast<std::size_t>(grid.G) * grid.W;
   const auto cand = grid_maxima(grid, range_stop(grid, q_end), count, 0, [&] {
-    return [&, ring = std::vector<ValueSlab>(3)](int q) mutable -> const ValueSlab& {
-      ValueSlab& v = ring[static_cast<std::size_t>(q % 3)];
-      v = ValueSlab{&sp.values[static_cast<std::size_t>(q) * slab], grid.W};
-      return v;
+    return [&, ring = std::vector<ValueSlab>(3), bounds = std::vector<double>(3 * static_cast<std::size_t>(grid.G))](
+               int q) mutable -> const ValueSlab& {
+      const std::size_t r = static_cast<std::size_t>(q % 3);
+      const double* v = &sp.values[static_cast<std::size_t>(q) * slab];
+      double* b = &bounds[r * grid.G];
+      for (int g = 0; g < grid.G; ++g) b[g] = *std::max_element(v + g * grid.W, v + (g + 1) * grid.W);
+      ring[r] = ValueSlab{v, grid.W, b};
+      return ring[r];
     };
   });
   return refine_all(cand, Us, s, grid);
@@ -438,15 +465,24 @@ std::vector<SpectrumPeak> music_peaks(const Eigen::MatrixXcd& Us, const Subarray
   const std::size_t slab = static_cast<std::size_t>(grid.G) * s.L3;
   // Maxima of the pseudo-spectrum are maxima of the signal power f (P = 1 / (||a||^2 - f)).
   const auto cand = grid_maxima(grid, range_stop(grid, q_end), count, threads, [&] {
-    return [&, coeff = std::vector<cd>(3 * slab), ring = std::vector<CoefficientSlab>(3)](int q) mutable
+    return [&, coeff = std::vector<cd>(3 * slab), ring = std::vector<CoefficientSlab>(3),
+            bounds = std::vector<double>(3 * static_cast<std::size_t>(grid.G))](int q) mutable
            -> const CoefficientSlab& {
       const std::size_t r = static_cast<std::size_t>(q % 3);
       cd* B = &coeff[r * slab];
       kernel.coefficients(q, B);
+      double* bound = &bounds[r * grid.G];
+      for (int g = 0; g < grid.G; ++g) {
+        const cd* b = B + static_cast<std::size_t>(g) * s.L3;
+        bound[g] = b[0].real();
+        for (int k = 1; k < s.L3; ++k) bound[g] += 2.0 * std::abs(b[k]);
+        bound[g] += 1e-12 * std::abs(bound[g]);  // rounding margin: never below a grid value
+      }
       ring[r].kernel = &kernel;
       ring[r].B = B;
       ring[r].W = grid.W;
       ring[r].L3 = s.L3;
+      ring[r].bound = bound;
       return ring[r];
     };
   });

@@ -30,6 +30,8 @@ class ArrowNormalEquations {
   bool factorize(double lambda);
   // The step dx solving (damped) H dx = rhs: band parameters first, then globals.
   Eigen::VectorXd solve() const;
+  // The right-hand side J' W r (after factorize: every row added).
+  const Eigen::VectorXd& rhs() const { return rhs_; }
   // The globals' block of H^-1 (inverse of the Schur complement) from the last factorization.
   Eigen::MatrixXd global_covariance() const;
 

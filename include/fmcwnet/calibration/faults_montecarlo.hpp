@@ -21,6 +21,9 @@ namespace fmcwnet::calibration {
 struct FaultMonteCarloOptions {
   // Runs, seed, threads, the section 3 noise / rate / bias sets, and the paper method's options.
   MonteCarloOptions paper;
+  // The runs are first_run .. first_run + paper.runs - 1 (a chunk of a bigger study: chunks
+  // computed anywhere concatenate to the same numbers).
+  int first_run = 0;
   FaultOptions faults;
   BatchOptions batch;
   // The batch solve also estimates what the enabled faults add: clock offsets (clock) and range
@@ -40,6 +43,7 @@ struct FaultMonteCarloResult {
   std::vector<std::string> radar_ids;
   std::string faults;  // fault_names()
   int runs = 0;
+  int first_run = 0;
   std::uint64_t seed = 0;
   double elapsed_s = 0.0;
   // (runs, n) constant azimuth error before calibration (the drawn bias) and after it (wrapped
