@@ -92,7 +92,8 @@ void BM_BatchCrlb(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK_CAPTURE(BM_BatchCalibration, square_2hz, "square", "none")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BatchCalibration, triangle_2hz, "triangle", "none")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BatchCalibration, triangle_2hz, "triangle", "none")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BatchCalibration, square_2hz_realistic, "square", "realistic")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BatchCrlb)->Unit(benchmark::kMillisecond);

@@ -1,13 +1,15 @@
 // MUSIC engine speed on the reference configuration (docs/detection.md): the preset radar with
-// N = 256 samples per chirp (the first 20.48 us of the ramp at 12.5 MHz: 7.5 m bins, 1.9 km), P = 64
-// chirps, L = 2 elements; sub-array L1 = L2 = 8, L3 = 2 (m = 128); grid 512 x 128 x 64; complex64
-// cube; two targets (300 m / 10 deg / +4 m/s, 700 m / -15 deg / -6 m/s) at 0 dB per sample.
-// Counters report accuracy beside the time; the frame is compared with its own duration P T_PRI.
+// N = 256 samples per chirp (the first 20.48 us of the ramp at 12.5 MHz: 7.5 m bins, 1.9 km), P =
+// 64 chirps, L = 2 elements; sub-array L1 = L2 = 8, L3 = 2 (m = 128); grid 512 x 128 x 64;
+// complex64 cube; two targets (300 m / 10 deg / +4 m/s, 700 m / -15 deg / -6 m/s) at 0 dB per
+// sample. Counters report accuracy beside the time; the frame is compared with its own duration P
+// T_PRI.
 #include <benchmark/benchmark.h>
 
 #include <fmcwnet/detection.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace fmcwnet::detection {
@@ -55,7 +57,9 @@ const Eigen::MatrixXcd& reference_subspace() {
   static const Eigen::MatrixXcd Us = [] {
     AutocorrelationOptions ao;
     ao.subarray = reference_options(0).subarray;
-    return hermitian_eig(smoothed_autocorrelation(reference_cube().view(), ao).R).vectors.leftCols(2).eval();
+    return hermitian_eig(smoothed_autocorrelation(reference_cube().view(), ao).R)
+        .vectors.leftCols(2)
+        .eval();
   }();
   return Us;
 }
@@ -65,7 +69,8 @@ void BM_Autocorrelation(benchmark::State& state) {
   AutocorrelationOptions ao;
   ao.subarray = reference_options(0).subarray;
   ao.threads = static_cast<int>(state.range(0));
-  ao.method = state.range(1) == 0 ? AutocorrelationMethod::kStructured : AutocorrelationMethod::kHermitianProduct;
+  ao.method = state.range(1) == 0 ? AutocorrelationMethod::kStructured
+                                  : AutocorrelationMethod::kHermitianProduct;
   std::int64_t snapshots = 0;
   for (auto _ : state) {
     const AutocorrelationResult r = smoothed_autocorrelation(reference_cube().view(), ao);
@@ -81,15 +86,17 @@ BENCHMARK(BM_Autocorrelation)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The pipeline's EVD: tridiagonalization, eigenvalues, MDL, the K leading eigenvectors.
 void BM_Eig(benchmark::State& state) {
   AutocorrelationOptions ao;
   ao.subarray = reference_options(0).subarray;
   const AutocorrelationResult ac = smoothed_autocorrelation(reference_cube().view(), ao);
   int K = 0;
   for (auto _ : state) {
-    const EigenDecomposition e = hermitian_eig(ac.R);
-    K = mdl_order(e.values, ac.effective_snapshots);
-    benchmark::DoNotOptimize(e.vectors.data());
+    const HermitianEigensystem e(ac.R);
+    K = mdl_order(e.values(), ac.effective_snapshots);
+    const Eigen::MatrixXcd Us = e.leading_vectors(K);
+    benchmark::DoNotOptimize(Us.data());
   }
   state.counters["mdl_K"] = K;
 }
@@ -105,19 +112,30 @@ void BM_SpectrumFast(benchmark::State& state) {
 }
 BENCHMARK(BM_SpectrumFast)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The reference evaluation; counters: the largest relative difference from the fast one over the
+// grid and the speed ratio direct / fast (the fast one timed in the same run, best of 5).
 void BM_SpectrumDirect(benchmark::State& state) {
   const MusicOptions o = reference_options(static_cast<int>(state.range(0)));
-  double worst = 0.0;
+  double worst = 0.0, direct_s = 0.0, fast_s = 1e300;
   for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
     const Spectrum s = music_spectrum_direct(reference_subspace(), o.subarray, o.grid, o.threads);
+    direct_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     benchmark::DoNotOptimize(s.values.data());
     state.PauseTiming();
-    const Spectrum f = music_spectrum(reference_subspace(), o.subarray, o.grid, o.threads);
-    for (std::size_t i = 0; i < s.values.size(); ++i)
-      worst = std::max(worst, std::abs(f.values[i] - s.values[i]) / s.values[i]);
+    for (int rep = 0; rep < 5; ++rep) {
+      const auto t1 = std::chrono::steady_clock::now();
+      const Spectrum f = music_spectrum(reference_subspace(), o.subarray, o.grid, o.threads);
+      fast_s = std::min(
+          fast_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
+      if (rep == 0)
+        for (std::size_t i = 0; i < s.values.size(); ++i)
+          worst = std::max(worst, std::abs(f.values[i] - s.values[i]) / s.values[i]);
+    }
     state.ResumeTiming();
   }
   state.counters["fast_vs_direct_max_rel"] = worst;
+  state.counters["direct_over_fast"] = direct_s / fast_s;
 }
 BENCHMARK(BM_SpectrumDirect)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 

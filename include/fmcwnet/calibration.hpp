@@ -9,3 +9,4 @@
 #include "fmcwnet/calibration/simulate.hpp"
 #include "fmcwnet/calibration/montecarlo.hpp"
 #include "fmcwnet/calibration/batch.hpp"
+#include "fmcwnet/calibration/faults_montecarlo.hpp"

@@ -30,12 +30,15 @@ using VecI64 = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>;
 using VecBool = Eigen::Matrix<bool, Eigen::Dynamic, 1>;
 
 // Sites from arrays; sigma arrays optional (NaN entries = unknown).
-std::vector<fc::RadarSite> make_sites(const Eigen::Ref<const RowsX3>& enu, const Eigen::Ref<const Vec>& north,
-                                      const std::optional<Vec>& sigma_range, const std::optional<Vec>& sigma_azimuth,
+std::vector<fc::RadarSite> make_sites(const Eigen::Ref<const RowsX3>& enu,
+                                      const Eigen::Ref<const Vec>& north,
+                                      const std::optional<Vec>& sigma_range,
+                                      const std::optional<Vec>& sigma_azimuth,
                                       const std::optional<std::vector<std::string>>& ids) {
   const Eigen::Index n = enu.rows();
   auto check = [n](Eigen::Index size, const char* field) {
-    FMCWNET_REQUIRE(size == n, field << ": one value per site expected (" << n << "), got " << size);
+    FMCWNET_REQUIRE(size == n,
+                    field << ": one value per site expected (" << n << "), got " << size);
   };
   check(north.size(), "north_offset_rad");
   if (sigma_range) check(sigma_range->size(), "sigma_range_m");
@@ -54,11 +57,14 @@ std::vector<fc::RadarSite> make_sites(const Eigen::Ref<const RowsX3>& enu, const
 }
 
 std::vector<fc::Plot> make_plots(Eigen::Index sites, const Eigen::Ref<const Vec>& time_s,
-                                 const Eigen::Ref<const VecI64>& radar, const std::optional<Vec>& range_m,
-                                 const std::optional<Vec>& azimuth_rad, const std::optional<Vec>& elevation_rad) {
+                                 const Eigen::Ref<const VecI64>& radar,
+                                 const std::optional<Vec>& range_m,
+                                 const std::optional<Vec>& azimuth_rad,
+                                 const std::optional<Vec>& elevation_rad) {
   const Eigen::Index p = time_s.size();
   auto check = [p](Eigen::Index size, const char* field) {
-    FMCWNET_REQUIRE(size == p, field << ": one value per plot expected (" << p << "), got " << size);
+    FMCWNET_REQUIRE(size == p,
+                    field << ": one value per plot expected (" << p << "), got " << size);
   };
   check(radar.size(), "radar");
   if (range_m) check(range_m->size(), "range_m");
@@ -67,8 +73,9 @@ std::vector<fc::Plot> make_plots(Eigen::Index sites, const Eigen::Ref<const Vec>
   std::vector<fc::Plot> plots(static_cast<std::size_t>(p));
   for (Eigen::Index k = 0; k < p; ++k) {
     fc::Plot& q = plots[std::size_t(k)];
-    FMCWNET_REQUIRE(radar[k] >= 0 && radar[k] < sites,
-                    "plot " << k << ": radar " << radar[k] << " is not a site index in [0, " << sites << ")");
+    FMCWNET_REQUIRE(radar[k] >= 0 && radar[k] < sites, "plot " << k << ": radar " << radar[k]
+                                                               << " is not a site index in [0, "
+                                                               << sites << ")");
     q.time_s = time_s[k];
     q.radar = static_cast<int>(radar[k]);
     q.range_m = range_m ? (*range_m)[k] : 0.0;
@@ -78,9 +85,11 @@ std::vector<fc::Plot> make_plots(Eigen::Index sites, const Eigen::Ref<const Vec>
   return plots;
 }
 
-fc::DroneTrack make_track(const std::optional<Vec>& time_s, const std::optional<RowsX3>& enu, const char* what) {
+fc::DroneTrack make_track(const std::optional<Vec>& time_s, const std::optional<RowsX3>& enu,
+                          const char* what) {
   fc::DroneTrack t;
-  FMCWNET_REQUIRE(time_s.has_value() == enu.has_value(), what << ": give both the times and the positions");
+  FMCWNET_REQUIRE(time_s.has_value() == enu.has_value(),
+                  what << ": give both the times and the positions");
   if (!time_s) return t;
   t.time_s = *time_s;
   t.enu_m = *enu;
@@ -115,17 +124,20 @@ py::dict method_stats(const fc::MethodErrorStats& s) {
 }
 
 fc::Layout layout_of(const std::variant<fc::Layout, std::string>& layout) {
-  return std::holds_alternative<std::string>(layout) ? fc::builtin_layout(std::get<std::string>(layout))
-                                                     : std::get<fc::Layout>(layout);
+  return std::holds_alternative<std::string>(layout)
+             ? fc::builtin_layout(std::get<std::string>(layout))
+             : std::get<fc::Layout>(layout);
 }
 
 fc::FaultOptions faults_of(const std::variant<fc::FaultOptions, std::string>& faults) {
-  return std::holds_alternative<std::string>(faults) ? fc::parse_faults(std::get<std::string>(faults))
-                                                     : std::get<fc::FaultOptions>(faults);
+  return std::holds_alternative<std::string>(faults)
+             ? fc::parse_faults(std::get<std::string>(faults))
+             : std::get<fc::FaultOptions>(faults);
 }
 
 void bind_options(py::module_& m) {
-  py::class_<fc::BatchOptions>(m, "BatchOptions", "Options of the batch maximum-likelihood calibration.")
+  py::class_<fc::BatchOptions>(m, "BatchOptions",
+                               "Options of the batch maximum-likelihood calibration.")
       .def(py::init<>())
       .def_readwrite("knot_spacing_s", &fc::BatchOptions::knot_spacing_s)
       .def_readwrite("acceleration_sigma_mps2", &fc::BatchOptions::acceleration_sigma_mps2)
@@ -172,69 +184,142 @@ void bind_options(py::module_& m) {
       .def_readwrite("site_sigma_m", &fc::FaultOptions::site_sigma_m)
       .def_readwrite("range_bias_max_m", &fc::FaultOptions::range_bias_max_m)
       .def("any", &fc::FaultOptions::any)
-      .def("__repr__", [](const fc::FaultOptions& f) { return "FaultOptions('" + fc::fault_names(f) + "')"; });
+      .def("__repr__",
+           [](const fc::FaultOptions& f) { return "FaultOptions('" + fc::fault_names(f) + "')"; });
   m.def("parse_faults", &fc::parse_faults, py::arg("faults"),
         "'clock,missed,false,height,site,range-bias' (any subset), 'realistic' (all) or 'none'. "
         "ValueError naming an unknown fault.");
-  m.def("fault_names", &fc::fault_names, py::arg("faults"), "The enabled faults, comma-separated ('none').");
+  m.def("fault_names", &fc::fault_names, py::arg("faults"),
+        "The enabled faults, comma-separated ('none').");
 }
 
 void bind_result(py::module_& m) {
-  py::class_<fc::BatchResult>(m, "BatchResult", "Per-radar estimates of one batch calibration (arrays of n).")
-      .def_property_readonly("bias_rad", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.bias_rad; }); })
-      .def_property_readonly("correction_rad", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.correction_rad; }); })
-      .def_property_readonly("std_rad", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.std_rad; }); })
-      .def_property_readonly("crlb_rad", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.crlb_rad; }); })
-      .def_property_readonly("clock_offset_s", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.clock_offset_s; }); })
-      .def_property_readonly("clock_offset_std_s", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.clock_offset_std_s; }); })
-      .def_property_readonly("range_bias_m", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.range_bias_m; }); })
-      .def_property_readonly("range_bias_std_m", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.range_bias_std_m; }); })
-      .def_property_readonly("sigma_range_m", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.sigma_range_m; }); })
-      .def_property_readonly("sigma_azimuth_rad", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.sigma_azimuth_rad; }); })
-      .def_property_readonly("sigma_estimated", [](const fc::BatchResult& r) {
-        VecBool v(static_cast<Eigen::Index>(r.radars.size()));
-        for (std::size_t i = 0; i < r.radars.size(); ++i) v[Eigen::Index(i)] = r.radars[i].sigma_estimated;
-        return v;
-      })
-      .def_property_readonly("plots", [](const fc::BatchResult& r) { return per_radar_int(r, [](auto& x) { return x.plots; }); })
-      .def_property_readonly("plots_used", [](const fc::BatchResult& r) { return per_radar_int(r, [](auto& x) { return x.plots_used; }); })
-      .def_property_readonly("rejected_gate", [](const fc::BatchResult& r) { return per_radar_int(r, [](auto& x) { return x.rejected_gate; }); })
-      .def_property_readonly("rejected_outside_track", [](const fc::BatchResult& r) { return per_radar_int(r, [](auto& x) { return x.rejected_outside_track; }); })
-      .def_property_readonly("residual_rms_range_m", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.residual_rms_range_m; }); })
-      .def_property_readonly("residual_rms_azimuth_rad", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.residual_rms_azimuth_rad; }); })
-      .def_property_readonly("radar_chi2", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.chi2; }); })
-      .def_property_readonly("radar_chi2_dof", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.chi2_dof; }); })
-      .def_property_readonly("drift_chi2", [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.drift_chi2; }); })
-      .def_property_readonly("drift_dof", [](const fc::BatchResult& r) { return per_radar_int(r, [](auto& x) { return x.drift_dof; }); })
+  py::class_<fc::BatchResult>(m, "BatchResult",
+                              "Per-radar estimates of one batch calibration (arrays of n).")
+      .def_property_readonly(
+          "bias_rad",
+          [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.bias_rad; }); })
+      .def_property_readonly("correction_rad",
+                             [](const fc::BatchResult& r) {
+                               return per_radar(r, [](auto& x) { return x.correction_rad; });
+                             })
+      .def_property_readonly(
+          "std_rad",
+          [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.std_rad; }); })
+      .def_property_readonly(
+          "crlb_rad",
+          [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.crlb_rad; }); })
+      .def_property_readonly("clock_offset_s",
+                             [](const fc::BatchResult& r) {
+                               return per_radar(r, [](auto& x) { return x.clock_offset_s; });
+                             })
+      .def_property_readonly("clock_offset_std_s",
+                             [](const fc::BatchResult& r) {
+                               return per_radar(r, [](auto& x) { return x.clock_offset_std_s; });
+                             })
+      .def_property_readonly("range_bias_m",
+                             [](const fc::BatchResult& r) {
+                               return per_radar(r, [](auto& x) { return x.range_bias_m; });
+                             })
+      .def_property_readonly("range_bias_std_m",
+                             [](const fc::BatchResult& r) {
+                               return per_radar(r, [](auto& x) { return x.range_bias_std_m; });
+                             })
+      .def_property_readonly("sigma_range_m",
+                             [](const fc::BatchResult& r) {
+                               return per_radar(r, [](auto& x) { return x.sigma_range_m; });
+                             })
+      .def_property_readonly("sigma_azimuth_rad",
+                             [](const fc::BatchResult& r) {
+                               return per_radar(r, [](auto& x) { return x.sigma_azimuth_rad; });
+                             })
+      .def_property_readonly("sigma_estimated",
+                             [](const fc::BatchResult& r) {
+                               VecBool v(static_cast<Eigen::Index>(r.radars.size()));
+                               for (std::size_t i = 0; i < r.radars.size(); ++i)
+                                 v[Eigen::Index(i)] = r.radars[i].sigma_estimated;
+                               return v;
+                             })
+      .def_property_readonly("plots",
+                             [](const fc::BatchResult& r) {
+                               return per_radar_int(r, [](auto& x) { return x.plots; });
+                             })
+      .def_property_readonly("plots_used",
+                             [](const fc::BatchResult& r) {
+                               return per_radar_int(r, [](auto& x) { return x.plots_used; });
+                             })
+      .def_property_readonly("rejected_gate",
+                             [](const fc::BatchResult& r) {
+                               return per_radar_int(r, [](auto& x) { return x.rejected_gate; });
+                             })
+      .def_property_readonly("rejected_outside_track",
+                             [](const fc::BatchResult& r) {
+                               return per_radar_int(
+                                   r, [](auto& x) { return x.rejected_outside_track; });
+                             })
+      .def_property_readonly("residual_rms_range_m",
+                             [](const fc::BatchResult& r) {
+                               return per_radar(r, [](auto& x) { return x.residual_rms_range_m; });
+                             })
+      .def_property_readonly("residual_rms_azimuth_rad",
+                             [](const fc::BatchResult& r) {
+                               return per_radar(r,
+                                                [](auto& x) { return x.residual_rms_azimuth_rad; });
+                             })
+      .def_property_readonly(
+          "radar_chi2",
+          [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.chi2; }); })
+      .def_property_readonly(
+          "radar_chi2_dof",
+          [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.chi2_dof; }); })
+      .def_property_readonly("drift_chi2",
+                             [](const fc::BatchResult& r) {
+                               return per_radar(r, [](auto& x) { return x.drift_chi2; });
+                             })
+      .def_property_readonly("drift_dof",
+                             [](const fc::BatchResult& r) {
+                               return per_radar_int(r, [](auto& x) { return x.drift_dof; });
+                             })
       .def_readonly("drone_height_m", &fc::BatchResult::drone_height_m)
       .def_readonly("drone_height_std_m", &fc::BatchResult::drone_height_std_m)
-      .def_property_readonly("plot_status", [](const fc::BatchResult& r) {
-        VecI64 v(static_cast<Eigen::Index>(r.plot_status.size()));
-        for (std::size_t k = 0; k < r.plot_status.size(); ++k) v[Eigen::Index(k)] = static_cast<int>(r.plot_status[k]);
-        return v;
-      })
+      .def_property_readonly("plot_status",
+                             [](const fc::BatchResult& r) {
+                               VecI64 v(static_cast<Eigen::Index>(r.plot_status.size()));
+                               for (std::size_t k = 0; k < r.plot_status.size(); ++k)
+                                 v[Eigen::Index(k)] = static_cast<int>(r.plot_status[k]);
+                               return v;
+                             })
       .def_readonly("iterations", &fc::BatchResult::iterations)
       .def_readonly("converged", &fc::BatchResult::converged)
       .def_readonly("settled", &fc::BatchResult::settled)
       .def_readonly("chi2", &fc::BatchResult::chi2)
       .def_readonly("chi2_dof", &fc::BatchResult::chi2_dof)
       .def_readonly("warnings", &fc::BatchResult::warnings)
-      .def_property_readonly("trajectory_t0_s", [](const fc::BatchResult& r) { return r.trajectory.t0_s; })
-      .def_property_readonly("trajectory_t_end_s", [](const fc::BatchResult& r) { return r.trajectory.t_end_s(); })
-      .def_property_readonly("trajectory_knot_spacing_s", [](const fc::BatchResult& r) { return r.trajectory.knot_spacing_s; })
-      .def_property_readonly("trajectory_control_m", [](const fc::BatchResult& r) { return RowsX2(r.trajectory.control_m); })
+      .def_property_readonly("trajectory_t0_s",
+                             [](const fc::BatchResult& r) { return r.trajectory.t0_s; })
+      .def_property_readonly("trajectory_t_end_s",
+                             [](const fc::BatchResult& r) { return r.trajectory.t_end_s(); })
+      .def_property_readonly("trajectory_knot_spacing_s",
+                             [](const fc::BatchResult& r) { return r.trajectory.knot_spacing_s; })
+      .def_property_readonly(
+          "trajectory_control_m",
+          [](const fc::BatchResult& r) { return RowsX2(r.trajectory.control_m); })
       .def(
           "trajectory_at",
           [](const fc::BatchResult& r, const Eigen::Ref<const Vec>& t) {
             RowsX2 out(t.size(), 2);
-            for (Eigen::Index k = 0; k < t.size(); ++k) out.row(k) = r.trajectory.position(t[k]).transpose();
+            for (Eigen::Index k = 0; k < t.size(); ++k)
+              out.row(k) = r.trajectory.position(t[k]).transpose();
             return out;
           },
-          py::arg("time_s"), "(t,) -> (t, 2) fitted drone east/north (frame time axis: radar 0's clock, or true time with a drone track).");
+          py::arg("time_s"),
+          "(t,) -> (t, 2) fitted drone east/north (frame time axis: radar 0's clock, or true time "
+          "with a drone track).");
 }
 
 void bind_montecarlo(py::module_& m) {
-  py::class_<fc::FaultMonteCarloResult>(m, "FaultMonteCarloResult", "Per-run errors of the paper's method and the batch solve.")
+  py::class_<fc::FaultMonteCarloResult>(m, "FaultMonteCarloResult",
+                                        "Per-run errors of the paper's method and the batch solve.")
       .def_readonly("layout", &fc::FaultMonteCarloResult::layout)
       .def_readonly("radar_ids", &fc::FaultMonteCarloResult::radar_ids)
       .def_readonly("faults", &fc::FaultMonteCarloResult::faults)
@@ -253,13 +338,26 @@ void bind_montecarlo(py::module_& m) {
       .def_readonly("clock_offset_s", &fc::FaultMonteCarloResult::clock_offset_s)
       .def_readonly("range_bias_m", &fc::FaultMonteCarloResult::range_bias_m)
       .def_readonly("batch_clock_error_s", &fc::FaultMonteCarloResult::batch_clock_error_s)
-      .def_readonly("batch_range_bias_error_m", &fc::FaultMonteCarloResult::batch_range_bias_error_m)
+      .def_readonly("batch_range_bias_error_m",
+                    &fc::FaultMonteCarloResult::batch_range_bias_error_m)
       .def_readonly("drone_height_m", &fc::FaultMonteCarloResult::drone_height_m)
       .def_readonly("batch_height_m", &fc::FaultMonteCarloResult::batch_height_m)
-      .def_property_readonly("batch_warnings", [](const fc::FaultMonteCarloResult& r) { return VecI64(r.batch_warnings.cast<std::int64_t>()); })
-      .def_property_readonly("batch_rejected", [](const fc::FaultMonteCarloResult& r) { return VecI64(r.batch_rejected.cast<std::int64_t>()); })
-      .def_property_readonly("false_plots", [](const fc::FaultMonteCarloResult& r) { return VecI64(r.false_plots.cast<std::int64_t>()); })
-      .def_property_readonly("false_plots_rejected", [](const fc::FaultMonteCarloResult& r) { return VecI64(r.false_plots_rejected.cast<std::int64_t>()); })
+      .def_property_readonly("batch_warnings",
+                             [](const fc::FaultMonteCarloResult& r) {
+                               return VecI64(r.batch_warnings.cast<std::int64_t>());
+                             })
+      .def_property_readonly("batch_rejected",
+                             [](const fc::FaultMonteCarloResult& r) {
+                               return VecI64(r.batch_rejected.cast<std::int64_t>());
+                             })
+      .def_property_readonly("false_plots",
+                             [](const fc::FaultMonteCarloResult& r) {
+                               return VecI64(r.false_plots.cast<std::int64_t>());
+                             })
+      .def_property_readonly("false_plots_rejected",
+                             [](const fc::FaultMonteCarloResult& r) {
+                               return VecI64(r.false_plots_rejected.cast<std::int64_t>());
+                             })
       .def(
           "summary",
           [](const fc::FaultMonteCarloResult& r) {
@@ -274,15 +372,17 @@ void bind_montecarlo(py::module_& m) {
             }
             return out;
           },
-          "Per radar, for 'paper' and 'batch': mean, std, rmse, p99 (99th percentile of |error|), worst, "
+          "Per radar, for 'paper' and 'batch': mean, std, rmse, p99 (99th percentile of |error|), "
+          "worst, "
           "worse_fraction, max_worsening_rad, failed_runs; and the batch RMSE over the RMS bound.");
 
   m.def(
       "fault_montecarlo",
-      [](const std::variant<fc::Layout, std::string>& layout, int runs, std::uint64_t seed, int threads,
-         const std::variant<fc::FaultOptions, std::string>& faults, const std::optional<fc::BatchOptions>& batch,
-         const std::optional<fc::CalibrationOptions>& calibration, int first_run, bool fit_fault_unknowns,
-         bool batch_knows_noise, bool compute_crlb) {
+      [](const std::variant<fc::Layout, std::string>& layout, int runs, std::uint64_t seed,
+         int threads, const std::variant<fc::FaultOptions, std::string>& faults,
+         const std::optional<fc::BatchOptions>& batch,
+         const std::optional<fc::CalibrationOptions>& calibration, int first_run,
+         bool fit_fault_unknowns, bool batch_knows_noise, bool compute_crlb) {
         const fc::Layout l = layout_of(layout);
         fc::FaultMonteCarloOptions o;
         o.paper.runs = runs;
@@ -300,10 +400,13 @@ void bind_montecarlo(py::module_& m) {
       },
       py::arg("layout"), py::arg("runs") = 1000, py::arg("seed") = 1, py::arg("threads") = 0,
       py::arg("faults") = "realistic", py::arg("batch_options") = py::none(),
-      py::arg("calibration_options") = py::none(), py::arg("first_run") = 0, py::arg("fit_fault_unknowns") = true,
-      py::arg("batch_knows_noise") = false, py::arg("compute_crlb") = true,
-      "The paper's section 3 study with faults, solved by the paper's method and the batch solve on the "
-      "same runs (runs first_run .. first_run + runs - 1; chunks concatenate to the same numbers).");
+      py::arg("calibration_options") = py::none(), py::arg("first_run") = 0,
+      py::arg("fit_fault_unknowns") = true, py::arg("batch_knows_noise") = false,
+      py::arg("compute_crlb") = true,
+      "The paper's section 3 study with faults, solved by the paper's method and the batch solve "
+      "on the "
+      "same runs (runs first_run .. first_run + runs - 1; chunks concatenate to the same "
+      "numbers).");
 }
 
 }  // namespace
@@ -314,37 +417,48 @@ void bind_calibration_batch(py::module_& m) {
 
   m.def(
       "calibrate_batch",
-      [](const Eigen::Ref<const RowsX3>& site_enu, const Eigen::Ref<const Vec>& north, const Eigen::Ref<const Vec>& time_s,
-         const Eigen::Ref<const VecI64>& radar, const Eigen::Ref<const Vec>& range_m, const Eigen::Ref<const Vec>& azimuth_rad,
+      [](const Eigen::Ref<const RowsX3>& site_enu, const Eigen::Ref<const Vec>& north,
+         const Eigen::Ref<const Vec>& time_s, const Eigen::Ref<const VecI64>& radar,
+         const Eigen::Ref<const Vec>& range_m, const Eigen::Ref<const Vec>& azimuth_rad,
          const std::optional<Vec>& elevation_rad, const std::optional<Vec>& sigma_range_m,
-         const std::optional<Vec>& sigma_azimuth_rad, const std::optional<fc::BatchOptions>& options,
-         const std::optional<Vec>& track_time_s, const std::optional<RowsX3>& track_enu_m,
+         const std::optional<Vec>& sigma_azimuth_rad,
+         const std::optional<fc::BatchOptions>& options, const std::optional<Vec>& track_time_s,
+         const std::optional<RowsX3>& track_enu_m,
          const std::optional<std::vector<std::string>>& radar_ids) {
         const auto sites = make_sites(site_enu, north, sigma_range_m, sigma_azimuth_rad, radar_ids);
-        const auto plots = make_plots(site_enu.rows(), time_s, radar, range_m, azimuth_rad, elevation_rad);
+        const auto plots =
+            make_plots(site_enu.rows(), time_s, radar, range_m, azimuth_rad, elevation_rad);
         const fc::DroneTrack track = make_track(track_time_s, track_enu_m, "drone track");
         const fc::BatchOptions opt = options.value_or(fc::BatchOptions{});
         py::gil_scoped_release release;
         return fc::calibrate_batch(sites, plots, opt, track);
       },
-      py::arg("site_enu_m"), py::arg("north_offset_rad"), py::arg("time_s"), py::arg("radar"), py::arg("range_m"),
-      py::arg("azimuth_rad"), py::arg("elevation_rad") = py::none(), py::arg("sigma_range_m") = py::none(),
-      py::arg("sigma_azimuth_rad") = py::none(), py::arg("options") = py::none(), py::arg("track_time_s") = py::none(),
+      py::arg("site_enu_m"), py::arg("north_offset_rad"), py::arg("time_s"), py::arg("radar"),
+      py::arg("range_m"), py::arg("azimuth_rad"), py::arg("elevation_rad") = py::none(),
+      py::arg("sigma_range_m") = py::none(), py::arg("sigma_azimuth_rad") = py::none(),
+      py::arg("options") = py::none(), py::arg("track_time_s") = py::none(),
       py::arg("track_enu_m") = py::none(), py::arg("radar_ids") = py::none(),
-      "One robust maximum-likelihood solve over every plot (spline trajectory, per-radar biases, optional clock "
-      "offsets / range biases / drone height). sigma_* NaN = estimated from the residuals. A drone track "
-      "(true time, frame ENU) is a prior on the trajectory. ValueError naming the field on bad input.");
+      "One robust maximum-likelihood solve over every plot (spline trajectory, per-radar biases, "
+      "optional clock "
+      "offsets / range biases / drone height). sigma_* NaN = estimated from the residuals. A drone "
+      "track "
+      "(true time, frame ENU) is a prior on the trajectory. ValueError naming the field on bad "
+      "input.");
 
   m.def(
       "crlb",
-      [](const Eigen::Ref<const RowsX3>& site_enu, const Eigen::Ref<const Vec>& north, const Eigen::Ref<const Vec>& sigma_range_m,
-         const Eigen::Ref<const Vec>& sigma_azimuth_rad, const Eigen::Ref<const Vec>& time_s,
-         const Eigen::Ref<const VecI64>& radar, const Eigen::Ref<const Vec>& truth_time_s,
-         const Eigen::Ref<const RowsX3>& truth_enu_m, const std::optional<fc::BatchOptions>& options,
-         const std::optional<Vec>& track_time_s, const std::optional<RowsX3>& track_enu_m) {
-        const auto sites = make_sites(site_enu, north, Vec(sigma_range_m), Vec(sigma_azimuth_rad), std::nullopt);
-        const auto plots = make_plots(site_enu.rows(), time_s, radar, std::nullopt, std::nullopt, std::nullopt);
-        const fc::DroneTrack truth = make_track(Vec(truth_time_s), RowsX3(truth_enu_m), "true track");
+      [](const Eigen::Ref<const RowsX3>& site_enu, const Eigen::Ref<const Vec>& north,
+         const Eigen::Ref<const Vec>& sigma_range_m, const Eigen::Ref<const Vec>& sigma_azimuth_rad,
+         const Eigen::Ref<const Vec>& time_s, const Eigen::Ref<const VecI64>& radar,
+         const Eigen::Ref<const Vec>& truth_time_s, const Eigen::Ref<const RowsX3>& truth_enu_m,
+         const std::optional<fc::BatchOptions>& options, const std::optional<Vec>& track_time_s,
+         const std::optional<RowsX3>& track_enu_m) {
+        const auto sites =
+            make_sites(site_enu, north, Vec(sigma_range_m), Vec(sigma_azimuth_rad), std::nullopt);
+        const auto plots =
+            make_plots(site_enu.rows(), time_s, radar, std::nullopt, std::nullopt, std::nullopt);
+        const fc::DroneTrack truth =
+            make_track(Vec(truth_time_s), RowsX3(truth_enu_m), "true track");
         const fc::DroneTrack gnss = make_track(track_time_s, track_enu_m, "drone track");
         const fc::BatchOptions opt = options.value_or(fc::BatchOptions{});
         fc::BatchCrlb c;
@@ -353,28 +467,34 @@ void bind_calibration_batch(py::module_& m) {
           c = fc::crlb(sites, plots, truth, opt, gnss);
         }
         py::dict d;
-        d["bias_rad"] = Vec(Eigen::Map<const Vec>(c.bias_rad.data(), Eigen::Index(c.bias_rad.size())));
-        d["clock_offset_s"] = Vec(Eigen::Map<const Vec>(c.clock_offset_s.data(), Eigen::Index(c.clock_offset_s.size())));
-        d["range_bias_m"] = Vec(Eigen::Map<const Vec>(c.range_bias_m.data(), Eigen::Index(c.range_bias_m.size())));
+        d["bias_rad"] =
+            Vec(Eigen::Map<const Vec>(c.bias_rad.data(), Eigen::Index(c.bias_rad.size())));
+        d["clock_offset_s"] = Vec(
+            Eigen::Map<const Vec>(c.clock_offset_s.data(), Eigen::Index(c.clock_offset_s.size())));
+        d["range_bias_m"] =
+            Vec(Eigen::Map<const Vec>(c.range_bias_m.data(), Eigen::Index(c.range_bias_m.size())));
         d["drone_height_m"] = c.drone_height_m;
         return d;
       },
-      py::arg("site_enu_m"), py::arg("north_offset_rad"), py::arg("sigma_range_m"), py::arg("sigma_azimuth_rad"),
-      py::arg("time_s"), py::arg("radar"), py::arg("truth_time_s"), py::arg("truth_enu_m"), py::arg("options") = py::none(),
-      py::arg("track_time_s") = py::none(), py::arg("track_enu_m") = py::none(),
-      "Cramer-Rao lower bounds (standard deviations) of the batch model for plots at the given (true) times and "
-      "radars along the true track: {'bias_rad', 'clock_offset_s', 'range_bias_m' (NaN where not estimated), "
+      py::arg("site_enu_m"), py::arg("north_offset_rad"), py::arg("sigma_range_m"),
+      py::arg("sigma_azimuth_rad"), py::arg("time_s"), py::arg("radar"), py::arg("truth_time_s"),
+      py::arg("truth_enu_m"), py::arg("options") = py::none(), py::arg("track_time_s") = py::none(),
+      py::arg("track_enu_m") = py::none(),
+      "Cramer-Rao lower bounds (standard deviations) of the batch model for plots at the given "
+      "(true) times and "
+      "radars along the true track: {'bias_rad', 'clock_offset_s', 'range_bias_m' (NaN where not "
+      "estimated), "
       "'drone_height_m'}.");
 
   m.def(
       "apply_faults",
-      [](const fc::Layout& layout, const Eigen::Ref<const Vec>& time_s, const Eigen::Ref<const VecI64>& radar,
-         const Eigen::Ref<const Vec>& range_m, const Eigen::Ref<const Vec>& azimuth_rad,
-         const Eigen::Ref<const RowsX3>& drone_enu_m, const std::variant<fc::FaultOptions, std::string>& faults,
-         std::uint64_t seed) {
+      [](const fc::Layout& layout, const Eigen::Ref<const Vec>& time_s,
+         const Eigen::Ref<const VecI64>& radar, const Eigen::Ref<const Vec>& range_m,
+         const Eigen::Ref<const Vec>& azimuth_rad, const Eigen::Ref<const RowsX3>& drone_enu_m,
+         const std::variant<fc::FaultOptions, std::string>& faults, std::uint64_t seed) {
         fc::SimulatedFlight clean;
-        clean.plots = make_plots(static_cast<Eigen::Index>(layout.sites.size()), time_s, radar, Vec(range_m),
-                                 Vec(azimuth_rad), std::nullopt);
+        clean.plots = make_plots(static_cast<Eigen::Index>(layout.sites.size()), time_s, radar,
+                                 Vec(range_m), Vec(azimuth_rad), std::nullopt);
         clean.drone_enu_m = drone_enu_m;
         const fc::FaultOptions f = faults_of(faults);
         fc::FaultedFlight ff;
@@ -397,7 +517,8 @@ void bind_calibration_batch(py::module_& m) {
           fp[k] = ff.false_plot[std::size_t(k)];
         }
         RowsX3 sites(static_cast<Eigen::Index>(ff.sites.size()), 3);
-        for (std::size_t i = 0; i < ff.sites.size(); ++i) sites.row(Eigen::Index(i)) = ff.sites[i].enu_m.transpose();
+        for (std::size_t i = 0; i < ff.sites.size(); ++i)
+          sites.row(Eigen::Index(i)) = ff.sites[i].enu_m.transpose();
         py::dict d;
         d["time_s"] = t;
         d["radar"] = rad;
@@ -411,9 +532,11 @@ void bind_calibration_batch(py::module_& m) {
         d["drone_height_m"] = ff.drone_height_m;
         return d;
       },
-      py::arg("layout"), py::arg("time_s"), py::arg("radar"), py::arg("range_m"), py::arg("azimuth_rad"),
-      py::arg("drone_enu_m"), py::arg("faults") = "realistic", py::arg("seed") = 1,
-      "The realistic faults applied to a clean simulated flight (simulate_flight's arrays), drawn from "
+      py::arg("layout"), py::arg("time_s"), py::arg("radar"), py::arg("range_m"),
+      py::arg("azimuth_rad"), py::arg("drone_enu_m"), py::arg("faults") = "realistic",
+      py::arg("seed") = 1,
+      "The realistic faults applied to a clean simulated flight (simulate_flight's arrays), drawn "
+      "from "
       "Rng(seed): the faulted plots sorted by radar time stamp plus the drawn truth.");
 
   bind_montecarlo(m);

@@ -32,9 +32,12 @@ using Triple = std::tuple<int, int, int>;
 // to C order when it is not); ValueError on any other rank or dtype.
 template <typename F>
 auto with_cube(const py::object& obj, F&& f) {
-  FMCWNET_REQUIRE(py::isinstance<py::array>(obj), "cube must be a numpy array of complex64 or complex128");
+  FMCWNET_REQUIRE(py::isinstance<py::array>(obj),
+                  "cube must be a numpy array of complex64 or complex128");
   const auto arr = py::reinterpret_borrow<py::array>(obj);
-  FMCWNET_REQUIRE(arr.ndim() == 3, "cube must have rank 3 (L, P, N) = (rx, chirps, samples), got rank " << arr.ndim());
+  FMCWNET_REQUIRE(
+      arr.ndim() == 3,
+      "cube must have rank 3 (L, P, N) = (rx, chirps, samples), got rank " << arr.ndim());
   auto run = [&](auto tag) {
     using T = decltype(tag);
     const auto a = py::array_t<std::complex<T>, py::array::c_style>::ensure(obj);
@@ -46,8 +49,9 @@ auto with_cube(const py::object& obj, F&& f) {
   };
   const py::dtype dt = arr.dtype();
   if (dt.equal(py::dtype::of<std::complex<float>>())) return run(float{});
-  FMCWNET_REQUIRE(dt.equal(py::dtype::of<std::complex<double>>()),
-                  "cube must have dtype complex64 or complex128 (I + jQ), got " << std::string(py::str(dt)));
+  FMCWNET_REQUIRE(
+      dt.equal(py::dtype::of<std::complex<double>>()),
+      "cube must have dtype complex64 or complex128 (I + jQ), got " << std::string(py::str(dt)));
   return run(double{});
 }
 
@@ -55,8 +59,9 @@ template <typename T>
 void require_finite(CubeView<T> c) {
   for (std::size_t i = 0; i < c.size(); ++i)
     FMCWNET_REQUIRE(std::isfinite(c.data[i].real()) && std::isfinite(c.data[i].imag()),
-                    "cube has a non-finite sample at [" << i / (static_cast<std::size_t>(c.P) * c.N) << ", "
-                                                        << (i / c.N) % c.P << ", " << i % c.N << "]");
+                    "cube has a non-finite sample at [" << i / (static_cast<std::size_t>(c.P) * c.N)
+                                                        << ", " << (i / c.N) % c.P << ", "
+                                                        << i % c.N << "]");
 }
 
 py::array_t<std::complex<double>> complex_array(const std::vector<std::complex<double>>& v) {
@@ -69,8 +74,12 @@ py::array_t<std::complex<double>> cube_array(const CubeD& c) {
   return a;
 }
 
-Subarray subarray_of(const Triple& t) { return {std::get<0>(t), std::get<1>(t), std::get<2>(t)}; }
-Triple triple_of(const Subarray& s) { return {s.L1, s.L2, s.L3}; }
+Subarray subarray_of(const Triple& t) {
+  return {std::get<0>(t), std::get<1>(t), std::get<2>(t)};
+}
+Triple triple_of(const Subarray& s) {
+  return {s.L1, s.L2, s.L3};
+}
 Grid grid_of(const Triple& t) {
   Grid g;
   g.Q = std::get<0>(t);
@@ -79,35 +88,44 @@ Grid grid_of(const Triple& t) {
   return g;
 }
 
-std::string sampling_name(Sampling s) { return s == Sampling::kReal ? "real" : "complex"; }
+std::string sampling_name(Sampling s) {
+  return s == Sampling::kReal ? "real" : "complex";
+}
 Sampling sampling_of(const std::string& s) {
-  FMCWNET_REQUIRE(s == "complex" || s == "real", "waveform.sampling must be 'complex' or 'real', got '" << s << "'");
+  FMCWNET_REQUIRE(s == "complex" || s == "real",
+                  "waveform.sampling must be 'complex' or 'real', got '" << s << "'");
   return s == "real" ? Sampling::kReal : Sampling::kComplex;
 }
 
 const char* clutter_name(ClutterMitigation c) {
   switch (c) {
-    case ClutterMitigation::kNone: return "none";
-    case ClutterMitigation::kMean: return "mean";
-    case ClutterMitigation::kSubspace: return "subspace";
+    case ClutterMitigation::kNone:
+      return "none";
+    case ClutterMitigation::kMean:
+      return "mean";
+    case ClutterMitigation::kSubspace:
+      return "subspace";
   }
   return "none";
 }
 ClutterMitigation clutter_of(const std::string& s) {
   if (s == "none") return ClutterMitigation::kNone;
   if (s == "mean") return ClutterMitigation::kMean;
-  FMCWNET_REQUIRE(s == "subspace", "estimator.clutter must be 'none', 'mean' or 'subspace', got '" << s << "'");
+  FMCWNET_REQUIRE(s == "subspace",
+                  "estimator.clutter must be 'none', 'mean' or 'subspace', got '" << s << "'");
   return ClutterMitigation::kSubspace;
 }
 
 MusicMode mode_of(const std::string& s) {
-  FMCWNET_REQUIRE(s == "paper" || s == "zoom", "estimator.mode must be 'paper' or 'zoom', got '" << s << "'");
+  FMCWNET_REQUIRE(s == "paper" || s == "zoom",
+                  "estimator.mode must be 'paper' or 'zoom', got '" << s << "'");
   return s == "paper" ? MusicMode::kPaper : MusicMode::kZoom;
 }
 
 OrderRule rule_of(const std::string& s) {
-  FMCWNET_REQUIRE(s == "mdl" || s == "aic", "estimator.model_order must be 'mdl', 'aic' or an integer K >= 1, got '"
-                                                << s << "'");
+  FMCWNET_REQUIRE(
+      s == "mdl" || s == "aic",
+      "estimator.model_order must be 'mdl', 'aic' or an integer K >= 1, got '" << s << "'");
   return s == "mdl" ? OrderRule::kMdl : OrderRule::kAic;
 }
 
@@ -116,7 +134,8 @@ ModelOrderOptions order_of(const py::object& o) {
   FMCWNET_REQUIRE(py::isinstance<py::int_>(o) && !py::isinstance<py::bool_>(o),
                   "estimator.model_order must be 'mdl', 'aic' or an integer K >= 1");
   const long k = o.cast<long>();
-  FMCWNET_REQUIRE(k >= 1 && k < (1L << 30), "estimator.model_order: a fixed K must be >= 1, got " << k);
+  FMCWNET_REQUIRE(k >= 1 && k < (1L << 30),
+                  "estimator.model_order: a fixed K must be >= 1, got " << k);
   return {OrderRule::kFixed, static_cast<int>(k)};
 }
 py::object order_object(const ModelOrderOptions& o) {
@@ -126,10 +145,11 @@ py::object order_object(const ModelOrderOptions& o) {
 
 void check_options(const MusicOptions& o) {  // shape-independent checks, at construction
   FMCWNET_REQUIRE(o.subarray.L1 >= 1 && o.subarray.L2 >= 1 && o.subarray.L3 >= 1,
-                  "estimator.subarray: every size must be >= 1, got (" << o.subarray.L1 << ", " << o.subarray.L2
-                                                                       << ", " << o.subarray.L3 << ")");
+                  "estimator.subarray: every size must be >= 1, got ("
+                      << o.subarray.L1 << ", " << o.subarray.L2 << ", " << o.subarray.L3 << ")");
   check_grid(o.grid, "estimator");
-  FMCWNET_REQUIRE(o.threads >= 0, "estimator.threads must be >= 0 (0 = all cores), got " << o.threads);
+  FMCWNET_REQUIRE(o.threads >= 0,
+                  "estimator.threads must be >= 0 (0 = all cores), got " << o.threads);
 }
 
 // Physical axes of the paper-mode grid (eq. (22) corrected, tone_map.hpp).
@@ -138,7 +158,8 @@ struct Axes {
 };
 Axes grid_axes(const Waveform& w, const Grid& g) {
   Axes a;
-  for (int q = 0; q < g.Q; ++q) a.range_m.push_back(target_of_tone(w, g.tone(q, g.G / 2, g.W / 2), false).range_m);
+  for (int q = 0; q < g.Q; ++q)
+    a.range_m.push_back(target_of_tone(w, g.tone(q, g.G / 2, g.W / 2), false).range_m);
   for (int i = 0; i < g.G; ++i)
     a.velocity_mps.push_back(target_of_tone(w, g.tone(0, i, g.W / 2), false).radial_velocity_mps);
   for (int i = 0; i < g.W; ++i) {
@@ -173,10 +194,11 @@ py::array_t<double> max_projection(const Spectrum& s, bool over_azimuth) {
 
 void bind_detection(py::module_& m) {
   // ---- waveform ----
-  py::class_<Waveform>(m, "Waveform", "FMCW waveform and receive array (Choi 2018, section 2). SI units.")
-      .def(py::init([](double carrier, double bandwidth, double chirp, double interval, double fs, int n, int p, int l,
-                       double spacing, const std::string& sampling, std::optional<double> fov,
-                       std::optional<double> max_range) {
+  py::class_<Waveform>(m, "Waveform",
+                       "FMCW waveform and receive array (Choi 2018, section 2). SI units.")
+      .def(py::init([](double carrier, double bandwidth, double chirp, double interval, double fs,
+                       int n, int p, int l, double spacing, const std::string& sampling,
+                       std::optional<double> fov, std::optional<double> max_range) {
              Waveform w;
              w.carrier_hz = carrier;
              w.bandwidth_hz = bandwidth;
@@ -192,8 +214,9 @@ void bind_detection(py::module_& m) {
              w.required_max_range_m = max_range;
              return w;
            }),
-           py::arg("carrier_hz") = 24.025e9, py::arg("bandwidth_hz") = 200e6, py::arg("chirp_s") = 204.8e-6,
-           py::arg("chirp_interval_s") = 250e-6, py::arg("sample_rate_hz") = 12.5e6, py::arg("samples_per_chirp") = 2560,
+           py::arg("carrier_hz") = 24.025e9, py::arg("bandwidth_hz") = 200e6,
+           py::arg("chirp_s") = 204.8e-6, py::arg("chirp_interval_s") = 250e-6,
+           py::arg("sample_rate_hz") = 12.5e6, py::arg("samples_per_chirp") = 2560,
            py::arg("chirps_per_frame") = 64, py::arg("rx") = 2, py::arg("element_spacing_m") = 0.0,
            py::arg("sampling") = "complex", py::arg("stated_field_of_view_rad") = py::none(),
            py::arg("required_max_range_m") = py::none())
@@ -222,17 +245,21 @@ void bind_detection(py::module_& m) {
       .def_property_readonly("max_velocity_mps", &Waveform::max_velocity_mps)
       .def_property_readonly("field_of_view_rad", &Waveform::field_of_view_rad)
       .def_property_readonly("frame_duration_s", &Waveform::frame_duration_s)
-      .def("validate", &Waveform::validate, "ValueError naming the field when the combination is not a valid radar.")
+      .def("validate", &Waveform::validate,
+           "ValueError naming the field when the combination is not a valid radar.")
       .def("__repr__", [](const Waveform& w) {
-        return "Waveform(carrier_hz=" + std::to_string(w.carrier_hz) + ", bandwidth_hz=" +
-               std::to_string(w.bandwidth_hz) + ", samples_per_chirp=" + std::to_string(w.samples_per_chirp) +
-               ", chirps_per_frame=" + std::to_string(w.chirps_per_frame) + ", rx=" + std::to_string(w.rx) + ")";
+        return "Waveform(carrier_hz=" + std::to_string(w.carrier_hz) +
+               ", bandwidth_hz=" + std::to_string(w.bandwidth_hz) +
+               ", samples_per_chirp=" + std::to_string(w.samples_per_chirp) +
+               ", chirps_per_frame=" + std::to_string(w.chirps_per_frame) +
+               ", rx=" + std::to_string(w.rx) + ")";
       });
   m.def("choi2018_waveform", &choi2018_waveform, "The paper's radar preset (docs/detection.md).");
 
   // ---- simulation ----
   py::class_<Scatterer>(m, "Scatterer", "One point scatterer of the frame simulator (SI units).")
-      .def(py::init([](double r, double az, double v, double snr, std::optional<double> amp, std::optional<double> ph) {
+      .def(py::init([](double r, double az, double v, double snr, std::optional<double> amp,
+                       std::optional<double> ph) {
              Scatterer s;
              s.range_m = r;
              s.azimuth_rad = az;
@@ -242,8 +269,9 @@ void bind_detection(py::module_& m) {
              s.phase_rad = ph;
              return s;
            }),
-           py::arg("range_m") = 100.0, py::arg("azimuth_rad") = 0.0, py::arg("radial_velocity_mps") = 0.0,
-           py::arg("snr_db") = 20.0, py::arg("amplitude") = py::none(), py::arg("phase_rad") = py::none())
+           py::arg("range_m") = 100.0, py::arg("azimuth_rad") = 0.0,
+           py::arg("radial_velocity_mps") = 0.0, py::arg("snr_db") = 20.0,
+           py::arg("amplitude") = py::none(), py::arg("phase_rad") = py::none())
       .def_readwrite("range_m", &Scatterer::range_m)
       .def_readwrite("azimuth_rad", &Scatterer::azimuth_rad)
       .def_readwrite("radial_velocity_mps", &Scatterer::radial_velocity_mps)
@@ -251,10 +279,12 @@ void bind_detection(py::module_& m) {
       .def_readwrite("amplitude", &Scatterer::amplitude)
       .def_readwrite("phase_rad", &Scatterer::phase_rad);
 
-  py::class_<SimulationOptions>(m, "SimulationOptions", "Frame simulator settings (simulation.hpp).")
-      .def(py::init([](std::vector<Scatterer> targets, std::vector<Scatterer> clutter, std::optional<double> leak,
-                       double leak_range, double drift, double noise_power, bool noise, bool coupling, bool migration,
-                       int adc_bits, double full_scale, std::uint64_t seed) {
+  py::class_<SimulationOptions>(m, "SimulationOptions",
+                                "Frame simulator settings (simulation.hpp).")
+      .def(py::init([](std::vector<Scatterer> targets, std::vector<Scatterer> clutter,
+                       std::optional<double> leak, double leak_range, double drift,
+                       double noise_power, bool noise, bool coupling, bool migration, int adc_bits,
+                       double full_scale, std::uint64_t seed) {
              SimulationOptions o;
              o.targets = std::move(targets);
              o.clutter = std::move(clutter);
@@ -270,11 +300,12 @@ void bind_detection(py::module_& m) {
              o.seed = seed;
              return o;
            }),
-           py::arg("targets") = std::vector<Scatterer>{}, py::arg("clutter") = std::vector<Scatterer>{},
-           py::arg("leakage_snr_db") = py::none(), py::arg("leakage_range_m") = 0.3, py::arg("leakage_drift_hz") = 0.0,
-           py::arg("noise_power") = 1.0, py::arg("noise") = true, py::arg("range_doppler_coupling") = false,
-           py::arg("range_migration") = false, py::arg("adc_bits") = 0, py::arg("adc_full_scale") = 0.0,
-           py::arg("seed") = 1)
+           py::arg("targets") = std::vector<Scatterer>{},
+           py::arg("clutter") = std::vector<Scatterer>{}, py::arg("leakage_snr_db") = py::none(),
+           py::arg("leakage_range_m") = 0.3, py::arg("leakage_drift_hz") = 0.0,
+           py::arg("noise_power") = 1.0, py::arg("noise") = true,
+           py::arg("range_doppler_coupling") = false, py::arg("range_migration") = false,
+           py::arg("adc_bits") = 0, py::arg("adc_full_scale") = 0.0, py::arg("seed") = 1)
       .def_readwrite("targets", &SimulationOptions::targets)
       .def_readwrite("clutter", &SimulationOptions::clutter)
       .def_readwrite("leakage_snr_db", &SimulationOptions::leakage_snr_db)
@@ -290,17 +321,22 @@ void bind_detection(py::module_& m) {
 
   py::class_<SimulationResult>(m, "SimulationResult")
       .def_property_readonly("cube", [](const SimulationResult& r) { return cube_array(r.cube); })
-      .def_property_readonly("target_amplitudes", [](const SimulationResult& r) { return complex_array(r.target_amplitudes); })
-      .def_property_readonly("clutter_amplitudes", [](const SimulationResult& r) { return complex_array(r.clutter_amplitudes); })
+      .def_property_readonly(
+          "target_amplitudes",
+          [](const SimulationResult& r) { return complex_array(r.target_amplitudes); })
+      .def_property_readonly(
+          "clutter_amplitudes",
+          [](const SimulationResult& r) { return complex_array(r.clutter_amplitudes); })
       .def_readonly("noise_power", &SimulationResult::noise_power);
 
   m.def("simulate_frame", &simulate_frame, py::arg("waveform"), py::arg("options"),
-        py::call_guard<py::gil_scoped_release>(), "One frame of beat samples, (L, P, N) complex128 (seeded).");
+        py::call_guard<py::gil_scoped_release>(),
+        "One frame of beat samples, (L, P, N) complex128 (seeded).");
 
   // ---- estimator ----
   py::class_<MusicOptions>(m, "MusicOptions", "The paper's MUSIC estimator settings (music.hpp).")
-      .def(py::init([](Triple subarray, Triple grid, const py::object& order, const std::string& clutter, bool fb,
-                       const std::string& mode, int threads) {
+      .def(py::init([](Triple subarray, Triple grid, const py::object& order,
+                       const std::string& clutter, bool fb, const std::string& mode, int threads) {
              MusicOptions o;
              o.subarray = subarray_of(subarray);
              o.grid = grid_of(grid);
@@ -313,8 +349,8 @@ void bind_detection(py::module_& m) {
              return o;
            }),
            py::arg("subarray") = Triple{8, 8, 2}, py::arg("grid") = Triple{512, 128, 64},
-           py::arg("model_order") = py::str("mdl"), py::arg("clutter") = "none", py::arg("forward_backward") = false,
-           py::arg("mode") = "paper", py::arg("threads") = 0)
+           py::arg("model_order") = py::str("mdl"), py::arg("clutter") = "none",
+           py::arg("forward_backward") = false, py::arg("mode") = "paper", py::arg("threads") = 0)
       .def_property(
           "subarray", [](const MusicOptions& o) { return triple_of(o.subarray); },
           [](MusicOptions& o, Triple t) {
@@ -322,7 +358,10 @@ void bind_detection(py::module_& m) {
             check_options(o);
           })
       .def_property(
-          "grid", [](const MusicOptions& o) { return Triple{o.grid.Q, o.grid.G, o.grid.W}; },
+          "grid",
+          [](const MusicOptions& o) {
+            return Triple{o.grid.Q, o.grid.G, o.grid.W};
+          },
           [](MusicOptions& o, Triple t) {
             o.grid = grid_of(t);
             check_options(o);
@@ -335,7 +374,10 @@ void bind_detection(py::module_& m) {
           [](MusicOptions& o, const std::string& s) { o.clutter = clutter_of(s); })
       .def_readwrite("forward_backward", &MusicOptions::forward_backward)
       .def_property(
-          "mode", [](const MusicOptions& o) { return std::string(o.mode == MusicMode::kPaper ? "paper" : "zoom"); },
+          "mode",
+          [](const MusicOptions& o) {
+            return std::string(o.mode == MusicMode::kPaper ? "paper" : "zoom");
+          },
           [](MusicOptions& o, const std::string& s) { o.mode = mode_of(s); })
       .def_property(
           "threads", [](const MusicOptions& o) { return o.threads; },
@@ -352,14 +394,16 @@ void bind_detection(py::module_& m) {
   m.def(
       "autocorrelation",
       [](const py::object& cube, Triple subarray, bool fb, int threads, const std::string& method) {
-        FMCWNET_REQUIRE(method == "structured" || method == "hermitian_product",
-                        "method must be 'structured' or 'hermitian_product', got '" << method << "'");
+        FMCWNET_REQUIRE(
+            method == "structured" || method == "hermitian_product",
+            "method must be 'structured' or 'hermitian_product', got '" << method << "'");
         FMCWNET_REQUIRE(threads >= 0, "threads must be >= 0 (0 = all cores), got " << threads);
         AutocorrelationOptions o;
         o.subarray = subarray_of(subarray);
         o.forward_backward = fb;
         o.threads = threads;
-        o.method = method == "structured" ? AutocorrelationMethod::kStructured : AutocorrelationMethod::kHermitianProduct;
+        o.method = method == "structured" ? AutocorrelationMethod::kStructured
+                                          : AutocorrelationMethod::kHermitianProduct;
         return with_cube(cube, [&](auto v) {
           require_finite(v);
           return smoothed_autocorrelation(v, o);
@@ -374,51 +418,72 @@ void bind_detection(py::module_& m) {
       [](const Eigen::VectorXd& eigenvalues, double snapshots, const std::string& rule) {
         return model_order(eigenvalues, snapshots, {rule_of(rule), 1});
       },
-      py::arg("eigenvalues"), py::arg("snapshots"), py::arg("rule") = "mdl", "MDL or AIC (Wax-Kailath 1985).");
+      py::arg("eigenvalues"), py::arg("snapshots"), py::arg("rule") = "mdl",
+      "MDL or AIC (Wax-Kailath 1985).");
 
-  py::class_<MusicSpectrumPy>(m, "MusicSpectrum", "Paper-mode 3D pseudo-spectrum on the (Q, G, W) grid.")
+  py::class_<MusicSpectrumPy>(m, "MusicSpectrum",
+                              "Paper-mode 3D pseudo-spectrum on the (Q, G, W) grid.")
       .def_property_readonly("values",
                              [](const MusicSpectrumPy& s) {
                                const Grid& g = s.r.spectrum.grid;
                                py::array_t<double> a({g.Q, g.G, g.W});
-                               std::copy(s.r.spectrum.values.begin(), s.r.spectrum.values.end(), a.mutable_data());
+                               std::copy(s.r.spectrum.values.begin(), s.r.spectrum.values.end(),
+                                         a.mutable_data());
                                return a;
                              })
-      .def_property_readonly("model_order", [](const MusicSpectrumPy& s) { return s.r.model_order; })
-      .def_property_readonly("eigenvalues", [](const MusicSpectrumPy& s) { return s.r.eigenvalues; })
+      .def_property_readonly("model_order",
+                             [](const MusicSpectrumPy& s) { return s.r.model_order; })
+      .def_property_readonly("eigenvalues",
+                             [](const MusicSpectrumPy& s) { return s.r.eigenvalues; })
       .def_property_readonly("range_m", [](const MusicSpectrumPy& s) { return s.axes.range_m; })
-      .def_property_readonly("radial_velocity_mps", [](const MusicSpectrumPy& s) { return s.axes.velocity_mps; })
-      .def_property_readonly("azimuth_rad", [](const MusicSpectrumPy& s) { return s.axes.azimuth_rad; })
-      .def("range_doppler", [](const MusicSpectrumPy& s) { return max_projection(s.r.spectrum, true); },
-           "(Q, G) max over azimuth (like Figs 17a-19a).")
-      .def("range_azimuth", [](const MusicSpectrumPy& s) { return max_projection(s.r.spectrum, false); },
-           "(Q, W) max over Doppler (like Figs 17b-19b).");
+      .def_property_readonly("radial_velocity_mps",
+                             [](const MusicSpectrumPy& s) { return s.axes.velocity_mps; })
+      .def_property_readonly("azimuth_rad",
+                             [](const MusicSpectrumPy& s) { return s.axes.azimuth_rad; })
+      .def(
+          "range_doppler",
+          [](const MusicSpectrumPy& s) { return max_projection(s.r.spectrum, true); },
+          "(Q, G) max over azimuth (like Figs 17a-19a).")
+      .def(
+          "range_azimuth",
+          [](const MusicSpectrumPy& s) { return max_projection(s.r.spectrum, false); },
+          "(Q, W) max over Doppler (like Figs 17b-19b).");
 
   m.def(
       "music_spectrum",
-      [](const py::object& cube, const Waveform& w, const MusicOptions& o, const std::string& method) {
-        FMCWNET_REQUIRE(method == "fast" || method == "direct", "method must be 'fast' or 'direct', got '" << method << "'");
+      [](const py::object& cube, const Waveform& w, const MusicOptions& o,
+         const std::string& method) {
+        FMCWNET_REQUIRE(method == "fast" || method == "direct",
+                        "method must be 'fast' or 'direct', got '" << method << "'");
         MusicSpectrumPy out;
-        out.r = with_cube(cube, [&](auto v) { return music_frame_spectrum(v, w, o, method == "direct"); });
+        out.r = with_cube(
+            cube, [&](auto v) { return music_frame_spectrum(v, w, o, method == "direct"); });
         out.axes = grid_axes(w, out.r.spectrum.grid);
         return out;
       },
-      py::arg("cube"), py::arg("waveform"), py::arg("options") = MusicOptions{}, py::arg("method") = "fast",
-      "Paper-mode pseudo-spectrum (after the options' clutter mitigation); 'direct' is the slow reference.");
+      py::arg("cube"), py::arg("waveform"), py::arg("options") = MusicOptions{},
+      py::arg("method") = "fast",
+      "Paper-mode pseudo-spectrum (after the options' clutter mitigation); 'direct' is the slow "
+      "reference.");
 
-  py::class_<Detection>(m, "Detection", "One detected target (SI; azimuth positive toward element 0).")
-      .def(py::init([](double r, double az, double v, double p) { return Detection{r, az, v, p}; }),
-           py::arg("range_m") = 0.0, py::arg("azimuth_rad") = 0.0, py::arg("radial_velocity_mps") = 0.0,
-           py::arg("power_db") = 0.0)
+  py::class_<Detection>(m, "Detection",
+                        "One detected target (SI; azimuth positive toward element 0).")
+      .def(py::init([](double r, double az, double v, double p) {
+             return Detection{r, az, v, p};
+           }),
+           py::arg("range_m") = 0.0, py::arg("azimuth_rad") = 0.0,
+           py::arg("radial_velocity_mps") = 0.0, py::arg("power_db") = 0.0)
       .def_readwrite("range_m", &Detection::range_m)
       .def_readwrite("azimuth_rad", &Detection::azimuth_rad)
       .def_readwrite("radial_velocity_mps", &Detection::radial_velocity_mps)
       .def_readwrite("power_db", &Detection::power_db)
-      .def_property_readonly("azimuth_deg", [](const Detection& d) { return rad_to_deg(d.azimuth_rad); })
+      .def_property_readonly("azimuth_deg",
+                             [](const Detection& d) { return rad_to_deg(d.azimuth_rad); })
       .def("__repr__", [](const Detection& d) {
-        return "Detection(range_m=" + std::to_string(d.range_m) + ", azimuth_deg=" +
-               std::to_string(rad_to_deg(d.azimuth_rad)) + ", radial_velocity_mps=" +
-               std::to_string(d.radial_velocity_mps) + ", power_db=" + std::to_string(d.power_db) + ")";
+        return "Detection(range_m=" + std::to_string(d.range_m) +
+               ", azimuth_deg=" + std::to_string(rad_to_deg(d.azimuth_rad)) +
+               ", radial_velocity_mps=" + std::to_string(d.radial_velocity_mps) +
+               ", power_db=" + std::to_string(d.power_db) + ")";
       });
 
   py::class_<DetectionResult>(m, "DetectionResult")

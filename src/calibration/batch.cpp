@@ -24,7 +24,7 @@ constexpr double kMinRedundancy = 0.05;  // 1 - leverage floor when studentizing
 // linearly at a small rate, so the remaining distance is a few hundredths of that).
 constexpr double kLooseDecrease = 1.0;
 constexpr double kTightDecrease = 1e-2;
-constexpr double kSigmaSettled = 0.02;  // outer convergence: relative change of the noise
+constexpr double kSigmaSettled = 0.02;    // outer convergence: relative change of the noise
 constexpr std::size_t kSettledFlips = 2;  // ... and plots changing gate status (or 0.1 %)
 
 void validate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
@@ -33,9 +33,11 @@ void validate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plot
   for (std::size_t i = 0; i < sites.size(); ++i) {
     const RadarSite& s = sites[i];
     FMCWNET_REQUIRE(s.enu_m.allFinite(), "sites: row " << i << ": position must be finite");
-    FMCWNET_REQUIRE(std::isfinite(s.north_offset_rad), "sites: row " << i << ": north_offset must be finite");
-    FMCWNET_REQUIRE(std::isnan(s.sigma_range_m) || (std::isfinite(s.sigma_range_m) && s.sigma_range_m > 0),
-                    "sites: row " << i << ": sigma_range_m must be positive or unknown (NaN)");
+    FMCWNET_REQUIRE(std::isfinite(s.north_offset_rad),
+                    "sites: row " << i << ": north_offset must be finite");
+    FMCWNET_REQUIRE(
+        std::isnan(s.sigma_range_m) || (std::isfinite(s.sigma_range_m) && s.sigma_range_m > 0),
+        "sites: row " << i << ": sigma_range_m must be positive or unknown (NaN)");
     FMCWNET_REQUIRE(std::isnan(s.sigma_azimuth_rad) ||
                         (std::isfinite(s.sigma_azimuth_rad) && s.sigma_azimuth_rad > 0),
                     "sites: row " << i << ": sigma_azimuth must be positive or unknown (NaN)");
@@ -49,34 +51,43 @@ void validate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plot
     FMCWNET_REQUIRE(std::isfinite(p.range_m) && p.range_m >= 0,
                     "plots: row " << k << ": range_m must be finite and >= 0");
     FMCWNET_REQUIRE(std::isfinite(p.azimuth_rad), "plots: row " << k << ": azimuth must be finite");
-    FMCWNET_REQUIRE(!std::isinf(p.elevation_rad), "plots: row " << k << ": elevation must be finite or NaN");
+    FMCWNET_REQUIRE(!std::isinf(p.elevation_rad),
+                    "plots: row " << k << ": elevation must be finite or NaN");
   }
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   FMCWNET_REQUIRE(positive(o.knot_spacing_s), "options: knot_spacing_s must be positive");
-  FMCWNET_REQUIRE(positive(o.acceleration_sigma_mps2), "options: acceleration_sigma_mps2 must be positive");
+  FMCWNET_REQUIRE(positive(o.acceleration_sigma_mps2),
+                  "options: acceleration_sigma_mps2 must be positive");
   FMCWNET_REQUIRE(positive(o.max_speed_mps), "options: max_speed_mps must be positive");
-  FMCWNET_REQUIRE(std::isfinite(o.huber_k) && o.huber_k >= 0, "options: huber_k must be >= 0 (0 = least squares)");
+  FMCWNET_REQUIRE(std::isfinite(o.huber_k) && o.huber_k >= 0,
+                  "options: huber_k must be >= 0 (0 = least squares)");
   FMCWNET_REQUIRE(std::isfinite(o.acceleration_huber_k) && o.acceleration_huber_k >= 0,
                   "options: acceleration_huber_k must be >= 0 (0 = Gaussian)");
   FMCWNET_REQUIRE(positive(o.gate_sigma), "options: gate_sigma must be positive");
   FMCWNET_REQUIRE(positive(o.track_sigma_m) && positive(o.track_sigma_up_m),
                   "options: track_sigma_m and track_sigma_up_m must be positive");
-  FMCWNET_REQUIRE(o.warn_probability > 0 && o.warn_probability < 1, "options: warn_probability must be in (0, 1)");
+  FMCWNET_REQUIRE(o.warn_probability > 0 && o.warn_probability < 1,
+                  "options: warn_probability must be in (0, 1)");
   FMCWNET_REQUIRE(o.consistency_segments >= 2, "options: consistency_segments must be >= 2");
   FMCWNET_REQUIRE(o.max_iterations >= 1 && o.max_outer_iterations >= 1,
                   "options: max_iterations and max_outer_iterations must be >= 1");
   FMCWNET_REQUIRE(std::isnan(o.drone_height_m) || std::isfinite(o.drone_height_m),
                   "options: drone_height_m must be finite or NaN");
-  FMCWNET_REQUIRE(std::isfinite(o.assumed_elevation_rad) && std::abs(o.assumed_elevation_rad) < deg_to_rad(89.0),
+  FMCWNET_REQUIRE(std::isfinite(o.assumed_elevation_rad) &&
+                      std::abs(o.assumed_elevation_rad) < deg_to_rad(89.0),
                   "options: assumed_elevation must be finite and below 89 degrees");
-  const auto [lo, hi] = std::minmax_element(plots.begin(), plots.end(),
-                                            [](const Plot& a, const Plot& b) { return a.time_s < b.time_s; });
-  FMCWNET_REQUIRE((hi->time_s - lo->time_s) / o.knot_spacing_s < 2e6,
-                  "options: knot_spacing_s too small for a flight of " << hi->time_s - lo->time_s << " s");
+  const auto [lo, hi] = std::minmax_element(
+      plots.begin(), plots.end(), [](const Plot& a, const Plot& b) { return a.time_s < b.time_s; });
+  FMCWNET_REQUIRE(
+      (hi->time_s - lo->time_s) / o.knot_spacing_s < 2e6,
+      "options: knot_spacing_s too small for a flight of " << hi->time_s - lo->time_s << " s");
   FMCWNET_REQUIRE(track.enu_m.rows() == track.time_s.size(),
-                  "drone track: " << track.time_s.size() << " times but " << track.enu_m.rows() << " positions");
-  FMCWNET_REQUIRE(track.time_s.allFinite() && track.enu_m.allFinite(), "drone track: values must be finite");
-  FMCWNET_REQUIRE(track.empty() || track.time_s.size() >= 2, "drone track: at least 2 samples are needed");
+                  "drone track: " << track.time_s.size() << " times but " << track.enu_m.rows()
+                                  << " positions");
+  FMCWNET_REQUIRE(track.time_s.allFinite() && track.enu_m.allFinite(),
+                  "drone track: values must be finite");
+  FMCWNET_REQUIRE(track.empty() || track.time_s.size() >= 2,
+                  "drone track: at least 2 samples are needed");
 }
 
 double median_abs(std::vector<double> v) {
@@ -95,11 +106,16 @@ class Solver {
  public:
   Solver(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
          const BatchOptions& options, const DroneTrack& track)
-      : sites_(sites), plots_(plots), opt_(options), track_(track), nr_(static_cast<int>(sites.size())) {
+      : sites_(sites),
+        plots_(plots),
+        opt_(options),
+        track_(track),
+        nr_(static_cast<int>(sites.size())) {
     order_.resize(plots_.size());
     for (std::size_t n = 0; n < order_.size(); ++n) order_[n] = n;
-    std::stable_sort(order_.begin(), order_.end(),
-                     [&](std::size_t a, std::size_t b) { return plots_[a].time_s < plots_[b].time_s; });
+    std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) {
+      return plots_[a].time_s < plots_[b].time_s;
+    });
     model_.sites = &sites_;
     model_.mode = height_mode(opt_);
     model_.assumed_elevation_rad = opt_.assumed_elevation_rad;
@@ -108,7 +124,8 @@ class Solver {
   // Only the Fisher-information path (crlb): a given state, all plots used with unit weights.
   Solver& with_state(const State& state) {
     state_ = state;
-    model_.layout = ParameterLayout::make(nr_, static_cast<int>(state.trajectory.control_m.rows()), opt_, !track_.empty());
+    model_.layout = ParameterLayout::make(nr_, static_cast<int>(state.trajectory.control_m.rows()),
+                                          opt_, !track_.empty());
     status_.assign(plots_.size(), PlotStatus::used);
     motion_w_ = motion_weights(state_, opt_);
     sigma_r_.resize(nr_);
@@ -135,7 +152,8 @@ class Solver {
     state_.clock_s = Eigen::VectorXd::Zero(nr_);
     state_.range_bias_m = Eigen::VectorXd::Zero(nr_);
     state_.height_m = init.height_m;
-    model_.layout = ParameterLayout::make(nr_, static_cast<int>(init.trajectory.control_m.rows()), opt_, !track_.empty());
+    model_.layout = ParameterLayout::make(nr_, static_cast<int>(init.trajectory.control_m.rows()),
+                                          opt_, !track_.empty());
 
     // Plots outside the friend track's time span are not the friend drone's.
     status_.assign(plots_.size(), PlotStatus::used);
@@ -266,7 +284,8 @@ class Solver {
       for (int m = 0; m < (rows.azimuth_valid ? 2 : 1); ++m) {
         const double w = huber_weight(rows.r[m] / sig[m], opt_.huber_k) / (sig[m] * sig[m]);
         (*leverage)[2 * n + m] =
-            w * normal_.inverse_quadratic_form(rows.first, rows.jb[m], 8, rows.gi[m], rows.jg[m], rows.ng[m]);
+            w * normal_.inverse_quadratic_form(rows.first, rows.jb[m], 8, rows.gi[m], rows.jg[m],
+                                               rows.ng[m]);
       }
     }
   }
@@ -281,7 +300,8 @@ class Solver {
       const int i = plots_[n].radar;
       res_r[i].push_back(res_r_[n] / std::sqrt(std::max(1.0 - leverage[2 * n], kMinRedundancy)));
       if (std::isfinite(res_a_[n]))
-        res_a[i].push_back(res_a_[n] / std::sqrt(std::max(1.0 - leverage[2 * n + 1], kMinRedundancy)));
+        res_a[i].push_back(res_a_[n] /
+                           std::sqrt(std::max(1.0 - leverage[2 * n + 1], kMinRedundancy)));
     }
     auto scale = [&](const std::vector<double>& r, double floor, double fallback) {
       return r.size() < 3 ? fallback : std::max(kMadToSigma * median_abs(r), floor);
@@ -305,8 +325,9 @@ class Solver {
       const int i = plots_[n].radar;
       const double zr = res_r_[n] / sigma_r_(i);
       const double za = std::isfinite(res_a_[n]) ? res_a_[n] / sigma_a_(i) : 0.0;
-      const PlotStatus s =
-          zr * zr + za * za <= opt_.gate_sigma * opt_.gate_sigma ? PlotStatus::used : PlotStatus::gate;
+      const PlotStatus s = zr * zr + za * za <= opt_.gate_sigma * opt_.gate_sigma
+                               ? PlotStatus::used
+                               : PlotStatus::gate;
       changed += s != status_[n] ? 1 : 0;
       status_[n] = s;
     }
@@ -321,7 +342,9 @@ class Solver {
     Eigen::MatrixXd fisher_cov;
     build(state_, false, &trial_);
     if (trial_.factorize(0.0)) fisher_cov = trial_.global_covariance();
-    auto sd = [](const Eigen::MatrixXd& c, int g) { return (g >= 0 && c.size() > 0) ? std::sqrt(c(g, g)) : kNaN; };
+    auto sd = [](const Eigen::MatrixXd& c, int g) {
+      return (g >= 0 && c.size() > 0) ? std::sqrt(c(g, g)) : kNaN;
+    };
 
     res.trajectory = state_.trajectory;
     res.plot_status = status_;
@@ -351,7 +374,8 @@ class Solver {
       r.std_rad = sd(cov, l.bias[i]);
       r.crlb_rad = sd(fisher_cov, l.bias[i]);
       r.clock_offset_s = state_.clock_s(i);
-      r.clock_offset_std_s = l.clock[i] >= 0 ? sd(cov, l.clock[i]) : (opt_.estimate_clock_offset ? 0.0 : kNaN);
+      r.clock_offset_std_s =
+          l.clock[i] >= 0 ? sd(cov, l.clock[i]) : (opt_.estimate_clock_offset ? 0.0 : kNaN);
       r.range_bias_m = state_.range_bias_m(i);
       r.range_bias_std_m = sd(cov, l.range_bias[i]);
       r.sigma_range_m = sigma_r_(i);
@@ -378,19 +402,22 @@ class Solver {
 
       std::ostringstream w;
       if (r.plots_used < kMinUsedPlots) {
-        w << name << ": only " << r.plots_used << " plots fit the friend track; its bias is unreliable";
+        w << name << ": only " << r.plots_used
+          << " plots fit the friend track; its bias is unreliable";
       } else if (r.chi2 > chi2_upper_quantile(r.chi2_dof, opt_.warn_probability)) {
         w << name << ": residuals exceed the noise model (chi2 " << r.chi2 << " on " << r.chi2_dof
           << " dof)";
-      } else if (r.drift_dof > 0 && r.drift_chi2 > chi2_upper_quantile(r.drift_dof, opt_.warn_probability)) {
+      } else if (r.drift_dof > 0 &&
+                 r.drift_chi2 > chi2_upper_quantile(r.drift_dof, opt_.warn_probability)) {
         w << name << ": residuals drift during the flight (segment chi2 " << r.drift_chi2 << " on "
           << r.drift_dof << " dof): the radar may have moved, or its bias or clock changed";
       }
       if (!w.str().empty()) res.warnings.push_back(w.str());
       const int span = r.plots - r.rejected_outside_track;
       if (span > 0 && r.rejected_gate > kMaxRejectedFraction * span)
-        res.warnings.push_back(name + ": " + std::to_string(r.rejected_gate) + " of " + std::to_string(span) +
-                               " plots rejected by the gate (not the friend drone or not explained by the fit)");
+        res.warnings.push_back(
+            name + ": " + std::to_string(r.rejected_gate) + " of " + std::to_string(span) +
+            " plots rejected by the gate (not the friend drone or not explained by the fit)");
     }
     res.chi2 = chi2;
     res.chi2_dof = dof;
@@ -406,7 +433,8 @@ class Solver {
 
   // Means of the normalized residuals over time segments: a radar that moved, or whose bias or
   // clock changed, shifts them; under the noise model each scaled mean is N(0, 1).
-  void drift_test(const std::vector<double>& zr, const std::vector<double>& za, BatchRadarResult& r) const {
+  void drift_test(const std::vector<double>& zr, const std::vector<double>& za,
+                  BatchRadarResult& r) const {
     const int n = static_cast<int>(zr.size());
     const int segments = std::min(opt_.consistency_segments, n / 20);
     if (segments < 2) return;
@@ -437,8 +465,8 @@ class Solver {
   Model model_;
   State state_;
   std::vector<PlotStatus> status_;
-  std::vector<double> motion_w_;  // motion prior weights, updated between passes
-  std::vector<std::size_t> order_;  // plot indices by time
+  std::vector<double> motion_w_;       // motion prior weights, updated between passes
+  std::vector<std::size_t> order_;     // plot indices by time
   std::vector<double> res_r_, res_a_;  // residuals at the state, per plot
   ArrowNormalEquations normal_{0, 7, 0}, trial_{0, 7, 0};  // at the state; scratch
   Eigen::VectorXd sigma_r_, sigma_a_;
@@ -460,12 +488,14 @@ BatchCrlb crlb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plo
                       truth.time_s.allFinite() && truth.enu_m.allFinite(),
                   "crlb: the true track needs >= 2 finite samples");
   for (std::size_t i = 0; i < sites.size(); ++i)
-    FMCWNET_REQUIRE(std::isfinite(sites[i].sigma_range_m) && std::isfinite(sites[i].sigma_azimuth_rad),
-                    "sites: row " << i << ": crlb needs sigma_range_m and sigma_azimuth");
+    FMCWNET_REQUIRE(
+        std::isfinite(sites[i].sigma_range_m) && std::isfinite(sites[i].sigma_azimuth_rad),
+        "sites: row " << i << ": crlb needs sigma_range_m and sigma_azimuth");
   const int nr = static_cast<int>(sites.size());
   std::vector<double> times(truth.time_s.data(), truth.time_s.data() + truth.time_s.size());
   std::vector<Eigen::Vector2d> points;
-  for (Eigen::Index k = 0; k < truth.time_s.size(); ++k) points.emplace_back(truth.enu_m(k, 0), truth.enu_m(k, 1));
+  for (Eigen::Index k = 0; k < truth.time_s.size(); ++k)
+    points.emplace_back(truth.enu_m(k, 0), truth.enu_m(k, 1));
   double t_lo = truth.time_s.minCoeff(), t_hi = truth.time_s.maxCoeff();
   for (const Plot& p : plots) {
     t_lo = std::min(t_lo, p.time_s);

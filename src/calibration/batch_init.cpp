@@ -13,14 +13,14 @@
 namespace fmcwnet::calibration::batch_detail {
 namespace {
 
-constexpr double kPositionTol = 30.0;                 // m: candidate consistency and linking
-constexpr double kAzimuthTol = deg_to_rad(6.0);       // candidate azimuth consistency
+constexpr double kPositionTol = 30.0;            // m: candidate consistency and linking
+constexpr double kAzimuthTol = deg_to_rad(6.0);  // candidate azimuth consistency
 constexpr double kVoteBin = deg_to_rad(0.25);
-constexpr int kVoteHalfWidthBins = 12;                // 3 degrees
-constexpr double kMaxGap = 60.0;                      // s: longest gap bridged by the chain
+constexpr int kVoteHalfWidthBins = 12;  // 3 degrees
+constexpr double kMaxGap = 60.0;        // s: longest gap bridged by the chain
 constexpr int kMaxCandidatesPerRadar = 3;
 constexpr int kMaxCombinations = 256;
-constexpr double kMinVoteDistance = 10.0;             // m: azimuth is too uncertain closer in
+constexpr double kMinVoteDistance = 10.0;  // m: azimuth is too uncertain closer in
 
 struct Candidate {
   Eigen::Vector2d p;
@@ -166,7 +166,8 @@ class Initializer {
     const int nr = static_cast<int>(sites_.size());
     const double dt = options_.knot_spacing_s;
     std::vector<std::vector<int>> by_radar(nr);
-    for (int k = 0; k < static_cast<int>(plots_.size()); ++k) by_radar[plots_[k].radar].push_back(k);
+    for (int k = 0; k < static_cast<int>(plots_.size()); ++k)
+      by_radar[plots_[k].radar].push_back(k);
     std::vector<std::vector<double>> t_of(nr);
     std::vector<double> window(nr, 0.5 * dt), dist(plots_.size());
     double t_min = plots_.front().time_s, t_max = t_min;
@@ -178,7 +179,8 @@ class Initializer {
     }
     for (int i = 0; i < nr; ++i) {
       auto& idx = by_radar[i];
-      std::sort(idx.begin(), idx.end(), [&](int a, int b) { return plots_[a].time_s < plots_[b].time_s; });
+      std::sort(idx.begin(), idx.end(),
+                [&](int a, int b) { return plots_[a].time_s < plots_[b].time_s; });
       for (int k : idx) t_of[i].push_back(plots_[k].time_s);
       std::vector<double> gaps;
       for (std::size_t k = 1; k < t_of[i].size(); ++k)
@@ -199,9 +201,11 @@ class Initializer {
           return std::abs(plots_[a].time_s - te) < std::abs(plots_[b].time_s - te);
         });
         for (int k : c) {  // one plot per range cluster, the nearest in time
-          const bool dup = std::any_of(near[i].begin(), near[i].end(),
-                                       [&](int q) { return std::abs(dist[q] - dist[k]) <= kPositionTol; });
-          if (!dup && static_cast<int>(near[i].size()) < kMaxCandidatesPerRadar) near[i].push_back(k);
+          const bool dup = std::any_of(near[i].begin(), near[i].end(), [&](int q) {
+            return std::abs(dist[q] - dist[k]) <= kPositionTol;
+          });
+          if (!dup && static_cast<int>(near[i].size()) < kMaxCandidatesPerRadar)
+            near[i].push_back(k);
         }
       }
       std::vector<int> seen;

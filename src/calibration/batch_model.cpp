@@ -13,7 +13,7 @@ HeightMode height_mode(const BatchOptions& options) {
 }
 
 ParameterLayout ParameterLayout::make(int radars, int control_points, const BatchOptions& options,
-                    bool clock_of_radar0) {
+                                      bool clock_of_radar0) {
   ParameterLayout l;
   l.control_points = control_points;
   l.bias.assign(radars, -1);
@@ -62,7 +62,8 @@ PlotRows evaluate_plot(const Model& model, const State& state, const Plot& plot)
   double range = 0.0, dr_de = 0.0, dr_dn = 0.0, dr_dh = 0.0;
   if (model.mode == HeightMode::elevation) {
     // Eq. (5) inverted: slant = horizontal / cos(E), E measured or assumed.
-    const double e = std::isfinite(plot.elevation_rad) ? plot.elevation_rad : model.assumed_elevation_rad;
+    const double e =
+        std::isfinite(plot.elevation_rad) ? plot.elevation_rad : model.assumed_elevation_rad;
     const double ce = std::cos(e);
     range = d / ce;
     if (d > 0.0) {
@@ -98,7 +99,8 @@ PlotRows evaluate_plot(const Model& model, const State& state, const Plot& plot)
     rows.jg[0][n0++] = dr_dh;
   }
 
-  // Azimuth row: measured = atan2(de, dn) - north offset + bias (eq. (3) with meridian convergence).
+  // Azimuth row: measured = atan2(de, dn) - north offset + bias (eq. (3) with meridian
+  // convergence).
   constexpr double kMinHorizontal = 1.0;  // m
   rows.azimuth_valid = d > kMinHorizontal;
   if (rows.azimuth_valid) {
@@ -148,7 +150,8 @@ double add_priors(const Model& model, const State& state, const BatchOptions& op
   for (int k = 1; k + 1 < m; ++k) {
     const double w = motion_weight[k - 1];
     for (int a = 0; a < 2; ++a) {
-      const double r = -s * (tr.control_m(k - 1, a) - 2.0 * tr.control_m(k, a) + tr.control_m(k + 1, a));
+      const double r =
+          -s * (tr.control_m(k - 1, a) - 2.0 * tr.control_m(k, a) + tr.control_m(k + 1, a));
       cost += w * r * r;
       if (normal) {
         const double jb[5] = {s, 0.0, -2.0 * s, 0.0, s};

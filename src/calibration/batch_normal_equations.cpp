@@ -56,7 +56,8 @@ void ArrowNormalEquations::add_row(int first, const double* jb, int len, const i
 void ArrowNormalEquations::flush() {
   if (pending_first_ < 0) return;
   for (int p = 0; p < kBlock; ++p) {
-    for (int q = p; q < kBlock; ++q) band(pending_first_ + q, pending_first_ + p) += pending_h_(q, p);
+    for (int q = p; q < kBlock; ++q)
+      band(pending_first_ + q, pending_first_ + p) += pending_h_(q, p);
     rhs_(pending_first_ + p) += pending_g_(p);
   }
   c_.middleRows(pending_first_, kBlock) += pending_c_;
@@ -158,8 +159,7 @@ void ArrowNormalEquations::compute_selected_inverse() {
 }
 
 double ArrowNormalEquations::inverse_quadratic_form(int first, const double* jb, int len,
-                                                    const int* gi, const double* jg,
-                                                    int ng) const {
+                                                    const int* gi, const double* jg, int ng) const {
   double s = 0.0;
   if (len == kBlock && first + kBlock <= n_) {  // rows in time order share the band block
     if (first != zblock_first_) {

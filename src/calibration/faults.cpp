@@ -62,17 +62,20 @@ void validate(const FaultOptions& f) {
                       f.missed_max_fraction < 1.0,
                   "faults: need 0 <= missed_min_fraction <= missed_max_fraction < 1");
   FMCWNET_REQUIRE(f.track_drops >= 0, "faults: track_drops must be >= 0");
-  FMCWNET_REQUIRE(nonneg(f.drop_min_s) && f.drop_min_s <= f.drop_max_s && std::isfinite(f.drop_max_s),
-                  "faults: need 0 <= drop_min_s <= drop_max_s");
-  FMCWNET_REQUIRE(nonneg(f.false_fraction) && f.false_fraction <= 1.0, "faults: false_fraction must be in [0, 1]");
-  FMCWNET_REQUIRE(std::isfinite(f.height_min_m) && std::isfinite(f.height_max_m) && f.height_min_m <= f.height_max_m,
+  FMCWNET_REQUIRE(
+      nonneg(f.drop_min_s) && f.drop_min_s <= f.drop_max_s && std::isfinite(f.drop_max_s),
+      "faults: need 0 <= drop_min_s <= drop_max_s");
+  FMCWNET_REQUIRE(nonneg(f.false_fraction) && f.false_fraction <= 1.0,
+                  "faults: false_fraction must be in [0, 1]");
+  FMCWNET_REQUIRE(std::isfinite(f.height_min_m) && std::isfinite(f.height_max_m) &&
+                      f.height_min_m <= f.height_max_m,
                   "faults: need height_min_m <= height_max_m");
   FMCWNET_REQUIRE(nonneg(f.site_sigma_m), "faults: site_sigma_m must be >= 0");
   FMCWNET_REQUIRE(nonneg(f.range_bias_max_m), "faults: range_bias_max_m must be >= 0");
 }
 
-FaultedFlight apply_faults(const Layout& layout, const SimulatedFlight& clean, const FaultOptions& f,
-                           Rng& rng) {
+FaultedFlight apply_faults(const Layout& layout, const SimulatedFlight& clean,
+                           const FaultOptions& f, Rng& rng) {
   validate(f);
   const int n = static_cast<int>(layout.sites.size());
   const std::size_t m = clean.plots.size();

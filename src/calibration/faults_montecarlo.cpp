@@ -22,7 +22,8 @@ double pick(Rng& rng, const Set& set) {  // as montecarlo(): the same draws per 
 }
 
 // Per-radar simulated tracks merged in time order (ties: radar order), with the drone positions.
-SimulatedFlight merge_tracks(const std::vector<Track>& tracks, const std::vector<TrackTruth>& truth) {
+SimulatedFlight merge_tracks(const std::vector<Track>& tracks,
+                             const std::vector<TrackTruth>& truth) {
   std::vector<std::pair<int, int>> rows;
   for (std::size_t i = 0; i < tracks.size(); ++i)
     for (std::size_t k = 0; k < tracks[i].size(); ++k) rows.emplace_back(int(i), int(k));
@@ -63,9 +64,10 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
   validate(o.faults);
   FMCWNET_REQUIRE(mc.runs >= 1, "runs must be at least 1, got " << mc.runs);
   FMCWNET_REQUIRE(o.first_run >= 0, "first_run must be >= 0, got " << o.first_run);
-  FMCWNET_REQUIRE(!mc.sigma_range_set_m.empty() && !mc.sigma_azimuth_set_rad.empty() &&
-                      !mc.scan_rate_set_hz.empty(),
-                  "sigma_range_set_m, sigma_azimuth_set_rad and scan_rate_set_hz must not be empty");
+  FMCWNET_REQUIRE(
+      !mc.sigma_range_set_m.empty() && !mc.sigma_azimuth_set_rad.empty() &&
+          !mc.scan_rate_set_hz.empty(),
+      "sigma_range_set_m, sigma_azimuth_set_rad and scan_rate_set_hz must not be empty");
   const BatchOptions bo = batch_options_for(o);
 
   FaultMonteCarloResult res;
@@ -75,13 +77,15 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
   res.runs = mc.runs;
   res.first_run = o.first_run;
   res.seed = mc.seed;
-  for (RunMatrix* m : {&res.before_rad, &res.paper_rad, &res.batch_rad, &res.batch_std_rad, &res.crlb_rad,
-                       &res.sigma_range_m, &res.sigma_azimuth_rad, &res.scan_rate_hz, &res.clock_offset_s,
-                       &res.range_bias_m, &res.batch_clock_error_s, &res.batch_range_bias_error_m})
+  for (RunMatrix* m :
+       {&res.before_rad, &res.paper_rad, &res.batch_rad, &res.batch_std_rad, &res.crlb_rad,
+        &res.sigma_range_m, &res.sigma_azimuth_rad, &res.scan_rate_hz, &res.clock_offset_s,
+        &res.range_bias_m, &res.batch_clock_error_s, &res.batch_range_bias_error_m})
     m->setConstant(mc.runs, n, kNaN);
   res.drone_height_m.setConstant(mc.runs, kNaN);
   res.batch_height_m.setConstant(mc.runs, kNaN);
-  for (Eigen::VectorXi* v : {&res.batch_warnings, &res.batch_rejected, &res.false_plots, &res.false_plots_rejected})
+  for (Eigen::VectorXi* v :
+       {&res.batch_warnings, &res.batch_rejected, &res.false_plots, &res.false_plots_rejected})
     v->setZero(mc.runs);
 
   const Route route(layout);
@@ -141,7 +145,8 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
         if (bo.estimate_clock_offset)
           res.batch_clock_error_s(run, i) = (r.clock_offset_s - br.radars[0].clock_offset_s) -
                                             (ff.clock_offset_s(i) - ff.clock_offset_s(0));
-        if (bo.estimate_range_bias) res.batch_range_bias_error_m(run, i) = r.range_bias_m - ff.range_bias_m(i);
+        if (bo.estimate_range_bias)
+          res.batch_range_bias_error_m(run, i) = r.range_bias_m - ff.range_bias_m(i);
       }
       res.batch_height_m(run) = br.drone_height_m;
       res.batch_warnings(run) = static_cast<int>(br.warnings.size());

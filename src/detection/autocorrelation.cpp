@@ -5,12 +5,12 @@
 namespace fmcwnet::detection {
 
 void check_subarray(const Subarray& s, int L, int P, int N, const char* where) {
-  FMCWNET_REQUIRE(s.L1 >= 1 && s.L1 <= N, where << ": subarray.L1 (fast time) must be in [1, N = " << N
-                                               << "], got " << s.L1);
-  FMCWNET_REQUIRE(s.L2 >= 1 && s.L2 <= P, where << ": subarray.L2 (chirps) must be in [1, P = " << P
-                                               << "], got " << s.L2);
-  FMCWNET_REQUIRE(s.L3 >= 1 && s.L3 <= L, where << ": subarray.L3 (antennas) must be in [1, L = " << L
-                                               << "], got " << s.L3);
+  FMCWNET_REQUIRE(s.L1 >= 1 && s.L1 <= N, where << ": subarray.L1 (fast time) must be in [1, N = "
+                                                << N << "], got " << s.L1);
+  FMCWNET_REQUIRE(s.L2 >= 1 && s.L2 <= P,
+                  where << ": subarray.L2 (chirps) must be in [1, P = " << P << "], got " << s.L2);
+  FMCWNET_REQUIRE(s.L3 >= 1 && s.L3 <= L, where << ": subarray.L3 (antennas) must be in [1, L = "
+                                                << L << "], got " << s.L3);
 }
 
 namespace detail {
@@ -38,12 +38,15 @@ Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<T> cube, const Subarra
     re[i] = cube.data[i].real();
     im[i] = cube.data[i].imag();
   }
-  auto at = [&](int l, int p, int n) { return (static_cast<std::size_t>(l) * cube.P + p) * cube.N + n; };
+  auto at = [&](int l, int p, int n) {
+    return (static_cast<std::size_t>(l) * cube.P + p) * cube.N + n;
+  };
   // sum_{t < n} u[t] conj(v[t]) for the rows starting at flat offsets iu, iv.
   auto row_dot = [&](std::size_t iu, std::size_t iv, int n) {
     using A = Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>;
     const A ur(&re[iu], n), ui(&im[iu], n), vr(&re[iv], n), vi(&im[iv], n);
-    return cd(static_cast<double>((ur * vr + ui * vi).sum()), static_cast<double>((ui * vr - ur * vi).sum()));
+    return cd(static_cast<double>((ur * vr + ui * vi).sum()),
+              static_cast<double>((ui * vr - ur * vi).sum()));
   };
   Eigen::MatrixXcd R = Eigen::MatrixXcd::Zero(m, m);
 
@@ -85,13 +88,15 @@ Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<T> cube, const Subarra
     }
   });
 
-  // 3. Along fast time: R[a + e1, b + e1] = R[a, b] + samples (a1 + S1, b1 + S1) - samples (a1, b1),
+  // 3. Along fast time: R[a + e1, b + e1] = R[a, b] + samples (a1 + S1, b1 + S1) - samples (a1,
+  // b1),
   //    summed over the (s3, s2) positions, from every entry with min(a1, b1) = 0.
   std::vector<std::pair<int, int>> fast_chains;
   for (int i = 0; i < m; ++i)
     for (int j = 0; j <= i; ++j) {
       const Index3 a = split(i), b = split(j);
-      if (std::min(a.a1, b.a1) == 0 && a.a1 + 1 < s.L1 && b.a1 + 1 < s.L1) fast_chains.emplace_back(i, j);
+      if (std::min(a.a1, b.a1) == 0 && a.a1 + 1 < s.L1 && b.a1 + 1 < s.L1)
+        fast_chains.emplace_back(i, j);
     }
   parallel_for(fast_chains.size(), threads, [&](std::size_t e) {
     Index3 a = split(fast_chains[e].first), b = split(fast_chains[e].second);

@@ -36,15 +36,19 @@ double low_frequency_fraction(const Eigen::VectorXcd& v, double band) {
 
 template <typename T>
 ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& o) {
-  FMCWNET_REQUIRE(cube.data != nullptr && cube.L >= 1 && cube.P >= 1 && cube.N >= 1, "clutter: empty cube");
-  FMCWNET_REQUIRE(std::isfinite(o.band_cycles) && o.band_cycles >= 0.0 && o.band_cycles < 0.5,
-                  "clutter.band_cycles must be in [0, 0.5) cycles per chirp, got " << o.band_cycles);
+  FMCWNET_REQUIRE(cube.data != nullptr && cube.L >= 1 && cube.P >= 1 && cube.N >= 1,
+                  "clutter: empty cube");
+  FMCWNET_REQUIRE(
+      std::isfinite(o.band_cycles) && o.band_cycles >= 0.0 && o.band_cycles < 0.5,
+      "clutter.band_cycles must be in [0, 0.5) cycles per chirp, got " << o.band_cycles);
   const int L = cube.L, P = cube.P, N = cube.N;
   ClutterResult<T> r;
   r.cube = Cube<T>(L, P, N);
   std::vector<cd> work(cube.size());
   for (std::size_t i = 0; i < cube.size(); ++i) work[i] = cd(cube.data[i]);
-  auto block = [&](int l) { return Eigen::Map<RowMat>(&work[static_cast<std::size_t>(l) * P * N], P, N); };
+  auto block = [&](int l) {
+    return Eigen::Map<RowMat>(&work[static_cast<std::size_t>(l) * P * N], P, N);
+  };
 
   if (o.method != ClutterMitigation::kNone) {
     FMCWNET_REQUIRE(P >= 2, "clutter mitigation needs at least 2 chirps, got P = " << P);
@@ -65,11 +69,13 @@ ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& o) {
     std::vector<double> sorted(e.values.data(), e.values.data() + P);
     std::nth_element(sorted.begin(), sorted.begin() + P / 2, sorted.end());
     const double median = sorted[P / 2];
-    const double edge = std::pow(1.0 + std::sqrt(static_cast<double>(P) / (static_cast<double>(L) * N)), 2);
+    const double edge =
+        std::pow(1.0 + std::sqrt(static_cast<double>(P) / (static_cast<double>(L) * N)), 2);
     const double band = o.band_cycles > 0.0 ? o.band_cycles : 1.0 / P;
     std::vector<int> chosen;
     for (int i = 0; i < P; ++i)
-      if (e.values(i) > 2.0 * edge * median && low_frequency_fraction(e.vectors.col(i), band) >= 0.5)
+      if (e.values(i) > 2.0 * edge * median &&
+          low_frequency_fraction(e.vectors.col(i), band) >= 0.5)
         chosen.push_back(i);
     r.subspace_rank = static_cast<int>(chosen.size());
     if (!chosen.empty()) {

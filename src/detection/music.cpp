@@ -12,7 +12,9 @@ namespace {
 
 using cd = std::complex<double>;
 
-cd cis(double cycles) { return std::polar(1.0, 2.0 * kPi * cycles); }
+cd cis(double cycles) {
+  return std::polar(1.0, 2.0 * kPi * cycles);
+}
 
 // sum_{i < n} exp(j 2 pi delta i)
 cd dirichlet(double delta, int n) {
@@ -23,9 +25,12 @@ cd dirichlet(double delta, int n) {
 
 void check_window(const Subarray& s, const Grid& grid, const char* where) {
   check_grid(grid, where);
-  FMCWNET_REQUIRE(s.L1 > 1 || grid.Q == 1, where << ": grid.Q must be 1 when subarray.L1 is 1 (no range aperture)");
-  FMCWNET_REQUIRE(s.L2 > 1 || grid.G == 1, where << ": grid.G must be 1 when subarray.L2 is 1 (no Doppler aperture)");
-  FMCWNET_REQUIRE(s.L3 > 1 || grid.W == 1, where << ": grid.W must be 1 when subarray.L3 is 1 (no azimuth aperture)");
+  FMCWNET_REQUIRE(s.L1 > 1 || grid.Q == 1,
+                  where << ": grid.Q must be 1 when subarray.L1 is 1 (no range aperture)");
+  FMCWNET_REQUIRE(s.L2 > 1 || grid.G == 1,
+                  where << ": grid.G must be 1 when subarray.L2 is 1 (no Doppler aperture)");
+  FMCWNET_REQUIRE(s.L3 > 1 || grid.W == 1,
+                  where << ": grid.W must be 1 when subarray.L3 is 1 (no azimuth aperture)");
   FMCWNET_REQUIRE(s.size() >= 2, where << ": the sub-array L1*L2*L3 must hold at least 2 samples");
 }
 
@@ -58,7 +63,8 @@ std::vector<cd> tone_amplitudes(CubeView<T> cube, const std::vector<NormalizedTo
   Eigen::VectorXcd h(K);     // A^H y
   for (int j = 0; j < K; ++j)
     for (int k = 0; k < K; ++k)
-      G(j, k) = dirichlet(tones[k].fast - tones[j].fast, cube.N) * dirichlet(tones[k].slow - tones[j].slow, cube.P) *
+      G(j, k) = dirichlet(tones[k].fast - tones[j].fast, cube.N) *
+                dirichlet(tones[k].slow - tones[j].slow, cube.P) *
                 dirichlet(tones[k].spatial - tones[j].spatial, cube.L);
   std::vector<cd> e(cube.N);
   for (int k = 0; k < K; ++k) {
@@ -78,7 +84,8 @@ std::vector<cd> tone_amplitudes(CubeView<T> cube, const std::vector<NormalizedTo
       }
     h(k) = acc;
   }
-  const Eigen::VectorXcd a = G.completeOrthogonalDecomposition().solve(h);  // pseudo-inverse if collinear
+  const Eigen::VectorXcd a =
+      G.completeOrthogonalDecomposition().solve(h);  // pseudo-inverse if collinear
   return std::vector<cd>(a.data(), a.data() + K);
 }
 
@@ -87,14 +94,15 @@ MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions
   FMCWNET_REQUIRE(cube.data != nullptr, "music_spectrum_peaks: empty cube");
   check_subarray(o.subarray, cube.L, cube.P, cube.N, "music_spectrum_peaks");
   check_window(o.subarray, o.grid, "music_spectrum_peaks");
-  FMCWNET_REQUIRE(o.max_peaks >= 0, "music_spectrum_peaks: max_peaks must be >= 0, got " << o.max_peaks);
+  FMCWNET_REQUIRE(o.max_peaks >= 0,
+                  "music_spectrum_peaks: max_peaks must be >= 0, got " << o.max_peaks);
 
   AutocorrelationOptions ao;
   ao.subarray = o.subarray;
   ao.forward_backward = o.forward_backward;
   ao.threads = o.threads;
   const AutocorrelationResult ac = smoothed_autocorrelation(cube, ao);  // eqs. (16)-(17)
-  const HermitianEigensystem eig(ac.R);                                  // eq. (18)
+  const HermitianEigensystem eig(ac.R);                                 // eq. (18)
   MusicPeaksResult r;
   r.eigenvalues = eig.values();
   r.effective_snapshots = ac.effective_snapshots;
@@ -105,7 +113,8 @@ MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions
   if (o.max_peaks > 0) count = std::min(count, o.max_peaks);
   const int q_end = o.real_sampling && !o.grid.fast_centered ? (o.grid.Q + 1) / 2 : 0;
   // eqs. (20) corrected and (21): the K largest maxima, without storing the spectrum.
-  const std::vector<SpectrumPeak> peaks = music_peaks(Us, o.subarray, o.grid, count, q_end, o.threads);
+  const std::vector<SpectrumPeak> peaks =
+      music_peaks(Us, o.subarray, o.grid, count, q_end, o.threads);
 
   std::vector<NormalizedTone> tones;
   for (const auto& p : peaks) tones.push_back(p.tone);
@@ -115,7 +124,8 @@ MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions
     mp.window_tone = peaks[i].tone;
     mp.tone = o.map.apply(peaks[i].tone);
     mp.spectrum = peaks[i].value;
-    mp.amplitude = o.real_sampling ? 2.0 * amp[i] : amp[i];  // I = Re(a e^{j...}): half in each mirror
+    mp.amplitude =
+        o.real_sampling ? 2.0 * amp[i] : amp[i];  // I = Re(a e^{j...}): half in each mirror
     r.peaks.push_back(mp);
   }
   return r;
@@ -126,9 +136,10 @@ void check_music_input(CubeView<T> cube, const Waveform& w, const MusicOptions& 
   w.validate();
   FMCWNET_REQUIRE(cube.data != nullptr, "cube is empty");
   FMCWNET_REQUIRE(cube.L == w.rx && cube.P == w.chirps_per_frame && cube.N == w.samples_per_chirp,
-                  "cube shape (" << cube.L << ", " << cube.P << ", " << cube.N << ") does not match the waveform (rx, "
-                                 << "chirps_per_frame, samples_per_chirp) = (" << w.rx << ", " << w.chirps_per_frame
-                                 << ", " << w.samples_per_chirp << ")");
+                  "cube shape (" << cube.L << ", " << cube.P << ", " << cube.N
+                                 << ") does not match the waveform (rx, "
+                                 << "chirps_per_frame, samples_per_chirp) = (" << w.rx << ", "
+                                 << w.chirps_per_frame << ", " << w.samples_per_chirp << ")");
   for (std::size_t i = 0; i < cube.size(); ++i)
     FMCWNET_REQUIRE(std::isfinite(cube.data[i].real()) && std::isfinite(cube.data[i].imag()),
                     "cube has a non-finite sample at flat index " << i);
@@ -136,14 +147,15 @@ void check_music_input(CubeView<T> cube, const Waveform& w, const MusicOptions& 
   check_window(o.subarray, o.grid, "estimator");
   FMCWNET_REQUIRE(o.model_order.rule != OrderRule::kFixed ||
                       (o.model_order.fixed >= 1 && o.model_order.fixed < o.subarray.size()),
-                  "estimator.model_order: a fixed K must be in [1, L1*L2*L3 - 1 = " << o.subarray.size() - 1
-                                                                                    << "], got " << o.model_order.fixed);
+                  "estimator.model_order: a fixed K must be in [1, L1*L2*L3 - 1 = "
+                      << o.subarray.size() - 1 << "], got " << o.model_order.fixed);
   FMCWNET_REQUIRE(o.clutter == ClutterMitigation::kNone || cube.P >= 2,
                   "estimator.clutter needs at least 2 chirps per frame");
 }
 
 template <typename T>
-MusicSpectrumResult music_frame_spectrum(CubeView<T> cube, const Waveform& w, const MusicOptions& o, bool direct) {
+MusicSpectrumResult music_frame_spectrum(CubeView<T> cube, const Waveform& w, const MusicOptions& o,
+                                         bool direct) {
   check_music_input(cube, w, o);
   const Cube<T> data = o.clutter == ClutterMitigation::kNone
                            ? copy_cube(cube)
@@ -173,7 +185,8 @@ DetectionResult detect_music(CubeView<T> cube, const Waveform& w, const MusicOpt
   if (o.clutter == ClutterMitigation::kNone) {
     peaks = music_spectrum_peaks(cube, window_options(w, o));
   } else {
-    const Cube<T> clean = mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0}).cube;  // section 6.1
+    const Cube<T> clean =
+        mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0}).cube;  // section 6.1
     peaks = music_spectrum_peaks(clean.view(), window_options(w, o));
   }
   DetectionResult r;
@@ -188,11 +201,12 @@ DetectionResult detect_music(CubeView<T> cube, const Waveform& w, const MusicOpt
   return r;
 }
 
-#define FMCWNET_MUSIC_INSTANTIATE(T)                                                                       \
-  template std::vector<cd> tone_amplitudes(CubeView<T>, const std::vector<NormalizedTone>&);               \
-  template MusicPeaksResult music_spectrum_peaks(CubeView<T>, const MusicWindowOptions&);                  \
-  template void check_music_input(CubeView<T>, const Waveform&, const MusicOptions&);                      \
-  template MusicSpectrumResult music_frame_spectrum(CubeView<T>, const Waveform&, const MusicOptions&, bool); \
+#define FMCWNET_MUSIC_INSTANTIATE(T)                                                         \
+  template std::vector<cd> tone_amplitudes(CubeView<T>, const std::vector<NormalizedTone>&); \
+  template MusicPeaksResult music_spectrum_peaks(CubeView<T>, const MusicWindowOptions&);    \
+  template void check_music_input(CubeView<T>, const Waveform&, const MusicOptions&);        \
+  template MusicSpectrumResult music_frame_spectrum(CubeView<T>, const Waveform&,            \
+                                                    const MusicOptions&, bool);              \
   template DetectionResult detect_music(CubeView<T>, const Waveform&, const MusicOptions&);
 FMCWNET_MUSIC_INSTANTIATE(float)
 FMCWNET_MUSIC_INSTANTIATE(double)

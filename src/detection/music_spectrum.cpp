@@ -1,8 +1,8 @@
 #include "fmcwnet/detection/music_spectrum.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <limits>
 
 #include "fmcwnet/core/angles.hpp"
@@ -15,21 +15,29 @@ namespace {
 
 using cd = std::complex<double>;
 
-cd cis(double cycles) { return std::polar(1.0, 2.0 * kPi * cycles); }
+cd cis(double cycles) {
+  return std::polar(1.0, 2.0 * kPi * cycles);
+}
 
-int wrap_index(int i, int n) { return ((i % n) + n) % n; }
+int wrap_index(int i, int n) {
+  return ((i % n) + n) % n;
+}
 
 // 1 / (||a||^2 - signal power), the noise-subspace projection floored at a relative 1e-15 (a
 // steering vector inside the signal subspace) so the spectrum stays finite.
-double pseudo_spectrum(double norm2, double signal) { return 1.0 / std::max(norm2 - signal, 1e-15 * norm2); }
+double pseudo_spectrum(double norm2, double signal) {
+  return 1.0 / std::max(norm2 - signal, 1e-15 * norm2);
+}
 
-void check_inputs(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid, const char* where) {
+void check_inputs(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid,
+                  const char* where) {
   FMCWNET_REQUIRE(s.L1 >= 1 && s.L2 >= 1 && s.L3 >= 1, where << ": sub-array sizes must be >= 1");
   check_grid(grid, where);
-  FMCWNET_REQUIRE(Us.rows() == s.size(), where << ": Us has " << Us.rows() << " rows, the sub-array L1*L2*L3 = "
-                                               << s.size());
-  FMCWNET_REQUIRE(Us.cols() < s.size(), where << ": K = " << Us.cols() << " leaves no noise subspace (L1*L2*L3 = "
-                                              << s.size() << ")");
+  FMCWNET_REQUIRE(Us.rows() == s.size(), where << ": Us has " << Us.rows()
+                                               << " rows, the sub-array L1*L2*L3 = " << s.size());
+  FMCWNET_REQUIRE(Us.cols() < s.size(),
+                  where << ": K = " << Us.cols()
+                        << " leaves no noise subspace (L1*L2*L3 = " << s.size() << ")");
   FMCWNET_REQUIRE(Us.allFinite(), where << ": Us has non-finite entries");
 }
 
@@ -53,7 +61,8 @@ class SpectrumKernel {
       : s_(s), grid_(grid), n1_(2 * s.L1 - 1), n2_(2 * s.L2 - 1) {
     const int m = s.size();
     // c_m = sum_i Pi[i, i + m] over the 3D lag m = j - i (m3 >= 0), Pi = Us Us^H; stored
-    // [m3][m2][m1], each times exp(j 2 pi m . nu_0) so that grid index 0 is the first grid frequency.
+    // [m3][m2][m1], each times exp(j 2 pi m . nu_0) so that grid index 0 is the first grid
+    // frequency.
     const Eigen::MatrixXcd Pi = Us * Us.adjoint();
     std::vector<cd> c(static_cast<std::size_t>(n1_) * n2_ * s.L3, cd(0.0));
     for (int j = 0; j < m; ++j) {
@@ -76,11 +85,13 @@ class SpectrumKernel {
     a1_.assign(static_cast<std::size_t>(s.L3) * n2_ * Q, cd(0.0));
     for (int line = 0; line < s.L3 * n2_; ++line)
       for (int k1 = 0; k1 < n1_; ++k1)
-        a1_[static_cast<std::size_t>(line) * Q + wrap_index(k1 - s.L1 + 1, Q)] += c[static_cast<std::size_t>(line) * n1_ + k1];
+        a1_[static_cast<std::size_t>(line) * Q + wrap_index(k1 - s.L1 + 1, Q)] +=
+            c[static_cast<std::size_t>(line) * n1_ + k1];
     dft_batch(a1_.data(), Q, s.L3 * n2_, 1, Q, DftDirection::kInverse);
     tw_.resize(static_cast<std::size_t>(s.L3) * grid.W);
     for (int k = 0; k < s.L3; ++k)
-      for (int w = 0; w < grid.W; ++w) tw_[static_cast<std::size_t>(k) * grid.W + w] = cis(static_cast<double>(k) * w / grid.W);
+      for (int w = 0; w < grid.W; ++w)
+        tw_[static_cast<std::size_t>(k) * grid.W + w] = cis(static_cast<double>(k) * w / grid.W);
   }
 
   const Subarray& subarray() const { return s_; }
@@ -105,7 +116,8 @@ class SpectrumKernel {
       const cd* b = &B[static_cast<std::size_t>(g) * s_.L3];
       double* dst = out + static_cast<std::size_t>(g) * W;
       for (int w = 0; w < W; ++w) dst[w] = b[0].real();
-      for (int k = 1; k < s_.L3; ++k) {  // + 2 Re(b_k tw_k(w)), written out (no complex-multiply calls)
+      for (int k = 1; k < s_.L3;
+           ++k) {  // + 2 Re(b_k tw_k(w)), written out (no complex-multiply calls)
         const double br = 2.0 * b[k].real(), bi = 2.0 * b[k].imag();
         const cd* t = twiddles(k);
         for (int w = 0; w < W; ++w) dst[w] += br * t[w].real() - bi * t[w].imag();
@@ -122,7 +134,8 @@ class SpectrumKernel {
 
 }  // namespace
 
-Spectrum music_spectrum(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid, int threads) {
+Spectrum music_spectrum(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid,
+                        int threads) {
   check_inputs(Us, s, grid, "music_spectrum");
   const SpectrumKernel kernel(Us, s, grid);
   const double m = s.size();
@@ -139,7 +152,8 @@ Spectrum music_spectrum(const Eigen::MatrixXcd& Us, const Subarray& s, const Gri
   return out;
 }
 
-Spectrum music_spectrum_direct(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid, int threads) {
+Spectrum music_spectrum_direct(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid,
+                               int threads) {
   check_inputs(Us, s, grid, "music_spectrum_direct");
   const int m = s.size();
   Spectrum out;
@@ -156,7 +170,8 @@ Spectrum music_spectrum_direct(const Eigen::MatrixXcd& Us, const Subarray& s, co
             for (int i1 = 0; i1 < s.L1; ++i1)
               a((i3 * s.L2 + i2) * s.L1 + i1) = cis(nu.fast * i1 + nu.slow * i2 + nu.spatial * i3);
         const double signal = (Us.adjoint() * a).squaredNorm();
-        out.values[(static_cast<std::size_t>(q) * grid.G + g) * grid.W + w] = pseudo_spectrum(a.squaredNorm(), signal);
+        out.values[(static_cast<std::size_t>(q) * grid.G + g) * grid.W + w] =
+            pseudo_spectrum(a.squaredNorm(), signal);
       }
   });
   return out;
@@ -184,7 +199,7 @@ SignalPower signal_power(const Eigen::MatrixXcd& Us, const Subarray& s, const No
       db += wi * x.col(i).cast<cd>();
       ddb += wi * (x.col(i) * x.col(i).transpose()).cast<cd>();
     }
-    db *= cd(0.0, tpi);        // d/dnu of exp(j 2 pi nu.x) = j 2 pi x exp(...)
+    db *= cd(0.0, tpi);  // d/dnu of exp(j 2 pi nu.x) = j 2 pi x exp(...)
     ddb *= -tpi * tpi;
     r.value += std::norm(b);
     for (int a = 0; a < 3; ++a) {
@@ -200,7 +215,8 @@ namespace {
 
 // Damped Newton ascent of the signal power (descent of the noise projection) from a grid cell,
 // over the axes that have an aperture and a grid, kept within one cell of the start.
-NormalizedTone refine(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid, NormalizedTone start) {
+NormalizedTone refine(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid,
+                      NormalizedTone start) {
   const bool active[3] = {s.L1 > 1 && grid.Q > 1, s.L2 > 1 && grid.G > 1, s.L3 > 1 && grid.W > 1};
   const double cell[3] = {1.0 / grid.Q, 1.0 / grid.G, 1.0 / grid.W};
   Eigen::Vector3d x0(start.fast, start.slow, start.spatial), x = x0;
@@ -282,14 +298,15 @@ struct ValueSlab {
 };
 
 // A range slab as SpectrumKernel coefficients B[g][k] (music_peaks): f is evaluated where it is
-// compared, rows whose bound is below the value under test are passed without evaluation. Along azimuth f = b0 + 2 |b1| cos(2 pi w / W + arg b1) when L3 = 2: the row's maxima are
-// the grid points either side of w = -arg(b1) W / (2 pi); with L3 = 1 the row is flat (the plateau's
-// maximum is its last index); L3 > 2 scans the evaluated row.
+// compared, rows whose bound is below the value under test are passed without evaluation. Along
+// azimuth f = b0 + 2 |b1| cos(2 pi w / W + arg b1) when L3 = 2: the row's maxima are the grid
+// points either side of w = -arg(b1) W / (2 pi); with L3 = 1 the row is flat (the plateau's maximum
+// is its last index); L3 > 2 scans the evaluated row.
 struct CoefficientSlab {
   const SpectrumKernel* kernel = nullptr;
   const cd* B = nullptr;
   int W = 0, L3 = 0;
-  const double* bound = nullptr;  // per row: b0 + 2 sum_k |b_k| >= every f of the row
+  const double* bound = nullptr;    // per row: b0 + 2 sum_k |b_k| >= every f of the row
   mutable std::vector<double> row;  // L3 > 2 scan buffer
   double value(int g, int w) const {
     const cd* b = B + static_cast<std::size_t>(g) * L3;
@@ -338,8 +355,8 @@ struct CoefficientSlab {
 // the `count` largest maxima of the grid, so skipping those cannot change the result (only the
 // work depends on the schedule).
 template <typename Slab>
-std::vector<Candidate> chunk_maxima(const Grid& grid, int q0, int q1, int count, std::atomic<double>& shared,
-                                    Slab&& slab) {
+std::vector<Candidate> chunk_maxima(const Grid& grid, int q0, int q1, int count,
+                                    std::atomic<double>& shared, Slab&& slab) {
   const int Q = grid.Q, G = grid.G, W = grid.W;
   std::vector<int> gm(G), gp(G), wm(W), wp(W), hits(static_cast<std::size_t>(W) + 1);
   for (int g = 0; g < G; ++g) gm[g] = wrap_index(g - 1, G), gp[g] = wrap_index(g + 1, G);
@@ -379,13 +396,16 @@ std::vector<Candidate> chunk_maxima(const Grid& grid, int q0, int q1, int count,
         if (!is_max) continue;
         found.push_back({v, (static_cast<std::size_t>(q) * G + g) * W + w});
         if (static_cast<int>(found.size()) >= count) {  // keep the chunk's best `count` (+ ties)
-          std::nth_element(found.begin(), found.begin() + (count - 1), found.end(),
-                           [](const Candidate& x, const Candidate& y) { return x.value > y.value; });
+          std::nth_element(
+              found.begin(), found.begin() + (count - 1), found.end(),
+              [](const Candidate& x, const Candidate& y) { return x.value > y.value; });
           threshold = std::max(threshold, found[count - 1].value);
-          found.erase(std::remove_if(found.begin(), found.end(), [&](const Candidate& c) { return c.value < threshold; }),
+          found.erase(std::remove_if(found.begin(), found.end(),
+                                     [&](const Candidate& c) { return c.value < threshold; }),
                       found.end());
           double seen = shared.load(std::memory_order_relaxed);
-          while (seen < threshold && !shared.compare_exchange_weak(seen, threshold, std::memory_order_relaxed)) {
+          while (seen < threshold &&
+                 !shared.compare_exchange_weak(seen, threshold, std::memory_order_relaxed)) {
           }
         }
       }
@@ -398,7 +418,8 @@ std::vector<Candidate> chunk_maxima(const Grid& grid, int q0, int q1, int count,
 
 // The `count` largest maxima over [0, q_stop), chunk by chunk in parallel; deterministic.
 template <typename MakeSlab>
-std::vector<Candidate> grid_maxima(const Grid& grid, int q_stop, int count, int threads, MakeSlab&& make_slab) {
+std::vector<Candidate> grid_maxima(const Grid& grid, int q_stop, int count, int threads,
+                                   MakeSlab&& make_slab) {
   constexpr int kChunk = 32;
   const int chunks = (q_stop + kChunk - 1) / kChunk;
   std::vector<std::vector<Candidate>> per_chunk(static_cast<std::size_t>(chunks));
@@ -428,28 +449,34 @@ std::vector<SpectrumPeak> refine_all(const std::vector<Candidate>& cand, const E
     p.value = pseudo_spectrum(s.size(), signal_power(Us, s, p.tone).value);
     peaks.push_back(p);
   }
-  std::stable_sort(peaks.begin(), peaks.end(), [](const SpectrumPeak& a, const SpectrumPeak& b) { return a.value > b.value; });
+  std::stable_sort(peaks.begin(), peaks.end(),
+                   [](const SpectrumPeak& a, const SpectrumPeak& b) { return a.value > b.value; });
   return peaks;
 }
 
-int range_stop(const Grid& grid, int q_end) { return q_end > 0 ? std::min(q_end, grid.Q) : grid.Q; }
+int range_stop(const Grid& grid, int q_end) {
+  return q_end > 0 ? std::min(q_end, grid.Q) : grid.Q;
+}
 
 }  // namespace
 
-std::vector<SpectrumPeak> spectrum_peaks(const Spectrum& sp, const Eigen::MatrixXcd& Us, const Subarray& s,
-                                         int count, int q_end) {
+std::vector<SpectrumPeak> spectrum_peaks(const Spectrum& sp, const Eigen::MatrixXcd& Us,
+                                         const Subarray& s, int count, int q_end) {
   const Grid& grid = sp.grid;
   check_inputs(Us, s, grid, "spectrum_peaks");
-  FMCWNET_REQUIRE(sp.values.size() == grid.size(), "spectrum_peaks: spectrum size does not match its grid");
+  FMCWNET_REQUIRE(sp.values.size() == grid.size(),
+                  "spectrum_peaks: spectrum size does not match its grid");
   if (count <= 0) return {};
   const std::size_t slab = static_cast<std::size_t>(grid.G) * grid.W;
   const auto cand = grid_maxima(grid, range_stop(grid, q_end), count, 0, [&] {
-    return [&, ring = std::vector<ValueSlab>(3), bounds = std::vector<double>(3 * static_cast<std::size_t>(grid.G))](
+    return [&, ring = std::vector<ValueSlab>(3),
+            bounds = std::vector<double>(3 * static_cast<std::size_t>(grid.G))](
                int q) mutable -> const ValueSlab& {
       const std::size_t r = static_cast<std::size_t>(q % 3);
       const double* v = &sp.values[static_cast<std::size_t>(q) * slab];
       double* b = &bounds[r * grid.G];
-      for (int g = 0; g < grid.G; ++g) b[g] = *std::max_element(v + g * grid.W, v + (g + 1) * grid.W);
+      for (int g = 0; g < grid.G; ++g)
+        b[g] = *std::max_element(v + g * grid.W, v + (g + 1) * grid.W);
       ring[r] = ValueSlab{v, grid.W, b};
       return ring[r];
     };
@@ -457,8 +484,8 @@ std::vector<SpectrumPeak> spectrum_peaks(const Spectrum& sp, const Eigen::Matrix
   return refine_all(cand, Us, s, grid);
 }
 
-std::vector<SpectrumPeak> music_peaks(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid, int count,
-                                      int q_end, int threads) {
+std::vector<SpectrumPeak> music_peaks(const Eigen::MatrixXcd& Us, const Subarray& s,
+                                      const Grid& grid, int count, int q_end, int threads) {
   check_inputs(Us, s, grid, "music_peaks");
   if (count <= 0) return {};
   const SpectrumKernel kernel(Us, s, grid);
@@ -466,8 +493,8 @@ std::vector<SpectrumPeak> music_peaks(const Eigen::MatrixXcd& Us, const Subarray
   // Maxima of the pseudo-spectrum are maxima of the signal power f (P = 1 / (||a||^2 - f)).
   const auto cand = grid_maxima(grid, range_stop(grid, q_end), count, threads, [&] {
     return [&, coeff = std::vector<cd>(3 * slab), ring = std::vector<CoefficientSlab>(3),
-            bounds = std::vector<double>(3 * static_cast<std::size_t>(grid.G))](int q) mutable
-           -> const CoefficientSlab& {
+            bounds = std::vector<double>(3 * static_cast<std::size_t>(grid.G))](
+               int q) mutable -> const CoefficientSlab& {
       const std::size_t r = static_cast<std::size_t>(q % 3);
       cd* B = &coeff[r * slab];
       kernel.coefficients(q, B);

@@ -14,19 +14,23 @@ namespace {
 using cd = std::complex<double>;
 
 // exp(j 2 pi x) with x in cycles, reduced first so large phases keep their precision.
-cd cis_cycles(double x) { return std::polar(1.0, 2.0 * kPi * (x - std::round(x))); }
+cd cis_cycles(double x) {
+  return std::polar(1.0, 2.0 * kPi * (x - std::round(x)));
+}
 
 void check_scatterer(const Waveform& w, const Scatterer& s, const char* list, std::size_t i,
                      bool stationary) {
   const std::string at = std::string("simulation.") + list + "[" + std::to_string(i) + "]";
   FMCWNET_REQUIRE(std::isfinite(s.range_m) && s.range_m >= 0.0 && s.range_m < w.max_range_m(),
-                  at << ".range_m must be in [0, " << w.max_range_m() << ") m (the waveform's maximum range), got "
-                     << s.range_m);
+                  at << ".range_m must be in [0, " << w.max_range_m()
+                     << ") m (the waveform's maximum range), got " << s.range_m);
   FMCWNET_REQUIRE(std::isfinite(s.azimuth_rad) && std::abs(s.azimuth_rad) < 0.5 * kPi,
                   at << ".azimuth_rad must be inside (-pi/2, pi/2), got " << s.azimuth_rad);
-  FMCWNET_REQUIRE(std::isfinite(s.radial_velocity_mps), at << ".radial_velocity_mps must be finite");
-  FMCWNET_REQUIRE(!stationary || s.radial_velocity_mps == 0.0,
-                  at << ".radial_velocity_mps must be 0 for stationary clutter, got " << s.radial_velocity_mps);
+  FMCWNET_REQUIRE(std::isfinite(s.radial_velocity_mps),
+                  at << ".radial_velocity_mps must be finite");
+  FMCWNET_REQUIRE(
+      !stationary || s.radial_velocity_mps == 0.0,
+      at << ".radial_velocity_mps must be 0 for stationary clutter, got " << s.radial_velocity_mps);
   FMCWNET_REQUIRE(std::isfinite(s.snr_db), at << ".snr_db must be finite, got " << s.snr_db);
   FMCWNET_REQUIRE(!s.amplitude || (std::isfinite(*s.amplitude) && *s.amplitude >= 0.0),
                   at << ".amplitude must be finite and >= 0");
@@ -34,7 +38,8 @@ void check_scatterer(const Waveform& w, const Scatterer& s, const char* list, st
 }
 
 cd beat_amplitude(const Scatterer& s, double noise_power, Rng& rng) {
-  const double mag = s.amplitude ? *s.amplitude : std::sqrt(noise_power * std::pow(10.0, s.snr_db / 10.0));
+  const double mag =
+      s.amplitude ? *s.amplitude : std::sqrt(noise_power * std::pow(10.0, s.snr_db / 10.0));
   const double phase = s.phase_rad ? *s.phase_rad : rng.uniform(-kPi, kPi);
   return std::polar(mag, phase);
 }
@@ -66,7 +71,8 @@ void add_scatterer(const Waveform& w, const Scatterer& s, cd a, bool coupling, b
     for (int n = 0; n < cube.N; ++n) fast[n] = cis_cycles(tone.fast_time_hz * Ts * n);
     for (int l = 0; l < cube.L; ++l)
       for (int p = 0; p < cube.P; ++p) {
-        const cd slow = a * cis_cycles(tone.slow_time_hz * w.chirp_interval_s * p + tone.spatial_cycles * l);
+        const cd slow =
+            a * cis_cycles(tone.slow_time_hz * w.chirp_interval_s * p + tone.spatial_cycles * l);
         cd* row = &cube(l, p, 0);
         for (int n = 0; n < cube.N; ++n) row[n] += slow * fast[n];
       }
@@ -99,7 +105,8 @@ std::vector<cd> transmit_chirp(const Waveform& w) {
 std::vector<cd> echo_chirp(const Waveform& w, const Scatterer& s, cd a, int element, int chirp) {
   w.validate();
   check_scatterer(w, s, "echo", 0, false);
-  FMCWNET_REQUIRE(element >= 0 && element < w.rx, "echo element must be in [0, " << w.rx << "), got " << element);
+  FMCWNET_REQUIRE(element >= 0 && element < w.rx,
+                  "echo element must be in [0, " << w.rx << "), got " << element);
   FMCWNET_REQUIRE(chirp >= 0 && chirp < w.chirps_per_frame,
                   "echo chirp must be in [0, " << w.chirps_per_frame << "), got " << chirp);
   const double c = kSpeedOfLight, S = w.slope_hz_per_s(), Ts = w.sample_period_s();
@@ -108,8 +115,9 @@ std::vector<cd> echo_chirp(const Waveform& w, const Scatterer& s, cd a, int elem
   std::vector<cd> rx(w.samples_per_chirp);
   for (int n = 0; n < w.samples_per_chirp; ++n) {
     const double t = n * Ts;
-    const double tau = 2.0 * (s.range_m + s.radial_velocity_mps * (chirp * w.chirp_interval_s + t)) / c +
-                       element * w.spacing_m() * std::sin(s.azimuth_rad) / c;
+    const double tau =
+        2.0 * (s.range_m + s.radial_velocity_mps * (chirp * w.chirp_interval_s + t)) / c +
+        element * w.spacing_m() * std::sin(s.azimuth_rad) / c;
     // tx(t - tau) exp(-j 2 pi f_c tau): the carrier delayed with the baseband chirp.
     rx[n] = alpha * cis_cycles(0.5 * S * (t - tau) * (t - tau) - w.carrier_hz * tau);
   }
@@ -117,26 +125,34 @@ std::vector<cd> echo_chirp(const Waveform& w, const Scatterer& s, cd a, int elem
 }
 
 std::vector<cd> dechirp(const std::vector<cd>& tx, const std::vector<cd>& rx) {
-  FMCWNET_REQUIRE(tx.size() == rx.size(), "dechirp: tx has " << tx.size() << " samples but rx has " << rx.size());
+  FMCWNET_REQUIRE(tx.size() == rx.size(),
+                  "dechirp: tx has " << tx.size() << " samples but rx has " << rx.size());
   std::vector<cd> y(tx.size());
-  for (std::size_t i = 0; i < tx.size(); ++i) y[i] = tx[i] * std::conj(rx[i]);  // eq. (3) erratum: IF = LO - RF
+  for (std::size_t i = 0; i < tx.size(); ++i)
+    y[i] = tx[i] * std::conj(rx[i]);  // eq. (3) erratum: IF = LO - RF
   return y;
 }
 
 SimulationResult simulate_frame(const Waveform& w, const SimulationOptions& o) {
   w.validate();
-  for (std::size_t i = 0; i < o.targets.size(); ++i) check_scatterer(w, o.targets[i], "targets", i, false);
-  for (std::size_t i = 0; i < o.clutter.size(); ++i) check_scatterer(w, o.clutter[i], "clutter", i, true);
+  for (std::size_t i = 0; i < o.targets.size(); ++i)
+    check_scatterer(w, o.targets[i], "targets", i, false);
+  for (std::size_t i = 0; i < o.clutter.size(); ++i)
+    check_scatterer(w, o.clutter[i], "clutter", i, true);
   FMCWNET_REQUIRE(std::isfinite(o.noise_power) && o.noise_power > 0.0,
                   "simulation.noise_power must be positive and finite, got " << o.noise_power);
-  FMCWNET_REQUIRE(!o.leakage_snr_db || std::isfinite(*o.leakage_snr_db), "simulation.leakage_snr_db must be finite");
-  FMCWNET_REQUIRE(std::isfinite(o.leakage_range_m) && o.leakage_range_m >= 0.0 && o.leakage_range_m < w.max_range_m(),
-                  "simulation.leakage_range_m must be in [0, " << w.max_range_m() << "), got " << o.leakage_range_m);
+  FMCWNET_REQUIRE(!o.leakage_snr_db || std::isfinite(*o.leakage_snr_db),
+                  "simulation.leakage_snr_db must be finite");
+  FMCWNET_REQUIRE(std::isfinite(o.leakage_range_m) && o.leakage_range_m >= 0.0 &&
+                      o.leakage_range_m < w.max_range_m(),
+                  "simulation.leakage_range_m must be in [0, " << w.max_range_m() << "), got "
+                                                               << o.leakage_range_m);
   FMCWNET_REQUIRE(std::isfinite(o.leakage_drift_hz), "simulation.leakage_drift_hz must be finite");
   FMCWNET_REQUIRE(o.adc_bits == 0 || (o.adc_bits >= 2 && o.adc_bits <= 24),
                   "simulation.adc_bits must be 0 (off) or in [2, 24], got " << o.adc_bits);
-  FMCWNET_REQUIRE(std::isfinite(o.adc_full_scale) && o.adc_full_scale >= 0.0,
-                  "simulation.adc_full_scale must be >= 0 (0 = frame peak), got " << o.adc_full_scale);
+  FMCWNET_REQUIRE(
+      std::isfinite(o.adc_full_scale) && o.adc_full_scale >= 0.0,
+      "simulation.adc_full_scale must be >= 0 (0 = frame peak), got " << o.adc_full_scale);
 
   SimulationResult r;
   r.cube = CubeD(w.rx, w.chirps_per_frame, w.samples_per_chirp);
@@ -144,17 +160,20 @@ SimulationResult simulate_frame(const Waveform& w, const SimulationOptions& o) {
   Rng phases(o.seed, 0), noise(o.seed, 1);
   for (const Scatterer& s : o.targets) {
     r.target_amplitudes.push_back(beat_amplitude(s, o.noise_power, phases));
-    add_scatterer(w, s, r.target_amplitudes.back(), o.range_doppler_coupling, o.range_migration, r.cube);
+    add_scatterer(w, s, r.target_amplitudes.back(), o.range_doppler_coupling, o.range_migration,
+                  r.cube);
   }
   for (const Scatterer& s : o.clutter) {
     r.clutter_amplitudes.push_back(beat_amplitude(s, o.noise_power, phases));
     add_scatterer(w, s, r.clutter_amplitudes.back(), false, false, r.cube);
   }
-  if (o.leakage_snr_db) {  // a (near) zero-Doppler tone near DC with its own coupling phase per element
+  if (o.leakage_snr_db) {  // a (near) zero-Doppler tone near DC with its own coupling phase per
+                           // element
     Scatterer leak;
     leak.range_m = o.leakage_range_m;
     leak.snr_db = *o.leakage_snr_db;
-    leak.radial_velocity_mps = 0.5 * o.leakage_drift_hz * w.wavelength_m();  // drift as a slow-time tone
+    leak.radial_velocity_mps =
+        0.5 * o.leakage_drift_hz * w.wavelength_m();  // drift as a slow-time tone
     CubeD one(1, w.chirps_per_frame, w.samples_per_chirp);
     for (int l = 0; l < w.rx; ++l) {
       std::fill(one.data.begin(), one.data.end(), cd(0.0));

@@ -10,9 +10,10 @@
 namespace fmcwnet::detection {
 namespace {
 
-// Criterion values for k = 0 .. m-1: likelihood_weight * snapshots (m-k) ln(a_k / g_k) + penalty(k).
-int minimize_criterion(const Eigen::VectorXd& eigenvalues, double snapshots, double likelihood_weight,
-                       const std::function<double(int, int)>& penalty) {
+// Criterion values for k = 0 .. m-1: likelihood_weight * snapshots (m-k) ln(a_k / g_k) +
+// penalty(k).
+int minimize_criterion(const Eigen::VectorXd& eigenvalues, double snapshots,
+                       double likelihood_weight, const std::function<double(int, int)>& penalty) {
   const int m = static_cast<int>(eigenvalues.size());
   FMCWNET_REQUIRE(m >= 1, "model order: no eigenvalues");
   FMCWNET_REQUIRE(std::isfinite(snapshots) && snapshots >= 1.0,
@@ -48,8 +49,8 @@ namespace {
 // Solves (T - lambda I) x = b in place for the symmetric tridiagonal T (diagonal d, off-diagonal
 // e) by Gaussian elimination with partial pivoting (LAPACK dgttrf/dgttrs); zero pivots are
 // replaced by `tiny` (inverse iteration wants the near-singular solve).
-void tridiagonal_solve(const Eigen::VectorXd& d, const Eigen::VectorXd& e, double lambda, double tiny,
-                       Eigen::VectorXd& b) {
+void tridiagonal_solve(const Eigen::VectorXd& d, const Eigen::VectorXd& e, double lambda,
+                       double tiny, Eigen::VectorXd& b) {
   const int n = static_cast<int>(d.size());
   if (n == 1) {
     const double p = d(0) - lambda;
@@ -98,26 +99,30 @@ void tridiagonal_solve(const Eigen::VectorXd& d, const Eigen::VectorXd& e, doubl
 }  // namespace
 
 HermitianEigensystem::HermitianEigensystem(const Eigen::MatrixXcd& R) {
-  FMCWNET_REQUIRE(R.rows() == R.cols() && R.rows() >= 1, "hermitian_eig: R must be square and non-empty");
+  FMCWNET_REQUIRE(R.rows() == R.cols() && R.rows() >= 1,
+                  "hermitian_eig: R must be square and non-empty");
   FMCWNET_REQUIRE(R.allFinite(), "hermitian_eig: R has non-finite entries");
   tri_.compute(R);
   diag_ = tri_.diagonal();
   sub_ = tri_.subDiagonal();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
   es.computeFromTridiagonal(diag_, sub_, Eigen::EigenvaluesOnly);  // ascending
-  FMCWNET_REQUIRE(es.info() == Eigen::Success, "hermitian_eig: the eigen-decomposition did not converge");
+  FMCWNET_REQUIRE(es.info() == Eigen::Success,
+                  "hermitian_eig: the eigen-decomposition did not converge");
   values_ = es.eigenvalues().reverse();
 }
 
 Eigen::MatrixXcd HermitianEigensystem::leading_vectors(int count) const {
   const int n = static_cast<int>(values_.size());
-  FMCWNET_REQUIRE(count >= 0 && count <= n, "hermitian_eig: " << count << " eigenvectors asked of " << n);
+  FMCWNET_REQUIRE(count >= 0 && count <= n,
+                  "hermitian_eig: " << count << " eigenvectors asked of " << n);
   const double scale = std::max(values_.cwiseAbs().maxCoeff(), 1e-300);
   const double tiny = 1e-15 * scale, cluster = 1e-3 * scale;
   Eigen::MatrixXd V(n, count);
   for (int k = 0; k < count; ++k) {
     Eigen::VectorXd x(n);
-    for (int i = 0; i < n; ++i) x(i) = 1.0 + 0.5 * std::sin(1.0 + 0.7 * i + 0.3 * k);  // fixed start
+    for (int i = 0; i < n; ++i)
+      x(i) = 1.0 + 0.5 * std::sin(1.0 + 0.7 * i + 0.3 * k);  // fixed start
     for (int iter = 0; iter < 3; ++iter) {
       tridiagonal_solve(diag_, sub_, values_(k), tiny, x);
       for (int j = 0; j < k; ++j)  // keep a cluster of close eigenvalues orthonormal
@@ -130,20 +135,24 @@ Eigen::MatrixXcd HermitianEigensystem::leading_vectors(int count) const {
 }
 
 EigenDecomposition hermitian_eig(const Eigen::MatrixXcd& R) {
-  FMCWNET_REQUIRE(R.rows() == R.cols() && R.rows() >= 1, "hermitian_eig: R must be square and non-empty");
+  FMCWNET_REQUIRE(R.rows() == R.cols() && R.rows() >= 1,
+                  "hermitian_eig: R must be square and non-empty");
   FMCWNET_REQUIRE(R.allFinite(), "hermitian_eig: R has non-finite entries");
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> es(R);  // ascending
-  FMCWNET_REQUIRE(es.info() == Eigen::Success, "hermitian_eig: the eigen-decomposition did not converge");
+  FMCWNET_REQUIRE(es.info() == Eigen::Success,
+                  "hermitian_eig: the eigen-decomposition did not converge");
   return {es.eigenvalues().reverse(), es.eigenvectors().rowwise().reverse()};
 }
 
 int mdl_order(const Eigen::VectorXd& eigenvalues, double snapshots) {  // Wax & Kailath 1985, MDL
-  return minimize_criterion(eigenvalues, snapshots, 1.0,
-                            [&](int k, int m) { return 0.5 * k * (2.0 * m - k) * std::log(snapshots); });
+  return minimize_criterion(eigenvalues, snapshots, 1.0, [&](int k, int m) {
+    return 0.5 * k * (2.0 * m - k) * std::log(snapshots);
+  });
 }
 
 int aic_order(const Eigen::VectorXd& eigenvalues, double snapshots) {  // Wax & Kailath 1985, AIC
-  return minimize_criterion(eigenvalues, snapshots, 2.0, [](int k, int m) { return 2.0 * k * (2.0 * m - k); });
+  return minimize_criterion(eigenvalues, snapshots, 2.0,
+                            [](int k, int m) { return 2.0 * k * (2.0 * m - k); });
 }
 
 int model_order(const Eigen::VectorXd& eigenvalues, double snapshots, const ModelOrderOptions& o) {
@@ -156,8 +165,9 @@ int model_order(const Eigen::VectorXd& eigenvalues, double snapshots, const Mode
     case OrderRule::kFixed:
       break;
   }
-  FMCWNET_REQUIRE(o.fixed >= 1 && o.fixed < m, "model_order: a fixed K must be in [1, L1*L2*L3 - 1 = "
-                                                    << m - 1 << "], got " << o.fixed);
+  FMCWNET_REQUIRE(
+      o.fixed >= 1 && o.fixed < m,
+      "model_order: a fixed K must be in [1, L1*L2*L3 - 1 = " << m - 1 << "], got " << o.fixed);
   return o.fixed;
 }
 

@@ -60,7 +60,7 @@ struct BatchOptions {
   double warn_probability = 1e-4;
   int consistency_segments = 10;  // time segments per radar for the residual-drift test
 
-  int max_iterations = 50;      // Gauss-Newton / Levenberg-Marquardt per outer pass
+  int max_iterations = 50;       // Gauss-Newton / Levenberg-Marquardt per outer pass
   int max_outer_iterations = 4;  // noise re-estimation, gating and motion-prior reweighting passes
 };
 
@@ -73,13 +73,13 @@ struct BatchRadarResult {
   double clock_offset_std_s = kNaN;
   double range_bias_m = 0.0;  // measured range = true range + range bias
   double range_bias_std_m = kNaN;
-  double sigma_range_m = kNaN;      // noise used: given by the site or estimated from residuals
+  double sigma_range_m = kNaN;  // noise used: given by the site or estimated from residuals
   double sigma_azimuth_rad = kNaN;
   bool sigma_estimated = false;
-  int plots = 0;                    // plots of this radar in the input
+  int plots = 0;  // plots of this radar in the input
   int plots_used = 0;
-  int rejected_gate = 0;            // residual beyond gate_sigma: false plot or another target
-  int rejected_outside_track = 0;   // no friend track at that time
+  int rejected_gate = 0;           // residual beyond gate_sigma: false plot or another target
+  int rejected_outside_track = 0;  // no friend track at that time
   double residual_rms_range_m = kNaN;
   double residual_rms_azimuth_rad = kNaN;
   double chi2 = kNaN;  // sum of squared normalized residuals of the used plots
@@ -105,8 +105,8 @@ struct BatchResult {
   std::vector<std::string> warnings;
 };
 
-// The batch solve. Sites carry sigma_range_m / sigma_azimuth_rad when known (NaN: estimated from the
-// residuals, robust scale). Throws InvalidInput on bad input.
+// The batch solve. Sites carry sigma_range_m / sigma_azimuth_rad when known (NaN: estimated from
+// the residuals, robust scale). Throws InvalidInput on bad input.
 BatchResult calibrate_batch(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
                             const BatchOptions& options = {}, const DroneTrack& track = {});
 
@@ -119,10 +119,10 @@ struct BatchCrlb {
 };
 
 // The bound for a layout, route, scan times and noise: the Fisher information of the batch model
-// at the true trajectory `truth` (time, east/north/up; the spline is fitted to it, the height is its
-// mean up), for plots at their time stamps (taken as true times; measured values are not used) with
-// each site's sigma_range_m and sigma_azimuth_rad (required). Same unknowns and motion prior as
-// calibrate_batch with `options`; `gnss` adds the drone-track prior.
+// at the true trajectory `truth` (time, east/north/up; the spline is fitted to it, the height is
+// its mean up), for plots at their time stamps (taken as true times; measured values are not used)
+// with each site's sigma_range_m and sigma_azimuth_rad (required). Same unknowns and motion prior
+// as calibrate_batch with `options`; `gnss` adds the drone-track prior.
 BatchCrlb crlb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
                const DroneTrack& truth, const BatchOptions& options = {},
                const DroneTrack& gnss = {});

@@ -25,7 +25,7 @@ struct ParameterLayout {
   int spline_params() const { return 2 * control_points; }
   // clock_of_radar0: radar 0's clock is free (a drone track fixes the time axis).
   static ParameterLayout make(int radars, int control_points, const BatchOptions& options,
-                     bool clock_of_radar0);
+                              bool clock_of_radar0);
 };
 
 struct State {
@@ -45,7 +45,7 @@ struct Model {
 
 // Residuals (measured - predicted) of one plot and the Jacobian rows of the predictions.
 struct PlotRows {
-  double r[2] = {0.0, 0.0};  // range (m), azimuth (rad, wrapped)
+  double r[2] = {0.0, 0.0};   // range (m), azimuth (rad, wrapped)
   bool azimuth_valid = true;  // false right above the radar, where azimuth is undefined
   int first = 0;              // first spline parameter of both rows (8 consecutive)
   double jb[2][8] = {};

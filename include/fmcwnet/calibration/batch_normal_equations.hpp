@@ -56,10 +56,10 @@ class ArrowNormalEquations {
   Eigen::Matrix<double, kBlock, kBlock> pending_h_;
   Eigen::Matrix<double, kBlock, 1> pending_g_;
   Eigen::Matrix<double, kBlock, Eigen::Dynamic> pending_c_;  // its rows of C
-  Eigen::MatrixXd l_;       // band Cholesky factor of damped A, same layout as a_
-  Eigen::MatrixXd w_;       // L^-1 C
+  Eigen::MatrixXd l_;  // band Cholesky factor of damped A, same layout as a_
+  Eigen::MatrixXd w_;  // L^-1 C
   Eigen::LLT<Eigen::MatrixXd> schur_;
-  Eigen::MatrixXd zb_, zc_, zd_;  // selected inverse: band, border, corner
+  Eigen::MatrixXd zb_, zc_, zd_;   // selected inverse: band, border, corner
   mutable int zblock_first_ = -1;  // dense copy of the last band block used
   mutable Eigen::Matrix<double, kBlock, kBlock> zblock_;
 };

@@ -47,9 +47,9 @@ std::string fault_names(const FaultOptions& faults);
 void validate(const FaultOptions& faults);
 
 struct FaultedFlight {
-  std::vector<RadarSite> sites;  // as reported to the solvers (with site errors)
-  std::vector<Plot> plots;       // sorted by time stamp
-  std::vector<bool> false_plot;  // per plot
+  std::vector<RadarSite> sites;     // as reported to the solvers (with site errors)
+  std::vector<Plot> plots;          // sorted by time stamp
+  std::vector<bool> false_plot;     // per plot
   std::vector<double> true_time_s;  // per plot: time stamp + clock offset
   // Truth of the drawn faults, per radar (zero / nominal where the fault is off).
   Eigen::VectorXd clock_offset_s;  // true time = radar time stamp + offset

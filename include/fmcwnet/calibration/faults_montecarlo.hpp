@@ -53,12 +53,12 @@ struct FaultMonteCarloResult {
   RunMatrix crlb_rad;       // the batch model's bound at the truth (NaN without compute_crlb)
   RunMatrix sigma_range_m, sigma_azimuth_rad, scan_rate_hz;  // drawn per run
   RunMatrix clock_offset_s, range_bias_m;                    // drawn faults (0 when off)
-  RunMatrix batch_clock_error_s;   // estimated - true, relative to radar 0 without a drone track
+  RunMatrix batch_clock_error_s;  // estimated - true, relative to radar 0 without a drone track
   RunMatrix batch_range_bias_error_m;
   Eigen::VectorXd drone_height_m, batch_height_m;
-  Eigen::VectorXi batch_warnings;      // warnings of the batch result per run
-  Eigen::VectorXi batch_rejected;      // plots rejected (gate + outside the track) per run
-  Eigen::VectorXi false_plots;         // false plots injected per run
+  Eigen::VectorXi batch_warnings;        // warnings of the batch result per run
+  Eigen::VectorXi batch_rejected;        // plots rejected (gate + outside the track) per run
+  Eigen::VectorXi false_plots;           // false plots injected per run
   Eigen::VectorXi false_plots_rejected;  // ... of which the batch solve rejected
 };
 
@@ -67,16 +67,16 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
 // Per radar and method: error statistics over the runs with a correction.
 struct MethodErrorStats {
   double mean_rad = 0.0, std_rad = 0.0, rmse_rad = 0.0;
-  double p99_rad = 0.0;    // 99th percentile of |error|
-  double worst_rad = 0.0;  // max |error|
+  double p99_rad = 0.0;            // 99th percentile of |error|
+  double worst_rad = 0.0;          // max |error|
   double worse_fraction = 0.0;     // runs with |after| > |before|
   double max_worsening_rad = 0.0;  // max(|after| - |before|), 0 if never worse
   int failed_runs = 0;
 };
 struct FaultRadarSummary {
   MethodErrorStats paper, batch;
-  double crlb_rms_rad = 0.0;     // sqrt(mean(crlb^2)) over the runs
-  double rmse_over_crlb = 0.0;   // batch RMSE / crlb_rms_rad
+  double crlb_rms_rad = 0.0;    // sqrt(mean(crlb^2)) over the runs
+  double rmse_over_crlb = 0.0;  // batch RMSE / crlb_rms_rad
 };
 std::vector<FaultRadarSummary> summarize(const FaultMonteCarloResult& result);
 

@@ -15,10 +15,10 @@
 //    R = Y Y^H via Eigen's rankUpdate in the input precision, blocks added in double in a fixed
 //    order (O(m^2 M / 2) multiply-adds, m = L1 L2 L3).
 //  - kStructured (default): Y is block-Hankel (sliding windows), so R[a + e, b + e] - R[a, b] is a
-//    sum over one face of the snapshot box: only entries with min(a1, b1) = min(a2, b2) = 0 are full
-//    sums over the M snapshots; the others follow by face updates along chirps, then along fast
-//    time (about 7x fewer operations at the reference size, docs/detection.md); products and the
-//    fast-time sums in the input precision, the rest in double.
+//    sum over one face of the snapshot box: only entries with min(a1, b1) = min(a2, b2) = 0 are
+//    full sums over the M snapshots; the others follow by face updates along chirps, then along
+//    fast time (about 7x fewer operations at the reference size, docs/detection.md); products and
+//    the fast-time sums in the input precision, the rest in double.
 // Both give the same R on any thread count.
 
 #include <Eigen/Dense>
@@ -92,7 +92,8 @@ AutocorrelationResult smoothed_autocorrelation(CubeView<T> cube, const Autocorre
   FMCWNET_REQUIRE(cube.data != nullptr, "autocorrelation: empty cube");
   const int m = s.size();
   AutocorrelationResult r;
-  r.snapshots = static_cast<std::int64_t>(cube.N - s.L1 + 1) * (cube.P - s.L2 + 1) * (cube.L - s.L3 + 1);
+  r.snapshots =
+      static_cast<std::int64_t>(cube.N - s.L1 + 1) * (cube.P - s.L2 + 1) * (cube.L - s.L3 + 1);
 
   if (o.method == AutocorrelationMethod::kStructured) {
     r.R = detail::structured_autocorrelation_sums(cube, s, o.threads);
@@ -103,7 +104,8 @@ AutocorrelationResult smoothed_autocorrelation(CubeView<T> cube, const Autocorre
     r.R = Eigen::MatrixXcd::Zero(m, m);
     std::vector<Eigen::MatrixXcd> partial(kWave);
     for (std::int64_t wave = 0; wave < blocks; wave += kWave) {
-      const std::size_t n_wave = static_cast<std::size_t>(std::min<std::int64_t>(kWave, blocks - wave));
+      const std::size_t n_wave =
+          static_cast<std::size_t>(std::min<std::int64_t>(kWave, blocks - wave));
       parallel_for(n_wave, o.threads, [&](std::size_t i) {
         const std::int64_t first = (wave + static_cast<std::int64_t>(i)) * kBlock;
         const int count = static_cast<int>(std::min<std::int64_t>(kBlock, r.snapshots - first));

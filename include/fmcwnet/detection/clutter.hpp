@@ -23,7 +23,8 @@ enum class ClutterMitigation { kNone, kMean, kSubspace };
 
 struct ClutterOptions {
   ClutterMitigation method = ClutterMitigation::kMean;
-  double band_cycles = 0.0;  // clutter band half-width in cycles per chirp; 0 = 1/P (one Doppler cell)
+  double band_cycles =
+      0.0;  // clutter band half-width in cycles per chirp; 0 = 1/P (one Doppler cell)
 };
 
 template <typename T>

@@ -29,13 +29,13 @@ namespace fmcwnet::detection {
 enum class MusicMode { kPaper, kZoom };
 
 struct MusicOptions {
-  Subarray subarray;                        // (L1, L2, L3) = (fast time, chirps, antennas)
-  Grid grid;                                // (Q, G, W), same axes
-  ModelOrderOptions model_order;            // MDL (the paper's), AIC or a fixed K
+  Subarray subarray;              // (L1, L2, L3) = (fast time, chirps, antennas)
+  Grid grid;                      // (Q, G, W), same axes
+  ModelOrderOptions model_order;  // MDL (the paper's), AIC or a fixed K
   ClutterMitigation clutter = ClutterMitigation::kNone;
   bool forward_backward = false;
   MusicMode mode = MusicMode::kPaper;
-  int threads = 0;                          // 0 = all cores
+  int threads = 0;  // 0 = all cores
 };
 
 // Original-cube normalized frequency of a window tone: nu = offset + scale * nu_window per axis.
@@ -51,27 +51,27 @@ struct FrequencyMap {
 
 struct MusicWindowOptions {
   Subarray subarray;
-  Grid grid;                      // grid.fast_centered for a window mixed down to its centre
+  Grid grid;  // grid.fast_centered for a window mixed down to its centre
   ModelOrderOptions model_order;
   bool forward_backward = false;
-  bool real_sampling = false;     // I-only data: search positive fast frequencies, K/2 peaks
-  int max_peaks = 0;              // report at most this many peaks (0: K)
-  FrequencyMap map;               // window -> original-cube frequencies
+  bool real_sampling = false;  // I-only data: search positive fast frequencies, K/2 peaks
+  int max_peaks = 0;           // report at most this many peaks (0: K)
+  FrequencyMap map;            // window -> original-cube frequencies
   int threads = 0;
 };
 
 struct MusicPeak {
-  NormalizedTone window_tone;          // in the analysed cube's normalized frequencies
-  NormalizedTone tone;                 // map.apply(window_tone)
-  double spectrum = 0.0;               // pseudo-spectrum value at the refined peak
-  std::complex<double> amplitude;      // least-squares amplitude on the analysed cube
+  NormalizedTone window_tone;      // in the analysed cube's normalized frequencies
+  NormalizedTone tone;             // map.apply(window_tone)
+  double spectrum = 0.0;           // pseudo-spectrum value at the refined peak
+  std::complex<double> amplitude;  // least-squares amplitude on the analysed cube
 };
 
 struct MusicPeaksResult {
-  int model_order = 0;                 // K
-  Eigen::VectorXd eigenvalues;         // of R, descending
+  int model_order = 0;          // K
+  Eigen::VectorXd eigenvalues;  // of R, descending
   double effective_snapshots = 0.0;
-  std::vector<MusicPeak> peaks;        // strongest pseudo-spectrum first
+  std::vector<MusicPeak> peaks;  // strongest pseudo-spectrum first
 };
 
 // Autocorrelation -> EVD -> K -> fast spectrum -> peaks (no clutter mitigation: do it first).
@@ -104,6 +104,7 @@ void check_music_input(CubeView<T> cube, const Waveform& waveform, const MusicOp
 // The pipeline. power_db = 10 log10 |a|^2 of the least-squares amplitude (data units squared:
 // the per-sample SNR when the noise power is 1). Strongest power first.
 template <typename T>
-DetectionResult detect_music(CubeView<T> cube, const Waveform& waveform, const MusicOptions& options);
+DetectionResult detect_music(CubeView<T> cube, const Waveform& waveform,
+                             const MusicOptions& options);
 
 }  // namespace fmcwnet::detection

@@ -31,9 +31,9 @@
 namespace fmcwnet::detection {
 
 struct Grid {
-  int Q = 512;  // fast time (range)
-  int G = 128;  // chirps (Doppler)
-  int W = 64;   // antennas (azimuth)
+  int Q = 512;                 // fast time (range)
+  int G = 128;                 // chirps (Doppler)
+  int W = 64;                  // antennas (azimuth)
   bool fast_centered = false;  // fast(q) = (q - Q/2) / Q (a zoomed, mixed-down window)
   std::size_t size() const { return static_cast<std::size_t>(Q) * G * W; }
   double fast(double q) const { return (q - (fast_centered ? Q / 2 : 0)) / Q; }

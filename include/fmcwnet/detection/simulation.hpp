@@ -18,11 +18,11 @@ namespace fmcwnet::detection {
 // element), and phase `phase_rad` when given, else a seeded uniform draw.
 struct Scatterer {
   double range_m = 100.0;
-  double azimuth_rad = 0.0;           // positive toward the side of element 0
-  double radial_velocity_mps = 0.0;   // positive = receding
+  double azimuth_rad = 0.0;          // positive toward the side of element 0
+  double radial_velocity_mps = 0.0;  // positive = receding
   double snr_db = 20.0;
-  std::optional<double> amplitude;    // linear beat amplitude; overrides snr_db
-  std::optional<double> phase_rad;    // beat phase at (l, p, n) = (0, 0, 0) of the analytic model
+  std::optional<double> amplitude;  // linear beat amplitude; overrides snr_db
+  std::optional<double> phase_rad;  // beat phase at (l, p, n) = (0, 0, 0) of the analytic model
 };
 
 // Beat frequencies of one scatterer under the analytic model (conventions.md):
@@ -53,30 +53,30 @@ std::vector<std::complex<double>> dechirp(const std::vector<std::complex<double>
 
 struct SimulationOptions {
   std::vector<Scatterer> targets;
-  std::vector<Scatterer> clutter;         // stationary returns: radial_velocity_mps must be 0
-  std::optional<double> leakage_snr_db;   // Tx->Rx leakage: zero Doppler, own phase per element
-  double leakage_range_m = 0.3;           // its (tiny) path length
-  double leakage_drift_hz = 0.0;          // slow phase drift over the frame (oscillator, heat)
-  double noise_power = 1.0;               // E|w|^2 per complex sample (the 0 dB of snr_db)
-  bool noise = true;                      // false: noiseless (snr_db still scales amplitudes)
+  std::vector<Scatterer> clutter;        // stationary returns: radial_velocity_mps must be 0
+  std::optional<double> leakage_snr_db;  // Tx->Rx leakage: zero Doppler, own phase per element
+  double leakage_range_m = 0.3;          // its (tiny) path length
+  double leakage_drift_hz = 0.0;         // slow phase drift over the frame (oscillator, heat)
+  double noise_power = 1.0;              // E|w|^2 per complex sample (the 0 dB of snr_db)
+  bool noise = true;                     // false: noiseless (snr_db still scales amplitudes)
   // Off: the analytic model of conventions.md (constant beat frequency, Doppler only as a
   // chirp-to-chirp phase). On: the exact de-chirped phase terms of a moving scatterer.
-  bool range_doppler_coupling = false;    // f_v added to f_b within each chirp (eq. (5) gamma too)
-  bool range_migration = false;           // f_b follows R + v p T_PRI over the frame
-  int adc_bits = 0;                       // 0 = no quantization; 12 = the paper's ADC (section 5.3)
-  double adc_full_scale = 0.0;            // clip level of I and Q; 0 = the frame's peak |I|, |Q|
-  std::uint64_t seed = 1;                 // phases from Rng(seed, 0), noise from Rng(seed, 1)
+  bool range_doppler_coupling = false;  // f_v added to f_b within each chirp (eq. (5) gamma too)
+  bool range_migration = false;         // f_b follows R + v p T_PRI over the frame
+  int adc_bits = 0;                     // 0 = no quantization; 12 = the paper's ADC (section 5.3)
+  double adc_full_scale = 0.0;          // clip level of I and Q; 0 = the frame's peak |I|, |Q|
+  std::uint64_t seed = 1;               // phases from Rng(seed, 0), noise from Rng(seed, 1)
 };
 
 struct SimulationResult {
-  CubeD cube;                                          // [L][P][N]; waveform.sampling kReal: Q = 0
-  std::vector<std::complex<double>> target_amplitudes;   // beat amplitude a_k of each target
+  CubeD cube;                                           // [L][P][N]; waveform.sampling kReal: Q = 0
+  std::vector<std::complex<double>> target_amplitudes;  // beat amplitude a_k of each target
   std::vector<std::complex<double>> clutter_amplitudes;  // and of each clutter return
-  double noise_power = 0.0;                            // per complex sample (kReal: per I sample / 2)
+  double noise_power = 0.0;  // per complex sample (kReal: per I sample / 2)
 };
 
-// Simulates one frame of beat samples (L = waveform.rx, P = chirps_per_frame, N = samples_per_chirp).
-// waveform.sampling == kReal keeps only I = Re(y) (imaginary part zero).
+// Simulates one frame of beat samples (L = waveform.rx, P = chirps_per_frame, N =
+// samples_per_chirp). waveform.sampling == kReal keeps only I = Re(y) (imaginary part zero).
 SimulationResult simulate_frame(const Waveform& waveform, const SimulationOptions& options);
 
 // Element-wise cast, e.g. to the complex64 cube a 12-bit front end delivers.

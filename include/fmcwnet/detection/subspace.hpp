@@ -14,7 +14,7 @@ struct ModelOrderOptions {
 };
 
 struct EigenDecomposition {
-  Eigen::VectorXd values;   // descending
+  Eigen::VectorXd values;    // descending
   Eigen::MatrixXcd vectors;  // columns, in the same order (orthonormal)
 };
 

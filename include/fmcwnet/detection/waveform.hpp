@@ -9,28 +9,33 @@ namespace fmcwnet::detection {
 enum class Sampling { kComplex, kReal };
 
 struct Waveform {
-  double carrier_hz = 24.025e9;        // start frequency of the chirp
+  double carrier_hz = 24.025e9;  // start frequency of the chirp
   double bandwidth_hz = 200e6;
-  double chirp_s = 204.8e-6;           // T_sym, sampled part of the ramp
-  double chirp_interval_s = 250e-6;    // T_PRI
-  double sample_rate_hz = 12.5e6;      // f_s = 1/T_s
-  int samples_per_chirp = 2560;        // N
-  int chirps_per_frame = 64;           // P
-  int rx = 2;                          // L
-  double element_spacing_m = 0.0;      // d; 0 = one wavelength
+  double chirp_s = 204.8e-6;         // T_sym, sampled part of the ramp
+  double chirp_interval_s = 250e-6;  // T_PRI
+  double sample_rate_hz = 12.5e6;    // f_s = 1/T_s
+  int samples_per_chirp = 2560;      // N
+  int chirps_per_frame = 64;         // P
+  int rx = 2;                        // L
+  double element_spacing_m = 0.0;    // d; 0 = one wavelength
   Sampling sampling = Sampling::kComplex;
   // Requirements the radar states; validate() rejects the waveform when it cannot meet them.
-  std::optional<double> stated_field_of_view_rad;  // +- half-angle; must not exceed asin(lambda / 2d)
-  std::optional<double> required_max_range_m;      // its beat frequency must fit the sample rate
+  std::optional<double>
+      stated_field_of_view_rad;                // +- half-angle; must not exceed asin(lambda / 2d)
+  std::optional<double> required_max_range_m;  // its beat frequency must fit the sample rate
 
   // Derived quantities (SI).
-  double slope_hz_per_s() const { return bandwidth_hz / chirp_s; }  // S = B / T_sym (eq. (1) erratum)
+  double slope_hz_per_s() const {
+    return bandwidth_hz / chirp_s;
+  }  // S = B / T_sym (eq. (1) erratum)
   double wavelength_m() const;
   double spacing_m() const { return element_spacing_m > 0.0 ? element_spacing_m : wavelength_m(); }
   double sample_period_s() const { return 1.0 / sample_rate_hz; }
-  double sampled_bandwidth_hz() const { return slope_hz_per_s() * samples_per_chirp / sample_rate_hz; }
-  double range_resolution_m() const;     // c / (2 B_sampled)
-  double max_range_m() const;            // beat frequency at f_s (complex) or f_s/2 (real)
+  double sampled_bandwidth_hz() const {
+    return slope_hz_per_s() * samples_per_chirp / sample_rate_hz;
+  }
+  double range_resolution_m() const;       // c / (2 B_sampled)
+  double max_range_m() const;              // beat frequency at f_s (complex) or f_s/2 (real)
   double velocity_resolution_mps() const;  // lambda / (2 P T_PRI)
   double max_velocity_mps() const;         // +- lambda / (4 T_PRI)
   double field_of_view_rad() const;        // +- asin(lambda / (2 d))

@@ -23,7 +23,8 @@ inline fc::FlightScenario scenario(const fc::Layout& layout, double rate_hz, dou
   sc.sigma_range_m.setConstant(n, sigma_range_m);
   sc.sigma_azimuth_rad.setConstant(n, fmcwnet::deg_to_rad(sigma_azimuth_deg));
   sc.bias_rad.resize(n);
-  for (Eigen::Index i = 0; i < n; ++i) sc.bias_rad[i] = fmcwnet::deg_to_rad(bias_deg[std::size_t(i)]);
+  for (Eigen::Index i = 0; i < n; ++i)
+    sc.bias_rad[i] = fmcwnet::deg_to_rad(bias_deg[std::size_t(i)]);
   sc.scan_phase_s.setConstant(n, fmcwnet::calibration::kNaN);
   return sc;
 }

@@ -23,7 +23,8 @@ fc::FaultMonteCarloOptions study(int runs, const std::string& faults, int thread
 // the RMSE estimate itself scatters by about 1/sqrt(2*60) = 9 %) and beats the paper's method.
 TEST(BatchMonteCarlo, PaperErrorModelRmseWithinCrlbAndBetterThanPaper) {
   for (const char* name : {"triangle", "square"}) {
-    const fc::FaultMonteCarloResult r = fc::fault_montecarlo(fc::builtin_layout(name), study(60, "none", 2));
+    const fc::FaultMonteCarloResult r =
+        fc::fault_montecarlo(fc::builtin_layout(name), study(60, "none", 2));
     double batch = 0.0, paper = 0.0;
     for (const fc::FaultRadarSummary& s : fc::summarize(r)) {
       EXPECT_EQ(s.batch.failed_runs, 0);
@@ -60,4 +61,10 @@ TEST(BatchMonteCarlo, SameNumbersOnOneAndTwoThreads) {
   EXPECT_EQ(a.crlb_rad, b.crlb_rad);
   EXPECT_EQ(a.batch_std_rad, b.batch_std_rad);
   EXPECT_EQ(a.batch_rejected, b.batch_rejected);
+  // A chunk of the study (runs 4 and 5) gives the same rows.
+  fc::FaultMonteCarloOptions chunk = study(2, "realistic", 2);
+  chunk.first_run = 4;
+  const fc::FaultMonteCarloResult c = fc::fault_montecarlo(layout, chunk);
+  EXPECT_EQ(c.batch_rad, a.batch_rad.bottomRows(2));
+  EXPECT_EQ(c.paper_rad, a.paper_rad.bottomRows(2));
 }

@@ -47,7 +47,8 @@ TEST(BatchRecovery, NoiseFreeRecoversEveryParameterExactly) {
     const fc::BatchRadarResult& x = r.radars[i];
     EXPECT_NEAR(x.bias_rad, sc.bias_rad[i], 1e-8) << "radar " << i;
     EXPECT_NEAR(x.correction_rad, -sc.bias_rad[i], 1e-8);
-    EXPECT_NEAR(x.clock_offset_s, ff.clock_offset_s(i) - ff.clock_offset_s(0), 1e-6) << "radar " << i;
+    EXPECT_NEAR(x.clock_offset_s, ff.clock_offset_s(i) - ff.clock_offset_s(0), 1e-6)
+        << "radar " << i;
     EXPECT_NEAR(x.range_bias_m, ff.range_bias_m(i), 1e-5) << "radar " << i;
     EXPECT_EQ(x.plots_used, x.plots);
   }
@@ -57,7 +58,8 @@ TEST(BatchRecovery, ClockOffsetsAndRangeBiasesWithinTheirStandardErrors) {
   const fc::Layout layout = fc::builtin_layout("square");
   const fc::FlightScenario sc = scenario(layout, 1.0, 1.0, 1.0, {-14.0, 9.0, 3.0, 14.5});
   const fc::FaultedFlight ff = with_unknowns(layout, fc::simulate_flight(sc, 21), 22, false);
-  const fc::BatchResult r = fc::calibrate_batch(ff.sites, ff.plots, estimate_all());  // noise unknown
+  const fc::BatchResult r =
+      fc::calibrate_batch(ff.sites, ff.plots, estimate_all());  // noise unknown
   ASSERT_TRUE(r.converged);
   for (int i = 0; i < 4; ++i) {
     const fc::BatchRadarResult& x = r.radars[i];
@@ -66,7 +68,8 @@ TEST(BatchRecovery, ClockOffsetsAndRangeBiasesWithinTheirStandardErrors) {
     EXPECT_GT(x.std_rad, 0.8 * deg_to_rad(1.0) / std::sqrt(x.plots_used));
     EXPECT_LT(x.std_rad, 3.0 * deg_to_rad(1.0) / std::sqrt(x.plots_used));
     EXPECT_LT(std::abs(x.bias_rad - sc.bias_rad[i]), 3.0 * x.std_rad) << "radar " << i;
-    EXPECT_LT(std::abs(x.range_bias_m - ff.range_bias_m(i)), 3.0 * x.range_bias_std_m) << "radar " << i;
+    EXPECT_LT(std::abs(x.range_bias_m - ff.range_bias_m(i)), 3.0 * x.range_bias_std_m)
+        << "radar " << i;
     if (i == 0) {
       EXPECT_EQ(x.clock_offset_s, 0.0);  // the reference clock
       continue;
@@ -99,7 +102,8 @@ TEST(BatchRecovery, DroneTrackGivesAbsoluteClockOffsets) {
   for (int i = 0; i < 3; ++i) {
     const fc::BatchRadarResult& x = r.radars[i];
     EXPECT_LT(std::abs(x.bias_rad - sc.bias_rad[i]), 3.0 * x.std_rad) << "radar " << i;
-    EXPECT_LT(std::abs(x.clock_offset_s - ff.clock_offset_s(i)), 3.0 * x.clock_offset_std_s) << "radar " << i;
+    EXPECT_LT(std::abs(x.clock_offset_s - ff.clock_offset_s(i)), 3.0 * x.clock_offset_std_s)
+        << "radar " << i;
   }
   EXPECT_LT(std::abs(r.drone_height_m - layout.height_m), 3.0 * r.drone_height_std_m);
 }

@@ -50,7 +50,8 @@ TEST(BatchRobust, OutliersJumpsAndASecondTargetDoNotMoveTheResult) {
   other.waypoints_en_m.resize(2, 2);
   other.waypoints_en_m << 300.0, 1700.0, 1800.0, 1100.0;
   other.speed_mps = 12.0;
-  for (fc::Plot p : fc::simulate_flight(scenario(other, 1.0, 1.0, 1.0, {-8.0, 15.0, -15.0, 4.0}), 53).plots) {
+  for (fc::Plot p :
+       fc::simulate_flight(scenario(other, 1.0, 1.0, 1.0, {-8.0, 15.0, -15.0, 4.0}), 53).plots) {
     p.time_s += 150.0;
     log.push_back(p);
     ++injected;
@@ -92,9 +93,11 @@ TEST(BatchRobust, MirrorAmbiguityWithTwoRadars) {
   for (const bool crossing : {false, true}) {
     two.waypoints_en_m.resize(2, 5);
     if (crossing)  // back and forth across the baseline
-      two.waypoints_en_m << 300.0, 1700.0, 1700.0, 300.0, 300.0, -700.0, 700.0, -700.0, 700.0, -700.0;
+      two.waypoints_en_m << 300.0, 1700.0, 1700.0, 300.0, 300.0, -700.0, 700.0, -700.0, 700.0,
+          -700.0;
     else  // a loop on one side
-      two.waypoints_en_m << 400.0, 1600.0, 1600.0, 400.0, 400.0, 300.0, 300.0, 1300.0, 1300.0, 300.0;
+      two.waypoints_en_m << 400.0, 1600.0, 1600.0, 400.0, 400.0, 300.0, 300.0, 1300.0, 1300.0,
+          300.0;
     for (const std::vector<double>& bias : {std::vector<double>{14.0, -13.0}, {-15.0, -15.0}}) {
       const fc::FlightScenario sc = scenario(two, 1.0, 1.0, 1.0, bias);
       const fc::BatchResult r = fc::calibrate_batch(two.sites, fc::simulate_flight(sc, 61).plots);
@@ -118,7 +121,8 @@ TEST(BatchRobust, ChiSquareFlagsARadarThatMovedMidFlight) {
   for (const fc::Plot& p : b.plots)
     if (p.radar == 1 && p.time_s >= half) log.push_back(p);
   for (const bool noise_known : {false, true}) {
-    const auto sites = noise_known ? batch_test::with_sigma(layout.sites, 1.0, deg_to_rad(1.0)) : layout.sites;
+    const auto sites =
+        noise_known ? batch_test::with_sigma(layout.sites, 1.0, deg_to_rad(1.0)) : layout.sites;
     const fc::BatchResult r = fc::calibrate_batch(sites, log);
     EXPECT_TRUE(mentions(r.warnings, "radar R2")) << "noise known " << noise_known;
     for (const char* other : {"radar R1", "radar R3", "radar R4"})

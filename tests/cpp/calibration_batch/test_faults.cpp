@@ -14,7 +14,8 @@ namespace {
 
 struct Fixture {
   fc::Layout layout = fc::builtin_layout("square");
-  fc::SimulatedFlight clean = fc::simulate_flight(scenario(layout, 1.0, 1.0, 1.0, {1.0, 2.0, 3.0, 4.0}), 81);
+  fc::SimulatedFlight clean =
+      fc::simulate_flight(scenario(layout, 1.0, 1.0, 1.0, {1.0, 2.0, 3.0, 4.0}), 81);
   fc::FaultedFlight apply(const std::string& faults) const {
     fmcwnet::Rng rng(82);
     return fc::apply_faults(layout, clean, fc::parse_faults(faults), rng);
@@ -25,7 +26,8 @@ struct Fixture {
 
 TEST(Faults, ParseAndNames) {
   const fc::FaultOptions all = fc::parse_faults("realistic");
-  EXPECT_TRUE(all.clock && all.missed && all.false_plots && all.height && all.site && all.range_bias);
+  EXPECT_TRUE(all.clock && all.missed && all.false_plots && all.height && all.site &&
+              all.range_bias);
   EXPECT_EQ(fc::fault_names(all), "clock,missed,false,height,site,range-bias");
   const fc::FaultOptions two = fc::parse_faults(" clock , range-bias");
   EXPECT_EQ(fc::fault_names(two), "clock,range-bias");

@@ -41,9 +41,11 @@ Eigen::MatrixXcd reference_autocorrelation(const Cube<T>& c, const Subarray& s) 
   for (int l = 0; l + s.L3 <= c.L; ++l)
     for (int p = 0; p + s.L2 <= c.P; ++p)
       for (int n = 0; n + s.L1 <= c.N; ++n, ++count) {
-        for (int i3 = 0; i3 < s.L3; ++i3)  // eq. (17): y = [M_l; M_{l+1}; ...], M = [m_p; m_{p+1}; ...]
+        for (int i3 = 0; i3 < s.L3;
+             ++i3)  // eq. (17): y = [M_l; M_{l+1}; ...], M = [m_p; m_{p+1}; ...]
           for (int i2 = 0; i2 < s.L2; ++i2)
-            for (int i1 = 0; i1 < s.L1; ++i1) y((i3 * s.L2 + i2) * s.L1 + i1) = cd(c(l + i3, p + i2, n + i1));
+            for (int i1 = 0; i1 < s.L1; ++i1)
+              y((i3 * s.L2 + i2) * s.L1 + i1) = cd(c(l + i3, p + i2, n + i1));
         R += y * y.adjoint();
       }
   return R / static_cast<double>(count);
@@ -55,9 +57,11 @@ TEST(Autocorrelation, EqualsSnapshotBySnapshotReference) {
   o.targets = {target(10.0, 5.0, 2.0, 5.0)};
   const CubeD cube = simulate_frame(w, o).cube;
   const CubeF cubef = cube_cast<float>(cube);
-  for (const Subarray s : {Subarray{4, 3, 2}, Subarray{5, 1, 1}, Subarray{6, 1, 3}, Subarray{1, 4, 2}}) {
+  for (const Subarray s :
+       {Subarray{4, 3, 2}, Subarray{5, 1, 1}, Subarray{6, 1, 3}, Subarray{1, 4, 2}}) {
     const Eigen::MatrixXcd ref = reference_autocorrelation(cube, s);
-    for (const auto method : {AutocorrelationMethod::kStructured, AutocorrelationMethod::kHermitianProduct}) {
+    for (const auto method :
+         {AutocorrelationMethod::kStructured, AutocorrelationMethod::kHermitianProduct}) {
       AutocorrelationOptions ao;
       ao.subarray = s;
       ao.method = method;
@@ -68,7 +72,8 @@ TEST(Autocorrelation, EqualsSnapshotBySnapshotReference) {
       ao.threads = 1;  // thread count does not change a bit
       EXPECT_EQ((smoothed_autocorrelation(cube.view(), ao).R - r.R).norm(), 0.0);
       const AutocorrelationResult rf = smoothed_autocorrelation(cubef.view(), ao);
-      EXPECT_LT((rf.R - reference_autocorrelation(cubef, s)).norm(), 1e-5 * ref.norm());  // float products
+      EXPECT_LT((rf.R - reference_autocorrelation(cubef, s)).norm(),
+                1e-5 * ref.norm());  // float products
     }
   }
 }
@@ -106,7 +111,8 @@ TEST(Autocorrelation, ForwardBackwardIsHermitianAndPersymmetric) {
   EXPECT_EQ(r.effective_snapshots, 2.0 * r.snapshots);
   ao.forward_backward = false;
   const Eigen::MatrixXcd F = smoothed_autocorrelation(cube.view(), ao).R;
-  EXPECT_GT((F - F.conjugate().reverse()).norm(), 1e-3 * F.norm());  // forward only: not persymmetric
+  EXPECT_GT((F - F.conjugate().reverse()).norm(),
+            1e-3 * F.norm());  // forward only: not persymmetric
 }
 
 // MDL finds K = 0 on noise and K = 1, 2 at good SNR; AIC (inconsistent: a penalty that does not
@@ -143,7 +149,8 @@ TEST(ModelOrder, MdlAndAicCountTargets) {
 TEST(Subspace, LeadingEigenvectorsByInverseIteration) {
   const Waveform w = small_waveform(64, 16, 2);
   SimulationOptions o;
-  o.targets = {target(9.0, 10.0, 4.0, 0.0), target(30.0, -15.0, -6.0, 0.0), target(20.0, 3.0, 1.0, -6.0)};
+  o.targets = {target(9.0, 10.0, 4.0, 0.0), target(30.0, -15.0, -6.0, 0.0),
+               target(20.0, 3.0, 1.0, -6.0)};
   AutocorrelationOptions ao;
   ao.subarray = {6, 4, 2};
   const Eigen::MatrixXcd R = smoothed_autocorrelation(simulate_frame(w, o).cube.view(), ao).R;
@@ -183,17 +190,19 @@ TEST(MusicSpectrum, FastEqualsDirect) {
     Grid g;
   };
   const std::vector<Case> cases{
-      {{8, 1, 1}, {200, 1, 1}},              // 1D (range)
-      {{8, 1, 2}, {64, 1, 16}},              // 2D range-azimuth, eq. (12)
-      {{6, 4, 1}, {63, 17, 1}},              // 2D range-Doppler, odd grid
-      {{6, 4, 3}, {64, 32, 16}},             // 3D
-      {{5, 3, 2}, {40, 9, 7, true}},         // 3D, odd sizes, centred fast axis
-      {{4, 2, 2}, {5, 3, 3}},                // grid coarser than the lag span (aliased lags)
+      {{8, 1, 1}, {200, 1, 1}},       // 1D (range)
+      {{8, 1, 2}, {64, 1, 16}},       // 2D range-azimuth, eq. (12)
+      {{6, 4, 1}, {63, 17, 1}},       // 2D range-Doppler, odd grid
+      {{6, 4, 3}, {64, 32, 16}},      // 3D
+      {{5, 3, 2}, {40, 9, 7, true}},  // 3D, odd sizes, centred fast axis
+      {{4, 2, 2}, {5, 3, 3}},         // grid coarser than the lag span (aliased lags)
   };
   for (const Case& c : cases) {
     const Eigen::MatrixXcd Us = signal_subspace(cube, c.s, 2);
-    const Spectrum fast = music_spectrum(Us, c.s, c.g, 2), direct = music_spectrum_direct(Us, c.s, c.g, 2);
-    EXPECT_LT(max_relative_difference(fast, direct), 1e-9) << c.s.L1 << "x" << c.s.L2 << "x" << c.s.L3;
+    const Spectrum fast = music_spectrum(Us, c.s, c.g, 2),
+                   direct = music_spectrum_direct(Us, c.s, c.g, 2);
+    EXPECT_LT(max_relative_difference(fast, direct), 1e-9)
+        << c.s.L1 << "x" << c.s.L2 << "x" << c.s.L3;
     EXPECT_EQ(music_spectrum(Us, c.s, c.g, 1).values, fast.values);  // deterministic across threads
   }
 }
@@ -202,7 +211,8 @@ TEST(MusicSpectrum, FastEqualsDirect) {
 TEST(MusicSpectrum, StreamingPeaksEqualStoredSpectrumPeaks) {
   const Waveform w = small_waveform(64, 16, 2);
   SimulationOptions o;
-  o.targets = {target(9.0, 10.0, 4.0, -3.0), target(21.0, -12.0, -5.0, -3.0), target(30.0, 3.0, 1.0, -3.0)};
+  o.targets = {target(9.0, 10.0, 4.0, -3.0), target(21.0, -12.0, -5.0, -3.0),
+               target(30.0, 3.0, 1.0, -3.0)};
   const Subarray s{6, 4, 2};
   const Eigen::MatrixXcd Us = signal_subspace(simulate_frame(w, o).cube, s, 3);
   for (const Grid g : {Grid{100, 40, 16}, Grid{37, 9, 5}, Grid{256, 32, 1}}) {
@@ -254,9 +264,11 @@ TEST(MusicSpectrum, SignalPowerDerivativesMatchFiniteDifferences) {
     *pu[a] += h;
     *pd[a] -= h;
     const SignalPower fu = signal_power(Us, s, up), fd = signal_power(Us, s, dn);
-    EXPECT_NEAR(f.gradient(a), (fu.value - fd.value) / (2 * h), 1e-6 * (1.0 + std::abs(f.gradient(a))));
+    EXPECT_NEAR(f.gradient(a), (fu.value - fd.value) / (2 * h),
+                1e-6 * (1.0 + std::abs(f.gradient(a))));
     for (int b = 0; b < 3; ++b)
-      EXPECT_NEAR(f.hessian(a, b), (fu.gradient(b) - fd.gradient(b)) / (2 * h), 1e-5 * (1.0 + f.hessian.norm()));
+      EXPECT_NEAR(f.hessian(a, b), (fu.gradient(b) - fd.gradient(b)) / (2 * h),
+                  1e-5 * (1.0 + f.hessian.norm()));
   }
 }
 
@@ -279,15 +291,42 @@ TEST(MusicPeaks, PeakAtSimulatedTargetAndPhysicalMap) {
   const double dv = w.wavelength_m() / (2.0 * mo.subarray.L2 * w.chirp_interval_s);
   EXPECT_NEAR(d.range_m, t.range_m, 0.1 * dr);
   EXPECT_NEAR(d.radial_velocity_mps, t.radial_velocity_mps, 0.1 * dv);
-  EXPECT_NEAR(std::sin(d.azimuth_rad), std::sin(t.azimuth_rad), 0.1 * w.wavelength_m() / (mo.subarray.L3 * w.spacing_m()));
-  EXPECT_NEAR(d.power_db, 10.0, 0.5);  // |a|^2 = SNR (noise power 1), 10 log10 sigma/sqrt(LPN) ~ 0.05 dB
+  EXPECT_NEAR(std::sin(d.azimuth_rad), std::sin(t.azimuth_rad),
+              0.1 * w.wavelength_m() / (mo.subarray.L3 * w.spacing_m()));
+  EXPECT_NEAR(d.power_db, 10.0,
+              0.5);  // |a|^2 = SNR (noise power 1), 10 log10 sigma/sqrt(LPN) ~ 0.05 dB
 
-  // Grid -> physical map, eq. (22) corrected: q -> R = (q / Q) f_s c / (2 S), g -> v, w -> sin(phi).
+  // Grid -> physical map, eq. (22) corrected: q -> R = (q / Q) f_s c / (2 S), g -> v, w ->
+  // sin(phi).
   const Grid& g = mo.grid;
   const Detection cell = target_of_tone(w, g.tone(10, 40, 20), false);
-  EXPECT_NEAR(cell.range_m, 10.0 / 256 * w.sample_rate_hz * kSpeedOfLight / (2.0 * w.slope_hz_per_s()), 1e-9);
-  EXPECT_NEAR(cell.radial_velocity_mps, (40.0 - 32.0) / 64 / w.chirp_interval_s * w.wavelength_m() / 2.0, 1e-12);
-  EXPECT_NEAR(std::sin(cell.azimuth_rad), (20.0 - 16.0) / 32 * w.wavelength_m() / w.spacing_m(), 1e-12);
+  EXPECT_NEAR(cell.range_m,
+              10.0 / 256 * w.sample_rate_hz * kSpeedOfLight / (2.0 * w.slope_hz_per_s()), 1e-9);
+  EXPECT_NEAR(cell.radial_velocity_mps,
+              (40.0 - 32.0) / 64 / w.chirp_interval_s * w.wavelength_m() / 2.0, 1e-12);
+  EXPECT_NEAR(std::sin(cell.azimuth_rad), (20.0 - 16.0) / 32 * w.wavelength_m() / w.spacing_m(),
+              1e-12);
+}
+
+// I-only sampling: each target is a mirrored pair (f_b, f_v, sin phi) and its negative; MDL counts
+// both, the search keeps the positive beat frequencies and reports the target once, amplitude |a|.
+TEST(MusicPeaks, RealSamplingReportsEachTargetOnce) {
+  Waveform w = small_waveform(128, 32, 2);
+  w.sampling = Sampling::kReal;
+  SimulationOptions o;
+  const Scatterer t = target(20.3, -9.0, 5.1, 10.0);
+  o.targets = {t};
+  MusicOptions mo;
+  mo.subarray = {16, 8, 2};
+  mo.grid = {256, 64, 32};
+  const DetectionResult r = detect_music(simulate_frame(w, o).cube.view(), w, mo);
+  EXPECT_EQ(r.model_order, 2);
+  ASSERT_EQ(r.detections.size(), 1u);
+  const double dr = w.range_resolution_m() * w.samples_per_chirp / mo.subarray.L1;
+  const double dv = w.wavelength_m() / (2.0 * mo.subarray.L2 * w.chirp_interval_s);
+  EXPECT_NEAR(r.detections[0].range_m, t.range_m, 0.1 * dr);
+  EXPECT_NEAR(r.detections[0].radial_velocity_mps, t.radial_velocity_mps, 0.1 * dv);
+  EXPECT_NEAR(r.detections[0].power_db, 10.0, 1.0);
 }
 
 TEST(MusicPeaks, RejectsBadOptionsNamingTheField) {

@@ -11,7 +11,9 @@ namespace {
 
 using cd = std::complex<double>;
 
-double arg_of(cd z) { return std::arg(z); }
+double arg_of(cd z) {
+  return std::arg(z);
+}
 
 // Mean phase increment per step of y[i + step] conj(y[i]) over a row.
 cd lag_product(const std::vector<cd>& a, const std::vector<cd>& b) {  // sum a conj(b)
@@ -48,10 +50,12 @@ TEST_P(Dechirp, ToneMatchesBeatModelWithSigns) {
   EXPECT_NEAR(fb, tone.fast_time_hz + tone.slow_time_hz, 20.0);
   EXPECT_NEAR(tone.fast_time_hz, 2.0 * w.slope_hz_per_s() * range / kSpeedOfLight, 1e-6);
 
-  // A delay step dtau moves the de-chirped phase by 2 pi dtau (f_c + S (t - tau)): beyond the model's
-  // f_c part, the exact echo adds S (t_bar - tau0) dtau at the mean fast time t_bar: range migration
-  // on the chirp step, dtau = 2 v T_PRI / c, and dtau = d sin(phi) / c on the element step (< 0.01 rad).
-  const double t_bar = 0.5 * (w.samples_per_chirp - 1) / w.sample_rate_hz - 2.0 * range / kSpeedOfLight;
+  // A delay step dtau moves the de-chirped phase by 2 pi dtau (f_c + S (t - tau)): beyond the
+  // model's f_c part, the exact echo adds S (t_bar - tau0) dtau at the mean fast time t_bar: range
+  // migration on the chirp step, dtau = 2 v T_PRI / c, and dtau = d sin(phi) / c on the element
+  // step (< 0.01 rad).
+  const double t_bar =
+      0.5 * (w.samples_per_chirp - 1) / w.sample_rate_hz - 2.0 * range / kSpeedOfLight;
   const double S = w.slope_hz_per_s();
 
   // Slow time: chirp-to-chirp phase step 2 pi f_v T_PRI.
@@ -62,15 +66,18 @@ TEST_P(Dechirp, ToneMatchesBeatModelWithSigns) {
 
   // Space: element 1 minus element 0 is +2 pi (d/lambda) sin(phi) (d = lambda here).
   const double dphi_l = arg_of(lag_product(y10, y00));
-  const double element = 2.0 * kPi * S * w.spacing_m() * std::sin(s.azimuth_rad) / kSpeedOfLight * t_bar;
+  const double element =
+      2.0 * kPi * S * w.spacing_m() * std::sin(s.azimuth_rad) / kSpeedOfLight * t_bar;
   EXPECT_NEAR(dphi_l, 2.0 * kPi * tone.spatial_cycles + element, 1e-4);
   EXPECT_NEAR(tone.spatial_cycles, std::sin(s.azimuth_rad), 1e-12);
   EXPECT_EQ(dphi_l > 0.0, az_deg > 0.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Signs, Dechirp,
-                         ::testing::Values(std::make_tuple(500.0, 10.0, 5.0), std::make_tuple(966.0, 13.5, -0.7),
-                                           std::make_tuple(247.0, -11.5, -3.0), std::make_tuple(1005.0, -4.5, 3.4)));
+                         ::testing::Values(std::make_tuple(500.0, 10.0, 5.0),
+                                           std::make_tuple(966.0, 13.5, -0.7),
+                                           std::make_tuple(247.0, -11.5, -3.0),
+                                           std::make_tuple(1005.0, -4.5, 3.4)));
 
 // With coupling and migration on, the frame simulator is the exact de-chirp, sample by sample.
 TEST(FrameSimulator, ExactModelEqualsDechirpedEcho) {
@@ -116,8 +123,8 @@ TEST(FrameSimulator, AnalyticModelAndAmplitudes) {
   for (int l = 0; l < w.rx; ++l)
     for (int p = 0; p < w.chirps_per_frame; ++p)
       for (int n = 0; n < w.samples_per_chirp; n += 17) {
-        const double cyc = t.fast_time_hz * n / w.sample_rate_hz + t.slow_time_hz * p * w.chirp_interval_s +
-                           t.spatial_cycles * l;
+        const double cyc = t.fast_time_hz * n / w.sample_rate_hz +
+                           t.slow_time_hz * p * w.chirp_interval_s + t.spatial_cycles * l;
         ASSERT_LT(std::abs(r.cube(l, p, n) - a * std::polar(1.0, 2.0 * kPi * cyc)), 1e-9);
       }
 }
@@ -181,7 +188,8 @@ TEST(FrameSimulator, ClutterAndLeakageAreZeroDoppler) {
   const CubeD cube = simulate_frame(w, o).cube;
   for (int l = 0; l < w.rx; ++l)
     for (int p = 1; p < w.chirps_per_frame; ++p)
-      for (int n = 0; n < w.samples_per_chirp; ++n) ASSERT_LT(std::abs(cube(l, p, n) - cube(l, 0, n)), 1e-9);
+      for (int n = 0; n < w.samples_per_chirp; ++n)
+        ASSERT_LT(std::abs(cube(l, p, n) - cube(l, 0, n)), 1e-9);
   o.clutter[0].radial_velocity_mps = 1.0;
   EXPECT_THROW(simulate_frame(w, o), InvalidInput);
 }
