@@ -17,7 +17,7 @@
 //  - kStructured (default): Y is block-Hankel (sliding windows), so R[a + e, b + e] - R[a, b] is a
 //    sum over one face of the snapshot box: only entries with min(a1, b1) = min(a2, b2) = 0 are
 //    full sums over the M snapshots; the others follow by face updates along chirps, then along
-//    fast time (about 7x fewer operations at the reference size, docs/detection.md); products and
+//    fast time (about 15x fewer operations at the reference size, docs/detection.md); products and
 //    the fast-time sums in the input precision, the rest in double.
 // Both give the same R on any thread count.
 
