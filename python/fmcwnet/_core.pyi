@@ -455,6 +455,7 @@ class Scatterer:
     ) -> None: ...
 
 class SimulationOptions:
+    # list fields return copies: assign a whole new list (options.targets = [...]), not .append
     targets: list[Scatterer]
     clutter: list[Scatterer]  # stationary: radial_velocity_mps must be 0
     leakage_snr_db: float | None  # Tx->Rx leakage near zero range, zero Doppler
