@@ -24,6 +24,7 @@ constexpr double kMinRedundancy = 0.05;  // 1 - leverage floor when studentizing
 // linearly at a small rate, so the remaining distance is a few hundredths of that).
 constexpr double kLooseDecrease = 1.0;
 constexpr double kTightDecrease = 1e-2;
+constexpr double kStallDecrease = 1e-5;  // relative decrease of an accepted damped step
 constexpr double kSigmaSettled = 0.02;    // outer convergence: relative change of the noise
 constexpr std::size_t kSettledFlips = 2;  // ... and plots changing gate status (or 0.1 %)
 
@@ -124,6 +125,7 @@ class Solver {
   // Only the Fisher-information path (crlb): a given state, all plots used with unit weights.
   Solver& with_state(const State& state) {
     state_ = state;
+    model_.height_prior_m = state.height_m;
     model_.layout = ParameterLayout::make(nr_, static_cast<int>(state.trajectory.control_m.rows()),
                                           opt_, !track_.empty());
     status_.assign(plots_.size(), PlotStatus::used);
@@ -152,6 +154,7 @@ class Solver {
     state_.clock_s = Eigen::VectorXd::Zero(nr_);
     state_.range_bias_m = Eigen::VectorXd::Zero(nr_);
     state_.height_m = init.height_m;
+    model_.height_prior_m = init.height_m;
     model_.layout = ParameterLayout::make(nr_, static_cast<int>(init.trajectory.control_m.rows()),
                                           opt_, !track_.empty());
 
@@ -238,7 +241,7 @@ class Solver {
     double cost = build(state_, true, &normal_);
     for (int it = 0; it < opt_.max_iterations; ++it) {
       ++iterations;
-      bool accepted = false;
+      bool accepted = false, stalled = false;
       while (!accepted && lambda <= 1e6) {
         if (normal_.factorize(lambda)) {
           const Eigen::VectorXd step = normal_.solve();
@@ -250,6 +253,9 @@ class Solver {
           }
           const double trial_cost = build(trial, true, &trial_);
           if (trial_cost <= cost) {
+            // A damped zig-zag (the height near the radars' plane, where dR/dh = 0) that no
+            // longer lowers the cost measurably has converged too.
+            if (cost - trial_cost <= kStallDecrease * cost) stalled = true;
             cost = trial_cost;
             state_ = std::move(trial);
             std::swap(normal_, trial_);
@@ -258,7 +264,7 @@ class Solver {
         }
         if (!accepted) lambda *= 10.0;
       }
-      if (!accepted) return true;  // at the numerical floor
+      if (!accepted || stalled) return true;  // at the numerical floor, or stalled
       lambda = std::max(lambda / 10.0, 1e-9);
     }
     return false;

@@ -159,8 +159,15 @@ double add_priors(const Model& model, const State& state, const BatchOptions& op
       }
     }
   }
-  // Drone track prior: the GNSS positions at true time (the frame's time axis).
   const ParameterLayout& l = model.layout;
+  if (l.height >= 0) {
+    constexpr double kHeightPriorSigma = 100.0;  // m
+    const double w = 1.0 / (kHeightPriorSigma * kHeightPriorSigma), jg = 1.0;
+    const double r = model.height_prior_m - state.height_m;
+    cost += w * r * r;
+    if (normal) normal->add_row(0, nullptr, 0, &l.height, &jg, 1, w, r);
+  }
+  // Drone track prior: the GNSS positions at true time (the frame's time axis).
   for (Eigen::Index k = 0; k < track.time_s.size(); ++k) {
     const SplineBasis b = tr.basis(track.time_s(k));
     Eigen::Vector2d p = Eigen::Vector2d::Zero();

@@ -40,6 +40,9 @@ struct Model {
   const std::vector<RadarSite>* sites = nullptr;
   HeightMode mode = HeightMode::estimated;
   double assumed_elevation_rad = 0.0;
+  // Weak prior on an estimated height, centred on its initial value: keeps the fit regular when
+  // the ranges hardly see the height (they depend on it through h^2 / 2R).
+  double height_prior_m = 0.0;
   ParameterLayout layout;
 };
 
