@@ -14,6 +14,8 @@
 #include <fmcwnet/detection/refine.hpp>
 #include <fmcwnet/detection/zoom.hpp>
 
+#include "cube_arg.hpp"
+
 #include <complex>
 #include <string>
 #include <vector>
@@ -50,29 +52,6 @@ Window window_of(const std::string& s) {
 CfarKind cfar_kind_of(const std::string& s) {
   FMCWNET_REQUIRE(s == "ca" || s == "os", "cfar.kind must be 'ca' or 'os', got '" << s << "'");
   return s == "ca" ? CfarKind::kCellAveraging : CfarKind::kOrderedStatistic;
-}
-
-// Calls f(CubeView<T>) with the GIL released on a C-contiguous complex64 / complex128 (L, P, N)
-// array.
-template <typename F>
-auto with_cube(const py::object& obj, F&& f) {
-  auto run = [&](auto tag) {
-    using T = decltype(tag);
-    auto a = py::array_t<std::complex<T>, py::array::c_style | py::array::forcecast>::ensure(obj);
-    FMCWNET_REQUIRE(a && a.ndim() == 3, "cube must be a 3-D (L, P, N) array");
-    CubeView<T> v{a.data(), static_cast<int>(a.shape(0)), static_cast<int>(a.shape(1)),
-                  static_cast<int>(a.shape(2))};
-    py::gil_scoped_release release;
-    return f(v);
-  };
-  FMCWNET_REQUIRE(py::isinstance<py::array>(obj),
-                  "cube must be a numpy array of complex64 or complex128");
-  const py::dtype dt = py::reinterpret_borrow<py::array>(obj).dtype();
-  if (dt.is(py::dtype::of<std::complex<float>>()) || dt.equal(py::dtype::of<std::complex<float>>()))
-    return run(float{});
-  FMCWNET_REQUIRE(dt.equal(py::dtype::of<std::complex<double>>()),
-                  "cube must have dtype complex64 or complex128, got " << std::string(py::str(dt)));
-  return run(double{});
 }
 
 template <typename T>
