@@ -359,6 +359,7 @@ void bind_calibration(py::module_& m) {
       .def_readonly("layout", &fc::MonteCarloResult::layout)
       .def_readonly("radar_ids", &fc::MonteCarloResult::radar_ids)
       .def_readonly("runs", &fc::MonteCarloResult::runs)
+      .def_readonly("first_run", &fc::MonteCarloResult::first_run)
       .def_readonly("seed", &fc::MonteCarloResult::seed)
       .def_readonly("elapsed_s", &fc::MonteCarloResult::elapsed_s)
       .def_readonly("before_rad", &fc::MonteCarloResult::before_rad)
@@ -388,7 +389,7 @@ void bind_calibration(py::module_& m) {
   m.def(
       "montecarlo",
       [](const std::variant<fc::Layout, std::string>& layout, int runs, std::uint64_t seed,
-         int threads, const std::optional<fc::CalibrationOptions>& options) {
+         int threads, const std::optional<fc::CalibrationOptions>& options, int first_run) {
         const fc::Layout l = std::holds_alternative<std::string>(layout)
                                  ? fc::builtin_layout(std::get<std::string>(layout))
                                  : std::get<fc::Layout>(layout);
@@ -396,14 +397,16 @@ void bind_calibration(py::module_& m) {
         o.runs = runs;
         o.seed = seed;
         o.threads = threads;
+        o.first_run = first_run;
         if (options) o.calibration = *options;
         py::gil_scoped_release release;
         return fc::montecarlo(l, o);
       },
       py::arg("layout"), py::arg("runs") = 95000, py::arg("seed") = 1, py::arg("threads") = 0,
-      py::arg("options") = py::none(),
-      "Section 3 of the paper on a layout (or a built-in layout's name); run r uses "
-      "Rng(seed, r), so the numbers do not depend on the thread count.");
+      py::arg("options") = py::none(), py::arg("first_run") = 0,
+      "Section 3 of the paper on a layout (or a built-in layout's name): runs first_run .. "
+      "first_run + runs - 1, run r uses Rng(seed, r), so the numbers depend neither on the "
+      "thread count nor on how a study is split into chunks.");
 }
 
 }  // namespace fmcwnet::python

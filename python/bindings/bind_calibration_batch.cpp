@@ -391,7 +391,7 @@ void bind_montecarlo(py::module_& m) {
         if (calibration) o.paper.calibration = *calibration;
         o.faults = faults_of(faults);
         if (batch) o.batch = *batch;
-        o.first_run = first_run;
+        o.paper.first_run = first_run;
         o.fit_fault_unknowns = fit_fault_unknowns;
         o.batch_knows_noise = batch_knows_noise;
         o.compute_crlb = compute_crlb;

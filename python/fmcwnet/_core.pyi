@@ -137,6 +137,7 @@ class MonteCarloResult:
     layout: str
     radar_ids: list[str]
     runs: int
+    first_run: int
     seed: int
     elapsed_s: float
     before_rad: NDArray[np.float64]  # (runs, n) constant azimuth error before calibration
@@ -155,6 +156,7 @@ def montecarlo(
     seed: int = 1,
     threads: int = 0,
     options: CalibrationOptions | None = None,
+    first_run: int = 0,  # runs first_run .. first_run + runs - 1 (chunks concatenate)
 ) -> MonteCarloResult:
     """Section 3 of the paper: per run and radar, sigma_range from {0.6, 0.8, 1.0, 1.2} m,
     sigma_azimuth from {0.8, 1.0, 1.2, 1.4} deg, scan rate from {2, 1, 1.5, 0.5} Hz, bias uniform

@@ -16,35 +16,6 @@ namespace {
 constexpr std::uint64_t kFaultStream = 1ULL << 40;
 constexpr double kTruthStep = 0.5;  // s: sampling of the true route for the bound
 
-template <typename Set>
-double pick(Rng& rng, const Set& set) {  // as montecarlo(): the same draws per run
-  return set[static_cast<std::size_t>(rng.index(set.size()))];
-}
-
-// Per-radar simulated tracks merged in time order (ties: radar order), with the drone positions.
-SimulatedFlight merge_tracks(const std::vector<Track>& tracks,
-                             const std::vector<TrackTruth>& truth) {
-  std::vector<std::pair<int, int>> rows;
-  for (std::size_t i = 0; i < tracks.size(); ++i)
-    for (std::size_t k = 0; k < tracks[i].size(); ++k) rows.emplace_back(int(i), int(k));
-  std::stable_sort(rows.begin(), rows.end(), [&](const auto& a, const auto& b) {
-    return tracks[a.first].time_s[a.second] < tracks[b.first].time_s[b.second];
-  });
-  SimulatedFlight f;
-  f.drone_enu_m.resize(static_cast<Eigen::Index>(rows.size()), 3);
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    const auto [i, k] = rows[r];
-    Plot p;
-    p.radar = i;
-    p.time_s = tracks[i].time_s[k];
-    p.range_m = tracks[i].range_m[k];
-    p.azimuth_rad = tracks[i].azimuth_rad[k];
-    f.plots.push_back(p);
-    for (int a = 0; a < 3; ++a) f.drone_enu_m(Eigen::Index(r), a) = truth[i].drone_enu_m[3 * k + a];
-  }
-  return f;
-}
-
 }  // namespace
 
 BatchOptions batch_options_for(const FaultMonteCarloOptions& o) {
@@ -60,14 +31,8 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
   validate(layout);
   const auto n = static_cast<Eigen::Index>(layout.sites.size());
   const MonteCarloOptions& mc = o.paper;
-  validate(mc.calibration, static_cast<int>(n));
+  validate(mc, static_cast<int>(n));
   validate(o.faults);
-  FMCWNET_REQUIRE(mc.runs >= 1, "runs must be at least 1, got " << mc.runs);
-  FMCWNET_REQUIRE(o.first_run >= 0, "first_run must be >= 0, got " << o.first_run);
-  FMCWNET_REQUIRE(
-      !mc.sigma_range_set_m.empty() && !mc.sigma_azimuth_set_rad.empty() &&
-          !mc.scan_rate_set_hz.empty(),
-      "sigma_range_set_m, sigma_azimuth_set_rad and scan_rate_set_hz must not be empty");
   const BatchOptions bo = batch_options_for(o);
 
   FaultMonteCarloResult res;
@@ -75,7 +40,7 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
   for (const RadarSite& s : layout.sites) res.radar_ids.push_back(s.id);
   res.faults = fault_names(o.faults);
   res.runs = mc.runs;
-  res.first_run = o.first_run;
+  res.first_run = mc.first_run;
   res.seed = mc.seed;
   for (RunMatrix* m :
        {&res.before_rad, &res.paper_rad, &res.batch_rad, &res.batch_std_rad, &res.crlb_rad,
@@ -92,21 +57,11 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
   const auto start = std::chrono::steady_clock::now();
   parallel_for(static_cast<std::size_t>(mc.runs), mc.threads, [&](std::size_t run_index) {
     const auto run = static_cast<Eigen::Index>(run_index);  // row of the result
-    const std::uint64_t stream = static_cast<std::uint64_t>(o.first_run) + run_index;
+    const std::uint64_t stream = static_cast<std::uint64_t>(mc.first_run) + run_index;
     Rng rng(mc.seed, stream);
     FlightScenario sc;
     sc.layout = layout;
-    sc.scan_rate_hz.resize(n);
-    sc.sigma_range_m.resize(n);
-    sc.sigma_azimuth_rad.resize(n);
-    sc.bias_rad.resize(n);
-    sc.scan_phase_s.setConstant(n, kNaN);
-    for (Eigen::Index i = 0; i < n; ++i) {  // section 3, points 2e-2h, as montecarlo()
-      sc.sigma_range_m[i] = pick(rng, mc.sigma_range_set_m);
-      sc.sigma_azimuth_rad[i] = pick(rng, mc.sigma_azimuth_set_rad);
-      sc.scan_rate_hz[i] = pick(rng, mc.scan_rate_set_hz);
-      sc.bias_rad[i] = rng.uniform(-mc.max_bias_rad, mc.max_bias_rad);
-    }
+    draw_run_settings(mc, n, rng, sc);  // the same draws as montecarlo()
     std::vector<Track> tracks;
     std::vector<TrackTruth> truth;
     simulate_tracks(sc, route, rng, tracks, &truth);

@@ -29,11 +29,10 @@ void validate_set(const std::vector<double>& set, const char* field) {
 
 }  // namespace
 
-MonteCarloResult montecarlo(const Layout& layout, const MonteCarloOptions& options) {
-  validate(layout);
-  const auto n = static_cast<Eigen::Index>(layout.sites.size());
-  validate(options.calibration, static_cast<int>(n));
+void validate(const MonteCarloOptions& options, int radars) {
+  validate(options.calibration, radars);
   FMCWNET_REQUIRE(options.runs >= 1, "runs must be at least 1, got " << options.runs);
+  FMCWNET_REQUIRE(options.first_run >= 0, "first_run must be >= 0, got " << options.first_run);
   validate_set(options.sigma_range_set_m, "sigma_range_set_m");
   validate_set(options.sigma_azimuth_set_rad, "sigma_azimuth_set_rad");
   validate_set(options.scan_rate_set_hz, "scan_rate_set_hz");
@@ -42,11 +41,33 @@ MonteCarloResult montecarlo(const Layout& layout, const MonteCarloOptions& optio
   FMCWNET_REQUIRE(std::isfinite(options.max_bias_rad) && options.max_bias_rad >= 0.0 &&
                       options.max_bias_rad <= kPi,
                   "max_bias_rad must be in [0, pi], got " << options.max_bias_rad);
+}
+
+void draw_run_settings(const MonteCarloOptions& options, Eigen::Index radars, Rng& rng,
+                       FlightScenario& sc) {
+  sc.scan_rate_hz.resize(radars);
+  sc.sigma_range_m.resize(radars);
+  sc.sigma_azimuth_rad.resize(radars);
+  sc.bias_rad.resize(radars);
+  sc.scan_phase_s.setConstant(radars, kNaN);  // drawn by the simulator
+  for (Eigen::Index i = 0; i < radars; ++i) {  // section 3, points 2e-2h
+    sc.sigma_range_m[i] = pick(rng, options.sigma_range_set_m);
+    sc.sigma_azimuth_rad[i] = pick(rng, options.sigma_azimuth_set_rad);
+    sc.scan_rate_hz[i] = pick(rng, options.scan_rate_set_hz);
+    sc.bias_rad[i] = rng.uniform(-options.max_bias_rad, options.max_bias_rad);
+  }
+}
+
+MonteCarloResult montecarlo(const Layout& layout, const MonteCarloOptions& options) {
+  validate(layout);
+  const auto n = static_cast<Eigen::Index>(layout.sites.size());
+  validate(options, static_cast<int>(n));
 
   MonteCarloResult res;
   res.layout = layout.name;
   for (const RadarSite& s : layout.sites) res.radar_ids.push_back(s.id);
   res.runs = options.runs;
+  res.first_run = options.first_run;
   res.seed = options.seed;
   res.before_rad.resize(options.runs, n);
   res.after_rad.resize(options.runs, n);
@@ -61,24 +82,14 @@ MonteCarloResult montecarlo(const Layout& layout, const MonteCarloOptions& optio
   parallel_for(static_cast<std::size_t>(tasks), options.threads, [&](std::size_t task) {
     FlightScenario sc;
     sc.layout = layout;
-    sc.scan_rate_hz.resize(n);
-    sc.sigma_range_m.resize(n);
-    sc.sigma_azimuth_rad.resize(n);
-    sc.bias_rad.resize(n);
-    sc.scan_phase_s.setConstant(n, kNaN);  // drawn by the simulator
     std::vector<Track> tracks;
     CalibrationWorkspace ws;
     CalibrationResult cal;
     const int first = static_cast<int>(task) * kRunsPerTask;
     const int last = std::min(options.runs, first + kRunsPerTask);
     for (int run = first; run < last; ++run) {
-      Rng rng(options.seed, static_cast<std::uint64_t>(run));
-      for (Eigen::Index i = 0; i < n; ++i) {  // section 3, points 2e-2h, per radar independently
-        sc.sigma_range_m[i] = pick(rng, options.sigma_range_set_m);
-        sc.sigma_azimuth_rad[i] = pick(rng, options.sigma_azimuth_set_rad);
-        sc.scan_rate_hz[i] = pick(rng, options.scan_rate_set_hz);
-        sc.bias_rad[i] = rng.uniform(-options.max_bias_rad, options.max_bias_rad);
-      }
+      Rng rng(options.seed, static_cast<std::uint64_t>(options.first_run) + std::uint64_t(run));
+      draw_run_settings(options, n, rng, sc);
       simulate_tracks(sc, route, rng, tracks);
       for (std::size_t i = 0; i < tracks.size(); ++i)  // eq. (5): 2D radars, no elevation
         compute_distances(layout.sites[i], options.calibration, tracks[i]);

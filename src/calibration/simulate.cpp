@@ -83,15 +83,9 @@ void simulate_tracks(const FlightScenario& s, const Route& route, Rng& rng,
   }
 }
 
-SimulatedFlight simulate_flight(const FlightScenario& scenario, std::uint64_t seed) {
-  validate(scenario);
-  const Route route(scenario.layout);
-  Rng rng(seed);
-  std::vector<Track> tracks;
-  std::vector<TrackTruth> truth;
-  simulate_tracks(scenario, route, rng, tracks, &truth);
+SimulatedFlight merge_tracks(const std::vector<Track>& tracks,
+                             const std::vector<TrackTruth>& truth) {
   const std::size_t n = tracks.size();
-  // Merge in time order (ties: radar order).
   std::vector<std::pair<std::size_t, std::size_t>> rows;  // (radar, k)
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = 0; k < tracks[i].size(); ++k) rows.emplace_back(i, k);
@@ -118,6 +112,16 @@ SimulatedFlight simulate_flight(const FlightScenario& scenario, std::uint64_t se
       out.drone_enu_m(Eigen::Index(r), c) = truth[i].drone_enu_m[3 * k + std::size_t(c)];
   }
   return out;
+}
+
+SimulatedFlight simulate_flight(const FlightScenario& scenario, std::uint64_t seed) {
+  validate(scenario);
+  const Route route(scenario.layout);
+  Rng rng(seed);
+  std::vector<Track> tracks;
+  std::vector<TrackTruth> truth;
+  simulate_tracks(scenario, route, rng, tracks, &truth);
+  return merge_tracks(tracks, truth);
 }
 
 }  // namespace fmcwnet::calibration

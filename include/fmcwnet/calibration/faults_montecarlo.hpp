@@ -19,11 +19,9 @@
 namespace fmcwnet::calibration {
 
 struct FaultMonteCarloOptions {
-  // Runs, seed, threads, the section 3 noise / rate / bias sets, and the paper method's options.
+  // Runs (from paper.first_run: a chunk of a bigger study), seed, threads, the section 3 noise /
+  // rate / bias sets, and the paper method's options.
   MonteCarloOptions paper;
-  // The runs are first_run .. first_run + paper.runs - 1 (a chunk of a bigger study: chunks
-  // computed anywhere concatenate to the same numbers).
-  int first_run = 0;
   FaultOptions faults;
   BatchOptions batch;
   // The batch solve also estimates what the enabled faults add: clock offsets (clock) and range

@@ -11,12 +11,17 @@
 
 #include "fmcwnet/calibration/calibrate.hpp"
 #include "fmcwnet/calibration/layout.hpp"
+#include "fmcwnet/calibration/simulate.hpp"
 #include "fmcwnet/core/angles.hpp"
+#include "fmcwnet/core/random.hpp"
 
 namespace fmcwnet::calibration {
 
 struct MonteCarloOptions {
   int runs = 95000;
+  // The runs are first_run .. first_run + runs - 1 (run r uses Rng(seed, r)): chunks of a bigger
+  // study computed anywhere concatenate to the same numbers.
+  int first_run = 0;
   std::uint64_t seed = 1;
   int threads = 0;  // 0 = all cores
   // Section 3, points 2e-2h ("RMS azimuth ... m" means degrees, conventions).
@@ -34,6 +39,7 @@ struct MonteCarloResult {
   std::string layout;
   std::vector<std::string> radar_ids;
   int runs = 0;
+  int first_run = 0;
   std::uint64_t seed = 0;
   double elapsed_s = 0.0;  // wall time of the runs
   // (runs, n): constant azimuth error before (the drawn bias) and after calibration
@@ -42,6 +48,15 @@ struct MonteCarloResult {
   RunMatrix sigma_range_m, sigma_azimuth_rad, scan_rate_hz;  // drawn per run
   Eigen::VectorXi epochs;                                    // (runs,)
 };
+
+// Checks the options for a layout of `radars` radars (FMCWNET_REQUIRE naming the field).
+void validate(const MonteCarloOptions& options, int radars);
+
+// One run's sensor settings (section 3, points 2e-2h, per radar independently): sigma_range_m,
+// sigma_azimuth_rad, scan_rate_hz and bias_rad drawn from `rng` radar by radar; scan phases NaN
+// (drawn by the simulator). Resizes the per-radar vectors of `sc`; sc.layout is not touched.
+void draw_run_settings(const MonteCarloOptions& options, Eigen::Index radars, Rng& rng,
+                       FlightScenario& sc);
 
 MonteCarloResult montecarlo(const Layout& layout, const MonteCarloOptions& options = {});
 

@@ -49,6 +49,11 @@ struct SimulatedFlight {
   Eigen::VectorXd scan_phase_s;                              // (n,) as used
 };
 
+// Per-radar tracks and their truth (simulate_tracks) merged into one flight in time order (ties:
+// radar order).
+SimulatedFlight merge_tracks(const std::vector<Track>& tracks,
+                             const std::vector<TrackTruth>& truth);
+
 // One flight with Rng(seed): the same plots as simulate_tracks(), merged in time order.
 SimulatedFlight simulate_flight(const FlightScenario& scenario, std::uint64_t seed);
 

@@ -23,6 +23,13 @@ TEST(MonteCarlo, SameNumbersOnOneAndTwoThreads) {
   EXPECT_TRUE(a.scan_rate_hz == b.scan_rate_hz);
   EXPECT_TRUE(a.epochs == b.epochs);
   EXPECT_GT(a.elapsed_s, 0.0);
+  // A chunk of the study (runs 100..149, as a cluster worker computes it) gives the same rows.
+  o.runs = 50;
+  o.first_run = 100;
+  const fc::MonteCarloResult c = fc::montecarlo(fc::builtin_layout("triangle"), o);
+  EXPECT_EQ(c.first_run, 100);
+  EXPECT_TRUE(c.before_rad == a.before_rad.bottomRows(50));
+  EXPECT_TRUE(c.after_rad == a.after_rad.bottomRows(50));
 }
 
 // The paper's error model draws: sets of section 3 and biases within +-15 deg.

@@ -63,7 +63,7 @@ TEST(BatchMonteCarlo, SameNumbersOnOneAndTwoThreads) {
   EXPECT_EQ(a.batch_rejected, b.batch_rejected);
   // A chunk of the study (runs 4 and 5) gives the same rows.
   fc::FaultMonteCarloOptions chunk = study(2, "realistic", 2);
-  chunk.first_run = 4;
+  chunk.paper.first_run = 4;
   const fc::FaultMonteCarloResult c = fc::fault_montecarlo(layout, chunk);
   EXPECT_EQ(c.batch_rad, a.batch_rad.bottomRows(2));
   EXPECT_EQ(c.paper_rad, a.paper_rad.bottomRows(2));

@@ -1,0 +1,68 @@
+"""Running a study's independent chunks on any ``concurrent.futures.Executor`` or a Dask cluster.
+
+A study (Monte Carlo, route-planning sweep) splits into chunks that do not share state; each chunk
+is a call of a top-level (picklable) function on plain arguments (numbers, strings, numpy arrays).
+:func:`map_ordered` runs them in this process (``executor=None``) or on an executor and returns
+the results in input order, so the numbers do not depend on where or in which order chunks ran.
+:func:`executor_for` turns the CLI's ``--dask ADDRESS`` into such an executor (``fmcwnet[dask]``).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import contextlib
+from typing import Any, Callable, Iterator, List, Optional, Sequence, Tuple
+
+from .errors import InputError
+
+__all__ = ["chunk_ranges", "map_ordered", "executor_for"]
+
+
+def chunk_ranges(total: int, chunk: int) -> List[Tuple[int, int]]:
+    """``(first, count)`` pairs covering ``0 .. total - 1`` in chunks of at most ``chunk``."""
+    if total < 0 or chunk < 1:
+        raise ValueError(f"chunk_ranges: need total >= 0 and chunk >= 1, got {total}, {chunk}")
+    return [(first, min(chunk, total - first)) for first in range(0, total, chunk)]
+
+
+def map_ordered(fn: Callable[..., Any], args: Sequence[Tuple[Any, ...]],
+                executor: Optional[concurrent.futures.Executor] = None) -> List[Any]:
+    """``[fn(*a) for a in args]``, on ``executor`` when given; results in the order of ``args``.
+
+    With an executor, ``fn`` must be a module-level function and ``args`` picklable (a Dask or
+    process pool sends them to other processes). The first failing chunk's exception is raised.
+    """
+    if executor is None:
+        return [fn(*a) for a in args]
+    futures = [executor.submit(fn, *a) for a in args]
+    try:
+        return [f.result() for f in futures]
+    finally:
+        for f in futures:
+            f.cancel()
+
+
+@contextlib.contextmanager
+def executor_for(dask_address: Optional[str], *, timeout_s: float = 30.0
+                 ) -> Iterator[Optional[concurrent.futures.Executor]]:
+    """``None`` for no address (run here), else an executor on the Dask scheduler at the address.
+
+    Raises :class:`~fmcwnet.InputError` (field ``--dask``) when Dask is not installed (the
+    optional extra ``fmcwnet[dask]``) or the scheduler cannot be reached within ``timeout_s``.
+    """
+    if dask_address is None:
+        yield None
+        return
+    try:
+        from dask.distributed import Client
+    except ImportError:
+        raise InputError("needs Dask: pip install 'fmcwnet[dask]'", field="--dask") from None
+    try:
+        client = Client(dask_address, timeout=timeout_s)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise InputError(f"cannot reach the Dask scheduler at {dask_address!r}: {exc}", field="--dask") from None
+    try:
+        yield client.get_executor()
+    finally:
+        client.close()
+
