@@ -23,24 +23,17 @@ struct Config {
   CubeF cube;
 };
 
-Scatterer make(double r, double az_deg, double v, double snr_db) {
-  Scatterer s;
-  s.range_m = r;
-  s.azimuth_rad = deg_to_rad(az_deg);
-  s.radial_velocity_mps = v;
-  s.snr_db = snr_db;
-  return s;
-}
-
 Config make_config(bool preset) {
   Config c;
   c.waveform = choi2018_waveform();
   if (preset) {
-    c.targets = {make(339.0, 8.8, 3.1, -20.0), make(247.0, -11.5, -3.0, -20.0)};
+    c.targets = {point_target(339.0, deg_to_rad(8.8), 3.1, -20.0),
+                 point_target(247.0, deg_to_rad(-11.5), -3.0, -20.0)};
   } else {
     c.waveform.samples_per_chirp = 256;
     c.waveform.required_max_range_m.reset();
-    c.targets = {make(300.0, 10.0, 4.0, 0.0), make(700.0, -15.0, -6.0, 0.0)};
+    c.targets = {point_target(300.0, deg_to_rad(10.0), 4.0, 0.0),
+                 point_target(700.0, deg_to_rad(-15.0), -6.0, 0.0)};
   }
   SimulationOptions o;
   o.targets = c.targets;

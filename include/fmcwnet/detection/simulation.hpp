@@ -25,6 +25,17 @@ struct Scatterer {
   std::optional<double> phase_rad;  // beat phase at (l, p, n) = (0, 0, 0) of the analytic model
 };
 
+// A point target given by the four numbers the paper's experiments list (SI: azimuth in rad).
+inline Scatterer point_target(double range_m, double azimuth_rad, double radial_velocity_mps,
+                              double snr_db) {
+  Scatterer s;
+  s.range_m = range_m;
+  s.azimuth_rad = azimuth_rad;
+  s.radial_velocity_mps = radial_velocity_mps;
+  s.snr_db = snr_db;
+  return s;
+}
+
 // Beat frequencies of one scatterer under the analytic model (conventions.md):
 // y[l,p,n] = a exp(j 2 pi (fast_time_hz n T_s + slow_time_hz p T_PRI + spatial_cycles l)).
 struct BeatTone {

@@ -19,21 +19,13 @@ Waveform reference_waveform() {  // the benchmark's: N = 256 (7.5 m bins), P = 6
   return w;
 }
 
-Scatterer point(double r, double az_deg, double v, double snr_db) {
-  Scatterer s;
-  s.range_m = r;
-  s.azimuth_rad = deg_to_rad(az_deg);
-  s.radial_velocity_mps = v;
-  s.snr_db = snr_db;
-  return s;
-}
-
 SimulationOptions masked_drone(double leakage_drift_hz) {
   SimulationOptions o;
-  o.targets = {point(400.0, 5.0, 3.0, -5.0)};
+  o.targets = {point_target(400.0, deg_to_rad(5.0), 3.0, -5.0)};
   const double ranges[] = {150, 260, 530, 700, 880, 1040, 1210, 1400};
   const double azimuths[] = {-20, 12, -5, 25, 0, -14, 8, 18};
-  for (int i = 0; i < 8; ++i) o.clutter.push_back(point(ranges[i], azimuths[i], 0.0, 35.0));
+  for (int i = 0; i < 8; ++i)
+    o.clutter.push_back(point_target(ranges[i], deg_to_rad(azimuths[i]), 0.0, 35.0));
   o.leakage_snr_db = 50.0;
   o.leakage_drift_hz = leakage_drift_hz;
   o.adc_bits = 12;
@@ -115,7 +107,8 @@ TEST(Clutter, MeanRemovesZeroDopplerExactlySubspaceKeepsSlowDrones) {
   w.samples_per_chirp = 128;
   SimulationOptions o;
   o.noise = false;
-  o.clutter = {point(100.0, 10.0, 0.0, 40.0), point(600.0, -3.0, 0.0, 40.0)};
+  o.clutter = {point_target(100.0, deg_to_rad(10.0), 0.0, 40.0),
+               point_target(600.0, deg_to_rad(-3.0), 0.0, 40.0)};
   const CubeD clutter_only = simulate_frame(w, o).cube;
   const CubeD mean = mitigate_clutter(clutter_only.view(), {ClutterMitigation::kMean, 0.0}).cube;
   double peak = 0.0;
@@ -125,7 +118,7 @@ TEST(Clutter, MeanRemovesZeroDopplerExactlySubspaceKeepsSlowDrones) {
   // Noise and the paper's slow drone (-0.7 m/s: 1.8 Doppler cells of this frame): no clutter
   // subspace is found, the data pass unchanged apart from the mean.
   SimulationOptions d;
-  d.targets = {point(966.0, 13.5, -0.7, 0.0)};
+  d.targets = {point_target(966.0, deg_to_rad(13.5), -0.7, 0.0)};
   const CubeD cube = simulate_frame(w, d).cube;
   const auto sub = mitigate_clutter(cube.view(), {ClutterMitigation::kSubspace, 0.0});
   EXPECT_EQ(sub.subspace_rank, 0);

@@ -22,15 +22,6 @@ Waveform small_waveform(int N = 64, int P = 16, int L = 2) {
   return w;
 }
 
-Scatterer target(double r, double az_deg, double v, double snr_db) {
-  Scatterer s;
-  s.range_m = r;
-  s.azimuth_rad = deg_to_rad(az_deg);
-  s.radial_velocity_mps = v;
-  s.snr_db = snr_db;
-  return s;
-}
-
 // Snapshot-by-snapshot eq. (16) (normalized by M): the independent reference.
 template <typename T>
 Eigen::MatrixXcd reference_autocorrelation(const Cube<T>& c, const Subarray& s) {
@@ -54,7 +45,7 @@ Eigen::MatrixXcd reference_autocorrelation(const Cube<T>& c, const Subarray& s) 
 TEST(Autocorrelation, EqualsSnapshotBySnapshotReference) {
   const Waveform w = small_waveform(40, 12, 3);
   SimulationOptions o;
-  o.targets = {target(10.0, 5.0, 2.0, 5.0)};
+  o.targets = {point_target(10.0, deg_to_rad(5.0), 2.0, 5.0)};
   const CubeD cube = simulate_frame(w, o).cube;
   const CubeF cubef = cube_cast<float>(cube);
   for (const Subarray s :
@@ -81,7 +72,7 @@ TEST(Autocorrelation, EqualsSnapshotBySnapshotReference) {
 TEST(Autocorrelation, OneDimensionalEq8OnOneChirp) {
   const Waveform w = small_waveform(50, 4, 2);
   SimulationOptions o;
-  o.targets = {target(12.0, 0.0, 0.0, 10.0)};
+  o.targets = {point_target(12.0, deg_to_rad(0.0), 0.0, 10.0)};
   const CubeD cube = simulate_frame(w, o).cube;
   const CubeView<double> row{&cube(1, 2, 0), 1, 1, cube.N};  // chirp p = 2 on element l = 1
   AutocorrelationOptions ao;
@@ -99,7 +90,8 @@ TEST(Autocorrelation, OneDimensionalEq8OnOneChirp) {
 TEST(Autocorrelation, ForwardBackwardIsHermitianAndPersymmetric) {
   const Waveform w = small_waveform(32, 10, 2);
   SimulationOptions o;
-  o.targets = {target(8.0, 12.0, 3.0, 0.0), target(15.0, -8.0, -4.0, 3.0)};
+  o.targets = {point_target(8.0, deg_to_rad(12.0), 3.0, 0.0),
+               point_target(15.0, deg_to_rad(-8.0), -4.0, 3.0)};
   const CubeD cube = simulate_frame(w, o).cube;
   AutocorrelationOptions ao;
   ao.subarray = {5, 3, 2};
@@ -129,8 +121,9 @@ TEST(ModelOrder, MdlAndAicCountTargets) {
     const AutocorrelationResult r = smoothed_autocorrelation(simulate_frame(w, o).cube.view(), ao);
     return model_order(hermitian_eig(r.R).values, r.effective_snapshots, {rule, 1});
   };
-  const std::vector<Scatterer> one{target(9.0, 10.0, 4.0, 0.0)};
-  const std::vector<Scatterer> two{target(9.0, 10.0, 4.0, 0.0), target(30.0, -15.0, -6.0, 3.0)};
+  const std::vector<Scatterer> one{point_target(9.0, deg_to_rad(10.0), 4.0, 0.0)};
+  const std::vector<Scatterer> two{point_target(9.0, deg_to_rad(10.0), 4.0, 0.0),
+                                   point_target(30.0, deg_to_rad(-15.0), -6.0, 3.0)};
   for (std::uint64_t seed = 1; seed <= 5; ++seed)
     for (bool fb : {false, true}) {
       EXPECT_EQ(order({}, seed, fb, OrderRule::kMdl), 0) << seed;
@@ -149,8 +142,9 @@ TEST(ModelOrder, MdlAndAicCountTargets) {
 TEST(Subspace, LeadingEigenvectorsByInverseIteration) {
   const Waveform w = small_waveform(64, 16, 2);
   SimulationOptions o;
-  o.targets = {target(9.0, 10.0, 4.0, 0.0), target(30.0, -15.0, -6.0, 0.0),
-               target(20.0, 3.0, 1.0, -6.0)};
+  o.targets = {point_target(9.0, deg_to_rad(10.0), 4.0, 0.0),
+               point_target(30.0, deg_to_rad(-15.0), -6.0, 0.0),
+               point_target(20.0, deg_to_rad(3.0), 1.0, -6.0)};
   AutocorrelationOptions ao;
   ao.subarray = {6, 4, 2};
   const Eigen::MatrixXcd R = smoothed_autocorrelation(simulate_frame(w, o).cube.view(), ao).R;
@@ -183,7 +177,8 @@ Eigen::MatrixXcd signal_subspace(const CubeD& cube, const Subarray& s, int K) {
 TEST(MusicSpectrum, FastEqualsDirect) {
   const Waveform w = small_waveform(48, 12, 3);
   SimulationOptions o;
-  o.targets = {target(9.0, 10.0, 4.0, 0.0), target(21.0, -12.0, -5.0, 0.0)};
+  o.targets = {point_target(9.0, deg_to_rad(10.0), 4.0, 0.0),
+               point_target(21.0, deg_to_rad(-12.0), -5.0, 0.0)};
   const CubeD cube = simulate_frame(w, o).cube;
   struct Case {
     Subarray s;
@@ -211,8 +206,9 @@ TEST(MusicSpectrum, FastEqualsDirect) {
 TEST(MusicSpectrum, StreamingPeaksEqualStoredSpectrumPeaks) {
   const Waveform w = small_waveform(64, 16, 2);
   SimulationOptions o;
-  o.targets = {target(9.0, 10.0, 4.0, -3.0), target(21.0, -12.0, -5.0, -3.0),
-               target(30.0, 3.0, 1.0, -3.0)};
+  o.targets = {point_target(9.0, deg_to_rad(10.0), 4.0, -3.0),
+               point_target(21.0, deg_to_rad(-12.0), -5.0, -3.0),
+               point_target(30.0, deg_to_rad(3.0), 1.0, -3.0)};
   const Subarray s{6, 4, 2};
   const Eigen::MatrixXcd Us = signal_subspace(simulate_frame(w, o).cube, s, 3);
   for (const Grid g : {Grid{100, 40, 16}, Grid{37, 9, 5}, Grid{256, 32, 1}}) {
@@ -251,7 +247,7 @@ TEST(MusicSpectrum, StreamingPeaksEqualStoredSpectrumPeaks) {
 TEST(MusicSpectrum, SignalPowerDerivativesMatchFiniteDifferences) {
   const Waveform w = small_waveform(32, 8, 2);
   SimulationOptions o;
-  o.targets = {target(9.0, 10.0, 4.0, 5.0)};
+  o.targets = {point_target(9.0, deg_to_rad(10.0), 4.0, 5.0)};
   const Subarray s{5, 3, 2};
   const Eigen::MatrixXcd Us = signal_subspace(simulate_frame(w, o).cube, s, 1);
   const NormalizedTone nu{0.21, 0.13, 0.07};
@@ -276,7 +272,7 @@ TEST(MusicSpectrum, SignalPowerDerivativesMatchFiniteDifferences) {
 TEST(MusicPeaks, PeakAtSimulatedTargetAndPhysicalMap) {
   const Waveform w = small_waveform(128, 32, 2);
   SimulationOptions o;
-  const Scatterer t = target(37.3, 14.0, -6.2, 10.0);
+  const Scatterer t = point_target(37.3, deg_to_rad(14.0), -6.2, 10.0);
   o.targets = {t};
   const CubeD cube = simulate_frame(w, o).cube;
   MusicOptions mo;
@@ -314,7 +310,7 @@ TEST(MusicPeaks, RealSamplingReportsEachTargetOnce) {
   Waveform w = small_waveform(128, 32, 2);
   w.sampling = Sampling::kReal;
   SimulationOptions o;
-  const Scatterer t = target(20.3, -9.0, 5.1, 10.0);
+  const Scatterer t = point_target(20.3, deg_to_rad(-9.0), 5.1, 10.0);
   o.targets = {t};
   MusicOptions mo;
   mo.subarray = {16, 8, 2};

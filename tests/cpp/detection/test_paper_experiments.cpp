@@ -18,15 +18,6 @@
 namespace fmcwnet::detection {
 namespace {
 
-Scatterer drone(double r, double az_deg, double v, double snr_db) {
-  Scatterer s;
-  s.range_m = r;
-  s.azimuth_rad = deg_to_rad(az_deg);
-  s.radial_velocity_mps = v;
-  s.snr_db = snr_db;
-  return s;
-}
-
 struct Experiment {
   std::string name;
   std::vector<Scatterer> drones;
@@ -47,7 +38,8 @@ TEST_P(PaperExperiment, DetectedWithinTheSubarrayResolution) {
   if (clutter) {
     const double ranges[] = {120, 310, 520, 760, 905, 1100, 1320, 1480};
     const double azimuths[] = {-20, 12, -5, 25, 0, -14, 8, 18};
-    for (int i = 0; i < 8; ++i) o.clutter.push_back(drone(ranges[i], azimuths[i], 0.0, 30.0));
+    for (int i = 0; i < 8; ++i)
+      o.clutter.push_back(point_target(ranges[i], deg_to_rad(azimuths[i]), 0.0, 30.0));
     o.leakage_snr_db = 50.0;
     o.adc_bits = 12;
   }
@@ -82,12 +74,13 @@ TEST_P(PaperExperiment, DetectedWithinTheSubarrayResolution) {
 
 INSTANTIATE_TEST_SUITE_P(
     Choi2018, PaperExperiment,
-    ::testing::Combine(::testing::Values(Experiment{"exp1", {drone(966.0, 13.5, -0.7, -10.0)}},
-                                         Experiment{"exp2", {drone(1005.0, 4.5, 3.4, -10.0)}},
-                                         Experiment{"exp3",
-                                                    {drone(339.0, 8.8, 3.1, -5.0),
-                                                     drone(247.0, -11.5, -3.0, -5.0)}}),
-                       ::testing::Bool()),
+    ::testing::Combine(
+        ::testing::Values(Experiment{"exp1", {point_target(966.0, deg_to_rad(13.5), -0.7, -10.0)}},
+                          Experiment{"exp2", {point_target(1005.0, deg_to_rad(4.5), 3.4, -10.0)}},
+                          Experiment{"exp3",
+                                     {point_target(339.0, deg_to_rad(8.8), 3.1, -5.0),
+                                      point_target(247.0, deg_to_rad(-11.5), -3.0, -5.0)}}),
+        ::testing::Bool()),
     [](const auto& info) {
       return std::get<0>(info.param).name + (std::get<1>(info.param) ? "_clutter" : "_clear");
     });
