@@ -12,10 +12,6 @@ namespace {
 
 using cd = std::complex<double>;
 
-cd cis(double cycles) {
-  return std::polar(1.0, 2.0 * kPi * cycles);
-}
-
 // sum_{i < n} exp(j 2 pi delta i)
 cd dirichlet(double delta, int n) {
   cd s = 0.0;

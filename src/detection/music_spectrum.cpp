@@ -15,10 +15,6 @@ namespace {
 
 using cd = std::complex<double>;
 
-cd cis(double cycles) {
-  return std::polar(1.0, 2.0 * kPi * cycles);
-}
-
 int wrap_index(int i, int n) {
   return ((i % n) + n) % n;
 }

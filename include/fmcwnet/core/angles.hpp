@@ -38,4 +38,7 @@ double circular_mean(It first, It last) {
 // Network azimuth, clockwise from north: A = atan2(east, north).
 inline double azimuth_of(double east, double north) { return std::atan2(east, north); }
 
+// exp(j 2 pi cycles): a phasor of `cycles` turns.
+inline std::complex<double> cis(double cycles) { return std::polar(1.0, 2.0 * kPi * cycles); }
+
 }  // namespace fmcwnet
