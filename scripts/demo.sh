@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the bundled example (see README.md). Usage: scripts/demo.sh [OUT_DIR]
-#  1. calibration: simulate a calibration flight of the bundled 3-radar network and calibrate it,
-#     printing the corrections against the truth and writing the report figure;
+#  1. calibration: simulate a calibration flight of the bundled 3-radar network and calibrate it
+#     (batch method), printing the corrections against the truth and writing the report figure,
+#     then the paper's method on the same plots;
 #  2. detection: simulate one frame of the small radar with two drones and detect them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,6 +14,8 @@ echo "== calibration (Nowak 2019): data/example/network.json"
 $fmcwnet simulate-flight --layout data/example/network.json --seed 1 -o "$out/flight"
 $fmcwnet calibrate "$out/flight/sites.csv" "$out/flight/plots.csv" -o "$out/flight/corrections.json" \
   --plot "$out/flight/report.png" --truth "$out/flight/truth.json"
+echo "-- the paper's per-epoch method on the same plots, for comparison:"
+$fmcwnet calibrate "$out/flight/sites.csv" "$out/flight/plots.csv" --method paper --truth "$out/flight/truth.json"
 
 echo
 echo "== detection (Choi 2018): data/radars/small.json, two drones"

@@ -164,6 +164,20 @@ py::dict stats_dict(const fc::ErrorStats& s) {
   return d;
 }
 
+// MonteCarloResult.summary() and montecarlo_summary(): one dict per radar.
+py::list montecarlo_summary_list(const fc::MonteCarloResult& r) {
+  py::list out;
+  for (const fc::RadarSummary& s : fc::summarize(r)) {
+    py::dict d;
+    d["before"] = stats_dict(s.before);
+    d["after"] = stats_dict(s.after);
+    d["worse_fraction"] = s.worse_fraction;
+    d["failed_runs"] = s.failed_runs;
+    out.append(d);
+  }
+  return out;
+}
+
 }  // namespace
 
 void bind_calibration(py::module_& m) {
@@ -236,6 +250,15 @@ void bind_calibration(py::module_& m) {
       py::arg("lat_deg"), py::arg("lon_deg"), py::arg("height_m"), py::arg("origin_index") = 0,
       "WGS84 sites -> (enu_m (n, 3), north_offset_rad (n,)) around site origin_index "
       "(GeographicLib LocalCartesian; north_offset_rad = meridian convergence).");
+  m.def(
+      "enu_to_geodetic",
+      [](double lat0, double lon0, double h0, const Eigen::Ref<const RowsX3>& enu) {
+        return RowsX3(fc::enu_to_geodetic(lat0, lon0, h0, enu));
+      },
+      py::arg("origin_lat_deg"), py::arg("origin_lon_deg"), py::arg("origin_height_m"),
+      py::arg("enu_m"),
+      "The inverse of geodetic_to_enu: (p, 3) ENU points of the frame centred on the origin -> "
+      "(p, 3) rows lat_deg, lon_deg, height_m (GeographicLib LocalCartesian::Reverse).");
 
   m.def("calibrate", &run_calibrate, py::arg("site_enu_m"), py::arg("north_offset_rad"),
         py::arg("time_s"), py::arg("radar"), py::arg("range_m"), py::arg("azimuth_rad"),
@@ -369,22 +392,25 @@ void bind_calibration(py::module_& m) {
       .def_readonly("scan_rate_hz", &fc::MonteCarloResult::scan_rate_hz)
       .def_property_readonly("epochs",
                              [](const fc::MonteCarloResult& r) { return to_i64(r.epochs); })
-      .def(
-          "summary",
-          [](const fc::MonteCarloResult& r) {
-            py::list out;
-            for (const fc::RadarSummary& s : fc::summarize(r)) {
-              py::dict d;
-              d["before"] = stats_dict(s.before);
-              d["after"] = stats_dict(s.after);
-              d["worse_fraction"] = s.worse_fraction;
-              d["failed_runs"] = s.failed_runs;
-              out.append(d);
-            }
-            return out;
-          },
-          "Per radar: before/after mean, std, best (min |e|), worst (max |e|), fraction above "
-          "6 deg; the fraction of runs where the radar got worse.");
+      .def("summary", &montecarlo_summary_list,
+           "Per radar: before/after mean, std, best (min |e|), worst (max |e|), fraction above "
+           "6 deg; the fraction of runs where the radar got worse.");
+
+  m.def(
+      "montecarlo_summary",
+      [](const fc::RunMatrix& before, const fc::RunMatrix& after) {
+        FMCWNET_REQUIRE(after.rows() == before.rows() && after.cols() == before.cols(),
+                        "after_rad: shape (" << after.rows() << ", " << after.cols()
+                                             << ") differs from before_rad's (" << before.rows()
+                                             << ", " << before.cols() << ")");
+        fc::MonteCarloResult r;
+        r.before_rad = before;
+        r.after_rad = after;
+        return montecarlo_summary_list(r);
+      },
+      py::arg("before_rad"), py::arg("after_rad"),
+      "MonteCarloResult.summary() of per-run arrays (runs, n), e.g. chunks of one study "
+      "concatenated in run order: the same C++ statistics.");
 
   m.def(
       "montecarlo",

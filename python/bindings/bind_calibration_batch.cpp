@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <variant>
 
 #include "fmcwnet/calibration/batch.hpp"
@@ -121,6 +122,20 @@ py::dict method_stats(const fc::MethodErrorStats& s) {
   d["max_worsening_rad"] = s.max_worsening_rad;
   d["failed_runs"] = s.failed_runs;
   return d;
+}
+
+// FaultMonteCarloResult.summary() and fault_summary(): one dict per radar.
+py::list fault_summary_list(const fc::FaultMonteCarloResult& r) {
+  py::list out;
+  for (const fc::FaultRadarSummary& s : fc::summarize(r)) {
+    py::dict d;
+    d["paper"] = method_stats(s.paper);
+    d["batch"] = method_stats(s.batch);
+    d["crlb_rms_rad"] = s.crlb_rms_rad;
+    d["rmse_over_crlb"] = s.rmse_over_crlb;
+    out.append(d);
+  }
+  return out;
 }
 
 fc::Layout layout_of(const std::variant<fc::Layout, std::string>& layout) {
@@ -358,23 +373,32 @@ void bind_montecarlo(py::module_& m) {
                              [](const fc::FaultMonteCarloResult& r) {
                                return VecI64(r.false_plots_rejected.cast<std::int64_t>());
                              })
-      .def(
-          "summary",
-          [](const fc::FaultMonteCarloResult& r) {
-            py::list out;
-            for (const fc::FaultRadarSummary& s : fc::summarize(r)) {
-              py::dict d;
-              d["paper"] = method_stats(s.paper);
-              d["batch"] = method_stats(s.batch);
-              d["crlb_rms_rad"] = s.crlb_rms_rad;
-              d["rmse_over_crlb"] = s.rmse_over_crlb;
-              out.append(d);
-            }
-            return out;
-          },
-          "Per radar, for 'paper' and 'batch': mean, std, rmse, p99 (99th percentile of |error|), "
-          "worst, "
-          "worse_fraction, max_worsening_rad, failed_runs; and the batch RMSE over the RMS bound.");
+      .def("summary", &fault_summary_list,
+           "Per radar, for 'paper' and 'batch': mean, std, rmse, p99 (99th percentile of |error|), "
+           "worst, worse_fraction, max_worsening_rad, failed_runs; and the batch RMSE over the RMS "
+           "bound.");
+
+  m.def(
+      "fault_summary",
+      [](const fc::RunMatrix& before, const fc::RunMatrix& paper, const fc::RunMatrix& batch,
+         const fc::RunMatrix& crlb) {
+        fc::FaultMonteCarloResult r;
+        r.before_rad = before;
+        r.paper_rad = paper;
+        r.batch_rad = batch;
+        r.crlb_rad = crlb;
+        const std::pair<const char*, const fc::RunMatrix*> others[] = {
+            {"paper_rad", &paper}, {"batch_rad", &batch}, {"crlb_rad", &crlb}};
+        for (const auto& [name, m] : others)
+          FMCWNET_REQUIRE(m->rows() == before.rows() && m->cols() == before.cols(),
+                          name << ": shape (" << m->rows() << ", " << m->cols()
+                               << ") differs from before_rad's (" << before.rows() << ", "
+                               << before.cols() << ")");
+        return fault_summary_list(r);
+      },
+      py::arg("before_rad"), py::arg("paper_rad"), py::arg("batch_rad"), py::arg("crlb_rad"),
+      "FaultMonteCarloResult.summary() of per-run arrays (runs, n), e.g. chunks of one study "
+      "concatenated in run order: the same C++ statistics.");
 
   m.def(
       "fault_montecarlo",

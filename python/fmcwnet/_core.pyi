@@ -52,6 +52,14 @@ def geodetic_to_enu(
     origin_index. north_offset_rad: azimuth, in the frame, of true north at each site (meridian
     convergence); ValueError on non-finite or out-of-range input."""
 
+def enu_to_geodetic(
+    origin_lat_deg: float,
+    origin_lon_deg: float,
+    origin_height_m: float,
+    enu_m: NDArray[np.float64],  # (p, 3) east, north, up in the frame centred on the origin
+) -> NDArray[np.float64]:
+    """The inverse of geodetic_to_enu: (p, 3) rows lat_deg, lon_deg, height_m (ellipsoidal)."""
+
 def calibrate(
     site_enu_m: NDArray[np.float64],  # (n, 3)
     north_offset_rad: NDArray[np.float64],  # (n,)
@@ -161,6 +169,12 @@ def montecarlo(
     """Section 3 of the paper: per run and radar, sigma_range from {0.6, 0.8, 1.0, 1.2} m,
     sigma_azimuth from {0.8, 1.0, 1.2, 1.4} deg, scan rate from {2, 1, 1.5, 0.5} Hz, bias uniform
     in +-15 deg, random scan phase; run r uses Rng(seed, r): same numbers on any thread count."""
+
+def montecarlo_summary(
+    before_rad: NDArray[np.float64],  # (runs, n), e.g. chunks concatenated in run order
+    after_rad: NDArray[np.float64],  # (runs, n); ValueError if the shapes differ
+) -> list[dict[str, object]]:
+    """MonteCarloResult.summary() of these arrays (the same C++ statistics)."""
 
 # --- calibration batch (bind_calibration_batch.cpp) ---
 # Batch maximum-likelihood calibration (issue 4, docs/calibration-batch.md): one robust solve over
@@ -359,6 +373,14 @@ class FaultMonteCarloResult:
     false_plots: NDArray[np.int64]
     false_plots_rejected: NDArray[np.int64]
     def summary(self) -> list[FaultRadarSummaryDict]: ...
+
+def fault_summary(
+    before_rad: NDArray[np.float64],  # (runs, n), e.g. chunks concatenated in run order
+    paper_rad: NDArray[np.float64],  # (runs, n); ValueError if a shape differs from before_rad's
+    batch_rad: NDArray[np.float64],
+    crlb_rad: NDArray[np.float64],
+) -> list[FaultRadarSummaryDict]:
+    """FaultMonteCarloResult.summary() of these arrays (the same C++ statistics)."""
 
 def fault_montecarlo(
     layout: Layout | str,

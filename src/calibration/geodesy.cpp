@@ -45,6 +45,24 @@ EnuSites geodetic_to_enu(const Eigen::Ref<const Eigen::VectorXd>& lat_deg,
   return out;
 }
 
+Eigen::Matrix<double, Eigen::Dynamic, 3> enu_to_geodetic(
+    double origin_lat_deg, double origin_lon_deg, double origin_height_m,
+    const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3>>& enu_m) {
+  FMCWNET_REQUIRE(std::isfinite(origin_lat_deg) && std::abs(origin_lat_deg) < 90.0 &&
+                      std::isfinite(origin_lon_deg) && std::isfinite(origin_height_m),
+                  "origin: lat_deg must be in (-90, 90) and lon_deg, height_m finite, got "
+                      << origin_lat_deg << ", " << origin_lon_deg << ", " << origin_height_m);
+  const GeographicLib::LocalCartesian frame(origin_lat_deg, origin_lon_deg, origin_height_m);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> out(enu_m.rows(), 3);
+  for (Eigen::Index k = 0; k < enu_m.rows(); ++k) {
+    FMCWNET_REQUIRE(enu_m.row(k).allFinite(), "point " << k << ": enu_m must be finite");
+    double lat, lon, h;
+    frame.Reverse(enu_m(k, 0), enu_m(k, 1), enu_m(k, 2), lat, lon, h);
+    out.row(k) << lat, lon, h;
+  }
+  return out;
+}
+
 std::vector<RadarSite> sites_from_geodetic(const std::vector<std::string>& ids,
                                            const Eigen::Ref<const Eigen::VectorXd>& lat_deg,
                                            const Eigen::Ref<const Eigen::VectorXd>& lon_deg,

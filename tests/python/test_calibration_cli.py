@@ -69,15 +69,18 @@ def test_simulate_flight_from_a_layout_file(run_cli, data_dir, tmp_path):
 
 
 def test_calibrate_prints_and_writes_corrections(run_cli, flight_dir, tmp_path):
+    # The paper's method (no longer the default): its schema, plus the batch method's crlb_deg (null).
     out = tmp_path / "corrections.json"
-    proc = run_cli("calibrate", flight_dir / "sites.csv", flight_dir / "plots.csv", "-o", out, check=True)
+    proc = run_cli("calibrate", flight_dir / "sites.csv", flight_dir / "plots.csv", "-o", out, "--method", "paper",
+                   check=True)
     assert "correction_deg" in proc.stdout and "R1" in proc.stdout
     doc = json.loads(out.read_text())
     assert set(doc) == {"radars", "method", "epochs", "warnings"}
     assert doc["method"] == "paper" and doc["epochs"] > 100 and isinstance(doc["warnings"], list)
     truth = json.loads((flight_dir / "truth.json").read_text())
     for r, t in zip(doc["radars"], truth["radars"]):
-        assert set(r) == {"radar", "bias_deg", "correction_deg", "std_deg", "epochs", "residual_rms_deg"}
+        assert set(r) == {"radar", "bias_deg", "correction_deg", "std_deg", "crlb_deg", "epochs", "residual_rms_deg"}
+        assert r["crlb_deg"] is None
         assert r["radar"] == t["radar"]
         assert r["correction_deg"] == pytest.approx(-r["bias_deg"])
         # Assumed 5 deg elevation (paper default), noise: well inside 0.5 deg of the truth.
@@ -87,7 +90,7 @@ def test_calibrate_prints_and_writes_corrections(run_cli, flight_dir, tmp_path):
 def test_calibrate_against_truth_with_the_report_figure(run_cli, flight_dir, tmp_path):
     png = tmp_path / "report.png"
     proc = run_cli("calibrate", flight_dir / "sites.csv", flight_dir / "plots.csv", "--truth",
-                   flight_dir / "truth.json", "--plot", png, "--drone-height-m", "20", check=True)
+                   flight_dir / "truth.json", "--plot", png, "--drone-height-m", "20", "--method", "paper", check=True)
     assert "true_bias_deg" in proc.stdout and "error_deg" in proc.stdout
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20000
 
@@ -215,7 +218,9 @@ def test_no_common_epochs(run_cli, assert_one_line_error, flight_dir, tmp_path):
         if 200 * k <= float(cells[t]) < 200 * k + 150:
             out.append(line)
     bad = _write(tmp_path / "plots.csv", out)
-    assert_one_line_error(_calibrate(run_cli, flight_dir / "sites.csv", bad), "plots.csv", "no common epochs")
+    assert_one_line_error(_calibrate(run_cli, flight_dir / "sites.csv", bad, "--method", "paper"), "plots.csv",
+                          "no common epochs")
+    assert_one_line_error(_calibrate(run_cli, flight_dir / "sites.csv", bad), "plots.csv", "too few epochs")
 
 
 @pytest.mark.parametrize("value", ["0", "-12.5"])
@@ -239,9 +244,11 @@ def test_elevation_out_of_range(run_cli, assert_one_line_error, flight_dir, tmp_
 
 
 def test_two_plots_of_one_radar_at_one_time(run_cli, assert_one_line_error, flight_dir, tmp_path):
+    # The paper's method (the batch solve takes them: two targets in one scan; the gate decides).
     lines = _lines(flight_dir / "plots.csv")
     bad = _write(tmp_path / "plots.csv", lines + [lines[4]])
-    err = assert_one_line_error(_calibrate(run_cli, flight_dir / "sites.csv", bad), "plots.csv", "time_s",
+    err = assert_one_line_error(_calibrate(run_cli, flight_dir / "sites.csv", bad, "--method", "paper"), "plots.csv",
+                                "time_s",
                                 "row 5", f"row {len(lines) + 1}")
     assert "plot " not in err  # file rows, not the core's 0-based indices
 
@@ -249,8 +256,12 @@ def test_two_plots_of_one_radar_at_one_time(run_cli, assert_one_line_error, flig
 def test_drone_height_above_a_range(run_cli, assert_one_line_error, flight_dir, tmp_path):
     # 3 km above the sites: every slant range is shorter than the height difference.
     err = assert_one_line_error(_calibrate(run_cli, flight_dir / "sites.csv", flight_dir / "plots.csv",
-                                           "--drone-height-m", "3000"), "plots.csv", "row ", "range_m")
+                                           "--drone-height-m", "3000", "--method", "paper"), "plots.csv", "row ",
+                                "range_m")
     assert "drone" in err
+    # The batch solve: no plot fits a drone that high.
+    assert_one_line_error(_calibrate(run_cli, flight_dir / "sites.csv", flight_dir / "plots.csv",
+                                     "--drone-height-m", "3000"), "plots.csv", "cannot calibrate")
 
 
 def test_bad_assumed_elevation(run_cli, assert_one_line_error, flight_dir):
@@ -341,18 +352,19 @@ def test_radar_without_plots_is_reported_not_guessed(run_cli, tmp_path):
     write_flight(tmp_path, simulate_flight("square", 6))
     lines = _lines(tmp_path / "plots.csv")
     _write(tmp_path / "plots.csv", [l for l in lines if ",R3," not in l])  # noqa: E741
-    out = tmp_path / "corrections.json"
-    proc = run_cli("calibrate", tmp_path / "sites.csv", tmp_path / "plots.csv", "-o", out, "--plot",
-                   tmp_path / "report.png", check=True)
-    assert "warning: radar R3" in proc.stdout
-    doc = json.loads(out.read_text())
-    r3 = doc["radars"][2]
-    assert r3["radar"] == "R3" and r3["bias_deg"] is None and r3["epochs"] == 0
-    assert any("R3" in w for w in doc["warnings"])
     truth = json.loads((tmp_path / "truth.json").read_text())
-    for r, t in zip(doc["radars"], truth["radars"]):
-        if r["radar"] != "R3":
-            assert abs(r["bias_deg"] - t["bias_deg"]) < 0.5
+    for method, count in (("paper", "epochs"), ("batch", "plots_used")):
+        out = tmp_path / f"{method}.json"
+        proc = run_cli("calibrate", tmp_path / "sites.csv", tmp_path / "plots.csv", "-o", out, "--plot",
+                       tmp_path / f"{method}.png", "--method", method, check=True)
+        assert "warning: radar R3" in proc.stdout
+        doc = json.loads(out.read_text())
+        r3 = doc["radars"][2]
+        assert r3["radar"] == "R3" and r3["bias_deg"] is None and r3[count] == 0 and r3["std_deg"] is None
+        assert any("R3" in w for w in doc["warnings"])
+        for r, t in zip(doc["radars"], truth["radars"]):
+            if r["radar"] != "R3":
+                assert abs(r["bias_deg"] - t["bias_deg"]) < 0.5
 
 
 def test_routes_figure(tmp_path):

@@ -23,6 +23,12 @@ EnuSites geodetic_to_enu(const Eigen::Ref<const Eigen::VectorXd>& lat_deg,
                          const Eigen::Ref<const Eigen::VectorXd>& lon_deg,
                          const Eigen::Ref<const Eigen::VectorXd>& height_m, int origin_index = 0);
 
+// The inverse: points of the LocalCartesian frame centred on (origin lat/lon in degrees, origin
+// ellipsoidal height in m) -> rows (lat_deg, lon_deg, height_m).
+Eigen::Matrix<double, Eigen::Dynamic, 3> enu_to_geodetic(
+    double origin_lat_deg, double origin_lon_deg, double origin_height_m,
+    const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3>>& enu_m);
+
 // The same, as RadarSite records (height_m keeps the ellipsoidal height, the datum of a known drone
 // height); ids may be empty.
 std::vector<RadarSite> sites_from_geodetic(const std::vector<std::string>& ids,

@@ -1,18 +1,24 @@
-"""Subcommands of network calibration: ``calibrate``, ``simulate-flight``, ``montecarlo``.
+"""Subcommands of network calibration: ``calibrate``, ``simulate-flight``, ``montecarlo``, ``plan-route``.
 
-Forms (scripts rely on them; docs/calibration.md)::
+Forms (scripts rely on them; docs/calibration.md, docs/route-planning.md)::
 
     fmcwnet calibrate SITES.csv PLOTS.csv [-o corrections.json] [--plot report.png]
+                      [--method batch|paper] [--fit clock,range-bias|none] [--drone-track GNSS.csv]
                       [--assumed-elevation-deg E | --drone-height-m H] [--truth truth.json]
     fmcwnet simulate-flight --layout triangle|square|FILE.json [--seed N] -o DIR
-    fmcwnet montecarlo --layout triangle|square [--runs N] [--seed N] [--threads T] [-o DIR]
+    fmcwnet montecarlo --layout triangle|square|FILE.json [--faults realistic|none|LIST] [--runs N] [--seed N]
+                       [--threads T] [--chunk-runs K] [--dask ADDRESS [--dask-timeout-s S]] [-o DIR]
+    fmcwnet plan-route --sites SITES.csv [--max-length-m L] [--speed-mps V] [--height-m H] [-o DIR]
+                       [--sigma-range-m S] [--sigma-azimuth-deg S] [--scan-rate-hz F] [--target-deg D]
+                       [--min-radial-speed-mps V] [--min-distance-m D] [--turn-window-s S] [--detection-range-m R]
+                       [--fit clock,range-bias|none] [--compare triangle|square|FILE.json|WAYPOINTS.csv]
+                       [--shortest] [--dask ADDRESS [--dask-timeout-s S]]
 """
 
 from __future__ import annotations
 
 import argparse
 import math
-import time
 from pathlib import Path
 
 from ..errors import InputError
@@ -30,9 +36,19 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("plots", metavar="PLOTS.csv", help="time_s,radar,range_m,azimuth_deg[,elevation_deg]")
     p.add_argument("-o", "--output", metavar="corrections.json", help="write the corrections here")
     p.add_argument("--plot", metavar="report.png", help="write the report figure here")
+    p.add_argument("--method", choices=("batch", "paper"), default="batch",
+                   help="batch: one robust maximum-likelihood solve over every plot (default); paper: the "
+                        "per-epoch method of Nowak et al. 2019")
+    p.add_argument("--drone-track", metavar="GNSS.csv",
+                   help="batch: the friend drone's GNSS log, time_s,lat_deg,lon_deg,height_m (or "
+                        "time_s,east_m,north_m,up_m for ENU sites); clock offsets become absolute")
+    p.add_argument("--fit", metavar="LIST",
+                   help="batch: per-radar unknowns besides the bias, a comma list of clock,range-bias or none "
+                        "(default clock,range-bias)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--assumed-elevation-deg", metavar="E", type=float,
-                   help="elevation for plots without one (default 5, half the beam width)")
+                   help="elevation for plots without one, eq. (5) (paper: default 5, half the beam width; "
+                        "batch: default none, the drone height is estimated)")
     g.add_argument("--drone-height-m", metavar="H", type=float,
                    help="known drone height in the sites' vertical datum (ellipsoidal for lat/lon sites, "
                         "the up coordinate for ENU sites)")
@@ -49,36 +65,97 @@ def register(sub: "argparse._SubParsersAction") -> None:
 
     p = sub.add_parser("montecarlo", help="the paper's Monte Carlo study (Tables 1-2, Figures 8-14)",
                        description="Many simulated calibrations with noise, scan rates and initial errors drawn as "
-                                   "in Nowak et al. 2019, section 3; prints Tables 1 and 2.")
+                                   "in Nowak et al. 2019, section 3; prints Tables 1 and 2. With --faults: the "
+                                   "realistic-fault study, paper's method and batch solve side by side on the same "
+                                   "runs (docs/calibration-batch.md).")
     p.add_argument("--layout", required=True, metavar="triangle|square", help="a built-in layout (or a layout JSON file)")
-    p.add_argument("--runs", type=int, default=95000, metavar="N", help="default 95000, as the paper")
+    p.add_argument("--faults", metavar="realistic|none|LIST",
+                   help="fault study: 'realistic' (all), 'none' (the paper's error model) or a comma list of "
+                        "clock,missed,false,height,site,range-bias")
+    p.add_argument("--runs", type=int, metavar="N",
+                   help=f"default 95000 as the paper; with --faults {FAULT_RUNS} (a run costs ~0.1 s of one core)")
     p.add_argument("--seed", type=int, default=1, metavar="N")
-    p.add_argument("--threads", type=int, default=0, metavar="T", help="0 = all cores")
-    p.add_argument("-o", "--output", metavar="DIR", help="write summary.json and the histograms here")
+    p.add_argument("--threads", type=int, metavar="T",
+                   help="threads per chunk, 0 = all cores (default here; 1 per chunk with --dask)")
+    p.add_argument("--chunk-runs", type=int, metavar="K",
+                   help="runs per chunk (default: one chunk here, 64 chunks with --dask)")
+    p.add_argument("--dask", metavar="ADDRESS", help="run the chunks on the Dask scheduler at ADDRESS (fmcwnet[dask])")
+    p.add_argument("--dask-timeout-s", type=float, default=30.0, metavar="S",
+                   help="give up connecting to the scheduler after S seconds (default 30)")
+    p.add_argument("-o", "--output", metavar="DIR", help="write summary.json and the figures here")
     p.set_defaults(func=_montecarlo)
+
+    p = sub.add_parser("plan-route", help="plan the calibration route with the best worst-radar accuracy",
+                       description="Choose a calibration route minimizing the worst radar's bias Cramer-Rao bound "
+                                   "for a flight length, within the common coverage and without low radial speed "
+                                   "(Nowak 2019, section 3 criteria); print the accuracy per radar, the flight time "
+                                   "and the flight time to a target accuracy (docs/route-planning.md).")
+    p.add_argument("--sites", required=True, metavar="SITES.csv",
+                   help="as for calibrate; optional columns sigma_range_m,sigma_azimuth_deg: each radar's noise")
+    p.add_argument("--max-length-m", type=float, default=6700.0, metavar="L",
+                   help="flight length (default 6700: the paper's 11 min 10 s at 10 m/s)")
+    p.add_argument("--speed-mps", type=float, default=10.0, metavar="V", help="drone speed (default 10)")
+    p.add_argument("--height-m", type=float, default=20.0, metavar="H",
+                   help="drone height above the mean site height (default 20, the paper's)")
+    p.add_argument("--detection-range-m", type=float, default=2500.0, metavar="R",
+                   help="slant detection range of every radar (default 2500)")
+    p.add_argument("--sigma-range-m", type=float, metavar="S",
+                   help="range noise where the sites give none (default 1.2, the paper's worst)")
+    p.add_argument("--sigma-azimuth-deg", type=float, metavar="S",
+                   help="azimuth noise where the sites give none (default 1.4, the paper's worst)")
+    p.add_argument("--scan-rate-hz", type=float, metavar="F",
+                   help="scan rate of every radar (default 0.5, the paper's slowest)")
+    p.add_argument("--target-deg", type=float, default=0.1, metavar="D",
+                   help="target for the worst radar's 1-sigma bias bound (default 0.1)")
+    p.add_argument("--min-radial-speed-mps", type=float, default=2.5, metavar="V",
+                   help="lowest |radial speed| toward any radar outside the turns (default 2.5)")
+    p.add_argument("--min-distance-m", type=float, default=100.0, metavar="D", help="closest approach (default 100)")
+    p.add_argument("--turn-window-s", type=float, default=5.0, metavar="S",
+                   help="radial speed not checked this long around a turn (default 5)")
+    p.add_argument("--fit", default="clock,range-bias", metavar="clock,range-bias|none",
+                   help="optional unknowns of the batch model in the bound (default both)")
+    p.add_argument("--compare", metavar="ROUTE", help="a route to compare: triangle|square|FILE.json|WAYPOINTS.csv")
+    p.add_argument("--shortest", action="store_true",
+                   help="also plan the shortest flights reaching the target at 1 sigma and for 99 %% (slower)")
+    p.add_argument("-o", "--output", metavar="DIR", help="write route.csv, route_plan.json and route.png here")
+    p.add_argument("--dask", metavar="ADDRESS", help="run the sweep on the Dask scheduler at ADDRESS (fmcwnet[dask])")
+    p.add_argument("--dask-timeout-s", type=float, default=30.0, metavar="S",
+                   help="give up connecting to the scheduler after S seconds (default 30)")
+    p.set_defaults(func=_plan_route)
 
 
 def _calibrate(args: argparse.Namespace) -> int:
     from .flight import read_truth
-    from .io import read_plots, read_sites, write_json
+    from .batch_solve import FIT_TERMS, calibrate_batch, parse_fit
+    from .io import read_drone_track, read_plots, read_sites, write_json
     from .solve import calibrate
 
+    if args.method == "paper":
+        for flag, value in (("--drone-track", args.drone_track), ("--fit", args.fit)):
+            if value is not None:
+                raise InputError("only with --method batch (the paper's method has no such model)", field=flag)
+    fit = FIT_TERMS if args.fit is None else parse_fit(args.fit)
     elevation = None
     if args.assumed_elevation_deg is not None:
         e = args.assumed_elevation_deg
-        if not (math.isfinite(e) and 0.0 <= e < 90.0):
-            raise InputError(f"must be in [0, 90), got {e:g}", field="--assumed-elevation-deg")
+        if not (math.isfinite(e) and 0.0 <= e < 89.0):  # the batch model's limit (batch.cpp)
+            raise InputError(f"must be in [0, 89), got {e:g}", field="--assumed-elevation-deg")
         elevation = math.radians(e)
     if args.drone_height_m is not None and not math.isfinite(args.drone_height_m):
         raise InputError(f"must be finite, got {args.drone_height_m:g}", field="--drone-height-m")
-    inputs = [args.sites, args.plots, args.truth]
+    inputs = [args.sites, args.plots, args.truth, args.drone_track]
     for out in (args.output, args.plot):  # refuse before the work, not after it
         if out is not None:
             ensure_output_path(out, inputs)
     sites = read_sites(args.sites)
     plots = read_plots(args.plots, sites)
+    track = read_drone_track(args.drone_track, sites) if args.drone_track else None
     truth = read_truth(args.truth, sites.radar) if args.truth else None
-    result = calibrate(sites, plots, assumed_elevation_rad=elevation, drone_height_m=args.drone_height_m)
+    if args.method == "paper":
+        result = calibrate(sites, plots, assumed_elevation_rad=elevation, drone_height_m=args.drone_height_m)
+    else:
+        result = calibrate_batch(sites, plots, drone_track=track, fit=fit, assumed_elevation_rad=elevation,
+                                 drone_height_m=args.drone_height_m)
     print(result.format_table(None if truth is None else truth["bias_rad"]))
     if args.output:
         print(f"wrote {write_json(args.output, result.to_dict(), inputs)}")
@@ -104,29 +181,98 @@ def _simulate_flight(args: argparse.Namespace) -> int:
     return 0
 
 
+# The fault study's default runs: one run (simulation, paper's method, batch solve, bound) costs
+# ~0.1 s of a loaded core (15-16 runs/s on 2 threads), so 10,000 runs take ~10 min on 2 shared
+# cores while resolving a 99th percentile by the ~100 runs beyond it.
+FAULT_RUNS = 10000
+
+
 def _montecarlo(args: argparse.Namespace) -> int:
     from .. import _core
-    from .flight import load_layout
+    from ..executors import executor_for
     from .io import write_json
-    from .montecarlo import montecarlo_report
+    from .montecarlo import layout_data, montecarlo_report, paper_study
 
-    if args.runs < 1:
-        raise InputError(f"must be >= 1, got {args.runs}", field="--runs")
-    if args.threads < 0:
-        raise InputError(f"must be >= 0 (0 = all cores), got {args.threads}", field="--threads")
-    if args.seed < 0:
-        raise InputError(f"must be >= 0, got {args.seed}", field="--seed")
-    layout, _ = load_layout(args.layout)
-    start = time.perf_counter()
-    result = _core.montecarlo(layout, args.runs, args.seed, args.threads)
-    elapsed = time.perf_counter() - start
-    report = montecarlo_report(result, elapsed)
+    for name, value, low in (("--runs", args.runs, 1), ("--threads", args.threads, 0), ("--seed", args.seed, 0),
+                             ("--chunk-runs", args.chunk_runs, 1)):
+        if value is not None and value < low:
+            raise InputError(f"must be >= {low}{' (0 = all cores)' if name == '--threads' else ''}, got {value}",
+                             field=name)
+    if not (math.isfinite(args.dask_timeout_s) and args.dask_timeout_s > 0):
+        raise InputError(f"must be > 0, got {args.dask_timeout_s:g}", field="--dask-timeout-s")
+    if args.faults is not None:
+        try:
+            _core.parse_faults(args.faults)
+        except ValueError as exc:
+            raise InputError(str(exc), field="--faults") from None
+    layout = layout_data(args.layout)  # checks the layout before connecting anywhere
+    out = Path(args.output) if args.output else None
+    chunks = dict(seed=args.seed, threads=args.threads, chunk_runs=args.chunk_runs)
+    with executor_for(args.dask, timeout_s=args.dask_timeout_s) as executor:
+        if args.faults is not None:
+            from .fault_study import fault_study
+
+            study = fault_study(_core.Layout(*layout), args.runs or FAULT_RUNS, faults=args.faults,
+                                executor=executor, **chunks)
+        else:
+            result = paper_study(_core.Layout(*layout), args.runs or 95000, executor=executor, **chunks)
+    if args.faults is not None:
+        print(study.format_table())
+        if out is not None:
+            from .fault_figures import fault_figure
+
+            print(f"wrote {write_json(out / 'summary.json', study.to_dict(), [args.layout])}")
+            print(f"wrote {fault_figure(out / 'errors_cdf.png', study, [args.layout])}")
+        return 0
+    report = montecarlo_report(result, result.elapsed_s)
     print(report.format_tables())
-    if args.output:
+    if out is not None:
         from .plotting import montecarlo_figures
 
-        out = Path(args.output)
         print(f"wrote {write_json(out / 'summary.json', report.to_dict(), [args.layout])}")
         for p in montecarlo_figures(out, result):
+            print(f"wrote {p}")
+    return 0
+
+
+def _plan_route(args: argparse.Namespace) -> int:
+    from ..executors import executor_for
+    from .batch_solve import parse_fit
+    from .io import read_sites
+    from .route_io import check_route_output, load_route, write_route
+    from .route_planning import P99_SIGMAS, check_settings, plan_route, shortest_plan
+
+    if not (math.isfinite(args.dask_timeout_s) and args.dask_timeout_s > 0):
+        raise InputError(f"must be > 0, got {args.dask_timeout_s:g}", field="--dask-timeout-s")
+    fit = parse_fit(args.fit)
+    sites = read_sites(args.sites)
+    compare = load_route(args.compare) if args.compare else (None, None)
+    settings = dict(max_length_m=args.max_length_m, speed_mps=args.speed_mps, height_m=args.height_m,
+                    detection_range_m=args.detection_range_m, sigma_range_m=args.sigma_range_m,
+                    sigma_azimuth_rad=None if args.sigma_azimuth_deg is None else math.radians(args.sigma_azimuth_deg),
+                    scan_rate_hz=args.scan_rate_hz, target_rad=math.radians(args.target_deg),
+                    min_radial_speed_mps=args.min_radial_speed_mps, min_distance_m=args.min_distance_m,
+                    turn_window_s=args.turn_window_s, fit=fit)
+    check_settings(sites, **settings)  # every argument before connecting to a cluster, and before the work
+    if args.output:
+        check_route_output(args.output, [args.sites, args.compare])
+    with executor_for(args.dask, timeout_s=args.dask_timeout_s) as executor:
+        plan = plan_route(sites, compare_en_m=compare[1], compare_name=compare[0] or "compare", executor=executor,
+                          **settings)
+        shortest = [(what, k, shortest_plan(sites, sigmas=k, start=plan, compare_en_m=compare[1],
+                                            compare_name=compare[0] or "compare", executor=executor, **settings))
+                    for what, k in (("1 sigma", 1.0), ("99 %", P99_SIGMAS))] if args.shortest else []
+    print(plan.format_report())
+    for what, k, short in shortest:
+        versus = ""
+        if short.compare is not None:
+            flown = short.compare.flown_to_target_s if k == 1.0 else short.compare.flown_to_target_p99_s
+            versus = f"; {short.compare.name} flown: {flown / 60:.1f} min"
+        print(f"shortest planned flight for {args.target_deg:g} deg ({what}): {short.duration_s / 60:.1f} min "
+              f"({short.route.length_m:.0f} m, {short.family}, worst bound "
+              f"{math.degrees(short.route.worst_crlb_rad):.4f} deg){versus}; its waypoints: --max-length-m "
+              f"{short.route.length_m:.0f}")
+    if args.output:
+        for p in write_route(args.output, plan, [args.sites, args.compare]):
             print(f"wrote {p}")
     return 0

@@ -3,8 +3,9 @@
 Formats (docs/calibration.md): SITES.csv has ``radar`` and either ``lat_deg,lon_deg,height_m``
 (WGS84, ellipsoidal height) or ``east_m,north_m,up_m`` (one local ENU frame), optionally
 ``sigma_range_m,sigma_azimuth_deg``. PLOTS.csv has ``time_s,radar,range_m,azimuth_deg`` (slant
-range, azimuth clockwise from the radar's own north), optionally ``elevation_deg``. Everything is
-converted to SI (m, s, rad) here; degrees stay at the file edges.
+range, azimuth clockwise from the radar's own north), optionally ``elevation_deg``. The drone's GNSS
+log (``--drone-track``) has ``time_s`` and the sites' coordinate columns. Everything is converted
+to SI (m, s, rad) here; degrees stay at the file edges.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -23,7 +24,8 @@ from .. import _core
 from ..errors import InputError
 from ..tables import ensure_output_path, read_csv_columns
 
-__all__ = ["Sites", "Plots", "read_sites", "read_plots", "write_sites", "write_plots", "write_json"]
+__all__ = ["Sites", "Plots", "DroneTrack", "read_sites", "read_plots", "read_drone_track", "write_sites", "write_plots",
+           "write_json"]
 
 PathLike = Union[str, os.PathLike]
 
@@ -47,6 +49,7 @@ class Sites:
     sigma_azimuth_rad: np.ndarray  # (n,), NaN = not given
     geodetic: bool = False
     height_m: Optional[np.ndarray] = None  # (n,) ellipsoidal heights of geodetic input
+    origin_geodetic: Optional[Tuple[float, float, float]] = None  # frame origin (lat_deg, lon_deg, height_m)
     source: Optional[str] = None
     rows: Optional[np.ndarray] = None
 
@@ -104,20 +107,17 @@ def read_sites(path: PathLike, *, origin_index: int = 0) -> Sites:
     height = None
     if geodetic:
         lat, lon, height = t["lat_deg"], t["lon_deg"], t["height_m"]
-        for name, values, limit in (("lat_deg", lat, 90.0), ("lon_deg", lon, 180.0)):
-            bad = np.flatnonzero(np.abs(values) > limit)
-            if bad.size:
-                raise InputError(f"out of range [-{limit:g}, {limit:g}]: {values[bad[0]]:g}", source=path,
-                                 row=int(rows[bad[0]]), field=name)
+        _check_lat_lon(path, rows, lat, lon)
         enu, north = _core.geodetic_to_enu(lat, lon, height, origin_index)
         enu = np.asarray(enu, dtype=float)
         north = np.asarray(north, dtype=float)
     else:
         enu = np.column_stack([t["east_m"], t["north_m"], t["up_m"]])
         north = np.zeros(n)
+    origin = (float(lat[origin_index]), float(lon[origin_index]), float(height[origin_index])) if geodetic else None
     return Sites(radar=list(ids), enu_m=enu, north_offset_rad=north, sigma_range_m=sigma_r,
                  sigma_azimuth_rad=np.deg2rad(sigma_a), geodetic=geodetic, height_m=height,
-                 source=os.fspath(path), rows=rows)
+                 origin_geodetic=origin, source=os.fspath(path), rows=rows)
 
 
 def read_plots(path: PathLike, sites: Sites) -> Plots:
@@ -137,8 +137,7 @@ def read_plots(path: PathLike, sites: Sites) -> Plots:
         i = index.get(r)
         if i is None:
             known = ", ".join(sites.radar)
-            where = f" of {sites.source}" if sites.source else ""
-            raise InputError(f"unknown radar '{r}' (the sites{where} are: {known})", source=path, row=int(row),
+            raise InputError(f"unknown radar '{r}' (the sites{_of(sites)} are: {known})", source=path, row=int(row),
                              field="radar")
         radar[k] = i
     rng, az = t["range_m"], t["azimuth_deg"]
@@ -154,6 +153,67 @@ def read_plots(path: PathLike, sites: Sites) -> Plots:
             raise InputError(f"{what}, got {values[bad[0]]:g}", source=path, row=int(rows[bad[0]]), field=name)
     return Plots(time_s=t["time_s"], radar=radar, range_m=rng, azimuth_rad=np.deg2rad(az),
                  elevation_rad=np.deg2rad(elev), source=os.fspath(path), rows=rows)
+
+
+@dataclass
+class DroneTrack:
+    """The friend drone's own GNSS log in the sites' ENU frame: ``time_s`` (true time, increasing)
+    and ``enu_m`` (g, 3) east, north, up."""
+
+    time_s: np.ndarray
+    enu_m: np.ndarray
+    source: Optional[str] = None
+    rows: Optional[np.ndarray] = field(default=None, repr=False)
+
+    def __len__(self) -> int:
+        return int(self.time_s.size)
+
+
+def read_drone_track(path: PathLike, sites: Sites) -> DroneTrack:
+    """Read the friend drone's GNSS log: ``time_s,lat_deg,lon_deg,height_m`` (WGS84, ellipsoidal
+    height) for geodetic sites, ``time_s,east_m,north_m,up_m`` for ENU sites; converted to the
+    sites' frame with the conversion of :func:`read_sites` (GeographicLib ``LocalCartesian``).
+
+    Raises :class:`~fmcwnet.InputError` naming the file, row and field for a missing column (or
+    the other format than the sites'), a non-numeric or non-finite value, a latitude/longitude out
+    of range, a time not after the previous row's, or fewer than 2 rows.
+    """
+    t = read_csv_columns(path, ["time_s"], alternatives=[_GEODETIC, _ENU])
+    rows = t["_rows"]
+    geodetic = "lat_deg" in t
+    if geodetic != sites.geodetic:
+        want, got = (_GEODETIC, _ENU) if sites.geodetic else (_ENU, _GEODETIC)
+        raise InputError(f"columns {','.join(got)} given, but the sites{_of(sites)} are in {','.join(want)}: "
+                         f"use time_s,{','.join(want)}", source=path, row=1)
+    if rows.size < 2:
+        raise InputError(f"need at least 2 rows, found {rows.size}", source=path)
+    time_s = t["time_s"]
+    bad = np.flatnonzero(np.diff(time_s) <= 0)
+    if bad.size:
+        k = int(bad[0]) + 1
+        raise InputError(f"must increase: {time_s[k]:g} after {time_s[k - 1]:g} (row {int(rows[k - 1])})", source=path,
+                         row=int(rows[k]), field="time_s")
+    if geodetic:
+        _check_lat_lon(path, rows, t["lat_deg"], t["lon_deg"])
+        o_lat, o_lon, o_h = sites.origin_geodetic  # type: ignore[misc]  # geodetic sites have an origin
+        enu, _ = _core.geodetic_to_enu(np.concatenate([[o_lat], t["lat_deg"]]), np.concatenate([[o_lon], t["lon_deg"]]),
+                                       np.concatenate([[o_h], t["height_m"]]), 0)
+        enu = np.asarray(enu, dtype=float)[1:]
+    else:
+        enu = np.column_stack([t["east_m"], t["north_m"], t["up_m"]])
+    return DroneTrack(time_s=time_s, enu_m=enu, source=os.fspath(path), rows=rows)
+
+
+def _of(sites: Sites) -> str:
+    return f" of {sites.source}" if sites.source else ""
+
+
+def _check_lat_lon(path: PathLike, rows: np.ndarray, lat: np.ndarray, lon: np.ndarray) -> None:
+    for name, values, limit in (("lat_deg", lat, 90.0), ("lon_deg", lon, 180.0)):
+        bad = np.flatnonzero(np.abs(values) > limit)
+        if bad.size:
+            raise InputError(f"out of range [-{limit:g}, {limit:g}]: {values[bad[0]]:g}", source=path,
+                             row=int(rows[bad[0]]), field=name)
 
 
 def write_sites(path: PathLike, radar: Sequence[str], enu_m: np.ndarray, sigma_range_m: Optional[np.ndarray] = None,

@@ -4,19 +4,28 @@ The study and its statistics run in the C++ core (``_core.montecarlo``, ``summar
 module puts them in degrees and prints them as the paper's tables. "Best" and "worst" are the
 smallest and largest absolute error (Table 2 prints the two row labels swapped). Runs in which a
 radar got no correction ("failed") are left out of its "after" measures and counted.
+
+:func:`paper_study` runs the study in chunks of runs on any ``concurrent.futures.Executor`` (or a
+Dask cluster, :func:`fmcwnet.executors.executor_for`): run r always draws from ``Rng(seed, r)``,
+so the chunks concatenate to exactly the numbers of one local call. :func:`run_chunked` is the
+machinery, shared with the fault study (:mod:`fmcwnet.calibration.fault_study`).
 """
 
 from __future__ import annotations
 
+import concurrent.futures
 import math
+import os
+import time
 from dataclasses import dataclass
-from typing import Any, Dict, List, Optional, Sequence
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from .. import _core
+from ..executors import chunk_ranges, map_ordered
 
-__all__ = ["ErrorStats", "MonteCarloReport", "montecarlo_report"]
+__all__ = ["ErrorStats", "MonteCarloReport", "montecarlo_report", "PaperStudy", "paper_study"]
 
 ABOVE_DEG = 6.0  # the threshold of above_6deg_fraction (section 4: "about 5 % ... exceeded 6 deg")
 
@@ -94,10 +103,11 @@ class MonteCarloReport:
 
 def _table(radar: Sequence[str], rows: Sequence[tuple], fmt: str) -> List[str]:
     width = max(10, *(len(r) + 2 for r in radar))
-    label = max(len(name) for name, _ in rows) + 2
+    label = max(len(row[0]) for row in rows) + 2
     out = ["Measure".ljust(label) + "".join(r.rjust(width) for r in radar)]
-    for name, values in rows:
-        out.append(name.ljust(label) + "".join(fmt.format(v).rjust(width) for v in values))
+    for name, values, *own in rows:  # a row's own format after its values; None: not applicable ("-")
+        f = own[0] if own else fmt
+        out.append(name.ljust(label) + "".join(("-" if v is None else f.format(v)).rjust(width) for v in values))
     return out
 
 
@@ -110,3 +120,88 @@ def montecarlo_report(result: "_core.MonteCarloResult", elapsed_s: float) -> Mon
                             worse_fraction=np.array([s["worse_fraction"] for s in summary], dtype=float),
                             failed_runs=np.array([s["failed_runs"] for s in summary], dtype=np.int64),
                             seed=int(result.seed))
+
+
+# --- chunked studies on an executor -------------------------------------------------------------
+
+LayoutData = Tuple[str, List[str], np.ndarray, np.ndarray, float, float, float]
+DEFAULT_CHUNKS = 64  # chunks of a study on an executor when chunk_runs is not given
+
+
+def layout_data(layout: "Union[_core.Layout, str, os.PathLike]") -> LayoutData:
+    """A layout as picklable plain data (``_core.Layout`` is not picklable): the arguments of
+    ``_core.Layout(...)``. A string is a built-in name or a layout JSON file (``load_layout``)."""
+    if not isinstance(layout, _core.Layout):
+        from .flight import load_layout
+
+        layout = load_layout(layout)[0]
+    return (layout.name, list(layout.radar_ids), np.array(layout.site_enu_m), np.array(layout.waypoints_en_m),
+            float(layout.speed_mps), float(layout.height_m), float(layout.detection_range_m))
+
+
+def run_chunked(worker: Callable[..., Dict[str, np.ndarray]], data: LayoutData, runs: int, *,
+                seed: int, threads: Optional[int], chunk_runs: Optional[int],
+                executor: Optional[concurrent.futures.Executor], extra: Tuple[Any, ...] = ()
+                ) -> Tuple[Dict[str, np.ndarray], float]:
+    """Runs 0 .. runs - 1 as ``worker(data, first_run, count, seed, threads, *extra)`` chunks
+    (through :func:`~fmcwnet.executors.map_ordered`); returns the workers' arrays concatenated
+    in run order and the wall time. Defaults: locally one chunk on all cores (``threads`` 0); on
+    an executor :data:`DEFAULT_CHUNKS` chunks of ``threads`` 1 (the executor is the parallelism)."""
+    for name, value, low in (("runs", runs, 1), ("seed", seed, 0), ("chunk_runs", chunk_runs, 1),
+                             ("threads", threads, 0)):
+        if value is not None and value < low:
+            raise ValueError(f"{name}: must be >= {low}, got {value}")
+    if threads is None:
+        threads = 0 if executor is None else 1
+    if chunk_runs is None:
+        chunk_runs = runs if executor is None else max(1, -(-runs // DEFAULT_CHUNKS))
+    start = time.perf_counter()
+    parts = map_ordered(worker, [(data, first, count, seed, threads, *extra)
+                                 for first, count in chunk_ranges(runs, chunk_runs)], executor)
+    elapsed = time.perf_counter() - start
+    return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}, elapsed
+
+
+def _paper_chunk(data: LayoutData, first_run: int, runs: int, seed: int, threads: int) -> Dict[str, np.ndarray]:
+    """One chunk of the paper's study (module level: executors pickle it by name)."""
+    r = _core.montecarlo(_core.Layout(*data), runs, seed, threads, first_run=first_run)
+    return {k: np.array(getattr(r, k)) for k in PaperStudy.RUN_ARRAYS}
+
+
+@dataclass
+class PaperStudy:
+    """The paper's Monte Carlo (section 3) over runs 0 .. runs - 1, the per-run arrays concatenated
+    in run order: usable wherever a ``_core.MonteCarloResult`` is (``montecarlo_report``,
+    ``plotting.montecarlo_figures``); ``summary()`` is the C++ ``summarize``."""
+
+    RUN_ARRAYS = ("before_rad", "after_rad", "sigma_range_m", "sigma_azimuth_rad", "scan_rate_hz", "epochs")
+
+    layout: str
+    radar_ids: List[str]
+    runs: int
+    seed: int
+    elapsed_s: float  # wall time of the chunks (caller side)
+    before_rad: np.ndarray  # (runs, n) drawn bias
+    after_rad: np.ndarray  # (runs, n) after calibration; NaN: no correction
+    sigma_range_m: np.ndarray
+    sigma_azimuth_rad: np.ndarray
+    scan_rate_hz: np.ndarray
+    epochs: np.ndarray  # (runs,)
+    first_run: int = 0
+
+    def summary(self) -> List[Dict[str, Any]]:
+        """Per radar, as ``_core.MonteCarloResult.summary()`` (radians)."""
+        return _core.montecarlo_summary(self.before_rad, self.after_rad)
+
+
+def paper_study(layout: "Union[_core.Layout, str, os.PathLike]", runs: int = 95000, *, seed: int = 1,
+                threads: Optional[int] = None, chunk_runs: Optional[int] = None,
+                executor: Optional[concurrent.futures.Executor] = None) -> PaperStudy:
+    """The paper's Monte Carlo on a layout (``_core.Layout``, built-in name or JSON file), in
+    chunks of ``chunk_runs`` runs on ``executor`` (None: here). ``threads``: per chunk (0 = all
+    cores); default all cores locally, 1 on an executor. The numbers do not depend on the
+    chunking, the executor or the threads."""
+    data = layout_data(layout)
+    arrays, elapsed = run_chunked(_paper_chunk, data, runs, seed=seed, threads=threads, chunk_runs=chunk_runs,
+                                  executor=executor)
+    return PaperStudy(layout=data[0], radar_ids=list(data[1]), runs=runs, seed=seed, elapsed_s=elapsed, **arrays)

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..tables import ensure_output_path
 
-__all__ = ["report_figure", "montecarlo_figures", "routes_figure"]
+__all__ = ["report_figure", "batch_report_figure", "montecarlo_figures", "routes_figure"]
 
 PathLike = Union[str, os.PathLike]
 
@@ -42,16 +42,68 @@ def _draw_sites(ax, radar: Sequence[str], enu_m: np.ndarray) -> None:
         ax.annotate(r, (e, n), textcoords="offset points", xytext=(6, 6), fontsize=9, weight="bold")
 
 
+def _bias_panel(ax, radar: Sequence[str], bias_rad: np.ndarray, std_rad: np.ndarray,
+                truth: Optional[Dict[str, Any]]) -> None:
+    """Per radar the bias before calibration (true, else estimated) and what is left after it."""
+    n = len(radar)
+    x = np.arange(n)
+    est = np.rad2deg(bias_rad)
+    std = np.rad2deg(std_rad)
+    if truth is not None:
+        true = np.rad2deg(truth["bias_rad"])
+        after = np.rad2deg(np.remainder(bias_rad - truth["bias_rad"] + np.pi, 2 * np.pi) - np.pi)
+        ax.bar(x - 0.2, true, 0.4, color="0.7", label="before: true bias")
+        ax.bar(x + 0.2, after, 0.4, yerr=2 * std, color="C3", capsize=3, label="after: bias left (±2 std)")
+        ax.plot(x - 0.2, est, "k_", ms=18, mew=2, label="estimated bias")
+        for xi, a in zip(x, after):
+            ax.annotate(f"{a:+.3f}°", (xi + 0.2, 0.0), textcoords="offset points", xytext=(0, 8), ha="center",
+                        fontsize=8, color="C3")
+        title = "Azimuth bias before / after calibration"
+    else:
+        ax.bar(x - 0.2, est, 0.4, color="0.7", label="before: estimated bias")
+        ax.bar(x + 0.2, np.zeros(n), 0.4, yerr=2 * std, color="C3", capsize=3,
+               label="after: 0 ± 2 std (standard error)")
+        for xi, s in zip(x, std):
+            ax.annotate(f"±{2 * s:.3f}°", (xi + 0.2, 0.0), textcoords="offset points", xytext=(0, 8), ha="center",
+                        fontsize=8, color="C3")
+        title = "Azimuth bias found / after correction"
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_xticks(x, radar)
+    ax.set_ylabel("bias [deg]")
+    ax.set_title(title)
+    ax.legend(fontsize=7, loc="best")
+
+
+def _draw_true_route(ax, truth: Optional[Dict[str, Any]]) -> None:
+    if truth is not None and truth.get("route_en_m") is not None:
+        route = truth["route_en_m"]
+        ax.plot(route[:, 0], route[:, 1], "k--", lw=1.0, label="true route")
+
+
+def _finish_map(ax, sites) -> None:
+    _draw_sites(ax, sites.radar, np.asarray(sites.enu_m))
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("east [m]")
+    ax.set_ylabel("north [m]")
+    ax.set_title("Network and calibration flight")
+    ax.legend(fontsize=7, loc="best")
+
+
 def report_figure(path: PathLike, sites, calibration, plots=None, truth: Optional[Dict[str, Any]] = None,
                   inputs: Sequence[Optional[PathLike]] = ()) -> Path:
     """The report of one calibration: map (radars, estimated drone track, the true route when
     known, and where each radar puts the drone before/after its correction), the per-epoch
-    azimuth errors over time, and per radar the bias before and after calibration.
+    azimuth errors over time, and per radar the bias before and after calibration. For a
+    :class:`~fmcwnet.calibration.BatchCalibration` (``method == "batch"``): :func:`batch_report_figure`.
 
     ``sites``/``plots``: :class:`~fmcwnet.calibration.Sites`/:class:`~fmcwnet.calibration.Plots`;
     ``calibration``: :class:`~fmcwnet.calibration.Calibration`; ``truth``: from
     :func:`~fmcwnet.calibration.read_truth` (``bias_rad``, ``route_en_m``).
     """
+    if calibration.method == "batch":
+        if plots is None:
+            raise ValueError("the batch report needs the plots")
+        return batch_report_figure(path, sites, calibration, plots, truth, inputs)
     fig = _figure(15.0, 5.2)
     ax_map, ax_time, ax_bar = fig.subplots(1, 3, gridspec_kw={"width_ratios": [1.25, 1.25, 1.0]})
     n = len(sites)
@@ -71,18 +123,11 @@ def report_figure(path: PathLike, sites, calibration, plots=None, truth: Optiona
                 sel = plots.radar == i
                 ax_map.plot(e[sel], nn[sel], marker, ms=2.5, color=colors[i], alpha=alpha, linestyle="none",
                             label=label if i == 0 else None)
-    if truth is not None and truth.get("route_en_m") is not None:
-        route = truth["route_en_m"]
-        ax_map.plot(route[:, 0], route[:, 1], "k--", lw=1.0, label="true route")
+    _draw_true_route(ax_map, truth)
     if calibration.drone_en_m.size:
         ax_map.plot(calibration.drone_en_m[:, 0], calibration.drone_en_m[:, 1], "-", color="0.3", lw=1.2,
                     label="drone track estimate (eq. 22)")
-    _draw_sites(ax_map, sites.radar, enu)
-    ax_map.set_aspect("equal", adjustable="datalim")
-    ax_map.set_xlabel("east [m]")
-    ax_map.set_ylabel("north [m]")
-    ax_map.set_title("Network and calibration flight")
-    ax_map.legend(fontsize=7, loc="best")
+    _finish_map(ax_map, sites)
 
     eb = np.rad2deg(calibration.epoch_bias_rad)
     for i in range(n):
@@ -98,32 +143,92 @@ def report_figure(path: PathLike, sites, calibration, plots=None, truth: Optiona
     ax_time.set_title("Per-epoch errors (eq. 21) and their mean (eq. 12)" + (", truth dotted" if truth else ""))
     ax_time.legend(fontsize=7, loc="best")
 
-    x = np.arange(n)
-    est = np.rad2deg(calibration.bias_rad)
-    std = np.rad2deg(calibration.std_rad)
-    if truth is not None:
-        true = np.rad2deg(truth["bias_rad"])
-        after = np.rad2deg(np.remainder(calibration.bias_rad - truth["bias_rad"] + np.pi, 2 * np.pi) - np.pi)
-        ax_bar.bar(x - 0.2, true, 0.4, color="0.7", label="before: true bias")
-        ax_bar.bar(x + 0.2, after, 0.4, yerr=2 * std, color="C3", capsize=3, label="after: bias left (±2 std)")
-        ax_bar.plot(x - 0.2, est, "k_", ms=18, mew=2, label="estimated bias")
-        for xi, a in zip(x, after):
-            ax_bar.annotate(f"{a:+.3f}°", (xi + 0.2, 0.0), textcoords="offset points", xytext=(0, 8), ha="center",
-                            fontsize=8, color="C3")
-        title = "Azimuth bias before / after calibration"
+    _bias_panel(ax_bar, sites.radar, calibration.bias_rad, calibration.std_rad, truth)
+    return _save(fig, path, inputs)
+
+
+def batch_report_figure(path: PathLike, sites, calibration, plots, truth: Optional[Dict[str, Any]] = None,
+                        inputs: Sequence[Optional[PathLike]] = ()) -> Path:
+    """The report of one batch calibration: map (radars, the fitted trajectory, the true route
+    when known, each used plot's corrected fix coloured by radar, gated plots and plots outside the
+    friend track marked), per radar the normalized range and azimuth residuals over time, the bias
+    before and after calibration, and per radar the standard error beside the Cramer-Rao bound.
+
+    ``calibration``: :class:`~fmcwnet.calibration.BatchCalibration`; the rest as :func:`report_figure`.
+    """
+    from .batch_solve import PLOT_GATE, PLOT_OUTSIDE_TRACK, PLOT_USED
+
+    n = len(sites)
+    fig = _figure(19.0, max(5.2, 1.5 * n))
+    grid = fig.add_gridspec(n, 4, width_ratios=[1.25, 1.25, 0.9, 0.8])
+    ax_map = fig.add_subplot(grid[:, 0])
+    ax_res = [fig.add_subplot(grid[i, 1]) for i in range(n)]
+    ax_bar, ax_std = fig.add_subplot(grid[:, 2]), fig.add_subplot(grid[:, 3])
+    colors = [f"C{i % 10}" for i in range(n)]
+    enu = np.asarray(sites.enu_m)
+    status = calibration.plot_status
+    i = plots.radar
+    z_range, z_az = calibration.normalized_residuals(sites, plots)
+
+    # Each plot's fix from its corrected azimuth (eq. 24) and horizontal distance.
+    az = plots.azimuth_rad + sites.north_offset_rad[i] + np.nan_to_num(calibration.correction_rad)[i]
+    rng = plots.range_m - np.nan_to_num(calibration.range_bias_m)[i]
+    if calibration.height_mode == "assumed elevation":
+        elev = np.where(np.isfinite(plots.elevation_rad), plots.elevation_rad, calibration.assumed_elevation_rad)
+        horizontal = rng * np.cos(elev)
     else:
-        ax_bar.bar(x - 0.2, est, 0.4, color="0.7", label="before: estimated bias")
-        ax_bar.bar(x + 0.2, np.zeros(n), 0.4, yerr=2 * std, color="C3", capsize=3,
-                   label="after: 0 ± 2 std (standard error)")
-        for xi, s in zip(x, std):
-            ax_bar.annotate(f"±{2 * s:.3f}°", (xi + 0.2, 0.0), textcoords="offset points", xytext=(0, 8), ha="center",
-                            fontsize=8, color="C3")
-        title = "Azimuth bias found / after correction"
-    ax_bar.axhline(0.0, color="k", lw=0.8)
-    ax_bar.set_xticks(x, sites.radar)
-    ax_bar.set_ylabel("bias [deg]")
-    ax_bar.set_title(title)
-    ax_bar.legend(fontsize=7, loc="best")
+        up = calibration.drone_height_m + calibration.up_offset_m - enu[i, 2]
+        horizontal = np.sqrt(np.maximum(rng ** 2 - up ** 2, 0.0))
+    e = enu[i, 0] + horizontal * np.sin(az)
+    nn = enu[i, 1] + horizontal * np.cos(az)
+    for k in range(n):
+        sel = (i == k) & (status == PLOT_USED)
+        ax_map.plot(e[sel], nn[sel], ".", ms=2.5, color=colors[k], alpha=0.5, linestyle="none",
+                    label="used plots, corrected (colour: radar)" if k == 0 else None)
+    for code, marker, color, label in ((PLOT_GATE, "x", "C3", "rejected: gate"),
+                                       (PLOT_OUTSIDE_TRACK, "+", "0.5", "rejected: outside the friend track")):
+        sel = status == code
+        if np.any(sel):
+            ax_map.plot(e[sel], nn[sel], marker, ms=5, color=color, linestyle="none", label=f"{label} ({sel.sum()})")
+    _draw_true_route(ax_map, truth)
+    core = calibration.core
+    t_fit = np.linspace(core.trajectory_t0_s, core.trajectory_t_end_s, 2000)
+    track = np.asarray(core.trajectory_at(t_fit))
+    ax_map.plot(track[:, 0], track[:, 1], "-", color="0.2", lw=1.2, label="fitted trajectory (batch)")
+    _finish_map(ax_map, sites)
+
+    t = plots.time_s + np.nan_to_num(calibration.clock_offset_s)[i]
+    for k, ax in enumerate(ax_res):
+        mine = i == k
+        used = mine & (status == PLOT_USED)
+        ax.plot(t[used], z_az[used], ".", ms=2, color=colors[k], alpha=0.6, label="azimuth")
+        ax.plot(t[used], z_range[used], ".", ms=2, color="0.45", alpha=0.4, label="range")
+        gated = mine & (status == PLOT_GATE)
+        distance = np.hypot(np.nan_to_num(z_range[gated]), np.nan_to_num(z_az[gated]))
+        ax.plot(t[gated], np.minimum(distance, 6.0), "x", ms=4, color="C3", linestyle="none",
+                label="gated: (range, azimuth) distance")
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.set_ylim(-6, 6)
+        ax.set_ylabel(f"{sites.radar[k]} [sigma]", fontsize=8)
+        ax.tick_params(labelsize=7)
+        if k == 0:
+            ax.set_title("Normalized residuals (residual / noise used); gated plots: their distance, clipped at 6",
+                         fontsize=9)
+            ax.legend(fontsize=6, loc="upper right", ncol=3, markerscale=3)
+    ax_res[-1].set_xlabel("time [s] (frame clock)")
+
+    _bias_panel(ax_bar, sites.radar, calibration.bias_rad, calibration.std_rad, truth)
+
+    x = np.arange(n)
+    ax_std.bar(x - 0.2, np.rad2deg(calibration.std_rad), 0.4, color="C0", label="std (normal matrix)")
+    ax_std.bar(x + 0.2, np.rad2deg(calibration.crlb_rad), 0.4, color="0.6", label="CRLB")
+    if truth is not None:
+        err = np.abs(np.rad2deg(np.remainder(calibration.bias_rad - truth["bias_rad"] + np.pi, 2 * np.pi) - np.pi))
+        ax_std.plot(x, err, "kD", ms=5, label="|error| (truth)")
+    ax_std.set_xticks(x, sites.radar)
+    ax_std.set_ylabel("bias uncertainty [deg]")
+    ax_std.set_title("Standard error vs Cramér–Rao bound")
+    ax_std.legend(fontsize=7, loc="best")
     return _save(fig, path, inputs)
 
 

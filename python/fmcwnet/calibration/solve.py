@@ -7,7 +7,6 @@ and keeps the per-radar results with the radar ids.
 
 from __future__ import annotations
 
-import math
 import re
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional
@@ -16,6 +15,7 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
+from .formatting import TRUTH_HEAD, deg_or_none, deg_text, table, truth_cells
 from .io import Plots, Sites
 
 __all__ = ["Calibration", "calibrate", "apply_corrections", "make_options"]
@@ -72,47 +72,33 @@ class Calibration:
     core: Any = field(default=None, repr=False)  # the _core.CalibrationResult
 
     def to_dict(self) -> Dict[str, Any]:
-        """The corrections.json payload (degrees; ``null`` for a radar without epochs)."""
+        """The corrections.json payload (degrees; ``null`` for a radar without epochs).
+        ``crlb_deg`` is always ``null`` (the batch method's key; this method has no bound)."""
         radars = []
         for i, r in enumerate(self.radar):
-            radars.append({"radar": r, "bias_deg": _deg(self.bias_rad[i]),
-                           "correction_deg": _deg(self.correction_rad[i]), "std_deg": _deg(self.std_rad[i]),
-                           "epochs": int(self.radar_epochs[i]), "residual_rms_deg": _deg(self.residual_rms_rad[i])})
+            radars.append({"radar": r, "bias_deg": deg_or_none(self.bias_rad[i]),
+                           "correction_deg": deg_or_none(self.correction_rad[i]),
+                           "std_deg": deg_or_none(self.std_rad[i]), "crlb_deg": None,
+                           "epochs": int(self.radar_epochs[i]),
+                           "residual_rms_deg": deg_or_none(self.residual_rms_rad[i])})
         return {"radars": radars, "method": self.method, "epochs": int(self.epochs), "warnings": list(self.warnings)}
 
     def format_table(self, true_bias_rad: Optional[np.ndarray] = None) -> str:
         """The table of corrections; with ``true_bias_rad`` also the truth and the error left."""
         head = ["radar", "bias_deg", "correction_deg", "std_deg", "epochs", "residual_rms_deg"]
         if true_bias_rad is not None:
-            head += ["true_bias_deg", "error_deg", "error/std"]
+            head += TRUTH_HEAD
         rows = []
         for i, r in enumerate(self.radar):
-            row = [r, _f(self.bias_rad[i], 4, "+"), _f(self.correction_rad[i], 4, "+"), _f(self.std_rad[i], 4),
-                   str(int(self.radar_epochs[i])), _f(self.residual_rms_rad[i], 3)]
+            row = [r, deg_text(self.bias_rad[i], 4, "+"), deg_text(self.correction_rad[i], 4, "+"),
+                   deg_text(self.std_rad[i], 4), str(int(self.radar_epochs[i])), deg_text(self.residual_rms_rad[i], 3)]
             if true_bias_rad is not None:
-                err = _wrap(self.bias_rad[i] - true_bias_rad[i])
-                row += [_f(true_bias_rad[i], 4, "+"), _f(err, 4, "+"), f"{err / self.std_rad[i]:+.2f}"
-                        if self.std_rad[i] > 0 else "-"]
+                row += truth_cells(self.bias_rad[i], self.std_rad[i], true_bias_rad[i])
             rows.append(row)
-        widths = [max(len(h), *(len(x[k]) for x in rows)) for k, h in enumerate(head)]
-        lines = ["  ".join(h.rjust(w) for h, w in zip(head, widths))]
-        lines += ["  ".join(x.rjust(w) for x, w in zip(row, widths)) for row in rows]
+        lines = table(head, rows)
         lines.append(f"method {self.method}, {self.epochs} epochs")
         lines += [f"warning: {w}" for w in self.warnings]
         return "\n".join(lines)
-
-
-def _wrap(a: float) -> float:
-    return math.remainder(float(a), 2.0 * math.pi)
-
-
-def _deg(x: float) -> Optional[float]:
-    return math.degrees(float(x)) if math.isfinite(float(x)) else None
-
-
-def _f(x: float, digits: int, sign: str = "") -> str:
-    """Radians as degrees text."""
-    return f"{math.degrees(float(x)):{sign}.{digits}f}" if math.isfinite(float(x)) else "nan"
 
 
 _PLOT_REF = re.compile(r"\bplot (\d+)\b")

@@ -1,9 +1,9 @@
 // Sites in one ENU frame: LocalCartesian conversion and meridian convergence, checked against an
 // independent geodesic computation (GeographicLib::Geodesic azimuths on the ellipsoid).
+#include <gtest/gtest.h>
 #include <GeographicLib/Geocentric.hpp>
 #include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
-#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
@@ -85,8 +85,8 @@ TEST(Geodesy, NorthOffsetMatchesGeodesicAzimuths) {
       const double tol = 2e-6 + (20.0 + dist * dist / 1.27e7) * theta / dist;
       EXPECT_NEAR(fmcwnet::wrap_angle(model - deg_to_rad(azi)), 0.0, tol)
           << "site " << i << " direction " << k;
-      worst_without_offset = std::max(
-          worst_without_offset, std::abs(fmcwnet::wrap_angle(bearing - deg_to_rad(azi))));
+      worst_without_offset =
+          std::max(worst_without_offset, std::abs(fmcwnet::wrap_angle(bearing - deg_to_rad(azi))));
     }
   }
   EXPECT_GT(worst_without_offset, 1e-3);  // the correction matters at this network size
@@ -150,8 +150,8 @@ TEST(Geodesy, WideNetworkCalibratesWithConvergence) {
       for (int i = 0; i < 4; ++i) {
         double xs, ys, zs, s12, azi1, azi2;
         ecef.Forward(lat[i], lon[i], h[i], xs, ys, zs);
-        const double range = std::sqrt((xd - xs) * (xd - xs) + (yd - ys) * (yd - ys) +
-                                       (zd - zs) * (zd - zs));
+        const double range =
+            std::sqrt((xd - xs) * (xd - xs) + (yd - ys) * (yd - ys) + (zd - zs) * (zd - zs));
         if (range > 2500.0) continue;
         g.Inverse(lat[i], lon[i], dlat, dlon, s12, azi1, azi2);
         fc::Plot p;
@@ -179,4 +179,22 @@ TEST(Geodesy, WideNetworkCalibratesWithConvergence) {
   EXPECT_GT(worst_without, 1e-3);
   std::set<int> references(r.epoch_reference_radar.begin(), r.epoch_reference_radar.end());
   EXPECT_GE(references.size(), 2u);  // each part of the network calibrates on its own epochs
+}
+
+TEST(Geodesy, EnuToGeodeticInvertsTheFrame) {
+  Eigen::VectorXd lat(3), lon(3), h(3);
+  lat << 52.2297, 52.2400, 52.2150;
+  lon << 21.0122, 21.0400, 21.0300;
+  h << 110.0, 95.0, 130.0;
+  const fc::EnuSites s = fc::geodetic_to_enu(lat, lon, h, 0);
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> back =
+      fc::enu_to_geodetic(lat[0], lon[0], h[0], s.enu_m);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(back(i, 0), lat[i], 1e-11) << i;  // 1e-11 deg ~ 1 um
+    EXPECT_NEAR(back(i, 1), lon[i], 1e-11) << i;
+    EXPECT_NEAR(back(i, 2), h[i], 1e-6) << i;
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, 3> bad(1, 3);
+  bad << 0.0, fc::kNaN, 0.0;
+  EXPECT_THROW(fc::enu_to_geodetic(lat[0], lon[0], h[0], bad), fmcwnet::InvalidInput);
 }

@@ -1,0 +1,315 @@
+"""The batch maximum-likelihood calibration on read tables: :func:`calibrate_batch` and its
+friendly :class:`BatchCalibration` (issue 4, docs/calibration-batch.md).
+
+A thin layer over ``_core.calibrate_batch``: one robust solve over every plot at its own time
+stamp, with each radar's bias, optionally its clock offset and range bias, and the drone height
+(estimated, fixed, or eq. (5) of Nowak 2019 with an assumed elevation). It passes the sites,
+plots and an optional drone GNSS track as numpy arrays, converts a known drone height from the
+sites' vertical datum to the frame's up axis and back, maps the core's errors (0-based rows) back
+to file rows, and keeps the per-radar results with the radar ids.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from .. import _core
+from ..errors import InputError
+from .formatting import TRUTH_HEAD, deg_or_none, deg_text, table, truth_cells
+from .io import DroneTrack, Plots, Sites
+from .solve import _input_error, _name_radars
+
+__all__ = ["BatchCalibration", "calibrate_batch", "make_batch_options", "parse_fit", "FIT_TERMS"]
+
+METHOD = "batch"
+FIT_TERMS = ("clock", "range-bias")  # the optional per-radar unknowns, as --fit names them
+PLOT_USED, PLOT_GATE, PLOT_OUTSIDE_TRACK = 0, 1, 2  # _core BatchResult.plot_status
+
+
+def parse_fit(text: str) -> Tuple[str, ...]:
+    """``--fit``: a comma list of :data:`FIT_TERMS`, or ``none``."""
+    terms = [t.strip() for t in text.split(",")]
+    if terms == ["none"]:
+        return ()
+    for t in terms:
+        if t not in FIT_TERMS:
+            raise InputError(f"unknown term '{t}': give a comma list of {', '.join(FIT_TERMS)}, or none",
+                             field="--fit")
+    return tuple(t for t in FIT_TERMS if t in terms)
+
+
+def _up_offset(sites: Sites) -> float:
+    """Frame up = height in the sites' vertical datum + this offset (0 for ENU sites). For
+    geodetic sites the mean over the sites of (frame up - ellipsoidal height): the frame's up axis
+    leaves the ellipsoid normal by the Earth's curvature (0.3 m at 2 km), averaged over the network."""
+    if not sites.geodetic or sites.height_m is None:
+        return 0.0
+    return float(np.mean(sites.enu_m[:, 2] - sites.height_m))
+
+
+def make_batch_options(sites: Sites, *, fit: Sequence[str] = FIT_TERMS, assumed_elevation_rad: Optional[float] = None,
+                       drone_height_m: Optional[float] = None) -> "_core.BatchOptions":
+    """``BatchOptions`` for ``fit`` (terms of :data:`FIT_TERMS`) and the drone height mode: a known
+    ``drone_height_m`` (sites' vertical datum) is fixed; ``assumed_elevation_rad`` selects eq. (5)
+    (horizontal distance = range cos E); neither = one constant height estimated."""
+    if assumed_elevation_rad is not None and drone_height_m is not None:
+        raise ValueError("give either assumed_elevation_rad or drone_height_m, not both")
+    unknown = [t for t in fit if t not in FIT_TERMS]
+    if unknown:
+        raise ValueError(f"fit: unknown term '{unknown[0]}' (known: {', '.join(FIT_TERMS)})")
+    o = _core.BatchOptions()
+    o.estimate_clock_offset = "clock" in fit
+    o.estimate_range_bias = "range-bias" in fit
+    if drone_height_m is not None:
+        o.estimate_height = False
+        o.drone_height_m = float(drone_height_m) + _up_offset(sites)
+    elif assumed_elevation_rad is not None:
+        o.estimate_height = False
+        o.assumed_elevation_rad = float(assumed_elevation_rad)
+    return o
+
+
+def _height_mode(o: "_core.BatchOptions") -> str:
+    if o.estimate_height:
+        return "estimated"
+    return "fixed" if math.isfinite(o.drone_height_m) else "assumed elevation"
+
+
+@dataclass
+class BatchCalibration:
+    """Result of :func:`calibrate_batch`, per radar in site order (SI units).
+
+    ``bias_rad`` (measured = true + bias, eq. 3), ``correction_rad = -bias_rad`` (eq. 23), its
+    standard error ``std_rad`` (normal matrix) and Cramer-Rao bound ``crlb_rad``; NaN for a radar
+    no plot of which fits the friend track (see ``warnings``). ``clock_offset_s`` (true time =
+    radar time + offset; relative to the first radar unless a drone track was given:
+    ``clock_reference``) and ``range_bias_m`` with their standard errors (NaN when not fitted);
+    the noise used (``sigma_*``, ``sigma_estimated``: from the residuals); plot counts.
+    ``drone_height_m`` is in the sites' vertical datum (NaN in the assumed-elevation mode).
+    """
+
+    radar: List[str]
+    bias_rad: np.ndarray
+    correction_rad: np.ndarray
+    std_rad: np.ndarray
+    crlb_rad: np.ndarray
+    clock_offset_s: np.ndarray
+    clock_offset_std_s: np.ndarray
+    range_bias_m: np.ndarray
+    range_bias_std_m: np.ndarray
+    sigma_range_m: np.ndarray
+    sigma_azimuth_rad: np.ndarray
+    sigma_estimated: np.ndarray
+    plots: np.ndarray
+    plots_used: np.ndarray
+    rejected_gate: np.ndarray
+    rejected_outside_track: np.ndarray
+    residual_rms_range_m: np.ndarray
+    residual_rms_azimuth_rad: np.ndarray
+    radar_chi2: np.ndarray
+    radar_chi2_dof: np.ndarray
+    drift_chi2: np.ndarray
+    drift_dof: np.ndarray
+    drone_height_m: float
+    drone_height_std_m: float
+    height_mode: str  # "estimated", "fixed" or "assumed elevation"
+    chi2: float
+    chi2_dof: float
+    fit: Tuple[str, ...]
+    clock_reference: Optional[str]  # "drone track", a radar id, or None (clocks not fitted)
+    plot_status: np.ndarray  # per input plot: PLOT_USED, PLOT_GATE, PLOT_OUTSIDE_TRACK
+    warnings: List[str]
+    converged: bool = True
+    method: str = METHOD
+    core: Any = field(default=None, repr=False)  # the _core.BatchResult
+    up_offset_m: float = 0.0  # frame up = datum height + this
+    assumed_elevation_rad: float = math.nan  # eq. (5) mode: the elevation of plots without one
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The corrections.json payload (degrees for angles; ``null`` where not available)."""
+        radars = []
+        for i, r in enumerate(self.radar):
+            radars.append({
+                "radar": r, "bias_deg": deg_or_none(self.bias_rad[i]),
+                "correction_deg": deg_or_none(self.correction_rad[i]), "std_deg": deg_or_none(self.std_rad[i]),
+                "crlb_deg": deg_or_none(self.crlb_rad[i]),
+                "clock_offset_s": _num(self.clock_offset_s[i]),
+                "clock_offset_std_s": _num(self.clock_offset_std_s[i]),
+                "range_bias_m": _num(self.range_bias_m[i]), "range_bias_std_m": _num(self.range_bias_std_m[i]),
+                "sigma_range_m": _num(self.sigma_range_m[i]),
+                "sigma_azimuth_deg": deg_or_none(self.sigma_azimuth_rad[i]),
+                "sigma_estimated": bool(self.sigma_estimated[i]), "plots": int(self.plots[i]),
+                "plots_used": int(self.plots_used[i]),
+                "rejected": {"gate": int(self.rejected_gate[i]), "outside_track": int(self.rejected_outside_track[i])},
+                "residual_rms_deg": deg_or_none(self.residual_rms_azimuth_rad[i]),
+                "residual_rms_range_m": _num(self.residual_rms_range_m[i])})
+        return {"radars": radars, "method": self.method, "fit": list(self.fit), "clock_reference": self.clock_reference,
+                "height": self.height_mode, "drone_height_m": _num(self.drone_height_m),
+                "drone_height_std_m": _num(self.drone_height_std_m), "chi2": _num(self.chi2),
+                "chi2_dof": _num(self.chi2_dof), "warnings": list(self.warnings)}
+
+    def format_table(self, true_bias_rad: Optional[np.ndarray] = None) -> str:
+        """The corrections with std and CRLB side by side; the fitted clock offsets / range biases;
+        the rejected plots and why; with ``true_bias_rad`` also the truth and the error left."""
+        clock, rbias = "clock" in self.fit, "range-bias" in self.fit
+        head = ["radar", "bias_deg", "correction_deg", "std_deg", "crlb_deg"]
+        head += ["clock_offset_s"] * clock + ["range_bias_m"] * rbias
+        head += ["sigma_range_m", "sigma_az_deg", "plots_used"]
+        if true_bias_rad is not None:
+            head += TRUTH_HEAD
+        rows = []
+        for i, r in enumerate(self.radar):
+            mark = "*" if self.sigma_estimated[i] else ""
+            row = [r, deg_text(self.bias_rad[i], 4, "+"), deg_text(self.correction_rad[i], 4, "+"),
+                   deg_text(self.std_rad[i], 4), deg_text(self.crlb_rad[i], 4)]
+            row += [_pm(self.clock_offset_s[i], self.clock_offset_std_s[i], 4)] * clock
+            row += [_pm(self.range_bias_m[i], self.range_bias_std_m[i], 2)] * rbias
+            row += [f"{self.sigma_range_m[i]:.2f}{mark}", deg_text(self.sigma_azimuth_rad[i], 2) + mark,
+                    f"{int(self.plots_used[i])}/{int(self.plots[i])}"]
+            if true_bias_rad is not None:
+                row += truth_cells(self.bias_rad[i], self.std_rad[i], true_bias_rad[i])
+            rows.append(row)
+        lines = table(head, rows)
+        lines.append(f"method {self.method}: {int(self.plots_used.sum())} of {int(self.plots.sum())} plots used; "
+                     f"rejected {self._rejected_text(self.rejected_gate)} by the gate, "
+                     f"{self._rejected_text(self.rejected_outside_track)} outside the friend track's time span")
+        if np.any(self.sigma_estimated):
+            lines.append("*: noise estimated from the residuals (not given in the sites file)")
+        if clock:
+            lines.append("clock offsets (true time = radar time + offset): " +
+                         ("absolute, against the drone track" if self.clock_reference == "drone track"
+                          else f"relative to radar {self.clock_reference}"))
+        if self.height_mode == "assumed elevation":
+            lines.append(f"drone height: not used (eq. (5), assumed elevation "
+                         f"{math.degrees(self.assumed_elevation_rad):g} deg where not measured)")
+        else:
+            std = f" ± {self.drone_height_std_m:.2f}" if math.isfinite(self.drone_height_std_m) else ""
+            lines.append(f"drone height {self.drone_height_m:.2f}{std} m ({self.height_mode}, sites' vertical datum)")
+        lines.append(f"chi2 {self.chi2:.1f} on {self.chi2_dof:.1f} dof")
+        lines += [f"warning: {w}" for w in self.warnings]
+        return "\n".join(lines)
+
+    def _rejected_text(self, counts: np.ndarray) -> str:
+        per = ", ".join(f"{r} {int(c)}" for r, c in zip(self.radar, counts) if c)
+        return f"{int(counts.sum())}" + (f" ({per})" if per else "")
+
+    def normalized_residuals(self, sites: Sites, plots: Plots) -> Tuple[np.ndarray, np.ndarray]:
+        """Per input plot, the (range, azimuth) residuals against the fitted trajectory divided by
+        the noise used (the model of docs/calibration-batch.md; eq. (5) horizontal distances in the
+        assumed-elevation mode). For the report figure; NaN outside the trajectory's span."""
+        i = plots.radar
+        clock = np.nan_to_num(self.clock_offset_s)[i]
+        t = plots.time_s + clock
+        inside = (t >= self.core.trajectory_t0_s) & (t <= self.core.trajectory_t_end_s)
+        en = np.full((len(plots), 2), np.nan)
+        en[inside] = np.asarray(self.core.trajectory_at(np.ascontiguousarray(t[inside])))
+        d = en - sites.enu_m[i, :2]
+        rng = plots.range_m - np.nan_to_num(self.range_bias_m)[i]
+        if self.height_mode == "assumed elevation":
+            elev = np.where(np.isfinite(plots.elevation_rad), plots.elevation_rad, self.assumed_elevation_rad)
+            r_res = rng * np.cos(elev) - np.hypot(d[:, 0], d[:, 1])
+        else:
+            up = self.drone_height_m + self.up_offset_m - sites.enu_m[i, 2]
+            r_res = rng - np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2 + up ** 2)
+        predicted = np.arctan2(d[:, 0], d[:, 1]) - sites.north_offset_rad[i] + np.nan_to_num(self.bias_rad)[i]
+        a_res = np.remainder(plots.azimuth_rad - predicted + np.pi, 2 * np.pi) - np.pi
+        return r_res / self.sigma_range_m[i], a_res / self.sigma_azimuth_rad[i]
+
+
+def _num(x: float) -> Optional[float]:
+    return float(x) if math.isfinite(float(x)) else None
+
+
+def _pm(value: float, std: float, digits: int) -> str:
+    if not math.isfinite(value):
+        return "-"
+    if std == 0.0:  # the reference radar of relative clock offsets
+        return f"{value:+.{digits}f} (ref)"
+    return f"{value:+.{digits}f}" + (f"±{std:.{digits}f}" if math.isfinite(std) else "")
+
+
+_SITE_FIELDS = (("sigma_range_m", "sigma_range_m"), ("sigma_azimuth", "sigma_azimuth_deg"), ("position", None),
+                ("north_offset", None))
+
+
+def _batch_input_error(exc: ValueError, sites: Sites, plots: Plots, track: Optional[DroneTrack]) -> InputError:
+    """The batch core names rows by 0-based index ("sites: row i", "plots: row k"); name the
+    files' rows instead, as :func:`~fmcwnet.calibration.solve.calibrate` does."""
+    message = str(exc)
+    m = re.match(r"sites: row (\d+): (.*)", message)
+    if m:
+        i, what = int(m.group(1)), _name_radars(m.group(2), sites)
+        name = next((f for key, f in _SITE_FIELDS if what.startswith(key)), None)
+        row = int(sites.rows[i]) if sites.rows is not None and i < sites.rows.size else None
+        return InputError(what, source=sites.source, row=row, field=name)
+    if message.startswith("drone track: "):
+        return InputError(message[len("drone track: "):], source=None if track is None else track.source)
+    if message.startswith("options: "):
+        return InputError(message[len("options: "):])
+    message = re.sub(r"^plots: (?:row (\d+): )?", lambda g: f"plot {g.group(1)}: " if g.group(1) else "", message)
+    return _input_error(ValueError(message), sites, plots)
+
+
+def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTrack] = None,
+                    options: Optional["_core.BatchOptions"] = None, fit: Optional[Sequence[str]] = None,
+                    assumed_elevation_rad: Optional[float] = None,
+                    drone_height_m: Optional[float] = None) -> BatchCalibration:
+    """Calibrate the network of ``sites`` from the friend drone's ``plots`` in one batch solve.
+
+    ``fit``: the optional unknowns (default ``("clock", "range-bias")``: a field log has unknown
+    clock offsets and range biases). ``drone_height_m`` (sites' vertical datum) fixes the height,
+    ``assumed_elevation_rad`` selects eq. (5); neither = height estimated. Or ``options``
+    (:func:`make_batch_options`, a ``_core.BatchOptions``) for all settings. With ``drone_track``
+    (:func:`~fmcwnet.calibration.read_drone_track`) the trajectory has a GNSS prior and clock
+    offsets are absolute. The sites' sigmas are used where given (NaN: estimated). Raises
+    :class:`~fmcwnet.InputError` naming the file (and row) on bad input or when too few plots of
+    two or more radars agree on one target.
+    """
+    if options is None:
+        options = make_batch_options(sites, fit=FIT_TERMS if fit is None else fit,
+                                     assumed_elevation_rad=assumed_elevation_rad, drone_height_m=drone_height_m)
+    elif fit is not None or assumed_elevation_rad is not None or drone_height_m is not None:
+        raise ValueError("give either options or fit/assumed_elevation_rad/drone_height_m, not both")
+    track = {} if drone_track is None else {"track_time_s": drone_track.time_s, "track_enu_m": drone_track.enu_m}
+    try:
+        r = _core.calibrate_batch(sites.enu_m, sites.north_offset_rad, plots.time_s, plots.radar, plots.range_m,
+                                  plots.azimuth_rad, plots.elevation_rad, sites.sigma_range_m, sites.sigma_azimuth_rad,
+                                  options, **track)
+    except ValueError as exc:
+        raise _batch_input_error(exc, sites, plots, drone_track) from None
+    used = np.asarray(r.plots_used) > 0
+
+    def per_radar(values: Any) -> np.ndarray:  # NaN for a radar that no plot calibrates
+        return np.where(used, np.asarray(values, dtype=float), np.nan)
+
+    fitted = tuple(t for t, on in zip(FIT_TERMS, (options.estimate_clock_offset, options.estimate_range_bias)) if on)
+    clock_reference = None
+    if options.estimate_clock_offset:
+        clock_reference = "drone track" if drone_track is not None else sites.radar[0]
+    offset = _up_offset(sites)
+    mode = _height_mode(options)
+    height = float(r.drone_height_m) - offset if mode != "assumed elevation" else math.nan
+    return BatchCalibration(
+        radar=list(sites.radar), bias_rad=per_radar(r.bias_rad), correction_rad=per_radar(r.correction_rad),
+        std_rad=per_radar(r.std_rad), crlb_rad=per_radar(r.crlb_rad),
+        clock_offset_s=per_radar(r.clock_offset_s) if options.estimate_clock_offset else np.full(len(sites), np.nan),
+        clock_offset_std_s=per_radar(r.clock_offset_std_s),
+        range_bias_m=per_radar(r.range_bias_m) if options.estimate_range_bias else np.full(len(sites), np.nan),
+        range_bias_std_m=per_radar(r.range_bias_std_m), sigma_range_m=np.asarray(r.sigma_range_m),
+        sigma_azimuth_rad=np.asarray(r.sigma_azimuth_rad), sigma_estimated=np.asarray(r.sigma_estimated),
+        plots=np.asarray(r.plots), plots_used=np.asarray(r.plots_used), rejected_gate=np.asarray(r.rejected_gate),
+        rejected_outside_track=np.asarray(r.rejected_outside_track),
+        residual_rms_range_m=np.asarray(r.residual_rms_range_m),
+        residual_rms_azimuth_rad=np.asarray(r.residual_rms_azimuth_rad), radar_chi2=np.asarray(r.radar_chi2),
+        radar_chi2_dof=np.asarray(r.radar_chi2_dof), drift_chi2=np.asarray(r.drift_chi2),
+        drift_dof=np.asarray(r.drift_dof), drone_height_m=height, drone_height_std_m=float(r.drone_height_std_m),
+        height_mode=mode, chi2=float(r.chi2), chi2_dof=float(r.chi2_dof), fit=fitted, clock_reference=clock_reference,
+        plot_status=np.asarray(r.plot_status), warnings=[_name_radars(w, sites) for w in r.warnings],
+        converged=bool(r.converged), core=r, up_offset_m=offset,
+        assumed_elevation_rad=options.assumed_elevation_rad if mode == "assumed elevation" else math.nan)
+

@@ -1,0 +1,185 @@
+"""Results of the route planner: one route's evaluation (:class:`RouteEvaluation`) and the plan
+(:class:`RoutePlan`) with the report printed by ``fmcwnet plan-route`` and the route_plan.json
+payload (degrees at the edge)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from statistics import NormalDist
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from .formatting import deg_or_none, deg_text
+
+__all__ = ["RouteEvaluation", "RoutePlan", "P99_SIGMAS", "PAPER_FLIGHT_S"]
+
+P99_SIGMAS = NormalDist().inv_cdf(0.995)  # |error| <= 2.576 sigma for 99 % of flights (Gaussian)
+PAPER_FLIGHT_S = {3: 670.0, 4: 640.0}  # section 3, point 3: 11 min 10 s (3 radars), 10 min 40 s (4)
+
+
+@dataclass
+class RouteEvaluation:
+    """One route flown repeatedly and truncated to ``length_m`` (SI units; per-radar arrays in site
+    order). ``crlb_rad``: bias Cramer-Rao bound per radar; ``plots``: plots per radar;
+    ``violations``: the criteria it fails (names of the rejection reasons, empty = all met).
+    ``time_to_target_s`` / ``time_to_target_p99_s``: flight time for the worst bound to reach
+    the target (1 sigma) / target / 2.576 (99 % of flights within the target), from the
+    1/sqrt(T) law; ``crlb_at_target_rad`` / ``crlb_at_target_p99_rad``: the worst bound evaluated
+    directly on the loop flown that long; ``flown_to_target_s`` / ``flown_to_target_p99_s``: the
+    shortest flight time on this loop at which the directly evaluated worst bound meets the goal
+    (bisection, to 0.5 %). NaN: beyond MAX_FLIGHT_S or not found."""
+
+    name: str
+    loop_en_m: np.ndarray
+    waypoints_en_m: np.ndarray
+    length_m: float
+    duration_s: float
+    crlb_rad: np.ndarray
+    plots: np.ndarray
+    criteria: Dict[str, Any]
+    violations: List[str]
+    time_to_target_s: float = math.nan
+    time_to_target_p99_s: float = math.nan
+    crlb_at_target_rad: float = math.nan
+    crlb_at_target_p99_rad: float = math.nan
+    flown_to_target_s: float = math.nan
+    flown_to_target_p99_s: float = math.nan
+
+    @property
+    def worst_crlb_rad(self) -> float:
+        return float(np.max(self.crlb_rad)) if np.all(np.isfinite(self.crlb_rad)) else math.nan
+
+    def efficiency(self, sigma_azimuth_rad: np.ndarray) -> np.ndarray:
+        """crlb * sqrt(plots) / sigma_azimuth per radar: 1 = each plot's azimuth gives the bias
+        its full information; above 1 = information lost to the other unknowns (geometry)."""
+        return self.crlb_rad * np.sqrt(np.maximum(self.plots, 1)) / sigma_azimuth_rad
+
+    def to_dict(self, radar: Sequence[str]) -> Dict[str, Any]:
+        def num(x: float) -> Optional[float]:
+            return float(x) if math.isfinite(x) else None
+
+        return {"name": self.name, "length_m": self.length_m, "duration_s": self.duration_s,
+                "worst_crlb_deg": deg_or_none(self.worst_crlb_rad),
+                "radars": [{"radar": r, "crlb_deg": deg_or_none(self.crlb_rad[i]), "plots": int(self.plots[i]),
+                            **{k: float(np.asarray(v)[i]) for k, v in self.criteria.items() if np.ndim(v) == 1}}
+                           for i, r in enumerate(radar)],
+                "violations": list(self.violations),
+                "time_to_target_s": num(self.time_to_target_s),
+                "time_to_target_p99_s": num(self.time_to_target_p99_s),
+                "crlb_at_target_deg": deg_or_none(self.crlb_at_target_rad),
+                "crlb_at_target_p99_deg": deg_or_none(self.crlb_at_target_p99_rad),
+                "flown_to_target_s": num(self.flown_to_target_s),
+                "flown_to_target_p99_s": num(self.flown_to_target_p99_s),
+                "loop_en_m": self.loop_en_m.tolist()}
+
+
+@dataclass
+class RoutePlan:
+    """Result of :func:`~fmcwnet.calibration.plan_route`: the planned route (``route``), the
+    comparison route when one was given (``compare``, same length and noise), the noise and
+    criteria assumed, and the search. ``waypoints_lat_lon_deg``: the flight's waypoints in WGS84
+    for geodetic sites (else None)."""
+
+    radar: List[str]
+    site_enu_m: np.ndarray
+    route: RouteEvaluation
+    compare: Optional[RouteEvaluation]
+    family: str
+    parameters: Dict[str, float]
+    waypoints_lat_lon_deg: Optional[np.ndarray]
+    speed_mps: float
+    height_m: float  # above the mean site height
+    detection_range_m: float
+    sigma_range_m: np.ndarray
+    sigma_azimuth_rad: np.ndarray
+    scan_rate_hz: np.ndarray
+    target_rad: float
+    min_radial_speed_mps: float
+    min_distance_m: float
+    turn_window_s: float
+    fit: Tuple[str, ...]
+    candidates: int
+    feasible: int
+    rejected: Dict[str, int]
+    elapsed_s: float
+    sources: List[str] = field(default_factory=list)
+
+    # The planned route's main figures, as attributes of the plan.
+    @property
+    def waypoints_en_m(self) -> np.ndarray:
+        return self.route.waypoints_en_m
+
+    @property
+    def crlb_rad(self) -> np.ndarray:
+        return self.route.crlb_rad
+
+    @property
+    def duration_s(self) -> float:
+        return self.route.duration_s
+
+    @property
+    def time_to_target_s(self) -> float:
+        return self.route.time_to_target_s
+
+    def format_report(self) -> str:
+        """The table printed by ``fmcwnet plan-route``."""
+        routes = [self.route] + ([self.compare] if self.compare is not None else [])
+        parameters = ", ".join(f"{k}={v:g}" for k, v in self.parameters.items())
+        lines = [f"planned route: {self.family} {parameters}; {self.candidates} candidates, "
+                 f"{self.feasible} meet the criteria ({self.elapsed_s:.1f} s)",
+                 f"noise: worst-case unless the sites give it; bound of the batch model with the unknowns: "
+                 f"biases, trajectory, height{''.join(', ' + t for t in self.fit)}"]
+        head = f"{'radar':<8}{'sigma_range_m':>14}{'sigma_az_deg':>13}{'scan_hz':>8}"
+        head += "".join(f"{'crlb_deg ' + r.name:>22}" for r in routes)
+        lines.append(head)
+        for i, r in enumerate(self.radar):
+            row = f"{r:<8}{self.sigma_range_m[i]:>14.2f}{math.degrees(self.sigma_azimuth_rad[i]):>13.2f}"
+            row += f"{self.scan_rate_hz[i]:>8.2f}"
+            row += "".join(f"{_deg_text(e.crlb_rad[i]):>22}" for e in routes)
+            lines.append(row)
+        target = math.degrees(self.target_rad)
+        for e in routes:
+            lines.append(f"{e.name}: {e.length_m / 1000:.2f} km, flight time {_time_text(e.duration_s)} at "
+                         f"{self.speed_mps:g} m/s, {self.height_m:g} m; worst bound {_deg_text(e.worst_crlb_rad)}; "
+                         + ("meets the criteria" if not e.violations else "fails: " + ", ".join(e.violations)))
+            for what, law, there, flown in (
+                    (f"worst bound {target:g} deg (1 sigma)", e.time_to_target_s, e.crlb_at_target_rad,
+                     e.flown_to_target_s),
+                    (f"99 % within {target:g} deg (2.576 sigma)", e.time_to_target_p99_s, e.crlb_at_target_p99_rad,
+                     e.flown_to_target_p99_s)):
+                lines.append(f"  {what}: {_time_text(law)} by the 1/sqrt(T) law (bound evaluated there "
+                             f"{_deg_text(there)}); flown on this loop: {_time_text(flown)}")
+        paper = PAPER_FLIGHT_S.get(len(self.radar))
+        if paper is not None:
+            lines.append(f"the paper flies {_time_text(paper)} with {len(self.radar)} radars (section 3)")
+        return "\n".join(lines)
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The route_plan.json payload (degrees at the edge)."""
+        return {"family": self.family, "parameters": self.parameters, "speed_mps": self.speed_mps,
+                "height_m": self.height_m, "detection_range_m": self.detection_range_m,
+                "target_deg": math.degrees(self.target_rad), "p99_sigmas": P99_SIGMAS,
+                "noise": [{"radar": r, "sigma_range_m": float(self.sigma_range_m[i]),
+                           "sigma_azimuth_deg": math.degrees(self.sigma_azimuth_rad[i]),
+                           "scan_rate_hz": float(self.scan_rate_hz[i])} for i, r in enumerate(self.radar)],
+                "fit": list(self.fit),
+                "criteria": {"min_radial_speed_mps": self.min_radial_speed_mps, "min_distance_m": self.min_distance_m,
+                             "turn_window_s": self.turn_window_s, "detection_range_m": self.detection_range_m},
+                "route": self.route.to_dict(self.radar),
+                "compare": None if self.compare is None else self.compare.to_dict(self.radar),
+                "search": {"candidates": self.candidates, "feasible": self.feasible, "rejected": self.rejected,
+                           "elapsed_s": self.elapsed_s}}
+
+
+def _deg_text(x: float) -> str:
+    """A bound in the report: degrees to 4 places, ``-`` when not computable."""
+    return deg_text(x, 4) if math.isfinite(x) else "-"
+
+
+def _time_text(t: float) -> str:
+    if not math.isfinite(t):
+        return "-"
+    minutes, seconds = divmod(int(round(t)), 60)
+    return f"{minutes} min {seconds:02d} s"
