@@ -182,8 +182,8 @@ def _simulate_flight(args: argparse.Namespace) -> int:
 
 
 # The fault study's default runs: one run (simulation, paper's method, batch solve, bound) costs
-# ~0.1 s of a loaded core (15-16 runs/s on 2 threads), so 10,000 runs take ~10 min on 2 shared
-# cores while resolving a 99th percentile by the ~100 runs beyond it.
+# 33-47 ms of one core (43-61 runs/s on 2 idle threads), so 10,000 runs take 3-4 min on 2 cores
+# while resolving a 99th percentile by the ~100 runs beyond it.
 FAULT_RUNS = 10000
 
 
