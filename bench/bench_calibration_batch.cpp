@@ -7,6 +7,7 @@
 
 #include "fmcwnet/calibration/batch.hpp"
 #include "fmcwnet/calibration/faults.hpp"
+#include "fmcwnet/calibration/faults_montecarlo.hpp"
 #include "fmcwnet/calibration/simulate.hpp"
 #include "fmcwnet/core/angles.hpp"
 
@@ -36,8 +37,9 @@ Flight make_flight(const char* layout, const char* faults) {
   const fc::FaultOptions fo = fc::parse_faults(faults);
   fmcwnet::Rng rng(7);
   f.faulted = fc::apply_faults(sc.layout, fc::simulate_flight(sc, 5), fo, rng);
-  f.options.estimate_clock_offset = fo.clock;
-  f.options.estimate_range_bias = fo.range_bias;
+  fc::FaultMonteCarloOptions study;
+  study.faults = fo;
+  f.options = fc::batch_options_for(study);  // what the fault study fits for these faults
   return f;
 }
 

@@ -111,6 +111,13 @@ VecI64 per_radar_int(const fc::BatchResult& r, F f) {
   return v;
 }
 
+template <typename F>
+RowsX2 per_radar_rows(const fc::BatchResult& r, F f) {
+  RowsX2 v(static_cast<Eigen::Index>(r.radars.size()), 2);
+  for (std::size_t i = 0; i < r.radars.size(); ++i) v.row(Eigen::Index(i)) = f(r.radars[i]);
+  return v;
+}
+
 py::dict method_stats(const fc::MethodErrorStats& s) {
   py::dict d;
   d["mean_rad"] = s.mean_rad;
@@ -160,6 +167,7 @@ void bind_options(py::module_& m) {
       .def_readwrite("max_speed_mps", &fc::BatchOptions::max_speed_mps)
       .def_readwrite("estimate_clock_offset", &fc::BatchOptions::estimate_clock_offset)
       .def_readwrite("estimate_range_bias", &fc::BatchOptions::estimate_range_bias)
+      .def_readwrite("site_sigma_m", &fc::BatchOptions::site_sigma_m)
       .def_readwrite("estimate_height", &fc::BatchOptions::estimate_height)
       .def_readwrite("drone_height_m", &fc::BatchOptions::drone_height_m)
       .def_readwrite("assumed_elevation_rad", &fc::BatchOptions::assumed_elevation_rad)
@@ -239,6 +247,15 @@ void bind_result(py::module_& m) {
       .def_property_readonly("range_bias_std_m",
                              [](const fc::BatchResult& r) {
                                return per_radar(r, [](auto& x) { return x.range_bias_std_m; });
+                             })
+      .def_property_readonly("site_offset_m",
+                             [](const fc::BatchResult& r) {
+                               return per_radar_rows(r, [](auto& x) { return x.site_offset_m; });
+                             })
+      .def_property_readonly("site_offset_std_m",
+                             [](const fc::BatchResult& r) {
+                               return per_radar_rows(r,
+                                                     [](auto& x) { return x.site_offset_std_m; });
                              })
       .def_property_readonly("sigma_range_m",
                              [](const fc::BatchResult& r) {

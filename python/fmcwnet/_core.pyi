@@ -191,6 +191,7 @@ class BatchOptions:
     max_speed_mps: float  # initialization: speed gate linking epochs into one track; default 30
     estimate_clock_offset: bool  # per-radar clock offsets (relative to radar 0 without a track); default False
     estimate_range_bias: bool  # per-radar range biases; default False
+    site_sigma_m: float  # prior std of each reported site's east/north (0.5 = SBAS); 0 = exact (default)
     estimate_height: bool  # one constant drone height (frame up); default True
     drone_height_m: float  # fixed height (estimate_height False) or initial value; NaN = unknown
     assumed_elevation_rad: float  # eq. (5) when estimate_height is False and drone_height_m NaN; default 5 deg
@@ -215,6 +216,8 @@ class BatchResult:
     clock_offset_std_s: NDArray[np.float64]  # NaN when not estimated; 0 for the reference radar 0
     range_bias_m: NDArray[np.float64]  # measured range = true + bias
     range_bias_std_m: NDArray[np.float64]  # NaN when not estimated
+    site_offset_m: NDArray[np.float64]  # (n, 2) true - reported site, east/north (0 without site_sigma_m)
+    site_offset_std_m: NDArray[np.float64]  # (n, 2) NaN when not estimated
     sigma_range_m: NDArray[np.float64]  # noise used: given or estimated (robust, leverage-corrected)
     sigma_azimuth_rad: NDArray[np.float64]
     sigma_estimated: NDArray[np.bool_]

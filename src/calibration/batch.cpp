@@ -24,7 +24,7 @@ constexpr double kMinRedundancy = 0.05;  // 1 - leverage floor when studentizing
 // linearly at a small rate, so the remaining distance is a few hundredths of that).
 constexpr double kLooseDecrease = 1.0;
 constexpr double kTightDecrease = 1e-2;
-constexpr double kStallDecrease = 1e-5;  // relative decrease of an accepted damped step
+constexpr double kStallDecrease = 1e-5;   // relative decrease of an accepted damped step
 constexpr double kSigmaSettled = 0.02;    // outer convergence: relative change of the noise
 constexpr std::size_t kSettledFlips = 2;  // ... and plots changing gate status (or 0.1 %)
 
@@ -60,6 +60,8 @@ void validate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plot
   FMCWNET_REQUIRE(positive(o.acceleration_sigma_mps2),
                   "options: acceleration_sigma_mps2 must be positive");
   FMCWNET_REQUIRE(positive(o.max_speed_mps), "options: max_speed_mps must be positive");
+  FMCWNET_REQUIRE(std::isfinite(o.site_sigma_m) && o.site_sigma_m >= 0,
+                  "options: site_sigma_m must be finite and >= 0");
   FMCWNET_REQUIRE(std::isfinite(o.huber_k) && o.huber_k >= 0,
                   "options: huber_k must be >= 0 (0 = least squares)");
   FMCWNET_REQUIRE(std::isfinite(o.acceleration_huber_k) && o.acceleration_huber_k >= 0,
@@ -151,8 +153,7 @@ class Solver {
     const BatchInitialization init = initialize_batch(sites_, plots_, opt_, track_);
     state_.trajectory = init.trajectory;
     state_.bias_rad = init.bias_rad;
-    state_.clock_s = Eigen::VectorXd::Zero(nr_);
-    state_.range_bias_m = Eigen::VectorXd::Zero(nr_);
+    state_.zero_radar_terms(nr_);
     state_.height_m = init.height_m;
     model_.height_prior_m = init.height_m;
     model_.layout = ParameterLayout::make(nr_, static_cast<int>(init.trajectory.control_m.rows()),
@@ -384,6 +385,10 @@ class Solver {
           l.clock[i] >= 0 ? sd(cov, l.clock[i]) : (opt_.estimate_clock_offset ? 0.0 : kNaN);
       r.range_bias_m = state_.range_bias_m(i);
       r.range_bias_std_m = sd(cov, l.range_bias[i]);
+      if (l.site[i] >= 0) {
+        r.site_offset_m = state_.site_offset_m.row(i).transpose();
+        r.site_offset_std_m << sd(cov, l.site[i]), sd(cov, l.site[i] + 1);
+      }
       r.sigma_range_m = sigma_r_(i);
       r.sigma_azimuth_rad = sigma_a_(i);
       r.sigma_estimated = !given_r_[i] || !given_a_[i];
@@ -510,8 +515,7 @@ BatchCrlb crlb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plo
   batch_detail::State state;
   state.trajectory = batch_detail::fit_spline(times, points, 0.01, t_lo, t_hi, options, 0.0);
   state.bias_rad = Eigen::VectorXd::Zero(nr);
-  state.clock_s = Eigen::VectorXd::Zero(nr);
-  state.range_bias_m = Eigen::VectorXd::Zero(nr);
+  state.zero_radar_terms(nr);
   state.height_m = truth.enu_m.col(2).mean();
   Solver solver(sites, plots, options, gnss);
   const Eigen::MatrixXd cov = solver.with_state(state).fisher_covariance();

@@ -19,11 +19,14 @@ ParameterLayout ParameterLayout::make(int radars, int control_points, const Batc
   l.bias.assign(radars, -1);
   l.clock.assign(radars, -1);
   l.range_bias.assign(radars, -1);
+  l.site.assign(radars, -1);
   for (int i = 0; i < radars; ++i) l.bias[i] = l.globals++;
   if (options.estimate_clock_offset)
     for (int i = clock_of_radar0 ? 0 : 1; i < radars; ++i) l.clock[i] = l.globals++;
   if (options.estimate_range_bias)
     for (int i = 0; i < radars; ++i) l.range_bias[i] = l.globals++;
+  if (options.site_sigma_m > 0.0)
+    for (int i = 0; i < radars; ++i, l.globals += 2) l.site[i] = l.globals;
   if (height_mode(options) == HeightMode::estimated) l.height = l.globals++;
   return l;
 }
@@ -38,8 +41,16 @@ void State::apply(const ParameterLayout& layout, const Eigen::VectorXd& step) {
     bias_rad(i) = wrap_angle(bias_rad(i) + step(n + layout.bias[i]));
     if (layout.clock[i] >= 0) clock_s(i) += step(n + layout.clock[i]);
     if (layout.range_bias[i] >= 0) range_bias_m(i) += step(n + layout.range_bias[i]);
+    if (layout.site[i] >= 0)
+      for (int a = 0; a < 2; ++a) site_offset_m(Eigen::Index(i), a) += step(n + layout.site[i] + a);
   }
   if (layout.height >= 0) height_m += step(n + layout.height);
+}
+
+void State::zero_radar_terms(int radars) {
+  clock_s = Eigen::VectorXd::Zero(radars);
+  range_bias_m = Eigen::VectorXd::Zero(radars);
+  site_offset_m = Eigen::Matrix<double, Eigen::Dynamic, 2>::Zero(radars, 2);
 }
 
 PlotRows evaluate_plot(const Model& model, const State& state, const Plot& plot) {
@@ -53,7 +64,8 @@ PlotRows evaluate_plot(const Model& model, const State& state, const Plot& plot)
     p += b.w[j] * c;
     v += b.dw_dt[j] * c;
   }
-  const double de = p(0) - site.enu_m(0), dn = p(1) - site.enu_m(1);
+  const Eigen::Vector2d s = site.enu_m.head<2>() + state.site_offset_m.row(i).transpose();
+  const double de = p(0) - s(0), dn = p(1) - s(1);
   const double d2 = de * de + dn * dn, d = std::sqrt(d2);
 
   PlotRows rows;
@@ -98,6 +110,12 @@ PlotRows evaluate_plot(const Model& model, const State& state, const Plot& plot)
     rows.gi[0][n0] = l.height;
     rows.jg[0][n0++] = dr_dh;
   }
+  if (l.site[i] >= 0) {  // moving the site moves the line of sight the other way
+    rows.gi[0][n0] = l.site[i];
+    rows.jg[0][n0++] = -dr_de;
+    rows.gi[0][n0] = l.site[i] + 1;
+    rows.jg[0][n0++] = -dr_dn;
+  }
 
   // Azimuth row: measured = atan2(de, dn) - north offset + bias (eq. (3) with meridian
   // convergence).
@@ -121,6 +139,12 @@ PlotRows evaluate_plot(const Model& model, const State& state, const Plot& plot)
     if (l.clock[i] >= 0) {
       rows.gi[1][n1] = l.clock[i];
       rows.jg[1][n1++] = da_de * v(0) + da_dn * v(1);
+    }
+    if (l.site[i] >= 0) {
+      rows.gi[1][n1] = l.site[i];
+      rows.jg[1][n1++] = -da_de;
+      rows.gi[1][n1] = l.site[i] + 1;
+      rows.jg[1][n1++] = -da_dn;
     }
   }
   return rows;
@@ -166,6 +190,17 @@ double add_priors(const Model& model, const State& state, const BatchOptions& op
     const double r = model.height_prior_m - state.height_m;
     cost += w * r * r;
     if (normal) normal->add_row(0, nullptr, 0, &l.height, &jg, 1, w, r);
+  }
+  // Site prior: each reported site within site_sigma_m of the true one per axis.
+  for (std::size_t i = 0; i < l.site.size(); ++i) {
+    if (l.site[i] < 0) continue;
+    const double w = 1.0 / (options.site_sigma_m * options.site_sigma_m), jg = 1.0;
+    for (int a = 0; a < 2; ++a) {
+      const int g = l.site[i] + a;
+      const double r = -state.site_offset_m(Eigen::Index(i), a);
+      cost += w * r * r;
+      if (normal) normal->add_row(0, nullptr, 0, &g, &jg, 1, w, r);
+    }
   }
   // Drone track prior: the GNSS positions at true time (the frame's time axis).
   for (Eigen::Index k = 0; k < track.time_s.size(); ++k) {

@@ -23,6 +23,7 @@ BatchOptions batch_options_for(const FaultMonteCarloOptions& o) {
   if (o.fit_fault_unknowns) {
     b.estimate_clock_offset = b.estimate_clock_offset || o.faults.clock;
     b.estimate_range_bias = b.estimate_range_bias || o.faults.range_bias;
+    if (o.faults.site) b.site_sigma_m = std::max(b.site_sigma_m, o.faults.site_sigma_m);
   }
   return b;
 }

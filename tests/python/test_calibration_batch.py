@@ -10,7 +10,7 @@ import pytest
 
 from fmcwnet import _core
 from fmcwnet.calibration import (BatchCalibration, calibrate_batch, parse_fit, read_drone_track, read_plots,
-                                 read_sites, simulate_flight, write_flight, write_plots)
+                                 read_sites, simulate_flight, write_flight, write_plots, write_sites)
 
 ORIGIN = (54.35, 18.65, 10.0)  # lat_deg, lon_deg, height_m of R1 (the frame origin) in the geodetic tests
 CLOCK_OFFSET_S = 0.3  # injected into R2's time stamps: radar time = true time - offset
@@ -249,9 +249,34 @@ def test_bad_geodetic_drone_track(tmp_path):
     assert exc.value.row == 3 and exc.value.field == "lat_deg" and "gnss.csv" in str(exc.value)
 
 
+def test_site_prior_covers_surveyed_site_errors(run_cli, tmp_path):
+    """Reported sites off by 1.5 m: with --site-sigma-m the fitted offsets and the biases are within
+    4 of their standard errors, and the standard errors grow over the exact-site ones."""
+    sites_csv, plots_csv, truth = _flight_files(tmp_path, "square", 8)
+    sites = read_sites(sites_csv)
+    offset = np.array([[1.5, -1.5], [-1.5, 1.5], [1.5, 1.5], [-1.5, -1.5]])  # true - reported
+    reported = sites.enu_m.copy()
+    reported[:, :2] -= offset
+    write_sites(tmp_path / "reported.csv", sites.radar, reported, sites.sigma_range_m, sites.sigma_azimuth_rad)
+    outs = {}
+    for name, extra in (("exact", []), ("prior", ["--site-sigma-m", "1.5"])):
+        run_cli("calibrate", tmp_path / "reported.csv", plots_csv, "-o", tmp_path / f"{name}.json", *extra, check=True)
+        outs[name] = json.loads((tmp_path / f"{name}.json").read_text())["radars"]
+    for i, (a, b) in enumerate(zip(outs["exact"], outs["prior"])):
+        assert b["std_deg"] > a["std_deg"]
+        err = b["bias_deg"] - truth["radars"][i]["bias_deg"]
+        assert abs(err) < 4 * b["std_deg"], (i, err, b["std_deg"])
+        for k, axis in enumerate(("site_offset_east_m", "site_offset_north_m")):
+            assert abs(b[axis] - offset[i, k]) < 4 * b["site_offset_std_m"][k], (i, axis, b[axis])
+        assert a["site_offset_east_m"] is None
+
+
 @pytest.mark.parametrize("args,field", [
     (["--method", "paper", "--drone-track", "gnss.csv"], "--drone-track"),
     (["--method", "paper", "--fit", "clock"], "--fit"),
+    (["--method", "paper", "--site-sigma-m", "0.5"], "--site-sigma-m"),
+    (["--site-sigma-m", "-1"], "--site-sigma-m"),
+    (["--site-sigma-m", "nan"], "--site-sigma-m"),
     (["--fit", "clock,height"], "--fit"),
     (["--fit", ""], "--fit"),
 ])

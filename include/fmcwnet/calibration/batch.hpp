@@ -40,6 +40,10 @@ struct BatchOptions {
   // Optional unknowns. Clock offsets are relative to radar 0 unless a drone track is given.
   bool estimate_clock_offset = false;
   bool estimate_range_bias = false;
+  // Reported sites uncertain by this standard deviation per horizontal axis (e.g. 0.5 m for SBAS):
+  // each site's east/north offset becomes an unknown with this prior, so that the standard errors
+  // and the bound include the site uncertainty. 0 = sites exact.
+  double site_sigma_m = 0.0;
   // Drone height (frame up): estimated as one constant, or fixed at drone_height_m, or (estimate
   // false and drone_height_m NaN) eq. (5): horizontal distance = range * cos(E) with E the measured
   // elevation or assumed_elevation_rad.
@@ -73,6 +77,8 @@ struct BatchRadarResult {
   double clock_offset_std_s = kNaN;
   double range_bias_m = 0.0;  // measured range = true range + range bias
   double range_bias_std_m = kNaN;
+  Eigen::Vector2d site_offset_m = Eigen::Vector2d::Zero();  // true site = reported + offset (e, n)
+  Eigen::Vector2d site_offset_std_m = Eigen::Vector2d::Constant(kNaN);
   double sigma_range_m = kNaN;  // noise used: given by the site or estimated from residuals
   double sigma_azimuth_rad = kNaN;
   bool sigma_estimated = false;

@@ -20,6 +20,8 @@ HeightMode height_mode(const BatchOptions& options);
 struct ParameterLayout {
   int control_points = 0;
   std::vector<int> bias, clock, range_bias;  // per radar
+  std::vector<int>
+      site;  // per radar: its east offset (north at + 1), with BatchOptions::site_sigma_m
   int height = -1;
   int globals = 0;
   int spline_params() const { return 2 * control_points; }
@@ -30,8 +32,11 @@ struct ParameterLayout {
 
 struct State {
   SplineTrajectory trajectory;
-  Eigen::VectorXd bias_rad, clock_s, range_bias_m;  // per radar
+  Eigen::VectorXd bias_rad, clock_s, range_bias_m;         // per radar
+  Eigen::Matrix<double, Eigen::Dynamic, 2> site_offset_m;  // per radar: true - reported site
   double height_m = 0.0;
+  // Clock offsets, range biases and site offsets of `radars` radars at zero.
+  void zero_radar_terms(int radars);
   // Adds a step from ArrowNormalEquations::solve.
   void apply(const ParameterLayout& layout, const Eigen::VectorXd& step);
 };
@@ -52,8 +57,8 @@ struct PlotRows {
   bool azimuth_valid = true;  // false right above the radar, where azimuth is undefined
   int first = 0;              // first spline parameter of both rows (8 consecutive)
   double jb[2][8] = {};
-  int gi[2][3] = {};
-  double jg[2][3] = {};
+  int gi[2][5] = {};
+  double jg[2][5] = {};
   int ng[2] = {0, 0};
 };
 

@@ -24,8 +24,8 @@ struct FaultMonteCarloOptions {
   MonteCarloOptions paper;
   FaultOptions faults;
   BatchOptions batch;
-  // The batch solve also estimates what the enabled faults add: clock offsets (clock) and range
-  // biases (range-bias). The drone height is estimated when batch.estimate_height is set.
+  // The batch solve also estimates what the enabled faults add: clock offsets (clock), range
+  // biases (range-bias) and site offsets under the site prior (site: site_sigma_m). The drone height is estimated when batch.estimate_height is set.
   bool fit_fault_unknowns = true;
   // Sites carry each radar's true sigma for the batch solve; otherwise it estimates the noise
   // from the residuals (as with a sites file without sigma columns).

@@ -53,10 +53,14 @@ def _up_offset(sites: Sites) -> float:
 
 
 def make_batch_options(sites: Sites, *, fit: Sequence[str] = FIT_TERMS, assumed_elevation_rad: Optional[float] = None,
-                       drone_height_m: Optional[float] = None) -> "_core.BatchOptions":
+                       drone_height_m: Optional[float] = None, site_sigma_m: float = 0.0) -> "_core.BatchOptions":
     """``BatchOptions`` for ``fit`` (terms of :data:`FIT_TERMS`) and the drone height mode: a known
     ``drone_height_m`` (sites' vertical datum) is fixed; ``assumed_elevation_rad`` selects eq. (5)
-    (horizontal distance = range cos E); neither = one constant height estimated."""
+    (horizontal distance = range cos E); neither = one constant height estimated. ``site_sigma_m``
+    (e.g. 0.5 for SBAS-surveyed sites): the sites' east/north are uncertain by this much; their
+    offsets are fitted under that prior and the standard errors and bounds include them."""
+    if not (math.isfinite(site_sigma_m) and site_sigma_m >= 0.0):
+        raise ValueError(f"site_sigma_m must be finite and >= 0, got {site_sigma_m:g}")
     if assumed_elevation_rad is not None and drone_height_m is not None:
         raise ValueError("give either assumed_elevation_rad or drone_height_m, not both")
     unknown = [t for t in fit if t not in FIT_TERMS]
@@ -65,6 +69,7 @@ def make_batch_options(sites: Sites, *, fit: Sequence[str] = FIT_TERMS, assumed_
     o = _core.BatchOptions()
     o.estimate_clock_offset = "clock" in fit
     o.estimate_range_bias = "range-bias" in fit
+    o.site_sigma_m = float(site_sigma_m)
     if drone_height_m is not None:
         o.estimate_height = False
         o.drone_height_m = float(drone_height_m) + _up_offset(sites)
@@ -102,6 +107,8 @@ class BatchCalibration:
     clock_offset_std_s: np.ndarray
     range_bias_m: np.ndarray
     range_bias_std_m: np.ndarray
+    site_offset_m: np.ndarray  # (n, 2) true - reported site, east/north; NaN when not fitted
+    site_offset_std_m: np.ndarray  # (n, 2)
     sigma_range_m: np.ndarray
     sigma_azimuth_rad: np.ndarray
     sigma_estimated: np.ndarray
@@ -141,6 +148,9 @@ class BatchCalibration:
                 "clock_offset_s": _num(self.clock_offset_s[i]),
                 "clock_offset_std_s": _num(self.clock_offset_std_s[i]),
                 "range_bias_m": _num(self.range_bias_m[i]), "range_bias_std_m": _num(self.range_bias_std_m[i]),
+                "site_offset_east_m": _num(self.site_offset_m[i, 0]),
+                "site_offset_north_m": _num(self.site_offset_m[i, 1]),
+                "site_offset_std_m": [_num(x) for x in self.site_offset_std_m[i]],
                 "sigma_range_m": _num(self.sigma_range_m[i]),
                 "sigma_azimuth_deg": deg_or_none(self.sigma_azimuth_rad[i]),
                 "sigma_estimated": bool(self.sigma_estimated[i]), "plots": int(self.plots[i]),
@@ -190,6 +200,10 @@ class BatchCalibration:
         else:
             std = f" ± {self.drone_height_std_m:.2f}" if math.isfinite(self.drone_height_std_m) else ""
             lines.append(f"drone height {self.drone_height_m:.2f}{std} m ({self.height_mode}, sites' vertical datum)")
+        if np.all(np.isfinite(self.site_offset_m)):
+            lines.append("site offsets fitted (true - reported, east/north m): " + ", ".join(
+                f"{r} {_pm(e, se, 2)} / {_pm(n, sn, 2)}"
+                for r, (e, n), (se, sn) in zip(self.radar, self.site_offset_m, self.site_offset_std_m)))
         lines.append(f"chi2 {self.chi2:.1f} on {self.chi2_dof:.1f} dof")
         lines += [f"warning: {w}" for w in self.warnings]
         return "\n".join(lines)
@@ -208,7 +222,7 @@ class BatchCalibration:
         inside = (t >= self.core.trajectory_t0_s) & (t <= self.core.trajectory_t_end_s)
         en = np.full((len(plots), 2), np.nan)
         en[inside] = np.asarray(self.core.trajectory_at(np.ascontiguousarray(t[inside])))
-        d = en - sites.enu_m[i, :2]
+        d = en - (sites.enu_m[:, :2] + np.nan_to_num(self.site_offset_m))[i]
         rng = plots.range_m - np.nan_to_num(self.range_bias_m)[i]
         if self.height_mode == "assumed elevation":
             elev = np.where(np.isfinite(plots.elevation_rad), plots.elevation_rad, self.assumed_elevation_rad)
@@ -257,8 +271,8 @@ def _batch_input_error(exc: ValueError, sites: Sites, plots: Plots, track: Optio
 
 def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTrack] = None,
                     options: Optional["_core.BatchOptions"] = None, fit: Optional[Sequence[str]] = None,
-                    assumed_elevation_rad: Optional[float] = None,
-                    drone_height_m: Optional[float] = None) -> BatchCalibration:
+                    assumed_elevation_rad: Optional[float] = None, drone_height_m: Optional[float] = None,
+                    site_sigma_m: float = 0.0) -> BatchCalibration:
     """Calibrate the network of ``sites`` from the friend drone's ``plots`` in one batch solve.
 
     ``fit``: the optional unknowns (default ``("clock", "range-bias")``: a field log has unknown
@@ -266,15 +280,17 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
     ``assumed_elevation_rad`` selects eq. (5); neither = height estimated. Or ``options``
     (:func:`make_batch_options`, a ``_core.BatchOptions``) for all settings. With ``drone_track``
     (:func:`~fmcwnet.calibration.read_drone_track`) the trajectory has a GNSS prior and clock
-    offsets are absolute. The sites' sigmas are used where given (NaN: estimated). Raises
+    offsets are absolute. ``site_sigma_m``: see :func:`make_batch_options`. The sites' sigmas
+    are used where given (NaN: estimated). Raises
     :class:`~fmcwnet.InputError` naming the file (and row) on bad input or when too few plots of
     two or more radars agree on one target.
     """
     if options is None:
         options = make_batch_options(sites, fit=FIT_TERMS if fit is None else fit,
-                                     assumed_elevation_rad=assumed_elevation_rad, drone_height_m=drone_height_m)
-    elif fit is not None or assumed_elevation_rad is not None or drone_height_m is not None:
-        raise ValueError("give either options or fit/assumed_elevation_rad/drone_height_m, not both")
+                                     assumed_elevation_rad=assumed_elevation_rad, drone_height_m=drone_height_m,
+                                     site_sigma_m=site_sigma_m)
+    elif fit is not None or assumed_elevation_rad is not None or drone_height_m is not None or site_sigma_m:
+        raise ValueError("give either options or fit/assumed_elevation_rad/drone_height_m/site_sigma_m, not both")
     track = {} if drone_track is None else {"track_time_s": drone_track.time_s, "track_enu_m": drone_track.enu_m}
     try:
         r = _core.calibrate_batch(sites.enu_m, sites.north_offset_rad, plots.time_s, plots.radar, plots.range_m,
@@ -300,7 +316,9 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
         clock_offset_s=per_radar(r.clock_offset_s) if options.estimate_clock_offset else np.full(len(sites), np.nan),
         clock_offset_std_s=per_radar(r.clock_offset_std_s),
         range_bias_m=per_radar(r.range_bias_m) if options.estimate_range_bias else np.full(len(sites), np.nan),
-        range_bias_std_m=per_radar(r.range_bias_std_m), sigma_range_m=np.asarray(r.sigma_range_m),
+        range_bias_std_m=per_radar(r.range_bias_std_m),
+        site_offset_m=np.asarray(r.site_offset_m) if options.site_sigma_m > 0 else np.full((len(sites), 2), np.nan),
+        site_offset_std_m=np.asarray(r.site_offset_std_m), sigma_range_m=np.asarray(r.sigma_range_m),
         sigma_azimuth_rad=np.asarray(r.sigma_azimuth_rad), sigma_estimated=np.asarray(r.sigma_estimated),
         plots=np.asarray(r.plots), plots_used=np.asarray(r.plots_used), rejected_gate=np.asarray(r.rejected_gate),
         rejected_outside_track=np.asarray(r.rejected_outside_track),

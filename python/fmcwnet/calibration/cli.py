@@ -4,6 +4,7 @@ Forms (scripts rely on them; docs/calibration.md, docs/route-planning.md)::
 
     fmcwnet calibrate SITES.csv PLOTS.csv [-o corrections.json] [--plot report.png]
                       [--method batch|paper] [--fit clock,range-bias|none] [--drone-track GNSS.csv]
+                      [--site-sigma-m S]
                       [--assumed-elevation-deg E | --drone-height-m H] [--truth truth.json]
     fmcwnet simulate-flight --layout triangle|square|FILE.json [--seed N] -o DIR
     fmcwnet montecarlo --layout triangle|square|FILE.json [--faults realistic|none|LIST] [--runs N] [--seed N]
@@ -45,6 +46,9 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("--fit", metavar="LIST",
                    help="batch: per-radar unknowns besides the bias, a comma list of clock,range-bias or none "
                         "(default clock,range-bias)")
+    p.add_argument("--site-sigma-m", metavar="S", type=float,
+                   help="batch: the sites' east/north are known to S metres (e.g. 0.5 for SBAS); their offsets "
+                        "are fitted under that prior and std/CRLB include them (default 0: sites exact)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--assumed-elevation-deg", metavar="E", type=float,
                    help="elevation for plots without one, eq. (5) (paper: default 5, half the beam width; "
@@ -131,7 +135,8 @@ def _calibrate(args: argparse.Namespace) -> int:
     from .solve import calibrate
 
     if args.method == "paper":
-        for flag, value in (("--drone-track", args.drone_track), ("--fit", args.fit)):
+        for flag, value in (("--drone-track", args.drone_track), ("--fit", args.fit),
+                            ("--site-sigma-m", args.site_sigma_m)):
             if value is not None:
                 raise InputError("only with --method batch (the paper's method has no such model)", field=flag)
     fit = FIT_TERMS if args.fit is None else parse_fit(args.fit)
@@ -143,6 +148,9 @@ def _calibrate(args: argparse.Namespace) -> int:
         elevation = math.radians(e)
     if args.drone_height_m is not None and not math.isfinite(args.drone_height_m):
         raise InputError(f"must be finite, got {args.drone_height_m:g}", field="--drone-height-m")
+    site_sigma = 0.0 if args.site_sigma_m is None else args.site_sigma_m
+    if not (math.isfinite(site_sigma) and 0.0 <= site_sigma <= 100.0):
+        raise InputError(f"must be in [0, 100] m, got {site_sigma:g}", field="--site-sigma-m")
     inputs = [args.sites, args.plots, args.truth, args.drone_track]
     for out in (args.output, args.plot):  # refuse before the work, not after it
         if out is not None:
@@ -155,7 +163,7 @@ def _calibrate(args: argparse.Namespace) -> int:
         result = calibrate(sites, plots, assumed_elevation_rad=elevation, drone_height_m=args.drone_height_m)
     else:
         result = calibrate_batch(sites, plots, drone_track=track, fit=fit, assumed_elevation_rad=elevation,
-                                 drone_height_m=args.drone_height_m)
+                                 drone_height_m=args.drone_height_m, site_sigma_m=site_sigma)
     print(result.format_table(None if truth is None else truth["bias_rad"]))
     if args.output:
         print(f"wrote {write_json(args.output, result.to_dict(), inputs)}")

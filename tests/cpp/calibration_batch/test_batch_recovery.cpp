@@ -80,6 +80,38 @@ TEST(BatchRecovery, ClockOffsetsAndRangeBiasesWithinTheirStandardErrors) {
   }
 }
 
+// Reported sites off by 1 m per axis (an uncertain survey): with the site prior the standard
+// errors include the site uncertainty, the biases stay within them, and the site offsets are
+// recovered within theirs.
+TEST(BatchRecovery, SitePriorCoversSiteErrors) {
+  const fc::Layout layout = fc::builtin_layout("square");
+  const fc::FlightScenario sc = scenario(layout, 1.0, 1.0, 1.0, {-4.0, 9.0, 13.0, -11.5});
+  const fc::SimulatedFlight flight = fc::simulate_flight(sc, 41);
+  fc::FaultOptions f;
+  f.site = true;
+  f.site_sigma_m = 1.0;
+  fmcwnet::Rng rng(42);
+  const fc::FaultedFlight ff = fc::apply_faults(layout, flight, f, rng);
+  const auto sites = batch_test::with_sigma(ff.sites, 1.0, deg_to_rad(1.0));
+  fc::BatchOptions exact, prior;
+  prior.site_sigma_m = 1.0;
+  const fc::BatchResult a = fc::calibrate_batch(sites, ff.plots, exact);
+  const fc::BatchResult b = fc::calibrate_batch(sites, ff.plots, prior);
+  ASSERT_TRUE(b.converged);
+  for (int i = 0; i < 4; ++i) {
+    const fc::BatchRadarResult& x = b.radars[i];
+    EXPECT_GT(x.std_rad, a.radars[i].std_rad) << "radar " << i;  // the site uncertainty counts
+    EXPECT_LT(std::abs(x.bias_rad - sc.bias_rad[i]), 3.0 * x.std_rad) << "radar " << i;
+    const Eigen::Vector2d truth = (layout.sites[i].enu_m - ff.sites[i].enu_m).head<2>();
+    for (int axis = 0; axis < 2; ++axis) {
+      EXPECT_LT(x.site_offset_std_m(axis), 1.0);  // the data add to the prior
+      EXPECT_LT(std::abs(x.site_offset_m(axis) - truth(axis)), 3.0 * x.site_offset_std_m(axis))
+          << "radar " << i << " axis " << axis;
+    }
+  }
+  EXPECT_TRUE(a.radars[0].site_offset_std_m.array().isNaN().all());  // not estimated
+}
+
 TEST(BatchRecovery, DroneTrackGivesAbsoluteClockOffsets) {
   const fc::Layout layout = fc::builtin_layout("triangle");
   const fc::FlightScenario sc = scenario(layout, 1.5, 0.8, 1.2, {5.0, -11.0, 13.0});
