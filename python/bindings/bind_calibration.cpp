@@ -17,6 +17,7 @@
 #include "fmcwnet/calibration/montecarlo.hpp"
 #include "fmcwnet/calibration/simulate.hpp"
 #include "fmcwnet/core/error.hpp"
+#include "layout_arg.hpp"
 
 namespace py = pybind11;
 
@@ -414,11 +415,9 @@ void bind_calibration(py::module_& m) {
 
   m.def(
       "montecarlo",
-      [](const std::variant<fc::Layout, std::string>& layout, int runs, std::uint64_t seed,
+      [](const LayoutArg& layout, int runs, std::uint64_t seed,
          int threads, const std::optional<fc::CalibrationOptions>& options, int first_run) {
-        const fc::Layout l = std::holds_alternative<std::string>(layout)
-                                 ? fc::builtin_layout(std::get<std::string>(layout))
-                                 : std::get<fc::Layout>(layout);
+        const fc::Layout l = layout_of(layout);
         fc::MonteCarloOptions o;
         o.runs = runs;
         o.seed = seed;

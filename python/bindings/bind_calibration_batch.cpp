@@ -17,6 +17,7 @@
 #include "fmcwnet/calibration/faults_montecarlo.hpp"
 #include "fmcwnet/calibration/layout.hpp"
 #include "fmcwnet/core/error.hpp"
+#include "layout_arg.hpp"
 
 namespace py = pybind11;
 
@@ -138,6 +139,7 @@ py::list fault_summary_list(const fc::FaultMonteCarloResult& r) {
     py::dict d;
     d["paper"] = method_stats(s.paper);
     d["batch"] = method_stats(s.batch);
+    d["compared_runs"] = s.compared_runs;
     d["crlb_rms_rad"] = s.crlb_rms_rad;
     d["rmse_over_crlb"] = s.rmse_over_crlb;
     out.append(d);
@@ -145,11 +147,6 @@ py::list fault_summary_list(const fc::FaultMonteCarloResult& r) {
   return out;
 }
 
-fc::Layout layout_of(const std::variant<fc::Layout, std::string>& layout) {
-  return std::holds_alternative<std::string>(layout)
-             ? fc::builtin_layout(std::get<std::string>(layout))
-             : std::get<fc::Layout>(layout);
-}
 
 fc::FaultOptions faults_of(const std::variant<fc::FaultOptions, std::string>& faults) {
   return std::holds_alternative<std::string>(faults)
@@ -321,6 +318,7 @@ void bind_result(py::module_& m) {
                                  v[Eigen::Index(k)] = static_cast<int>(r.plot_status[k]);
                                return v;
                              })
+      .def_readonly("clock_reference", &fc::BatchResult::clock_reference)
       .def_readonly("iterations", &fc::BatchResult::iterations)
       .def_readonly("converged", &fc::BatchResult::converged)
       .def_readonly("settled", &fc::BatchResult::settled)
@@ -419,7 +417,7 @@ void bind_montecarlo(py::module_& m) {
 
   m.def(
       "fault_montecarlo",
-      [](const std::variant<fc::Layout, std::string>& layout, int runs, std::uint64_t seed,
+      [](const LayoutArg& layout, int runs, std::uint64_t seed,
          int threads, const std::variant<fc::FaultOptions, std::string>& faults,
          const std::optional<fc::BatchOptions>& batch,
          const std::optional<fc::CalibrationOptions>& calibration, int first_run,

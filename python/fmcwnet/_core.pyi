@@ -234,6 +234,7 @@ class BatchResult:
     drone_height_m: float  # NaN in the assumed-elevation mode
     drone_height_std_m: float  # NaN when not estimated
     plot_status: NDArray[np.int64]  # (p,) per input plot: 0 used, 1 gate, 2 outside_track
+    clock_reference: int  # radar the clock offsets are relative to; -1 with a drone track / no clocks
     iterations: int
     converged: bool
     settled: bool
@@ -344,8 +345,9 @@ class MethodStatsDict(TypedDict):
 class FaultRadarSummaryDict(TypedDict):
     paper: MethodStatsDict
     batch: MethodStatsDict
-    crlb_rms_rad: float
-    rmse_over_crlb: float
+    compared_runs: int  # runs in which both methods gave the radar a correction (the stats' runs)
+    crlb_rms_rad: float  # over the compared runs with a bound
+    rmse_over_crlb: float  # batch RMSE over those same runs / crlb_rms_rad
 
 class FaultMonteCarloResult:
     """Per-run (rows) and per-radar (columns) results of the fault Monte Carlo."""

@@ -13,7 +13,7 @@ import numpy as np
 
 from .errors import InputError
 
-__all__ = ["read_csv_columns", "read_json", "ensure_output_path"]
+__all__ = ["read_csv_columns", "read_json", "ensure_output_path", "ensure_output_dir"]
 
 PathLike = Union[str, os.PathLike]
 
@@ -130,11 +130,36 @@ def read_json(path: PathLike) -> Any:
         raise InputError(f"invalid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})", source=path) from None
 
 
-def ensure_output_path(path: PathLike, inputs: Iterable[Optional[PathLike]] = ()) -> Path:
-    """Refuse to write an output over one of the command's own inputs; create parent folders."""
+def ensure_output_path(path: PathLike, inputs: Iterable[Optional[PathLike]] = (), *, field: Optional[str] = None,
+                       create: bool = True) -> Path:
+    """Refuse an output path that is an existing directory, lies under an existing file, or would
+    overwrite one of the command's own inputs (errors name ``field``, e.g. the CLI flag); then,
+    with ``create``, create its parent folders (``create=False``: only check, write nothing)."""
     out = Path(path)
+    if out.is_dir():
+        raise InputError("is an existing directory, expected a file path", source=path, field=field)
+    for parent in out.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise InputError(f"cannot write under '{parent}': it is a file, not a directory", source=path,
+                                 field=field)
+            break
     for given in inputs:
         if given is not None and Path(given).exists() and out.exists() and out.resolve() == Path(given).resolve():
-            raise InputError("output would overwrite an input file; choose another path", source=path)
-    out.parent.mkdir(parents=True, exist_ok=True)
+            raise InputError("output would overwrite an input file; choose another path", source=path, field=field)
+    if create:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+def ensure_output_dir(path: PathLike, names: Iterable[str], inputs: Iterable[Optional[PathLike]] = (), *,
+                      field: Optional[str] = None) -> Path:
+    """Check, writing nothing, an output directory ``path`` (not an existing file) and the files
+    ``names`` to be written in it (:func:`ensure_output_path` with ``create=False``)."""
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise InputError("is an existing file, expected a directory", source=path, field=field)
+    inputs = list(inputs)
+    for name in names:
+        ensure_output_path(out / name, inputs, field=field, create=False)
     return out

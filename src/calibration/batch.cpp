@@ -91,6 +91,53 @@ void validate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plot
                   "drone track: values must be finite");
   FMCWNET_REQUIRE(track.empty() || track.time_s.size() >= 2,
                   "drone track: at least 2 samples are needed");
+  // The same plot twice would count twice (a second target at the same time differs in range or
+  // azimuth and is gated instead).
+  std::vector<std::size_t> order(plots.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  auto key = [&plots](std::size_t k) {
+    const Plot& p = plots[k];
+    return std::make_tuple(p.radar, p.time_s, p.range_m, p.azimuth_rad);
+  };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return key(a) < key(b) || (key(a) == key(b) && a < b);
+  });
+  for (std::size_t k = 1; k < order.size(); ++k)
+    FMCWNET_REQUIRE(key(order[k]) != key(order[k - 1]),
+                    "plots: row " << order[k] << ": repeats row " << order[k - 1]
+                                  << " (same radar, time, range and azimuth)");
+}
+
+// The part of a drone track that can matter: within kTrackMargin of the plots' time span (clock
+// offsets are far smaller). A track that does not cover half of that span is in another time
+// base or unit, or of another flight.
+constexpr double kTrackMargin = 60.0;  // s
+DroneTrack within_flight(const DroneTrack& track, const std::vector<Plot>& plots) {
+  if (track.empty()) return track;
+  const auto [lo, hi] = std::minmax_element(
+      plots.begin(), plots.end(), [](const Plot& a, const Plot& b) { return a.time_s < b.time_s; });
+  const double t0 = lo->time_s, t1 = hi->time_s;
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index k = 0; k < track.time_s.size(); ++k)
+    if (track.time_s(k) >= t0 - kTrackMargin && track.time_s(k) <= t1 + kTrackMargin)
+      keep.push_back(k);
+  DroneTrack out;
+  out.time_s.resize(static_cast<Eigen::Index>(keep.size()));
+  out.enu_m.resize(static_cast<Eigen::Index>(keep.size()), 3);
+  for (std::size_t j = 0; j < keep.size(); ++j) {
+    out.time_s(Eigen::Index(j)) = track.time_s(keep[j]);
+    out.enu_m.row(Eigen::Index(j)) = track.enu_m.row(keep[j]);
+  }
+  const double covered =
+      keep.size() < 2 ? 0.0
+                      : std::min(out.time_s.maxCoeff(), t1) - std::max(out.time_s.minCoeff(), t0);
+  FMCWNET_REQUIRE(covered >= 0.5 * (t1 - t0),
+                  "drone track: time_s covers "
+                      << std::max(covered, 0.0) << " s of the plots' " << t1 - t0 << " s (" << t0
+                      << " to " << t1 << " s); the track spans " << track.time_s.minCoeff()
+                      << " to " << track.time_s.maxCoeff()
+                      << " s: another time base, unit or flight?");
+  return out;
 }
 
 double median_abs(std::vector<double> v) {
@@ -122,6 +169,13 @@ class Solver {
     model_.sites = &sites_;
     model_.mode = height_mode(opt_);
     model_.assumed_elevation_rad = opt_.assumed_elevation_rad;
+    if (opt_.estimate_clock_offset && track_.empty()) {
+      std::vector<int> count(static_cast<std::size_t>(nr_), 0);
+      for (const Plot& p : plots_) ++count[std::size_t(p.radar)];
+      clock_ref_ = 0;
+      for (int i = nr_ - 1; i >= 0; --i)
+        if (count[std::size_t(i)] >= kMinUsedPlots) clock_ref_ = i;
+    }
   }
 
   // Only the Fisher-information path (crlb): a given state, all plots used with unit weights.
@@ -129,7 +183,7 @@ class Solver {
     state_ = state;
     model_.height_prior_m = state.height_m;
     model_.layout = ParameterLayout::make(nr_, static_cast<int>(state.trajectory.control_m.rows()),
-                                          opt_, !track_.empty());
+                                          opt_, clock_ref_);
     status_.assign(plots_.size(), PlotStatus::used);
     motion_w_ = motion_weights(state_, opt_);
     sigma_r_.resize(nr_);
@@ -157,7 +211,7 @@ class Solver {
     state_.height_m = init.height_m;
     model_.height_prior_m = init.height_m;
     model_.layout = ParameterLayout::make(nr_, static_cast<int>(init.trajectory.control_m.rows()),
-                                          opt_, !track_.empty());
+                                          opt_, clock_ref_);
 
     // Plots outside the friend track's time span are not the friend drone's.
     status_.assign(plots_.size(), PlotStatus::used);
@@ -438,8 +492,10 @@ class Solver {
       res.warnings.push_back(w.str());
     }
     if (!res.converged) res.warnings.push_back("the solve did not converge within max_iterations");
-    if (opt_.estimate_clock_offset && track_.empty() && res.radars[0].plots_used < kMinUsedPlots)
-      res.warnings.push_back("clock offsets are relative to radar 0, which has too few plots");
+    res.clock_reference = clock_ref_;
+    if (clock_ref_ >= 0 && res.radars[clock_ref_].plots_used < kMinUsedPlots)
+      res.warnings.push_back("clock offsets are relative to radar " + std::to_string(clock_ref_) +
+                             ", which has too few plots");
   }
 
   // Means of the normalized residuals over time segments: a radar that moved, or whose bias or
@@ -475,6 +531,7 @@ class Solver {
   const int nr_;
   Model model_;
   State state_;
+  int clock_ref_ = -1;  // ParameterLayout::make's clock_reference
   std::vector<PlotStatus> status_;
   std::vector<double> motion_w_;       // motion prior weights, updated between passes
   std::vector<std::size_t> order_;     // plot indices by time
@@ -489,7 +546,7 @@ class Solver {
 BatchResult calibrate_batch(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
                             const BatchOptions& options, const DroneTrack& track) {
   validate(sites, plots, options, track);
-  return Solver(sites, plots, options, track).run();
+  return Solver(sites, plots, options, within_flight(track, plots)).run();
 }
 
 BatchCrlb crlb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
@@ -517,7 +574,8 @@ BatchCrlb crlb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plo
   state.bias_rad = Eigen::VectorXd::Zero(nr);
   state.zero_radar_terms(nr);
   state.height_m = truth.enu_m.col(2).mean();
-  Solver solver(sites, plots, options, gnss);
+  const DroneTrack prior = within_flight(gnss, plots);  // the Solver keeps a reference
+  Solver solver(sites, plots, options, prior);
   const Eigen::MatrixXd cov = solver.with_state(state).fisher_covariance();
   const batch_detail::ParameterLayout& l = solver.layout();
   auto sd = [&](int g) { return g >= 0 ? std::sqrt(cov(g, g)) : kNaN; };

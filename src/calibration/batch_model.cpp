@@ -13,7 +13,7 @@ HeightMode height_mode(const BatchOptions& options) {
 }
 
 ParameterLayout ParameterLayout::make(int radars, int control_points, const BatchOptions& options,
-                                      bool clock_of_radar0) {
+                                      int clock_reference) {
   ParameterLayout l;
   l.control_points = control_points;
   l.bias.assign(radars, -1);
@@ -22,7 +22,8 @@ ParameterLayout ParameterLayout::make(int radars, int control_points, const Batc
   l.site.assign(radars, -1);
   for (int i = 0; i < radars; ++i) l.bias[i] = l.globals++;
   if (options.estimate_clock_offset)
-    for (int i = clock_of_radar0 ? 0 : 1; i < radars; ++i) l.clock[i] = l.globals++;
+    for (int i = 0; i < radars; ++i)
+      if (i != clock_reference) l.clock[i] = l.globals++;
   if (options.estimate_range_bias)
     for (int i = 0; i < radars; ++i) l.range_bias[i] = l.globals++;
   if (options.site_sigma_m > 0.0)

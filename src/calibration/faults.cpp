@@ -14,11 +14,16 @@ FaultOptions parse_faults(const std::string& list) {
   FaultOptions f;
   std::stringstream ss(list);
   std::string name;
+  int names = 0, alone = 0;  // "none" and "realistic" stand alone
   while (std::getline(ss, name, ',')) {
     name.erase(0, name.find_first_not_of(" \t"));
     name.erase(name.find_last_not_of(" \t") + 1);
-    if (name.empty() || name == "none") continue;
-    if (name == "realistic") {
+    FMCWNET_REQUIRE(!name.empty(), "faults: empty name in '" << list << "'");
+    ++names;
+    if (name == "none") {
+      ++alone;
+    } else if (name == "realistic") {
+      ++alone;
       f.clock = f.missed = f.false_plots = f.height = f.site = f.range_bias = true;
     } else if (name == "clock") {
       f.clock = true;
@@ -38,6 +43,9 @@ FaultOptions parse_faults(const std::string& list) {
                                                           "site, range-bias, realistic, none)");
     }
   }
+  FMCWNET_REQUIRE(names > 0, "faults: no fault named (use 'none' for the paper's error model)");
+  FMCWNET_REQUIRE(alone == 0 || names == 1,
+                  "faults: 'none' and 'realistic' stand alone, got '" << list << "'");
   return f;
 }
 

@@ -145,33 +145,29 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
 std::vector<FaultRadarSummary> summarize(const FaultMonteCarloResult& r) {
   const Eigen::Index n = r.before_rad.cols();
   std::vector<FaultRadarSummary> out(static_cast<std::size_t>(n));
-  auto stats = [&](const RunMatrix& after, Eigen::Index i) {
+  // Statistics of one method over the compared runs of radar i.
+  auto stats = [&](const RunMatrix& after, Eigen::Index i, const std::vector<Eigen::Index>& runs) {
     MethodErrorStats s;
-    std::vector<double> e, mag;
-    double worse = 0.0;
-    for (Eigen::Index run = 0; run < after.rows(); ++run) {
+    for (Eigen::Index run = 0; run < after.rows(); ++run)
+      s.failed_runs += std::isfinite(after(run, i)) ? 0 : 1;
+    if (runs.empty()) return s;
+    std::vector<double> mag;
+    double sum = 0.0, ss = 0.0, worse = 0.0;
+    s.max_worsening_rad = 0.0;
+    for (const Eigen::Index run : runs) {
       const double a = after(run, i), b = r.before_rad(run, i);
-      if (!std::isfinite(a)) {
-        ++s.failed_runs;
-        continue;
-      }
-      e.push_back(a);
+      sum += a;
+      ss += a * a;
       mag.push_back(std::abs(a));
       worse += std::abs(a) > std::abs(b) ? 1.0 : 0.0;
       s.max_worsening_rad = std::max(s.max_worsening_rad, std::abs(a) - std::abs(b));
     }
-    if (e.empty()) return s;
-    const double m = static_cast<double>(e.size());
-    double sum = 0.0, ss = 0.0;
-    for (double x : e) {
-      sum += x;
-      ss += x * x;
-    }
+    const double m = static_cast<double>(runs.size());
     s.mean_rad = sum / m;
     s.rmse_rad = std::sqrt(ss / m);
     double var = 0.0;
-    for (double x : e) var += (x - s.mean_rad) * (x - s.mean_rad);
-    s.std_rad = e.size() > 1 ? std::sqrt(var / (m - 1.0)) : 0.0;
+    for (const Eigen::Index run : runs) var += std::pow(after(run, i) - s.mean_rad, 2);
+    s.std_rad = runs.size() > 1 ? std::sqrt(var / (m - 1.0)) : kNaN;
     std::sort(mag.begin(), mag.end());
     const std::size_t k99 = static_cast<std::size_t>(std::ceil(0.99 * m)) - 1;
     s.p99_rad = mag[std::min(k99, mag.size() - 1)];
@@ -181,17 +177,25 @@ std::vector<FaultRadarSummary> summarize(const FaultMonteCarloResult& r) {
   };
   for (Eigen::Index i = 0; i < n; ++i) {
     FaultRadarSummary& s = out[std::size_t(i)];
-    s.paper = stats(r.paper_rad, i);
-    s.batch = stats(r.batch_rad, i);
-    double c2 = 0.0;
+    std::vector<Eigen::Index> runs;  // compared: both methods gave a correction
+    for (Eigen::Index run = 0; run < r.before_rad.rows(); ++run)
+      if (std::isfinite(r.paper_rad(run, i)) && std::isfinite(r.batch_rad(run, i)))
+        runs.push_back(run);
+    s.compared_runs = static_cast<int>(runs.size());
+    s.paper = stats(r.paper_rad, i, runs);
+    s.batch = stats(r.batch_rad, i, runs);
+    double c2 = 0.0, e2 = 0.0;
     int nc = 0;
-    for (Eigen::Index run = 0; run < r.crlb_rad.rows(); ++run)
+    for (const Eigen::Index run : runs)
       if (std::isfinite(r.crlb_rad(run, i))) {
         c2 += r.crlb_rad(run, i) * r.crlb_rad(run, i);
+        e2 += r.batch_rad(run, i) * r.batch_rad(run, i);
         ++nc;
       }
-    s.crlb_rms_rad = nc > 0 ? std::sqrt(c2 / nc) : kNaN;
-    s.rmse_over_crlb = nc > 0 ? s.batch.rmse_rad / s.crlb_rms_rad : kNaN;
+    if (nc > 0) {
+      s.crlb_rms_rad = std::sqrt(c2 / nc);
+      s.rmse_over_crlb = std::sqrt(e2 / nc) / s.crlb_rms_rad;  // on the same runs
+    }
   }
   return out;
 }

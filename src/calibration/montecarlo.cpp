@@ -129,7 +129,7 @@ std::vector<RadarSummary> summarize(const MonteCarloResult& r) {
     s.mean_rad = sum / m;
     double ss = 0.0;
     for (const double e : v) ss += (e - s.mean_rad) * (e - s.mean_rad);
-    s.std_rad = v.size() > 1 ? std::sqrt(ss / (m - 1.0)) : 0.0;
+    s.std_rad = v.size() > 1 ? std::sqrt(ss / (m - 1.0)) : kNaN;
     s.best_rad = best;
     s.worst_rad = worst;
     s.above_6deg_fraction = above / m;
@@ -153,7 +153,7 @@ std::vector<RadarSummary> summarize(const MonteCarloResult& r) {
     }
     s.before = stats(before);
     s.after = stats(after);
-    s.worse_fraction = after.empty() ? 0.0 : worse / static_cast<double>(after.size());
+    s.worse_fraction = after.empty() ? kNaN : worse / static_cast<double>(after.size());
   }
   return out;
 }

@@ -254,14 +254,19 @@ def test_two_plots_of_one_radar_at_one_time(run_cli, assert_one_line_error, flig
 
 
 def test_drone_height_above_a_range(run_cli, assert_one_line_error, flight_dir, tmp_path):
-    # 3 km above the sites: every slant range is shorter than the height difference.
+    # As high above the (up 0) sites as the longest plot range (still plausible for the datum check,
+    # which refuses only heights beyond the highest site + the longest range): every other slant
+    # range is shorter than the height difference.
+    from fmcwnet.tables import read_csv_columns
+
+    height = str(math.floor(float(np.max(read_csv_columns(flight_dir / "plots.csv", ["range_m"])["range_m"]))))
     err = assert_one_line_error(_calibrate(run_cli, flight_dir / "sites.csv", flight_dir / "plots.csv",
-                                           "--drone-height-m", "3000", "--method", "paper"), "plots.csv", "row ",
+                                           "--drone-height-m", height, "--method", "paper"), "plots.csv", "row ",
                                 "range_m")
     assert "drone" in err
     # The batch solve: no plot fits a drone that high.
     assert_one_line_error(_calibrate(run_cli, flight_dir / "sites.csv", flight_dir / "plots.csv",
-                                     "--drone-height-m", "3000"), "plots.csv", "cannot calibrate")
+                                     "--drone-height-m", height), "plots.csv", "cannot calibrate")
 
 
 def test_bad_assumed_elevation(run_cli, assert_one_line_error, flight_dir):

@@ -80,11 +80,13 @@ def test_batch_attains_the_bound_on_the_papers_error_model():
     # bound: about chi2_k / k with k = (sum c^2)^2 / sum c^4 effective degrees of freedom (60 if the
     # bound were the same in every run; the drawn noise and scan rates make it vary: k = 38-40 here).
     # For k >= 35 the 99.99 % point of chi2_k / k is <= 2.15 (Wilson-Hilferty), sqrt = 1.47: 1.5
-    # passes an estimator at the bound with probability > 0.9999 per radar.
+    # passes an estimator at the bound with probability > 0.9999 per radar. The same argument from
+    # below: the 0.01 % point of chi2_k / k is >= 0.339 for k >= 35 ((1 - 2/9k - 3.719 sqrt(2/9k))^3),
+    # sqrt = 0.582: a ratio under 0.58 (a bound inflated by ~1.7x, or a "too good" RMSE) fails.
     k_eff = np.sum(crlb**2, axis=0) ** 2 / np.sum(crlb**4, axis=0)
     assert np.all(k_eff >= 35), k_eff
     for r, summary in zip(s.radar_ids, s.summary):
-        assert summary["rmse_over_crlb"] <= 1.5, (r, summary)
+        assert 0.58 <= summary["rmse_over_crlb"] <= 1.5, (r, summary)
         assert summary["batch"]["failed_runs"] == 0
 
 

@@ -140,7 +140,7 @@ def test_geodetic_sites_give_lat_lon_waypoints(tmp_path):
     assert [p.name for p in written] == ["route.csv", "route_plan.json"]
     with open(out / "route.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
-    assert list(rows[0]) == ["east_m", "north_m", "lat_deg", "lon_deg"]
+    assert list(rows[0]) == ["east_m", "north_m", "lat_deg", "lon_deg", "height_m"]
     lat = np.array([float(r["lat_deg"]) for r in rows])
     lon = np.array([float(r["lon_deg"]) for r in rows])
     en = np.array([[float(r["east_m"]), float(r["north_m"])] for r in rows])

@@ -37,7 +37,8 @@ struct BatchOptions {
   double acceleration_huber_k = 2.0;
   double max_speed_mps = 30.0;  // initialization: speed gate linking epochs into one track
 
-  // Optional unknowns. Clock offsets are relative to radar 0 unless a drone track is given.
+  // Optional unknowns. Clock offsets are relative to a reference radar (BatchResult::
+  // clock_reference) unless a drone track is given.
   bool estimate_clock_offset = false;
   bool estimate_range_bias = false;
   // Reported sites uncertain by this standard deviation per horizontal axis (e.g. 0.5 m for SBAS):
@@ -103,6 +104,10 @@ struct BatchResult {
   double drone_height_m = kNaN;
   double drone_height_std_m = kNaN;
   std::vector<PlotStatus> plot_status;
+  // The radar the clock offsets are relative to (its offset 0): without a drone track, the first
+  // radar in site order with at least 10 plots (radar 0 if none has); -1 with a drone track or
+  // without clock offsets.
+  int clock_reference = -1;
   int iterations = 0;      // Gauss-Newton steps, all passes
   bool converged = false;  // the last pass met its convergence test
   bool settled = false;    // noise estimates and gating stopped changing (max_outer_iterations)

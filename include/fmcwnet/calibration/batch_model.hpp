@@ -25,9 +25,10 @@ struct ParameterLayout {
   int height = -1;
   int globals = 0;
   int spline_params() const { return 2 * control_points; }
-  // clock_of_radar0: radar 0's clock is free (a drone track fixes the time axis).
+  // clock_reference: the radar whose clock is fixed (0) to define the time axis; -1: every clock
+  // is free (a drone track fixes the time axis).
   static ParameterLayout make(int radars, int control_points, const BatchOptions& options,
-                              bool clock_of_radar0);
+                              int clock_reference);
 };
 
 struct State {

@@ -39,8 +39,9 @@ struct FaultOptions {
   bool any() const { return clock || missed || false_plots || height || site || range_bias; }
 };
 
-// "clock,missed,false,height,site,range-bias" (any subset, comma-separated), "realistic" (all),
-// or "" / "none". Throws InvalidInput naming an unknown fault.
+// "clock,missed,false,height,site,range-bias" (any non-empty subset, comma-separated),
+// "realistic" (all) or "none". Throws InvalidInput naming an unknown fault, an empty list or a
+// "none" / "realistic" combined with others.
 FaultOptions parse_faults(const std::string& list);
 // The inverse: the enabled faults as a comma-separated list ("none" when none).
 std::string fault_names(const FaultOptions& faults);

@@ -25,7 +25,8 @@ struct FaultMonteCarloOptions {
   FaultOptions faults;
   BatchOptions batch;
   // The batch solve also estimates what the enabled faults add: clock offsets (clock), range
-  // biases (range-bias) and site offsets under the site prior (site: site_sigma_m). The drone height is estimated when batch.estimate_height is set.
+  // biases (range-bias) and site offsets under the site prior (site: site_sigma_m). The drone
+  // height is estimated when batch.estimate_height is set.
   bool fit_fault_unknowns = true;
   // Sites carry each radar's true sigma for the batch solve; otherwise it estimates the noise
   // from the residuals (as with a sites file without sigma columns).
@@ -62,19 +63,21 @@ struct FaultMonteCarloResult {
 
 FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCarloOptions& options);
 
-// Per radar and method: error statistics over the runs with a correction.
+// Per radar and method: error statistics over the compared runs, those in which both methods
+// gave the radar a correction (NaN where undefined: no compared run; std of one run).
 struct MethodErrorStats {
-  double mean_rad = 0.0, std_rad = 0.0, rmse_rad = 0.0;
-  double p99_rad = 0.0;            // 99th percentile of |error|
-  double worst_rad = 0.0;          // max |error|
-  double worse_fraction = 0.0;     // runs with |after| > |before|
-  double max_worsening_rad = 0.0;  // max(|after| - |before|), 0 if never worse
-  int failed_runs = 0;
+  double mean_rad = kNaN, std_rad = kNaN, rmse_rad = kNaN;
+  double p99_rad = kNaN;            // 99th percentile of |error|
+  double worst_rad = kNaN;          // max |error|
+  double worse_fraction = kNaN;     // runs with |after| > |before|
+  double max_worsening_rad = kNaN;  // max(|after| - |before|), 0 if never worse
+  int failed_runs = 0;              // runs in which this method gave no correction
 };
 struct FaultRadarSummary {
   MethodErrorStats paper, batch;
-  double crlb_rms_rad = 0.0;    // sqrt(mean(crlb^2)) over the runs
-  double rmse_over_crlb = 0.0;  // batch RMSE / crlb_rms_rad
+  int compared_runs = 0;         // runs with a correction from both methods
+  double crlb_rms_rad = kNaN;    // sqrt(mean(crlb^2)) over the compared runs with a bound
+  double rmse_over_crlb = kNaN;  // batch RMSE / crlb_rms_rad over those same runs
 };
 std::vector<FaultRadarSummary> summarize(const FaultMonteCarloResult& result);
 

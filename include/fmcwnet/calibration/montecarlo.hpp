@@ -61,16 +61,16 @@ void draw_run_settings(const MonteCarloOptions& options, Eigen::Index radars, Rn
 MonteCarloResult montecarlo(const Layout& layout, const MonteCarloOptions& options = {});
 
 // Tables 1 and 2 of the paper (with its best/worst labels fixed) and the derived fractions.
-struct ErrorStats {
-  double mean_rad = 0.0, std_rad = 0.0;
-  double best_rad = 0.0;   // min |error|
-  double worst_rad = 0.0;  // max |error|
-  double above_6deg_fraction = 0.0;
+struct ErrorStats {  // NaN where undefined (no runs; std of one run)
+  double mean_rad = kNaN, std_rad = kNaN;
+  double best_rad = kNaN;   // min |error|
+  double worst_rad = kNaN;  // max |error|
+  double above_6deg_fraction = kNaN;
 };
 struct RadarSummary {
   ErrorStats before, after;
-  double worse_fraction = 0.0;  // runs with |after| > |before|
-  int failed_runs = 0;          // runs without a correction (after NaN), excluded above
+  double worse_fraction = kNaN;  // runs with |after| > |before|
+  int failed_runs = 0;           // runs without a correction (after NaN), excluded above
 };
 std::vector<RadarSummary> summarize(const MonteCarloResult& result);
 

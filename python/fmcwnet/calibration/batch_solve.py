@@ -20,11 +20,12 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from .formatting import TRUTH_HEAD, deg_or_none, deg_text, table, truth_cells
+from .formatting import TRUTH_HEAD, deg_or_none, deg_text, num, table, truth_cells, wrap
 from .io import DroneTrack, Plots, Sites
-from .solve import _input_error, _name_radars
+from .solve import _input_error, _name_radars, check_drone_height
 
-__all__ = ["BatchCalibration", "calibrate_batch", "make_batch_options", "parse_fit", "FIT_TERMS"]
+__all__ = ["BatchCalibration", "calibrate_batch", "make_batch_options", "default_fit", "parse_fit", "FIT_TERMS",
+           "RANGE_BIAS_EQ5_WARNING"]
 
 METHOD = "batch"
 FIT_TERMS = ("clock", "range-bias")  # the optional per-radar unknowns, as --fit names them
@@ -52,17 +53,30 @@ def _up_offset(sites: Sites) -> float:
     return float(np.mean(sites.enu_m[:, 2] - sites.height_m))
 
 
-def make_batch_options(sites: Sites, *, fit: Sequence[str] = FIT_TERMS, assumed_elevation_rad: Optional[float] = None,
-                       drone_height_m: Optional[float] = None, site_sigma_m: float = 0.0) -> "_core.BatchOptions":
-    """``BatchOptions`` for ``fit`` (terms of :data:`FIT_TERMS`) and the drone height mode: a known
-    ``drone_height_m`` (sites' vertical datum) is fixed; ``assumed_elevation_rad`` selects eq. (5)
-    (horizontal distance = range cos E); neither = one constant height estimated. ``site_sigma_m``
+def default_fit(assumed_elevation_rad: Optional[float] = None) -> Tuple[str, ...]:
+    """The default ``fit``: :data:`FIT_TERMS`, but only ``clock`` in the eq. (5) mode (an assumed
+    elevation), where a fitted range bias absorbs the elevation model's error (:data:`RANGE_BIAS_EQ5_WARNING`)."""
+    return ("clock",) if assumed_elevation_rad is not None else FIT_TERMS
+
+
+RANGE_BIAS_EQ5_WARNING = "range biases in the assumed-elevation mode also absorb the elevation model's error"
+
+
+def make_batch_options(sites: Sites, *, fit: Optional[Sequence[str]] = None,
+                       assumed_elevation_rad: Optional[float] = None, drone_height_m: Optional[float] = None,
+                       site_sigma_m: float = 0.0) -> "_core.BatchOptions":
+    """``BatchOptions`` for ``fit`` (terms of :data:`FIT_TERMS`; None: :func:`default_fit`) and the
+    drone height mode: a known ``drone_height_m`` (sites' vertical datum) is fixed;
+    ``assumed_elevation_rad`` selects eq. (5) (horizontal distance = range cos E); neither = one
+    constant height estimated. ``site_sigma_m``
     (e.g. 0.5 for SBAS-surveyed sites): the sites' east/north are uncertain by this much; their
     offsets are fitted under that prior and the standard errors and bounds include them."""
     if not (math.isfinite(site_sigma_m) and site_sigma_m >= 0.0):
         raise ValueError(f"site_sigma_m must be finite and >= 0, got {site_sigma_m:g}")
     if assumed_elevation_rad is not None and drone_height_m is not None:
         raise ValueError("give either assumed_elevation_rad or drone_height_m, not both")
+    if fit is None:
+        fit = default_fit(assumed_elevation_rad)
     unknown = [t for t in fit if t not in FIT_TERMS]
     if unknown:
         raise ValueError(f"fit: unknown term '{unknown[0]}' (known: {', '.join(FIT_TERMS)})")
@@ -92,8 +106,9 @@ class BatchCalibration:
     ``bias_rad`` (measured = true + bias, eq. 3), ``correction_rad = -bias_rad`` (eq. 23), its
     standard error ``std_rad`` (normal matrix) and Cramer-Rao bound ``crlb_rad``; NaN for a radar
     no plot of which fits the friend track (see ``warnings``). ``clock_offset_s`` (true time =
-    radar time + offset; relative to the first radar unless a drone track was given:
-    ``clock_reference``) and ``range_bias_m`` with their standard errors (NaN when not fitted);
+    radar time + offset; unless a drone track was given, relative to ``clock_reference``, the
+    first radar with 10 or more plots) and ``range_bias_m`` with their standard errors (NaN when
+    not fitted);
     the noise used (``sigma_*``, ``sigma_estimated``: from the residuals); plot counts.
     ``drone_height_m`` is in the sites' vertical datum (NaN in the assumed-elevation mode).
     """
@@ -145,23 +160,23 @@ class BatchCalibration:
                 "radar": r, "bias_deg": deg_or_none(self.bias_rad[i]),
                 "correction_deg": deg_or_none(self.correction_rad[i]), "std_deg": deg_or_none(self.std_rad[i]),
                 "crlb_deg": deg_or_none(self.crlb_rad[i]),
-                "clock_offset_s": _num(self.clock_offset_s[i]),
-                "clock_offset_std_s": _num(self.clock_offset_std_s[i]),
-                "range_bias_m": _num(self.range_bias_m[i]), "range_bias_std_m": _num(self.range_bias_std_m[i]),
-                "site_offset_east_m": _num(self.site_offset_m[i, 0]),
-                "site_offset_north_m": _num(self.site_offset_m[i, 1]),
-                "site_offset_std_m": [_num(x) for x in self.site_offset_std_m[i]],
-                "sigma_range_m": _num(self.sigma_range_m[i]),
+                "clock_offset_s": num(self.clock_offset_s[i]),
+                "clock_offset_std_s": num(self.clock_offset_std_s[i]),
+                "range_bias_m": num(self.range_bias_m[i]), "range_bias_std_m": num(self.range_bias_std_m[i]),
+                "site_offset_east_m": num(self.site_offset_m[i, 0]),
+                "site_offset_north_m": num(self.site_offset_m[i, 1]),
+                "site_offset_std_m": [num(x) for x in self.site_offset_std_m[i]],
+                "sigma_range_m": num(self.sigma_range_m[i]),
                 "sigma_azimuth_deg": deg_or_none(self.sigma_azimuth_rad[i]),
                 "sigma_estimated": bool(self.sigma_estimated[i]), "plots": int(self.plots[i]),
                 "plots_used": int(self.plots_used[i]),
                 "rejected": {"gate": int(self.rejected_gate[i]), "outside_track": int(self.rejected_outside_track[i])},
                 "residual_rms_deg": deg_or_none(self.residual_rms_azimuth_rad[i]),
-                "residual_rms_range_m": _num(self.residual_rms_range_m[i])})
+                "residual_rms_range_m": num(self.residual_rms_range_m[i])})
         return {"radars": radars, "method": self.method, "fit": list(self.fit), "clock_reference": self.clock_reference,
-                "height": self.height_mode, "drone_height_m": _num(self.drone_height_m),
-                "drone_height_std_m": _num(self.drone_height_std_m), "chi2": _num(self.chi2),
-                "chi2_dof": _num(self.chi2_dof), "warnings": list(self.warnings)}
+                "height": self.height_mode, "drone_height_m": num(self.drone_height_m),
+                "drone_height_std_m": num(self.drone_height_std_m), "chi2": num(self.chi2),
+                "chi2_dof": num(self.chi2_dof), "warnings": list(self.warnings)}
 
     def format_table(self, true_bias_rad: Optional[np.ndarray] = None) -> str:
         """The corrections with std and CRLB side by side; the fitted clock offsets / range biases;
@@ -231,12 +246,8 @@ class BatchCalibration:
             up = self.drone_height_m + self.up_offset_m - sites.enu_m[i, 2]
             r_res = rng - np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2 + up ** 2)
         predicted = np.arctan2(d[:, 0], d[:, 1]) - sites.north_offset_rad[i] + np.nan_to_num(self.bias_rad)[i]
-        a_res = np.remainder(plots.azimuth_rad - predicted + np.pi, 2 * np.pi) - np.pi
+        a_res = wrap(plots.azimuth_rad - predicted)
         return r_res / self.sigma_range_m[i], a_res / self.sigma_azimuth_rad[i]
-
-
-def _num(x: float) -> Optional[float]:
-    return float(x) if math.isfinite(float(x)) else None
 
 
 def _pm(value: float, std: float, digits: int) -> str:
@@ -276,8 +287,9 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
     """Calibrate the network of ``sites`` from the friend drone's ``plots`` in one batch solve.
 
     ``fit``: the optional unknowns (default ``("clock", "range-bias")``: a field log has unknown
-    clock offsets and range biases). ``drone_height_m`` (sites' vertical datum) fixes the height,
-    ``assumed_elevation_rad`` selects eq. (5); neither = height estimated. Or ``options``
+    clock offsets and range biases; ``("clock",)`` with ``assumed_elevation_rad``, see
+    :func:`default_fit`; range biases fitted in that mode add :data:`RANGE_BIAS_EQ5_WARNING`).
+    ``drone_height_m`` (sites' vertical datum) fixes the height, ``assumed_elevation_rad`` selects eq. (5); neither = height estimated. Or ``options``
     (:func:`make_batch_options`, a ``_core.BatchOptions``) for all settings. With ``drone_track``
     (:func:`~fmcwnet.calibration.read_drone_track`) the trajectory has a GNSS prior and clock
     offsets are absolute. ``site_sigma_m``: see :func:`make_batch_options`. The sites' sigmas
@@ -286,11 +298,13 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
     two or more radars agree on one target.
     """
     if options is None:
-        options = make_batch_options(sites, fit=FIT_TERMS if fit is None else fit,
+        options = make_batch_options(sites, fit=fit,
                                      assumed_elevation_rad=assumed_elevation_rad, drone_height_m=drone_height_m,
                                      site_sigma_m=site_sigma_m)
     elif fit is not None or assumed_elevation_rad is not None or drone_height_m is not None or site_sigma_m:
         raise ValueError("give either options or fit/assumed_elevation_rad/drone_height_m/site_sigma_m, not both")
+    if drone_height_m is not None:
+        check_drone_height(sites, plots, drone_height_m)
     track = {} if drone_track is None else {"track_time_s": drone_track.time_s, "track_enu_m": drone_track.enu_m}
     try:
         r = _core.calibrate_batch(sites.enu_m, sites.north_offset_rad, plots.time_s, plots.radar, plots.range_m,
@@ -306,9 +320,12 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
     fitted = tuple(t for t, on in zip(FIT_TERMS, (options.estimate_clock_offset, options.estimate_range_bias)) if on)
     clock_reference = None
     if options.estimate_clock_offset:
-        clock_reference = "drone track" if drone_track is not None else sites.radar[0]
+        clock_reference = "drone track" if drone_track is not None else sites.radar[int(r.clock_reference)]
     offset = _up_offset(sites)
     mode = _height_mode(options)
+    warnings = [_name_radars(w, sites) for w in r.warnings]
+    if mode == "assumed elevation" and options.estimate_range_bias:
+        warnings.append(RANGE_BIAS_EQ5_WARNING)
     height = float(r.drone_height_m) - offset if mode != "assumed elevation" else math.nan
     return BatchCalibration(
         radar=list(sites.radar), bias_rad=per_radar(r.bias_rad), correction_rad=per_radar(r.correction_rad),
@@ -327,7 +344,7 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
         radar_chi2_dof=np.asarray(r.radar_chi2_dof), drift_chi2=np.asarray(r.drift_chi2),
         drift_dof=np.asarray(r.drift_dof), drone_height_m=height, drone_height_std_m=float(r.drone_height_std_m),
         height_mode=mode, chi2=float(r.chi2), chi2_dof=float(r.chi2_dof), fit=fitted, clock_reference=clock_reference,
-        plot_status=np.asarray(r.plot_status), warnings=[_name_radars(w, sites) for w in r.warnings],
+        plot_status=np.asarray(r.plot_status), warnings=warnings,
         converged=bool(r.converged), core=r, up_offset_m=offset,
         assumed_elevation_rad=options.assumed_elevation_rad if mode == "assumed elevation" else math.nan)
 

@@ -23,7 +23,7 @@ import math
 from pathlib import Path
 
 from ..errors import InputError
-from ..tables import ensure_output_path
+from ..tables import ensure_output_dir, ensure_output_path
 
 __all__ = ["register"]
 
@@ -45,7 +45,8 @@ def register(sub: "argparse._SubParsersAction") -> None:
                         "time_s,east_m,north_m,up_m for ENU sites); clock offsets become absolute")
     p.add_argument("--fit", metavar="LIST",
                    help="batch: per-radar unknowns besides the bias, a comma list of clock,range-bias or none "
-                        "(default clock,range-bias)")
+                        "(default clock,range-bias; clock with --assumed-elevation-deg, eq. (5), where a range "
+                        "bias would absorb the elevation model's error)")
     p.add_argument("--site-sigma-m", metavar="S", type=float,
                    help="batch: the sites' east/north are known to S metres (e.g. 0.5 for SBAS); their offsets "
                         "are fitted under that prior and std/CRLB include them (default 0: sites exact)")
@@ -77,15 +78,13 @@ def register(sub: "argparse._SubParsersAction") -> None:
                    help="fault study: 'realistic' (all), 'none' (the paper's error model) or a comma list of "
                         "clock,missed,false,height,site,range-bias")
     p.add_argument("--runs", type=int, metavar="N",
-                   help=f"default 95000 as the paper; with --faults {FAULT_RUNS} (a run costs ~0.1 s of one core)")
+                   help=f"default {PAPER_RUNS} as the paper; with --faults {FAULT_RUNS} (a run costs ~0.1 s of one core)")
     p.add_argument("--seed", type=int, default=1, metavar="N")
     p.add_argument("--threads", type=int, metavar="T",
                    help="threads per chunk, 0 = all cores (default here; 1 per chunk with --dask)")
     p.add_argument("--chunk-runs", type=int, metavar="K",
                    help="runs per chunk (default: one chunk here, 64 chunks with --dask)")
-    p.add_argument("--dask", metavar="ADDRESS", help="run the chunks on the Dask scheduler at ADDRESS (fmcwnet[dask])")
-    p.add_argument("--dask-timeout-s", type=float, default=30.0, metavar="S",
-                   help="give up connecting to the scheduler after S seconds (default 30)")
+    _add_dask(p, "the chunks")
     p.add_argument("-o", "--output", metavar="DIR", help="write summary.json and the figures here")
     p.set_defaults(func=_montecarlo)
 
@@ -122,15 +121,20 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("--shortest", action="store_true",
                    help="also plan the shortest flights reaching the target at 1 sigma and for 99 %% (slower)")
     p.add_argument("-o", "--output", metavar="DIR", help="write route.csv, route_plan.json and route.png here")
-    p.add_argument("--dask", metavar="ADDRESS", help="run the sweep on the Dask scheduler at ADDRESS (fmcwnet[dask])")
+    _add_dask(p, "the sweep")
+    p.set_defaults(func=_plan_route)
+
+
+def _add_dask(p: argparse.ArgumentParser, what: str) -> None:
+    """``--dask`` and ``--dask-timeout-s`` (checked by :func:`_check_dask_timeout`)."""
+    p.add_argument("--dask", metavar="ADDRESS", help=f"run {what} on the Dask scheduler at ADDRESS (fmcwnet[dask])")
     p.add_argument("--dask-timeout-s", type=float, default=30.0, metavar="S",
                    help="give up connecting to the scheduler after S seconds (default 30)")
-    p.set_defaults(func=_plan_route)
 
 
 def _calibrate(args: argparse.Namespace) -> int:
     from .flight import read_truth
-    from .batch_solve import FIT_TERMS, calibrate_batch, parse_fit
+    from .batch_solve import calibrate_batch, parse_fit
     from .io import read_drone_track, read_plots, read_sites, write_json
     from .solve import calibrate
 
@@ -139,7 +143,7 @@ def _calibrate(args: argparse.Namespace) -> int:
                             ("--site-sigma-m", args.site_sigma_m)):
             if value is not None:
                 raise InputError("only with --method batch (the paper's method has no such model)", field=flag)
-    fit = FIT_TERMS if args.fit is None else parse_fit(args.fit)
+    fit = None if args.fit is None else parse_fit(args.fit)  # None: default_fit (clock only in eq. (5) mode)
     elevation = None
     if args.assumed_elevation_deg is not None:
         e = args.assumed_elevation_deg
@@ -152,9 +156,9 @@ def _calibrate(args: argparse.Namespace) -> int:
     if not (math.isfinite(site_sigma) and 0.0 <= site_sigma <= 100.0):
         raise InputError(f"must be in [0, 100] m, got {site_sigma:g}", field="--site-sigma-m")
     inputs = [args.sites, args.plots, args.truth, args.drone_track]
-    for out in (args.output, args.plot):  # refuse before the work, not after it
+    for flag, out in (("-o", args.output), ("--plot", args.plot)):  # refuse before the work, writing nothing
         if out is not None:
-            ensure_output_path(out, inputs)
+            ensure_output_path(out, inputs, field=flag, create=False)
     sites = read_sites(args.sites)
     plots = read_plots(args.plots, sites)
     track = read_drone_track(args.drone_track, sites) if args.drone_track else None
@@ -193,21 +197,26 @@ def _simulate_flight(args: argparse.Namespace) -> int:
 # 33-47 ms of one core (43-61 runs/s on 2 idle threads), so 10,000 runs take 3-4 min on 2 cores
 # while resolving a 99th percentile by the ~100 runs beyond it.
 FAULT_RUNS = 10000
+PAPER_RUNS = 95000  # the paper's study (section 3)
+
+
+def _check_dask_timeout(args: argparse.Namespace) -> None:
+    if not (math.isfinite(args.dask_timeout_s) and args.dask_timeout_s > 0):
+        raise InputError(f"must be > 0, got {args.dask_timeout_s:g}", field="--dask-timeout-s")
 
 
 def _montecarlo(args: argparse.Namespace) -> int:
     from .. import _core
     from ..executors import executor_for
     from .io import write_json
-    from .montecarlo import layout_data, montecarlo_report, paper_study
+    from .fault_figures import FAULT_FIGURE
+    from .montecarlo import check_chunking, layout_data, montecarlo_report, paper_study
+    from .plotting import MONTECARLO_FIGURES
 
-    for name, value, low in (("--runs", args.runs, 1), ("--threads", args.threads, 0), ("--seed", args.seed, 0),
-                             ("--chunk-runs", args.chunk_runs, 1)):
-        if value is not None and value < low:
-            raise InputError(f"must be >= {low}{' (0 = all cores)' if name == '--threads' else ''}, got {value}",
-                             field=name)
-    if not (math.isfinite(args.dask_timeout_s) and args.dask_timeout_s > 0):
-        raise InputError(f"must be > 0, got {args.dask_timeout_s:g}", field="--dask-timeout-s")
+    runs = args.runs if args.runs is not None else FAULT_RUNS if args.faults is not None else PAPER_RUNS
+    chunks = dict(seed=args.seed, threads=args.threads, chunk_runs=args.chunk_runs)
+    check_chunking(runs, **chunks)
+    _check_dask_timeout(args)
     if args.faults is not None:
         try:
             _core.parse_faults(args.faults)
@@ -215,22 +224,23 @@ def _montecarlo(args: argparse.Namespace) -> int:
             raise InputError(str(exc), field="--faults") from None
     layout = layout_data(args.layout)  # checks the layout before connecting anywhere
     out = Path(args.output) if args.output else None
-    chunks = dict(seed=args.seed, threads=args.threads, chunk_runs=args.chunk_runs)
+    if out is not None:  # refuse the outputs before the study, writing nothing
+        names = ("summary.json", FAULT_FIGURE) if args.faults is not None else ("summary.json", *MONTECARLO_FIGURES)
+        ensure_output_dir(out, names, [args.layout], field="-o")
     with executor_for(args.dask, timeout_s=args.dask_timeout_s) as executor:
         if args.faults is not None:
             from .fault_study import fault_study
 
-            study = fault_study(_core.Layout(*layout), args.runs or FAULT_RUNS, faults=args.faults,
-                                executor=executor, **chunks)
+            study = fault_study(_core.Layout(*layout), runs, faults=args.faults, executor=executor, **chunks)
         else:
-            result = paper_study(_core.Layout(*layout), args.runs or 95000, executor=executor, **chunks)
+            result = paper_study(_core.Layout(*layout), runs, executor=executor, **chunks)
     if args.faults is not None:
         print(study.format_table())
         if out is not None:
-            from .fault_figures import fault_figure
+            from .fault_figures import fault_figure  # matplotlib: only when writing
 
             print(f"wrote {write_json(out / 'summary.json', study.to_dict(), [args.layout])}")
-            print(f"wrote {fault_figure(out / 'errors_cdf.png', study, [args.layout])}")
+            print(f"wrote {fault_figure(out / FAULT_FIGURE, study, [args.layout])}")
         return 0
     report = montecarlo_report(result, result.elapsed_s)
     print(report.format_tables())
@@ -250,8 +260,7 @@ def _plan_route(args: argparse.Namespace) -> int:
     from .route_io import check_route_output, load_route, write_route
     from .route_planning import P99_SIGMAS, check_settings, plan_route, shortest_plan
 
-    if not (math.isfinite(args.dask_timeout_s) and args.dask_timeout_s > 0):
-        raise InputError(f"must be > 0, got {args.dask_timeout_s:g}", field="--dask-timeout-s")
+    _check_dask_timeout(args)
     fit = parse_fit(args.fit)
     sites = read_sites(args.sites)
     compare = load_route(args.compare) if args.compare else (None, None)

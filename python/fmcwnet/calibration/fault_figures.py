@@ -11,11 +11,12 @@ from typing import Optional, Sequence
 
 import numpy as np
 
+from .formatting import P99_SIGMAS
 from .plotting import PathLike, _figure, _save
 
-__all__ = ["fault_figure"]
+__all__ = ["fault_figure", "FAULT_FIGURE"]
 
-Z99 = 2.5758  # |N(0, s)| stays below Z99 s with probability 0.99
+FAULT_FIGURE = "errors_cdf.png"  # the file name fmcwnet montecarlo --faults -o DIR writes
 
 
 def fault_figure(path: PathLike, study, inputs: Sequence[Optional[PathLike]] = ()) -> Path:
@@ -36,7 +37,7 @@ def fault_figure(path: PathLike, study, inputs: Sequence[Optional[PathLike]] = (
         crlb = math.degrees(study.summary[i]["crlb_rms_rad"])
         if math.isfinite(crlb):
             ax.axvline(crlb, color="k", ls="--", lw=0.8, label=f"RMS CRLB {crlb:.3f}°")
-            ax.axvline(Z99 * crlb, color="k", ls=":", lw=0.8, label="2.58 × CRLB (99 %)")
+            ax.axvline(P99_SIGMAS * crlb, color="k", ls=":", lw=0.8, label="2.58 × CRLB (99 %)")
         ax.set_xscale("log")
         ax.set_xlabel("|constant azimuth error| after calibration [deg]", fontsize=8)
         ax.set_title(study.radar_ids[i], fontsize=9)

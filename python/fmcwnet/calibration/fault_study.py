@@ -87,6 +87,7 @@ class FaultStudy:
                 stats = {f"{k}_deg": deg_or_none(s[m][f"{k}_rad"]) for k in _ANGLE_KEYS}
                 stats.update(worse_fraction=float(s[m]["worse_fraction"]), failed_runs=int(s[m]["failed_runs"]))
                 entry[m] = stats
+            entry["compared_runs"] = int(s["compared_runs"])  # both methods gave a correction
             entry["crlb_rms_deg"] = deg_or_none(s["crlb_rms_rad"])
             entry["rmse_over_crlb"] = float(s["rmse_over_crlb"]) if math.isfinite(s["rmse_over_crlb"]) else None
             radars.append(entry)

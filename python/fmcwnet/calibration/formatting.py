@@ -4,16 +4,26 @@ columns and the columns against a simulated flight's truth."""
 from __future__ import annotations
 
 import math
-from typing import List, Optional, Sequence
+from statistics import NormalDist
+from typing import Any, List, Optional, Sequence
 
-__all__ = ["wrap", "deg_or_none", "deg_text", "table", "TRUTH_HEAD", "truth_cells"]
+import numpy as np
+
+__all__ = ["wrap", "num", "deg_or_none", "deg_text", "table", "TRUTH_HEAD", "truth_cells", "P99_SIGMAS"]
 
 TRUTH_HEAD = ["true_bias_deg", "error_deg", "error/std"]
+P99_SIGMAS = NormalDist().inv_cdf(0.995)  # |N(0, s)| <= 2.576 s with probability 0.99 (Gaussian)
 
 
-def wrap(a: float) -> float:
-    """An angle in radians wrapped to [-pi, pi]."""
-    return math.remainder(float(a), 2.0 * math.pi)
+def wrap(a: Any) -> Any:
+    """Angle(s) in radians wrapped to [-pi, pi): a float for a scalar, else an array."""
+    w = np.remainder(np.asarray(a, dtype=float) + np.pi, 2.0 * np.pi) - np.pi
+    return float(w) if np.ndim(w) == 0 else w
+
+
+def num(x: float) -> Optional[float]:
+    """A number for JSON; ``None`` (null) when not finite."""
+    return float(x) if math.isfinite(float(x)) else None
 
 
 def deg_or_none(x: float) -> Optional[float]:
@@ -33,9 +43,14 @@ def truth_cells(bias_rad: float, std_rad: float, true_bias_rad: float) -> List[s
     return [deg_text(true_bias_rad, 4, "+"), deg_text(err, 4, "+"), ratio]
 
 
-def table(head: Sequence[str], rows: Sequence[Sequence[str]]) -> List[str]:
-    """Right-aligned columns: the header line, then one line per row."""
-    widths = [max(len(h), *(len(r[k]) for r in rows)) for k, h in enumerate(head)]
-    lines = ["  ".join(h.rjust(w) for h, w in zip(head, widths))]
-    lines += ["  ".join(c.rjust(w) for c, w in zip(row, widths)) for row in rows]
-    return lines
+def table(head: Sequence[str], rows: Sequence[Sequence[str]], *, sep: str = "  ", pad: int = 0,
+          min_width: int = 0, label: bool = False) -> List[str]:
+    """Right-aligned columns: the header line, then one line per row. Each column is as wide as
+    its longest cell plus ``pad`` (at least ``min_width``), columns joined by ``sep``; with
+    ``label`` the first column (the row names) is left-aligned."""
+    widths = [max(min_width, *(len(c) + pad for c in [h, *(r[k] for r in rows)])) for k, h in enumerate(head)]
+
+    def line(cells: Sequence[str]) -> str:
+        return sep.join(c.ljust(w) if label and k == 0 else c.rjust(w) for k, (c, w) in enumerate(zip(cells, widths)))
+
+    return [line(head)] + [line(row) for row in rows]

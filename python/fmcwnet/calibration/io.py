@@ -82,7 +82,7 @@ def read_sites(path: PathLike, *, origin_index: int = 0) -> Sites:
 
     Raises :class:`~fmcwnet.InputError` naming the file, row and field for a missing column,
     a non-numeric or non-finite value, a duplicate radar id, a latitude/longitude out of range,
-    a negative sigma, or fewer than 2 radars.
+    a sigma that is not positive, or fewer than 2 radars.
     """
     t = read_csv_columns(path, [], text=["radar"], optional_numeric=["sigma_range_m", "sigma_azimuth_deg"],
                          alternatives=[_GEODETIC, _ENU])
@@ -100,9 +100,10 @@ def read_sites(path: PathLike, *, origin_index: int = 0) -> Sites:
     sigma_r = t.get("sigma_range_m", np.full(n, math.nan))
     sigma_a = t.get("sigma_azimuth_deg", np.full(n, math.nan))
     for name, values in (("sigma_range_m", sigma_r), ("sigma_azimuth_deg", sigma_a)):
-        bad = np.flatnonzero(values < 0)  # NaN (empty cell) = unknown
+        bad = np.flatnonzero(values <= 0)  # NaN (empty cell) = unknown; 0 would be a noise-free radar
         if bad.size:
-            raise InputError(f"must be >= 0, got {values[bad[0]]:g}", source=path, row=int(rows[bad[0]]), field=name)
+            raise InputError(f"must be positive (> 0; leave empty if unknown), got {values[bad[0]]:g}", source=path,
+                             row=int(rows[bad[0]]), field=name)
     geodetic = "lat_deg" in t
     height = None
     if geodetic:

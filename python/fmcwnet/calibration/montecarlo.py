@@ -23,7 +23,9 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from .. import _core
+from ..errors import InputError
 from ..executors import chunk_ranges, map_ordered
+from .formatting import table, num
 
 __all__ = ["ErrorStats", "MonteCarloReport", "montecarlo_report", "PaperStudy", "paper_study"]
 
@@ -40,9 +42,10 @@ class ErrorStats:
     worst_deg: float
     above_6deg_fraction: float
 
-    def to_dict(self) -> Dict[str, float]:
-        return {"mean_deg": self.mean_deg, "std_deg": self.std_deg, "best_deg": self.best_deg,
-                "worst_deg": self.worst_deg, "above_6deg_fraction": self.above_6deg_fraction}
+    def to_dict(self) -> Dict[str, Optional[float]]:
+        """Degrees; ``None`` (null) where undefined (no runs; the std of one run)."""
+        return {"mean_deg": num(self.mean_deg), "std_deg": num(self.std_deg), "best_deg": num(self.best_deg),
+                "worst_deg": num(self.worst_deg), "above_6deg_fraction": num(self.above_6deg_fraction)}
 
 
 def _stats_deg(s: Dict[str, float]) -> ErrorStats:
@@ -71,7 +74,7 @@ class MonteCarloReport:
         out: Dict[str, Any] = {"layout": self.layout, "runs": self.runs, "elapsed_s": self.elapsed_s}
         if self.seed is not None:
             out["seed"] = self.seed
-        out["radars"] = [{"radar": r, "before": b.to_dict(), "after": a.to_dict(), "worse_fraction": float(w),
+        out["radars"] = [{"radar": r, "before": b.to_dict(), "after": a.to_dict(), "worse_fraction": num(w),
                           "failed_runs": int(f)}
                          for r, b, a, w, f in zip(self.radar, self.before, self.after, self.worse_fraction,
                                                   self.failed_runs)]
@@ -102,13 +105,10 @@ class MonteCarloReport:
 
 
 def _table(radar: Sequence[str], rows: Sequence[tuple], fmt: str) -> List[str]:
-    width = max(10, *(len(r) + 2 for r in radar))
-    label = max(len(row[0]) for row in rows) + 2
-    out = ["Measure".ljust(label) + "".join(r.rjust(width) for r in radar)]
-    for name, values, *own in rows:  # a row's own format after its values; None: not applicable ("-")
-        f = own[0] if own else fmt
-        out.append(name.ljust(label) + "".join(("-" if v is None else f.format(v)).rjust(width) for v in values))
-    return out
+    """The measures table: one row per ``(name, values[, own format])`` (``None``: not applicable, "-")."""
+    cells = [[name] + ["-" if v is None else (own[0] if own else fmt).format(v) for v in values]
+             for name, values, *own in rows]
+    return table(["Measure", *radar], cells, sep="", pad=2, min_width=10, label=True)
 
 
 def montecarlo_report(result: "_core.MonteCarloResult", elapsed_s: float) -> MonteCarloReport:
@@ -139,6 +139,20 @@ def layout_data(layout: "Union[_core.Layout, str, os.PathLike]") -> LayoutData:
             float(layout.speed_mps), float(layout.height_m), float(layout.detection_range_m))
 
 
+CHUNK_FLAGS = {"runs": "--runs", "seed": "--seed", "threads": "--threads", "chunk_runs": "--chunk-runs"}
+
+
+def check_chunking(runs: Optional[int], *, seed: int, threads: Optional[int], chunk_runs: Optional[int]) -> None:
+    """The one check of a chunked study's counts (``None``: the default): raises
+    :class:`~fmcwnet.InputError` naming the argument and its CLI flag (:data:`CHUNK_FLAGS`). The
+    CLI calls it before connecting to a cluster; :func:`run_chunked` before the work."""
+    for name, value, low in (("runs", runs, 1), ("seed", seed, 0), ("threads", threads, 0),
+                             ("chunk_runs", chunk_runs, 1)):
+        if value is not None and value < low:
+            raise InputError(f"must be >= {low}{' (0 = all cores)' if name == 'threads' else ''}, got {value}",
+                             field=f"{name} ({CHUNK_FLAGS[name]})")
+
+
 def run_chunked(worker: Callable[..., Dict[str, np.ndarray]], data: LayoutData, runs: int, *,
                 seed: int, threads: Optional[int], chunk_runs: Optional[int],
                 executor: Optional[concurrent.futures.Executor], extra: Tuple[Any, ...] = ()
@@ -147,10 +161,7 @@ def run_chunked(worker: Callable[..., Dict[str, np.ndarray]], data: LayoutData, 
     (through :func:`~fmcwnet.executors.map_ordered`); returns the workers' arrays concatenated
     in run order and the wall time. Defaults: locally one chunk on all cores (``threads`` 0); on
     an executor :data:`DEFAULT_CHUNKS` chunks of ``threads`` 1 (the executor is the parallelism)."""
-    for name, value, low in (("runs", runs, 1), ("seed", seed, 0), ("chunk_runs", chunk_runs, 1),
-                             ("threads", threads, 0)):
-        if value is not None and value < low:
-            raise ValueError(f"{name}: must be >= {low}, got {value}")
+    check_chunking(runs, seed=seed, threads=threads, chunk_runs=chunk_runs)
     if threads is None:
         threads = 0 if executor is None else 1
     if chunk_runs is None:
@@ -187,7 +198,6 @@ class PaperStudy:
     sigma_azimuth_rad: np.ndarray
     scan_rate_hz: np.ndarray
     epochs: np.ndarray  # (runs,)
-    first_run: int = 0
 
     def summary(self) -> List[Dict[str, Any]]:
         """Per radar, as ``_core.MonteCarloResult.summary()`` (radians)."""

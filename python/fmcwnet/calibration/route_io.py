@@ -11,7 +11,7 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from ..tables import ensure_output_path, read_csv_columns
+from ..tables import ensure_output_dir, read_csv_columns
 from .flight import load_layout
 from .io import _write_csv, write_json
 from .route_results import RoutePlan
@@ -24,17 +24,16 @@ PathLike = Union[str, os.PathLike]
 ROUTE_FILES = ("route.csv", "route_plan.json", "route.png")
 
 
-def check_route_output(out_dir: PathLike, inputs: Iterable[Optional[PathLike]]) -> None:
-    """Refuse an ``out_dir`` whose route files would overwrite one of ``inputs`` (before any work)."""
-    inputs = list(inputs)
-    for name in ROUTE_FILES:
-        ensure_output_path(Path(out_dir) / name, inputs)
+def check_route_output(out_dir: PathLike, inputs: Iterable[Optional[PathLike]], figure: bool = True) -> None:
+    """Refuse an ``out_dir`` that is a file or whose route files would be refused (a directory, or
+    one of ``inputs``), before any work and writing nothing (errors name ``-o``)."""
+    ensure_output_dir(out_dir, ROUTE_FILES if figure else ROUTE_FILES[:2], inputs, field="-o")
 
 
 def write_route(out_dir: PathLike, plan: RoutePlan, inputs: Sequence[Optional[PathLike]] = (),
                 figure: bool = True) -> List[Path]:
-    """Write ``route.csv`` (the flight's waypoints: ``east_m,north_m`` and ``lat_deg,lon_deg`` for
-    geodetic sites), ``route_plan.json`` (:meth:`RoutePlan.to_dict`) and, with ``figure``,
+    """Write ``route.csv`` (the flight's waypoints: ``east_m,north_m`` and ``lat_deg,lon_deg,height_m``
+    (ellipsoidal) for geodetic sites), ``route_plan.json`` (:meth:`RoutePlan.to_dict`) and, with ``figure``,
     ``route.png`` into ``out_dir``; never over one of ``inputs``."""
     out = Path(out_dir)
     inputs = list(inputs) + plan.sources
@@ -44,7 +43,10 @@ def write_route(out_dir: PathLike, plan: RoutePlan, inputs: Sequence[Optional[Pa
     if plan.waypoints_lat_lon_deg is not None:
         header += ["lat_deg", "lon_deg"]
         cols += [plan.waypoints_lat_lon_deg[:, 0], plan.waypoints_lat_lon_deg[:, 1]]
-    check_route_output(out, inputs)  # refuse before writing anything
+    if plan.waypoints_height_m is not None:
+        header.append("height_m")  # ellipsoidal: the height to fly
+        cols.append(plan.waypoints_height_m)
+    check_route_output(out, inputs, figure)  # refuse before writing anything
     paths = [_write_csv(out / "route.csv", header, cols), write_json(out / "route_plan.json", plan.to_dict(), inputs)]
     if figure:
         from .route_plotting import route_plan_figure

@@ -69,8 +69,7 @@ def _settings(sites: Sites, *, max_length_m: float = DEFAULT_LENGTH_M, speed_mps
     if length / speed > MAX_FLIGHT_S:
         raise InputError(f"a flight of {length / speed / 3600:.1f} h (max-length-m / speed-mps) is beyond "
                          f"{MAX_FLIGHT_S / 3600:g} h", field="--max-length-m")
-    if not math.isfinite(float(height_m)):
-        raise InputError(f"must be finite, got {height_m!r}", field="--height-m")
+    height = _check_positive("--height-m", height_m)  # above the mean site height: a flight, not a drive
     radial = _check_positive("--min-radial-speed-mps", min_radial_speed_mps, allow_zero=True)
     if radial >= speed:
         raise InputError(f"must be below the drone speed {speed:g} m/s, got {radial:g}", field="--min-radial-speed-mps")
@@ -78,7 +77,7 @@ def _settings(sites: Sites, *, max_length_m: float = DEFAULT_LENGTH_M, speed_mps
     if unknown:
         raise InputError(f"unknown term '{unknown[0]}' (known: {', '.join(FIT_TERMS)})", field="--fit")
     setup = make_setup(
-        sites, length_m=length, speed_mps=speed, height_m=float(height_m),
+        sites, length_m=length, speed_mps=speed, height_m=height,
         detection_range_m=_check_positive("--detection-range-m", detection_range_m),
         sigma_range_m=_check_positive("--sigma-range-m", DEFAULT_SIGMA_RANGE_M if sigma_range_m is None
                                       else sigma_range_m),
@@ -194,18 +193,20 @@ def plan_route(sites: Union[Sites, PathLike], *, max_length_m: float = DEFAULT_L
     family, best, candidates, feasible, rejected = search(setup, executor)
     route = _assess(setup, "planned", LOOPS[family](best, setup), target)
     compare = None if compare_en_m is None else _assess(setup, compare_name, close_loop(compare_en_m), target)
-    lat_lon = None
+    lat_lon = ellipsoidal = None
     if s.geodetic and s.origin_geodetic is not None:  # the frame of read_sites: LocalCartesian at the origin site
         wp = route.waypoints_en_m
         enu = np.column_stack([wp, np.full(len(wp), setup.drone_up_m)])
-        lat_lon = np.asarray(_core.enu_to_geodetic(*s.origin_geodetic, enu))[:, :2]
+        geo = np.asarray(_core.enu_to_geodetic(*s.origin_geodetic, enu))
+        lat_lon, ellipsoidal = geo[:, :2], geo[:, 2]
     parameters = {}
     for k, v in zip(FAMILIES[family]["names"], best):
         angle_or_count = k.endswith("_deg") or k == "lanes"
         parameters[k if angle_or_count else f"{k}_m"] = round(float(v) if angle_or_count
                                                                else float(v) * setup.scale_m, 1)
     return RoutePlan(radar=list(s.radar), site_enu_m=setup.site_enu_m, route=route, compare=compare, family=family,
-                     parameters=parameters, waypoints_lat_lon_deg=lat_lon, speed_mps=setup.speed_mps,
+                     parameters=parameters, waypoints_lat_lon_deg=lat_lon, waypoints_height_m=ellipsoidal,
+                     speed_mps=setup.speed_mps,
                      height_m=float(height_m), detection_range_m=setup.detection_range_m,
                      sigma_range_m=setup.sigma_range_m, sigma_azimuth_rad=setup.sigma_azimuth_rad,
                      scan_rate_hz=setup.scan_rate_hz, target_rad=target,

@@ -6,16 +6,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from statistics import NormalDist
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .formatting import deg_or_none, deg_text
+from .formatting import P99_SIGMAS, deg_or_none, deg_text, num
 
 __all__ = ["RouteEvaluation", "RoutePlan", "P99_SIGMAS", "PAPER_FLIGHT_S"]
 
-P99_SIGMAS = NormalDist().inv_cdf(0.995)  # |error| <= 2.576 sigma for 99 % of flights (Gaussian)
 PAPER_FLIGHT_S = {3: 670.0, 4: 640.0}  # section 3, point 3: 11 min 10 s (3 radars), 10 min 40 s (4)
 
 
@@ -57,9 +55,6 @@ class RouteEvaluation:
         return self.crlb_rad * np.sqrt(np.maximum(self.plots, 1)) / sigma_azimuth_rad
 
     def to_dict(self, radar: Sequence[str]) -> Dict[str, Any]:
-        def num(x: float) -> Optional[float]:
-            return float(x) if math.isfinite(x) else None
-
         return {"name": self.name, "length_m": self.length_m, "duration_s": self.duration_s,
                 "worst_crlb_deg": deg_or_none(self.worst_crlb_rad),
                 "radars": [{"radar": r, "crlb_deg": deg_or_none(self.crlb_rad[i]), "plots": int(self.plots[i]),
@@ -80,7 +75,8 @@ class RoutePlan:
     """Result of :func:`~fmcwnet.calibration.plan_route`: the planned route (``route``), the
     comparison route when one was given (``compare``, same length and noise), the noise and
     criteria assumed, and the search. ``waypoints_lat_lon_deg``: the flight's waypoints in WGS84
-    for geodetic sites (else None)."""
+    for geodetic sites (else None); ``waypoints_height_m``: their ellipsoidal heights (the height
+    to fly, WGS84; else None)."""
 
     radar: List[str]
     site_enu_m: np.ndarray
@@ -105,6 +101,7 @@ class RoutePlan:
     rejected: Dict[str, int]
     elapsed_s: float
     sources: List[str] = field(default_factory=list)
+    waypoints_height_m: Optional[np.ndarray] = None  # (k,) ellipsoidal, geodetic sites only
 
     # The planned route's main figures, as attributes of the plan.
     @property
@@ -112,16 +109,8 @@ class RoutePlan:
         return self.route.waypoints_en_m
 
     @property
-    def crlb_rad(self) -> np.ndarray:
-        return self.route.crlb_rad
-
-    @property
     def duration_s(self) -> float:
         return self.route.duration_s
-
-    @property
-    def time_to_target_s(self) -> float:
-        return self.route.time_to_target_s
 
     def format_report(self) -> str:
         """The table printed by ``fmcwnet plan-route``."""

@@ -80,7 +80,7 @@ class SearchSetup:
 def make_setup(sites: Sites, *, length_m: float, speed_mps: float, height_m: float, detection_range_m: float,
                sigma_range_m: float, sigma_azimuth_rad: float, scan_rate_hz: float, min_radial_speed_mps: float,
                min_distance_m: float, turn_window_s: float, fit: Sequence[str]) -> SearchSetup:
-    """The setup of validated settings: per-radar noise from the sites where given (> 0), else the
+    """The setup of validated settings: per-radar noise from the sites where given, else the
     arguments; the drone ``height_m`` above the mean site up."""
     enu = np.ascontiguousarray(np.asarray(sites.enu_m, dtype=float))
     center = enu[:, :2].mean(axis=0)
@@ -91,8 +91,9 @@ def make_setup(sites: Sites, *, length_m: float, speed_mps: float, height_m: flo
     n = len(sites)
     return SearchSetup(radar=tuple(sites.radar), site_enu_m=enu,
                        north_offset_rad=np.asarray(sites.north_offset_rad, dtype=float),
-                       sigma_range_m=_per_radar(sites.sigma_range_m, sigma_range_m),
-                       sigma_azimuth_rad=_per_radar(sites.sigma_azimuth_rad, sigma_azimuth_rad),
+                       sigma_range_m=_per_radar(sites, sites.sigma_range_m, sigma_range_m, "sigma_range_m"),
+                       sigma_azimuth_rad=_per_radar(sites, sites.sigma_azimuth_rad, sigma_azimuth_rad,
+                                                    "sigma_azimuth_deg"),
                        scan_rate_hz=np.full(n, scan_rate_hz), center_en_m=center, scale_m=scale, length_m=length_m,
                        speed_mps=speed_mps, drone_up_m=float(np.mean(enu[:, 2])) + height_m,
                        detection_range_m=detection_range_m, min_radial_speed_mps=min_radial_speed_mps,
@@ -100,9 +101,13 @@ def make_setup(sites: Sites, *, length_m: float, speed_mps: float, height_m: flo
                        estimate_clock_offset="clock" in fit, estimate_range_bias="range-bias" in fit)
 
 
-def _per_radar(given: np.ndarray, default: float) -> np.ndarray:
+def _per_radar(sites: Sites, given: np.ndarray, default: float, name: str) -> np.ndarray:
     v = np.asarray(given, dtype=float)
-    return np.where(np.isfinite(v) & (v > 0), v, default)
+    bad = np.flatnonzero(v <= 0)  # as read_sites: a given sigma is positive (NaN: not given)
+    if bad.size:
+        row = None if sites.rows is None else int(sites.rows[bad[0]])
+        raise InputError(f"must be positive (> 0), got {v[bad[0]]:g}", source=sites.source, row=row, field=name)
+    return np.where(np.isfinite(v), v, default)
 
 
 # --- candidate loops -------------------------------------------------------------------------------

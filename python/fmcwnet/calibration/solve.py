@@ -7,6 +7,7 @@ and keeps the per-radar results with the radar ids.
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional
@@ -121,21 +122,43 @@ def _input_error(exc: ValueError, sites: Sites, plots: Plots) -> InputError:
     return InputError(message, source=plots.source, row=row, field=name)
 
 
+DRONE_BELOW_SITES_M = 100.0  # check_drone_height: a drone this far below the lowest site is a datum mix-up
+
+
+def check_drone_height(sites: Sites, plots: Plots, drone_height_m: float) -> None:
+    """Refuse a known drone height that cannot be in the sites' vertical datum (both methods,
+    before solving): more than :data:`DRONE_BELOW_SITES_M` below the lowest site, or above the
+    highest site by more than the largest plot range. The usual cause is a height above ground
+    given with geodetic sites (whose datum is the ellipsoid), which otherwise ends in a misleading
+    "too few epochs" error."""
+    h = float(drone_height_m)
+    site_h = np.asarray(sites.height_m if sites.geodetic and sites.height_m is not None else sites.enu_m[:, 2])
+    low, high = float(site_h.min()), float(site_h.max())
+    reach = float(np.max(plots.range_m)) if len(plots) else 0.0
+    datum = "ellipsoidal height, as the lat/lon sites" if sites.geodetic else "the up coordinate, as the ENU sites"
+    if not math.isfinite(h) or h < low - DRONE_BELOW_SITES_M or h > high + reach:
+        raise InputError(f"{h:g} m is implausible for sites at {low:g} .. {high:g} m and plots up to {reach:g} m "
+                         f"range: give it in the sites' vertical datum ({datum}), not above ground",
+                         field="--drone-height-m")
+
+
 def calibrate(sites: Sites, plots: Plots, *, options: Optional["_core.CalibrationOptions"] = None,
               assumed_elevation_rad: Optional[float] = None, drone_height_m: Optional[float] = None) -> Calibration:
     """Calibrate the network of ``sites`` from the friend drone's ``plots`` (the paper's method).
 
     ``assumed_elevation_rad`` (default 5 deg) is used for plots without a measured elevation;
     ``drone_height_m`` (in the sites' vertical datum: ellipsoidal height for geodetic sites, the
-    up coordinate for ENU sites) replaces elevations by the exact geometry. Raises
-    :class:`~fmcwnet.InputError` naming the plots file (and row) on bad input or when no epoch
-    is common to enough radars.
+    up coordinate for ENU sites; :func:`check_drone_height`) replaces elevations by the exact
+    geometry. Raises :class:`~fmcwnet.InputError` naming the plots file (and row) on bad input or
+    when no epoch is common to enough radars.
     """
     if options is None:
         options = make_options(assumed_elevation_rad=assumed_elevation_rad, drone_height_m=drone_height_m,
                                radars=len(sites))
     elif assumed_elevation_rad is not None or drone_height_m is not None:
         raise ValueError("give either options or assumed_elevation_rad/drone_height_m, not both")
+    if drone_height_m is not None:
+        check_drone_height(sites, plots, drone_height_m)
     try:
         r = _core.calibrate(sites.enu_m, sites.north_offset_rad, plots.time_s, plots.radar, plots.range_m,
                             plots.azimuth_rad, plots.elevation_rad, options,

@@ -196,4 +196,37 @@ TEST(BatchRecovery, BadInputNamesTheField) {
   for (const auto& p : fl.plots)
     if ((p.radar == 0 && p.time_s < 100) || (p.radar == 1 && p.time_s > 300)) apart.push_back(p);
   expect_error([&] { fc::calibrate_batch(layout.sites, apart); }, "too few epochs");
+  // The same plot twice.
+  bad = fl.plots;
+  bad.push_back(bad[5]);
+  expect_error([&] { fc::calibrate_batch(layout.sites, bad); }, "repeats row 5");
+  // A drone track in milliseconds (or of another flight) covers none of the plots' time span.
+  const fc::Route route(layout);
+  fc::DroneTrack ms;
+  ms.time_s = Eigen::VectorXd::LinSpaced(200, 0.0, route.duration_s());
+  ms.enu_m.resize(200, 3);
+  int seg = 0;
+  for (int k = 0; k < 200; ++k) ms.enu_m.row(k) = route.position(ms.time_s(k), seg).transpose();
+  ms.time_s *= 1000.0;
+  expect_error([&] { fc::calibrate_batch(layout.sites, fl.plots, {}, ms); }, "another time base");
+}
+
+// Without a drone track the clock offsets need a reference radar: the first one with plots.
+TEST(BatchRecovery, ClockReferenceIsTheFirstRadarWithPlots) {
+  const fc::Layout layout = fc::builtin_layout("square");
+  const fc::FlightScenario sc = scenario(layout, 1.0, 1.0, 1.0, {-4.0, 9.0, 13.0, -11.5});
+  const fc::FaultedFlight ff = with_unknowns(layout, fc::simulate_flight(sc, 51), 52, false);
+  std::vector<fc::Plot> without_first;
+  for (const fc::Plot& p : ff.plots)
+    if (p.radar != 0) without_first.push_back(p);
+  fc::BatchOptions o = estimate_all();
+  o.estimate_range_bias = false;
+  const fc::BatchResult r = fc::calibrate_batch(ff.sites, without_first, o);
+  ASSERT_EQ(r.clock_reference, 1);
+  EXPECT_EQ(r.radars[1].clock_offset_s, 0.0);
+  for (int i = 2; i < 4; ++i) {
+    const double truth = ff.clock_offset_s(i) - ff.clock_offset_s(1);
+    EXPECT_LT(std::abs(r.radars[i].clock_offset_s - truth), 4.0 * r.radars[i].clock_offset_std_s)
+        << "radar " << i;
+  }
 }

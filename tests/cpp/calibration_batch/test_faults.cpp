@@ -32,7 +32,10 @@ TEST(Faults, ParseAndNames) {
   const fc::FaultOptions two = fc::parse_faults(" clock , range-bias");
   EXPECT_EQ(fc::fault_names(two), "clock,range-bias");
   EXPECT_FALSE(fc::parse_faults("none").any());
-  EXPECT_FALSE(fc::parse_faults("").any());
+  EXPECT_THROW(fc::parse_faults(""), fmcwnet::InvalidInput);
+  EXPECT_THROW(fc::parse_faults("clock,,missed"), fmcwnet::InvalidInput);
+  EXPECT_THROW(fc::parse_faults("realistic,none"), fmcwnet::InvalidInput);
+  EXPECT_THROW(fc::parse_faults("none,clock"), fmcwnet::InvalidInput);
   EXPECT_THROW(fc::parse_faults("clock,wind"), fmcwnet::InvalidInput);
 }
 
