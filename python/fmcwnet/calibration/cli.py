@@ -194,7 +194,7 @@ def _simulate_flight(args: argparse.Namespace) -> int:
 
 
 # The fault study's default runs: one run (simulation, paper's method, batch solve, bound) costs
-# 33-47 ms of one core (43-61 runs/s on 2 idle threads), so 10,000 runs take 3-4 min on 2 cores
+# 37-42 ms of one core (48-53 runs/s on 2 idle threads), so 10,000 runs take 3-3.5 min on 2 cores
 # while resolving a 99th percentile by the ~100 runs beyond it.
 FAULT_RUNS = 10000
 PAPER_RUNS = 95000  # the paper's study (section 3)
