@@ -235,11 +235,7 @@ void bind_detection(py::module_& m) {
   py::class_<Scatterer>(m, "Scatterer", "One point scatterer of the frame simulator (SI units).")
       .def(py::init([](double r, double az, double v, double snr, std::optional<double> amp,
                        std::optional<double> ph) {
-             Scatterer s;
-             s.range_m = r;
-             s.azimuth_rad = az;
-             s.radial_velocity_mps = v;
-             s.snr_db = snr;
+             Scatterer s = point_target(r, az, v, snr);
              s.amplitude = amp;
              s.phase_rad = ph;
              return s;
