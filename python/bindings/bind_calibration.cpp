@@ -11,6 +11,7 @@
 #include <optional>
 #include <variant>
 
+#include "calibration_args.hpp"
 #include "fmcwnet/calibration/calibrate.hpp"
 #include "fmcwnet/calibration/geodesy.hpp"
 #include "fmcwnet/calibration/layout.hpp"
@@ -42,33 +43,16 @@ py::array_t<double> to_array(const std::vector<double>& v, py::ssize_t rows, py:
   return a;
 }
 
-VecI64 to_i64(const Eigen::VectorXi& v) { return v.cast<std::int64_t>(); }
-
-std::vector<fc::RadarSite> make_sites(const Eigen::Ref<const RowsX3>& enu,
-                                      const Eigen::Ref<const Vec>& north_offset,
-                                      const std::optional<Vec>& height) {
-  FMCWNET_REQUIRE(north_offset.size() == enu.rows(),
-                  "north_offset_rad: one value per site expected (" << enu.rows() << "), got "
-                                                                    << north_offset.size());
-  FMCWNET_REQUIRE(!height || height->size() == enu.rows(),
-                  "site_height_m: one value per site expected (" << enu.rows() << "), got "
-                                                                 << height->size());
-  std::vector<fc::RadarSite> sites(static_cast<std::size_t>(enu.rows()));
-  for (Eigen::Index i = 0; i < enu.rows(); ++i) {
-    fc::RadarSite& s = sites[std::size_t(i)];
-    s.enu_m = enu.row(i).transpose();
-    s.north_offset_rad = north_offset[i];
-    if (height) s.height_m = (*height)[i];
-  }
-  return sites;
+VecI64 to_i64(const Eigen::VectorXi& v) {
+  return v.cast<std::int64_t>();
 }
 
 fc::Layout make_layout(const std::string& name, const std::vector<std::string>& ids,
                        const Eigen::Ref<const RowsX3>& enu, const Eigen::Ref<const RowsX2>& wp,
                        double speed, double height, double detection_range) {
-  FMCWNET_REQUIRE(ids.size() == static_cast<std::size_t>(enu.rows()),
-                  "layout: radar_ids needs one id per site (" << enu.rows() << "), got "
-                                                              << ids.size());
+  FMCWNET_REQUIRE(
+      ids.size() == static_cast<std::size_t>(enu.rows()),
+      "layout: radar_ids needs one id per site (" << enu.rows() << "), got " << ids.size());
   fc::Layout l;
   l.name = name;
   l.sites.resize(ids.size());
@@ -96,37 +80,16 @@ std::vector<std::string> site_ids(const std::vector<fc::RadarSite>& sites) {
   return ids;
 }
 
-fc::CalibrationResult run_calibrate(const Eigen::Ref<const RowsX3>& site_enu,
-                                    const Eigen::Ref<const Vec>& north_offset,
-                                    const Eigen::Ref<const Vec>& time_s,
-                                    const Eigen::Ref<const VecI64>& radar,
-                                    const Eigen::Ref<const Vec>& range_m,
-                                    const Eigen::Ref<const Vec>& azimuth_rad,
-                                    const std::optional<Vec>& elevation_rad,
-                                    const std::optional<fc::CalibrationOptions>& options,
-                                    const std::optional<Vec>& site_height) {
-  const std::vector<fc::RadarSite> sites = make_sites(site_enu, north_offset, site_height);
-  const Eigen::Index p = time_s.size();
-  auto same = [p](Eigen::Index size, const char* field) {
-    FMCWNET_REQUIRE(size == p, field << ": one value per plot expected (" << p << "), got "
-                                     << size);
-  };
-  same(radar.size(), "radar");
-  same(range_m.size(), "range_m");
-  same(azimuth_rad.size(), "azimuth_rad");
-  if (elevation_rad) same(elevation_rad->size(), "elevation_rad");
-  std::vector<fc::Plot> plots(static_cast<std::size_t>(p));
-  for (Eigen::Index k = 0; k < p; ++k) {
-    fc::Plot& q = plots[std::size_t(k)];
-    q.time_s = time_s[k];
-    FMCWNET_REQUIRE(radar[k] >= 0 && radar[k] < site_enu.rows(),
-                    "plot " << k << ": radar " << radar[k] << " is not a site index in [0, "
-                            << site_enu.rows() << ")");
-    q.radar = static_cast<int>(radar[k]);
-    q.range_m = range_m[k];
-    q.azimuth_rad = azimuth_rad[k];
-    q.elevation_rad = elevation_rad ? (*elevation_rad)[k] : fc::kNaN;
-  }
+fc::CalibrationResult run_calibrate(
+    const Eigen::Ref<const RowsX3>& site_enu, const Eigen::Ref<const Vec>& north_offset,
+    const Eigen::Ref<const Vec>& time_s, const Eigen::Ref<const VecI64>& radar,
+    const Eigen::Ref<const Vec>& range_m, const Eigen::Ref<const Vec>& azimuth_rad,
+    const std::optional<Vec>& elevation_rad, const std::optional<fc::CalibrationOptions>& options,
+    const std::optional<Vec>& site_height) {
+  const std::vector<fc::RadarSite> sites =
+      make_sites(site_enu, north_offset, std::nullopt, std::nullopt, std::nullopt, site_height);
+  const std::vector<fc::Plot> plots =
+      make_plots(site_enu.rows(), time_s, radar, Vec(range_m), Vec(azimuth_rad), elevation_rad);
   const fc::CalibrationOptions opt = options.value_or(fc::CalibrationOptions{});
   py::gil_scoped_release release;
   return fc::calibrate(sites, plots, opt);
@@ -215,28 +178,25 @@ void bind_calibration(py::module_& m) {
       .def_readonly("rejected_poor_geometry", &fc::CalibrationResult::rejected_poor_geometry)
       .def_readonly("rejected_diverged", &fc::CalibrationResult::rejected_diverged)
       .def_readonly("warnings", &fc::CalibrationResult::warnings)
-      .def_property_readonly("epoch_time_s",
-                             [](const fc::CalibrationResult& r) {
-                               return to_array(r.epoch_time_s);
-                             })
+      .def_property_readonly(
+          "epoch_time_s", [](const fc::CalibrationResult& r) { return to_array(r.epoch_time_s); })
       .def_property_readonly("epoch_reference_radar",
                              [](const fc::CalibrationResult& r) {
                                return VecI64(Eigen::Map<const Eigen::VectorXi>(
-                                   r.epoch_reference_radar.data(),
-                                   Eigen::Index(r.epoch_reference_radar.size()))
+                                                 r.epoch_reference_radar.data(),
+                                                 Eigen::Index(r.epoch_reference_radar.size()))
                                                  .cast<std::int64_t>());
                              })
-      .def_property_readonly("epoch_iterations",
-                             [](const fc::CalibrationResult& r) {
-                               return VecI64(Eigen::Map<const Eigen::VectorXi>(
-                                   r.epoch_iterations.data(),
-                                   Eigen::Index(r.epoch_iterations.size()))
-                                                 .cast<std::int64_t>());
-                             })
-      .def_property_readonly("drone_en_m",
-                             [](const fc::CalibrationResult& r) {
-                               return to_array(r.drone_en_m, r.epochs, 2);
-                             })
+      .def_property_readonly(
+          "epoch_iterations",
+          [](const fc::CalibrationResult& r) {
+            return VecI64(Eigen::Map<const Eigen::VectorXi>(r.epoch_iterations.data(),
+                                                            Eigen::Index(r.epoch_iterations.size()))
+                              .cast<std::int64_t>());
+          })
+      .def_property_readonly(
+          "drone_en_m",
+          [](const fc::CalibrationResult& r) { return to_array(r.drone_en_m, r.epochs, 2); })
       .def_property_readonly("epoch_bias_rad", [](const fc::CalibrationResult& r) {
         return to_array(r.epoch_bias_rad, r.epochs, r.bias_rad.size());
       });
@@ -294,10 +254,9 @@ void bind_calibration(py::module_& m) {
       .def_readonly("name", &fc::Layout::name)
       .def_property_readonly("radar_ids", [](const fc::Layout& l) { return site_ids(l.sites); })
       .def_property_readonly("site_enu_m", [](const fc::Layout& l) { return site_matrix(l.sites); })
-      .def_property_readonly("waypoints_en_m",
-                             [](const fc::Layout& l) {
-                               return RowsX2(l.waypoints_en_m.transpose());
-                             })
+      .def_property_readonly(
+          "waypoints_en_m",
+          [](const fc::Layout& l) { return RowsX2(l.waypoints_en_m.transpose()); })
       .def_readonly("speed_mps", &fc::Layout::speed_mps)
       .def_readonly("height_m", &fc::Layout::height_m)
       .def_readonly("detection_range_m", &fc::Layout::detection_range_m)
@@ -415,8 +374,8 @@ void bind_calibration(py::module_& m) {
 
   m.def(
       "montecarlo",
-      [](const LayoutArg& layout, int runs, std::uint64_t seed,
-         int threads, const std::optional<fc::CalibrationOptions>& options, int first_run) {
+      [](const LayoutArg& layout, int runs, std::uint64_t seed, int threads,
+         const std::optional<fc::CalibrationOptions>& options, int first_run) {
         const fc::Layout l = layout_of(layout);
         fc::MonteCarloOptions o;
         o.runs = runs;

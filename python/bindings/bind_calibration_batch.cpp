@@ -12,6 +12,7 @@
 #include <utility>
 #include <variant>
 
+#include "calibration_args.hpp"
 #include "fmcwnet/calibration/batch.hpp"
 #include "fmcwnet/calibration/faults.hpp"
 #include "fmcwnet/calibration/faults_montecarlo.hpp"
@@ -30,62 +31,6 @@ using RowsX2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 using Vec = Eigen::VectorXd;
 using VecI64 = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>;
 using VecBool = Eigen::Matrix<bool, Eigen::Dynamic, 1>;
-
-// Sites from arrays; sigma arrays optional (NaN entries = unknown).
-std::vector<fc::RadarSite> make_sites(const Eigen::Ref<const RowsX3>& enu,
-                                      const Eigen::Ref<const Vec>& north,
-                                      const std::optional<Vec>& sigma_range,
-                                      const std::optional<Vec>& sigma_azimuth,
-                                      const std::optional<std::vector<std::string>>& ids) {
-  const Eigen::Index n = enu.rows();
-  auto check = [n](Eigen::Index size, const char* field) {
-    FMCWNET_REQUIRE(size == n,
-                    field << ": one value per site expected (" << n << "), got " << size);
-  };
-  check(north.size(), "north_offset_rad");
-  if (sigma_range) check(sigma_range->size(), "sigma_range_m");
-  if (sigma_azimuth) check(sigma_azimuth->size(), "sigma_azimuth_rad");
-  if (ids) check(static_cast<Eigen::Index>(ids->size()), "radar_ids");
-  std::vector<fc::RadarSite> sites(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    fc::RadarSite& s = sites[std::size_t(i)];
-    s.enu_m = enu.row(i).transpose();
-    s.north_offset_rad = north[i];
-    if (sigma_range) s.sigma_range_m = (*sigma_range)[i];
-    if (sigma_azimuth) s.sigma_azimuth_rad = (*sigma_azimuth)[i];
-    if (ids) s.id = (*ids)[std::size_t(i)];
-  }
-  return sites;
-}
-
-std::vector<fc::Plot> make_plots(Eigen::Index sites, const Eigen::Ref<const Vec>& time_s,
-                                 const Eigen::Ref<const VecI64>& radar,
-                                 const std::optional<Vec>& range_m,
-                                 const std::optional<Vec>& azimuth_rad,
-                                 const std::optional<Vec>& elevation_rad) {
-  const Eigen::Index p = time_s.size();
-  auto check = [p](Eigen::Index size, const char* field) {
-    FMCWNET_REQUIRE(size == p,
-                    field << ": one value per plot expected (" << p << "), got " << size);
-  };
-  check(radar.size(), "radar");
-  if (range_m) check(range_m->size(), "range_m");
-  if (azimuth_rad) check(azimuth_rad->size(), "azimuth_rad");
-  if (elevation_rad) check(elevation_rad->size(), "elevation_rad");
-  std::vector<fc::Plot> plots(static_cast<std::size_t>(p));
-  for (Eigen::Index k = 0; k < p; ++k) {
-    fc::Plot& q = plots[std::size_t(k)];
-    FMCWNET_REQUIRE(radar[k] >= 0 && radar[k] < sites, "plot " << k << ": radar " << radar[k]
-                                                               << " is not a site index in [0, "
-                                                               << sites << ")");
-    q.time_s = time_s[k];
-    q.radar = static_cast<int>(radar[k]);
-    q.range_m = range_m ? (*range_m)[k] : 0.0;
-    q.azimuth_rad = azimuth_rad ? (*azimuth_rad)[k] : 0.0;
-    q.elevation_rad = elevation_rad ? (*elevation_rad)[k] : fc::kNaN;
-  }
-  return plots;
-}
 
 fc::DroneTrack make_track(const std::optional<Vec>& time_s, const std::optional<RowsX3>& enu,
                           const char* what) {
@@ -146,7 +91,6 @@ py::list fault_summary_list(const fc::FaultMonteCarloResult& r) {
   }
   return out;
 }
-
 
 fc::FaultOptions faults_of(const std::variant<fc::FaultOptions, std::string>& faults) {
   return std::holds_alternative<std::string>(faults)
@@ -417,8 +361,8 @@ void bind_montecarlo(py::module_& m) {
 
   m.def(
       "fault_montecarlo",
-      [](const LayoutArg& layout, int runs, std::uint64_t seed,
-         int threads, const std::variant<fc::FaultOptions, std::string>& faults,
+      [](const LayoutArg& layout, int runs, std::uint64_t seed, int threads,
+         const std::variant<fc::FaultOptions, std::string>& faults,
          const std::optional<fc::BatchOptions>& batch,
          const std::optional<fc::CalibrationOptions>& calibration, int first_run,
          bool fit_fault_unknowns, bool batch_knows_noise, bool compute_crlb) {
