@@ -24,24 +24,72 @@ include(GNUInstallDirs)
 add_library(fmcwnet_warnings INTERFACE)
 target_compile_options(fmcwnet_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${FMCWNET_WERROR}>:-Werror>)
 
-# The library: header-heavy (include/fmcwnet), compiled parts in src/.
+# The public API: exactly these headers are installed (and nothing else under include/ may exist:
+# the public_headers_listed test checks it). Internal headers live beside their sources in src/
+# (#include "<concept>/name.hpp", on the library's PRIVATE include path).
+set(FMCWNET_PUBLIC_HEADERS
+    include/fmcwnet/calibration.hpp
+    include/fmcwnet/calibration/batch.hpp
+    include/fmcwnet/calibration/batch_spline.hpp
+    include/fmcwnet/calibration/calibrate.hpp
+    include/fmcwnet/calibration/epoch_solver.hpp
+    include/fmcwnet/calibration/faults.hpp
+    include/fmcwnet/calibration/faults_montecarlo.hpp
+    include/fmcwnet/calibration/geodesy.hpp
+    include/fmcwnet/calibration/layout.hpp
+    include/fmcwnet/calibration/montecarlo.hpp
+    include/fmcwnet/calibration/simulate.hpp
+    include/fmcwnet/calibration/types.hpp
+    include/fmcwnet/core.hpp
+    include/fmcwnet/core/angles.hpp
+    include/fmcwnet/core/error.hpp
+    include/fmcwnet/core/random.hpp
+    include/fmcwnet/core/version.hpp
+    include/fmcwnet/detection.hpp
+    include/fmcwnet/detection/autocorrelation.hpp
+    include/fmcwnet/detection/cfar.hpp
+    include/fmcwnet/detection/clutter.hpp
+    include/fmcwnet/detection/crb.hpp
+    include/fmcwnet/detection/cube.hpp
+    include/fmcwnet/detection/fft_chain.hpp
+    include/fmcwnet/detection/music.hpp
+    include/fmcwnet/detection/music_spectrum.hpp
+    include/fmcwnet/detection/range_doppler.hpp
+    include/fmcwnet/detection/refine.hpp
+    include/fmcwnet/detection/simulation.hpp
+    include/fmcwnet/detection/subspace.hpp
+    include/fmcwnet/detection/tone_map.hpp
+    include/fmcwnet/detection/waveform.hpp
+    include/fmcwnet/detection/zoom.hpp
+    include/fmcwnet/fmcwnet.hpp)
+
+# The library: the public headers above, compiled parts and internal headers in src/.
 file(GLOB_RECURSE FMCWNET_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/*.cpp")
 add_library(fmcwnet STATIC ${FMCWNET_SOURCES})
 add_library(fmcwnet::fmcwnet ALIAS fmcwnet)
 target_compile_features(fmcwnet PUBLIC cxx_std_17)
 target_include_directories(fmcwnet PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                           PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(fmcwnet PUBLIC Eigen3::Eigen Threads::Threads
                               PRIVATE PkgConfig::FFTW3 fmcwnet_deps::GeographicLib
                                       $<BUILD_INTERFACE:fmcwnet_warnings>)
 set_target_properties(fmcwnet PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME fmcwnet)
+
+# The internal headers for the test and benchmark executables (never installed or exported).
+add_library(fmcwnet_internal INTERFACE)
+target_include_directories(fmcwnet_internal INTERFACE ${PROJECT_SOURCE_DIR}/src)
 
 if(NOT SKBUILD)
   include(CMakePackageConfigHelpers)
   set(FMCWNET_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/fmcwnet")
   install(TARGETS fmcwnet EXPORT fmcwnetTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  foreach(header ${FMCWNET_PUBLIC_HEADERS})
+    get_filename_component(header_dir "${header}" DIRECTORY)
+    string(REGEX REPLACE "^include/?" "" header_dir "${header_dir}")
+    install(FILES ${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${header_dir})
+  endforeach()
   install(EXPORT fmcwnetTargets NAMESPACE fmcwnet:: DESTINATION ${FMCWNET_CMAKE_DIR})
   configure_package_config_file(cmake/fmcwnetConfig.cmake.in
                                 "${PROJECT_BINARY_DIR}/fmcwnetConfig.cmake"

@@ -8,7 +8,7 @@
 #include "fmcwnet/calibration/calibrate.hpp"
 #include "fmcwnet/calibration/epoch_solver.hpp"
 #include "fmcwnet/calibration/montecarlo.hpp"
-#include "fmcwnet/calibration/reference_full_system.hpp"
+#include "calibration/reference_full_system.hpp"
 #include "fmcwnet/calibration/simulate.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/random.hpp"

@@ -1,4 +1,4 @@
-// Batch maximum-likelihood calibration (issue 4): one solve of a whole calibration flight at 2 Hz
+// Batch maximum-likelihood calibration: one solve of a whole calibration flight at 2 Hz
 // (the paper's 4-radar square, 10 min 40 s, and 3-radar triangle, 11 min 10 s), clean and with
 // every realistic fault, and the Cramer-Rao bound; accuracy beside the time (counters).
 #include <benchmark/benchmark.h>

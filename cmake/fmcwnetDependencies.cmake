@@ -1,5 +1,5 @@
 # Finds fmcwnet's dependencies. Used by the build and by the installed package config, so that a
-# consumer of the static library gets the same imported targets (see ../shared/docs/build-notes.md).
+# consumer of the static library gets the same imported targets (how each is found: below).
 include(CMakeFindDependencyMacro)
 
 find_dependency(Eigen3 3.4 CONFIG)

@@ -9,7 +9,8 @@ foreach(dir ${FMCWNET_TEST_DIRS})
     file(GLOB sources CONFIGURE_DEPENDS "${dir}/*.cpp")
     if(sources)
       add_executable(test_${name} ${sources})
-      target_link_libraries(test_${name} PRIVATE fmcwnet::fmcwnet GTest::gtest_main fmcwnet_warnings)
+      target_link_libraries(test_${name} PRIVATE fmcwnet::fmcwnet fmcwnet_internal GTest::gtest_main
+                                                 fmcwnet_warnings)
       target_compile_definitions(test_${name} PRIVATE FMCWNET_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
       gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60)
     endif()
@@ -23,3 +24,9 @@ add_test(NAME install_consumer
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-check
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 600)
+
+# include/ holds the listed public headers and nothing else (CMakeLists.txt, FMCWNET_PUBLIC_HEADERS).
+string(REPLACE ";" "," _listed "${FMCWNET_PUBLIC_HEADERS}")
+add_test(NAME public_headers_listed
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} "-DLISTED=${_listed}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_public_headers.cmake)

@@ -1,4 +1,4 @@
-// Batch maximum-likelihood calibration bindings (issue 4): the batch solve, its Cramer-Rao bound,
+// Batch maximum-likelihood calibration bindings: the batch solve, its Cramer-Rao bound,
 // the realistic faults and the fault Monte Carlo. numpy in and out; heavy calls release the GIL.
 // Stubs: the "calibration batch" section of _core.pyi.
 #include <pybind11/eigen.h>
@@ -128,7 +128,7 @@ void bind_options(py::module_& m) {
                ", drone_height_m=" + std::to_string(o.drone_height_m) + ")";
       });
 
-  py::class_<fc::FaultOptions>(m, "FaultOptions", "Realistic faults for the Monte Carlo (issue 4).")
+  py::class_<fc::FaultOptions>(m, "FaultOptions", "Realistic faults for the Monte Carlo.")
       .def(py::init<>())
       .def_readwrite("clock", &fc::FaultOptions::clock)
       .def_readwrite("missed", &fc::FaultOptions::missed)

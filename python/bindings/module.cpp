@@ -9,7 +9,8 @@ namespace fmcwnet::python {
 void bind_calibration(py::module_& m);        // bind_calibration.cpp (paper method, simulation)
 void bind_calibration_batch(py::module_& m);  // bind_calibration_batch.cpp (batch ML solve)
 void bind_detection(py::module_& m);          // bind_detection.cpp (MUSIC, simulation)
-void bind_detection_fft(py::module_& m);      // bind_detection_fft.cpp (FFT chain, CFAR, CRB, zoom)
+void bind_detection_fft_chain(py::module_& m);  // bind_detection_fft_chain.cpp (range-Doppler, CFAR)
+void bind_detection_refinement(py::module_& m);  // bind_detection_refinement.cpp (CRB, refine, zoom)
 }  // namespace fmcwnet::python
 
 PYBIND11_MODULE(_core, m) {
@@ -18,5 +19,6 @@ PYBIND11_MODULE(_core, m) {
   fmcwnet::python::bind_calibration(m);
   fmcwnet::python::bind_calibration_batch(m);
   fmcwnet::python::bind_detection(m);
-  fmcwnet::python::bind_detection_fft(m);
+  fmcwnet::python::bind_detection_fft_chain(m);
+  fmcwnet::python::bind_detection_refinement(m);
 }

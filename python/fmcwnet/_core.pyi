@@ -177,7 +177,7 @@ def montecarlo_summary(
     """MonteCarloResult.summary() of these arrays (the same C++ statistics)."""
 
 # --- calibration batch (bind_calibration_batch.cpp) ---
-# Batch maximum-likelihood calibration (issue 4, docs/calibration-batch.md): one robust solve over
+# Batch maximum-likelihood calibration (docs/calibration-batch.md): one robust solve over
 # every plot; its Cramer-Rao bound; realistic faults; the fault Monte Carlo (paper vs batch).
 # SI units; the frame is the sites' common ENU frame; radars are indices 0..n-1.
 from typing import TypedDict

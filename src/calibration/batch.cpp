@@ -4,8 +4,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "fmcwnet/calibration/batch_init.hpp"
-#include "fmcwnet/calibration/batch_model.hpp"
+#include "calibration/batch_init.hpp"
+#include "calibration/batch_model.hpp"
 #include "fmcwnet/core/error.hpp"
 
 namespace fmcwnet::calibration {

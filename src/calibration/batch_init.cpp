@@ -1,4 +1,4 @@
-#include "fmcwnet/calibration/batch_init.hpp"
+#include "calibration/batch_init.hpp"
 
 #include <Eigen/Dense>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "fmcwnet/calibration/batch_model.hpp"
+#include "calibration/batch_model.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
 

@@ -1,4 +1,4 @@
-#include "fmcwnet/calibration/batch_model.hpp"
+#include "calibration/batch_model.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "fmcwnet/calibration/batch_normal_equations.hpp"
+#include "calibration/batch_normal_equations.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,7 @@
 
 #include "fmcwnet/calibration/simulate.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "fmcwnet/core/parallel.hpp"
+#include "core/parallel.hpp"
 #include "fmcwnet/core/random.hpp"
 
 namespace fmcwnet::calibration {

@@ -12,7 +12,7 @@
 
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "fmcwnet/core/parallel.hpp"
+#include "core/parallel.hpp"
 
 namespace fmcwnet::detection {
 namespace {

@@ -1,4 +1,4 @@
-#include "fmcwnet/detection/dft.hpp"
+#include "detection/dft.hpp"
 
 #include <fftw3.h>
 

@@ -7,8 +7,8 @@
 
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "fmcwnet/core/parallel.hpp"
-#include "fmcwnet/detection/dft.hpp"
+#include "core/parallel.hpp"
+#include "detection/dft.hpp"
 
 namespace fmcwnet::detection {
 namespace {

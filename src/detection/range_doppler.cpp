@@ -7,7 +7,7 @@
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "fmcwnet/detection/clutter.hpp"
-#include "fmcwnet/detection/dft.hpp"
+#include "detection/dft.hpp"
 
 namespace fmcwnet::detection {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "fmcwnet/core/parallel.hpp"
+#include "core/parallel.hpp"
 #include "fmcwnet/detection/clutter.hpp"
 #include "fmcwnet/detection/range_doppler.hpp"
 

@@ -5,7 +5,7 @@
 
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "fmcwnet/core/parallel.hpp"
+#include "core/parallel.hpp"
 #include "fmcwnet/detection/clutter.hpp"
 
 namespace fmcwnet::detection {

@@ -1,4 +1,4 @@
-"""The batch calibration from Python and the command line (issue 4): the binding on a simulated
+"""The batch calibration from Python and the command line: the binding on a simulated
 flight with a known clock offset, `calibrate` (batch by default) against the truth, the drone GNSS
 track (absolute clock offsets), and bad input. Tolerances: 4 standard errors of each estimate."""
 

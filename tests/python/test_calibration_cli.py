@@ -257,7 +257,7 @@ def test_drone_height_above_a_range(run_cli, assert_one_line_error, flight_dir, 
     # As high above the (up 0) sites as the longest plot range (still plausible for the datum check,
     # which refuses only heights beyond the highest site + the longest range): every other slant
     # range is shorter than the height difference.
-    from fmcwnet.tables import read_csv_columns
+    from fmcwnet.files import read_csv_columns
 
     height = str(math.floor(float(np.max(read_csv_columns(flight_dir / "plots.csv", ["range_m"])["range_m"]))))
     err = assert_one_line_error(_calibrate(run_cli, flight_dir / "sites.csv", flight_dir / "plots.csv",

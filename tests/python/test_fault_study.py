@@ -1,4 +1,4 @@
-"""The realistic-fault Monte Carlo from Python and the CLI, chunked on executors and Dask (issue 4).
+"""The realistic-fault Monte Carlo from Python and the CLI, chunked on executors and Dask.
 
 Determinism is the independent truth for the executors: run r draws from Rng(seed, r) and
 Rng(seed, 2^40 + r) wherever it runs, so any chunking on any executor must reproduce the local

@@ -1,5 +1,5 @@
 #pragma once
-// Real-world faults for the calibration Monte Carlo (issue 4): a transform of a clean simulated
+// Real-world faults for the calibration Monte Carlo: a transform of a clean simulated
 // flight (simulate.hpp) into what a field team's log looks like. Each fault can be switched on
 // alone; "realistic" switches all on. Every value is drawn whether or not its fault is on, in a
 // fixed order, so a run sees the same clock offsets, dropped plots, ... under any fault set.

@@ -1,5 +1,5 @@
 #pragma once
-// The realistic-fault Monte Carlo (issue 4): the paper's section 3 study (same draws per run as
+// The realistic-fault Monte Carlo: the paper's section 3 study (same draws per run as
 // montecarlo.hpp) with faults.hpp on top, solved by the paper's method and by the batch solve on
 // the same runs, with the batch model's Cramer-Rao bound per run. Run r draws its flight from
 // Rng(seed, r) exactly as montecarlo() does, and its faults from a stream of their own,

@@ -1,5 +1,5 @@
 #pragma once
-// Angle helpers. Conventions (../shared/docs/conventions.md): radians inside, any azimuth
+// Angle helpers. Conventions (docs/conventions.md): radians inside, any azimuth
 // difference wrapped to (-pi, pi] before it is used or averaged.
 
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// Zoom mode (issue 3: the mode a radar engineer would run beside the paper's): coarse detection on
+// Zoom mode (the mode a radar engineer would run beside the paper's): coarse detection on
 // the range-Doppler map (CA/OS-CFAR), then per detected cell a band-passed, decimated window of
 // the frame, the same 3D smoothed MUSIC on it (music_spectrum_peaks, music.hpp) so that the
 // sub-array spans most of the observation time instead of L1 of N samples, its peaks mapped back

@@ -1,5 +1,5 @@
 """The batch maximum-likelihood calibration on read tables: :func:`calibrate_batch` and its
-friendly :class:`BatchCalibration` (issue 4, docs/calibration-batch.md).
+friendly :class:`BatchCalibration` (docs/calibration-batch.md).
 
 A thin layer over ``_core.calibrate_batch``: one robust solve over every plot at its own time
 stamp, with each radar's bias, optionally its clock offset and range bias, and the drone height
@@ -20,7 +20,7 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from .formatting import TRUTH_HEAD, deg_or_none, deg_text, num, table, truth_cells, wrap
+from .report import TRUTH_HEAD, deg_or_none, deg_text, num, table, truth_cells, wrap
 from .io import DroneTrack, Plots, Sites
 from .solve import _input_error, _name_radars, check_drone_height
 

@@ -23,7 +23,7 @@ import math
 from pathlib import Path
 
 from ..errors import InputError
-from ..tables import ensure_output_dir, ensure_output_path
+from ..files import ensure_output_dir, ensure_output_path
 
 __all__ = ["register"]
 
@@ -257,8 +257,8 @@ def _plan_route(args: argparse.Namespace) -> int:
     from ..executors import executor_for
     from .batch_solve import parse_fit
     from .io import read_sites
-    from .route_io import check_route_output, load_route, write_route
-    from .route_planning import P99_SIGMAS, check_settings, plan_route, shortest_plan
+    from .route_planning import (P99_SIGMAS, check_route_output, check_settings, load_route, plan_route,
+                                 shortest_plan, write_route)
 
     _check_dask_timeout(args)
     fit = parse_fit(args.fit)

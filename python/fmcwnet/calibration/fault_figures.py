@@ -11,7 +11,7 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from .formatting import P99_SIGMAS
+from .report import P99_SIGMAS
 from .plotting import PathLike, _figure, _save
 
 __all__ = ["fault_figure", "FAULT_FIGURE"]

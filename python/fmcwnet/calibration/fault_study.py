@@ -1,4 +1,4 @@
-"""The realistic-fault Monte Carlo (issue 4): the paper's method and the batch solve on the same runs.
+"""The realistic-fault Monte Carlo: the paper's method and the batch solve on the same runs.
 
 :func:`fault_study` runs ``_core.fault_montecarlo`` in chunks of runs, here or on any
 ``concurrent.futures.Executor`` / Dask cluster (:mod:`fmcwnet.executors`). Run r always draws its
@@ -18,7 +18,7 @@ from typing import Any, Dict, List, Optional, Union
 import numpy as np
 
 from .. import _core
-from .formatting import deg_or_none
+from .report import deg_or_none
 from .montecarlo import LayoutData, _table, layout_data, run_chunked
 
 __all__ = ["FaultStudy", "fault_study"]

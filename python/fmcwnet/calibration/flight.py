@@ -20,7 +20,7 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from ..tables import read_json
+from ..files import read_json
 from .io import write_json, write_plots, write_sites
 
 __all__ = ["load_layout", "draw_scenario", "SimulatedFlight", "simulate_flight", "write_flight", "read_truth",

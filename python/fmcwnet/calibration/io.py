@@ -22,7 +22,7 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from ..tables import ensure_output_path, read_csv_columns
+from ..files import ensure_output_path, read_csv_columns
 
 __all__ = ["Sites", "Plots", "DroneTrack", "read_sites", "read_plots", "read_drone_track", "write_sites", "write_plots",
            "write_json"]

@@ -25,7 +25,7 @@ import numpy as np
 from .. import _core
 from ..errors import InputError
 from ..executors import chunk_ranges, map_ordered
-from .formatting import table, num
+from .report import table, num
 
 __all__ = ["ErrorStats", "MonteCarloReport", "montecarlo_report", "PaperStudy", "paper_study"]
 

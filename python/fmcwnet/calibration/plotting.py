@@ -17,8 +17,8 @@ from typing import Any, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
-from ..tables import ensure_output_path
-from .formatting import wrap
+from ..files import ensure_output_path
+from .report import wrap
 
 __all__ = ["report_figure", "batch_report_figure", "montecarlo_figures", "routes_figure"]
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from .formatting import TRUTH_HEAD, deg_or_none, deg_text, table, truth_cells
+from .report import TRUTH_HEAD, deg_or_none, deg_text, table, truth_cells
 from .io import Plots, Sites
 
 __all__ = ["Calibration", "calibrate", "apply_corrections", "make_options"]

@@ -14,7 +14,7 @@ from typing import List
 import numpy as np
 
 from ..errors import InputError
-from ..tables import ensure_output_path
+from ..files import ensure_output_path
 from .api import METHODS, Target, check_cube, detect, load_cube, simulate_frame
 from .radar import load_radar
 

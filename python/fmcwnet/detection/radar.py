@@ -24,7 +24,7 @@ from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
 from .. import _core
 from ..errors import InputError
-from ..tables import read_json
+from ..files import read_json
 from .fftconfig import FftConfig, fft_config_from_dict
 
 __all__ = ["Estimator", "Radar", "load_radar", "radar_from_dict"]

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "fmcwnet/calibration/epoch_solver.hpp"
-#include "fmcwnet/calibration/reference_full_system.hpp"
+#include "calibration/reference_full_system.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/random.hpp"
 

@@ -3,7 +3,7 @@
 
 #include <Eigen/Dense>
 
-#include "fmcwnet/calibration/batch_normal_equations.hpp"
+#include "calibration/batch_normal_equations.hpp"
 #include "fmcwnet/calibration/batch_spline.hpp"
 #include "fmcwnet/core/random.hpp"
 

@@ -5,6 +5,8 @@
 #include <numeric>
 #include <vector>
 
+#include "core/parallel.hpp"
+
 namespace fmcwnet {
 namespace {
 

@@ -1,4 +1,5 @@
-"""Reading the CSV and JSON inputs with one-line errors that name file, row and field."""
+"""The user's files: CSV and JSON readers with one-line errors that name file, row and field, and the
+guards on output paths."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
-"""Fixes of the calibration review (issue 4): outputs refused before any work and without partial
-outputs, the eq. (5) mode's default unknowns, the drone height's datum check, the route's
-ellipsoidal height column and non-positive sigmas in the sites file."""
+"""Calibration guards: outputs refused before any work and without partial outputs, the eq. (5)
+mode's default unknowns, the drone height's datum check, the route's ellipsoidal height column and
+non-positive sigmas in the sites file."""
 
 import csv
 import json

@@ -14,10 +14,10 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .. import _core
-from ..errors import InputError
-from ..executors import chunk_ranges, map_ordered
-from .io import Sites
+from ... import _core
+from ...errors import InputError
+from ...executors import chunk_ranges, map_ordered
+from ..io import Sites
 
 __all__ = ["SearchSetup", "make_setup", "FAMILIES", "LOOPS", "REASONS", "dedupe", "fly_loop", "close_loop",
            "evaluate_loop", "search"]

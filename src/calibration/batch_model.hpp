@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "fmcwnet/calibration/batch.hpp"
-#include "fmcwnet/calibration/batch_normal_equations.hpp"
+#include "calibration/batch_normal_equations.hpp"
 
 namespace fmcwnet::calibration::batch_detail {
 

@@ -9,13 +9,13 @@ from typing import Any, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from .. import _core
-from ..errors import InputError
-from ..tables import ensure_output_dir, read_csv_columns
-from .flight import load_layout
-from .io import _write_csv, write_json
-from .route_results import RoutePlan
-from .route_search import dedupe
+from ... import _core
+from ...errors import InputError
+from ...files import ensure_output_dir, read_csv_columns
+from ..flight import load_layout
+from ..io import _write_csv, write_json
+from .results import RoutePlan
+from .search import dedupe
 
 __all__ = ["ROUTE_FILES", "check_route_output", "write_route", "load_route"]
 
@@ -49,7 +49,7 @@ def write_route(out_dir: PathLike, plan: RoutePlan, inputs: Sequence[Optional[Pa
     check_route_output(out, inputs, figure)  # refuse before writing anything
     paths = [_write_csv(out / "route.csv", header, cols), write_json(out / "route_plan.json", plan.to_dict(), inputs)]
     if figure:
-        from .route_plotting import route_plan_figure
+        from .figure import route_plan_figure
 
         paths.append(route_plan_figure(out / "route.png", plan, inputs))
     return paths

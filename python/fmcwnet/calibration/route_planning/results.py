@@ -10,7 +10,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .formatting import P99_SIGMAS, deg_or_none, deg_text, num
+from ..report import P99_SIGMAS, deg_or_none, deg_text, num
 
 __all__ = ["RouteEvaluation", "RoutePlan", "P99_SIGMAS", "PAPER_FLIGHT_S"]
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "fixtures.hpp"
+#include "estimator_fixtures.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "fmcwnet/detection/fft_chain.hpp"
 #include "fmcwnet/detection/refine.hpp"

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "fixtures.hpp"
+#include "estimator_fixtures.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "fmcwnet/detection/crb.hpp"
 #include "fmcwnet/detection/fft_chain.hpp"

@@ -14,9 +14,9 @@ centre, the family of the built-in routes) and ``lawnmower`` (serpentine lanes, 
 racetrack, at any orientation). Each candidate is checked against the paper's criteria
 (section 3, points 1-5) with ``_core.check_route`` and scored by ``_core.crlb`` (the batch
 model's bound at the true trajectory, plots at every radar's scan times); the grid is searched
-coarse to fine (:mod:`.route_search`). Chunks of candidates run on any
+coarse to fine (:mod:`.search`). Chunks of candidates run on any
 ``concurrent.futures.Executor`` (:func:`fmcwnet.executors.map_ordered`): the result does not
-depend on it. Results: :mod:`.route_results`; files: :mod:`.route_io`.
+depend on it. Results: :mod:`.results`; files: :mod:`.files`.
 """
 
 from __future__ import annotations
@@ -28,14 +28,14 @@ from typing import Any, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from .. import _core
-from ..errors import InputError
-from .batch_solve import FIT_TERMS
-from .flight import PAPER_SCAN_RATES_HZ, PAPER_SIGMA_AZIMUTH_DEG, PAPER_SIGMA_RANGE_M
-from .io import Sites, read_sites
-from .route_io import load_route, write_route
-from .route_results import P99_SIGMAS, PAPER_FLIGHT_S, RouteEvaluation, RoutePlan
-from .route_search import FAMILIES, LOOPS, REASONS, SearchSetup, close_loop, evaluate_loop, fly_loop, make_setup, \
+from ... import _core
+from ...errors import InputError
+from ..batch_solve import FIT_TERMS
+from ..flight import PAPER_SCAN_RATES_HZ, PAPER_SIGMA_AZIMUTH_DEG, PAPER_SIGMA_RANGE_M
+from ..io import Sites, read_sites
+from .files import load_route, write_route
+from .results import P99_SIGMAS, PAPER_FLIGHT_S, RouteEvaluation, RoutePlan
+from .search import FAMILIES, LOOPS, REASONS, SearchSetup, close_loop, evaluate_loop, fly_loop, make_setup, \
     search
 
 __all__ = ["RouteEvaluation", "RoutePlan", "plan_route", "shortest_plan", "evaluate_route", "check_settings",

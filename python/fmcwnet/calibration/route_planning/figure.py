@@ -11,8 +11,8 @@ from typing import Optional, Sequence, Union
 
 import numpy as np
 
-from .plotting import _draw_sites, _figure, _save
-from .route_results import P99_SIGMAS, PAPER_FLIGHT_S, RoutePlan
+from ..plotting import _draw_sites, _figure, _save
+from .results import P99_SIGMAS, PAPER_FLIGHT_S, RoutePlan
 
 __all__ = ["route_plan_figure"]
 

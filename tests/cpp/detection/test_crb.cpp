@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "fixtures.hpp"
+#include "estimator_fixtures.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "fmcwnet/detection/crb.hpp"
 #include "fmcwnet/detection/refine.hpp"
@@ -30,7 +30,7 @@ TEST(Crb, OneDimensionalSinusoidTextbookForm) {
   EXPECT_TRUE(std::isinf(b.azimuth_rad));
 }
 
-// The numerical Fisher matrix of the 3D model (fixtures.hpp: analytic derivative columns, amplitude
+// The numerical Fisher matrix of the 3D model (estimator_fixtures.hpp: analytic derivative columns, amplitude
 // and phase as nuisance), with range-Doppler coupling, agrees with the closed form + Jacobian.
 TEST(Crb, MatchesANumericalFisherMatrixWithCoupling) {
   Waveform w = small_waveform();
