@@ -12,6 +12,11 @@ option(FMCWNET_BUILD_BENCHMARKS "Build the Google Benchmark suites" ${FMCWNET_TO
 option(FMCWNET_BUILD_PYTHON "Build the _core Python extension" ${FMCWNET_TOP_LEVEL})
 option(FMCWNET_WERROR "Treat compiler warnings as errors (CI switch)" OFF)
 
+# compile_commands.json in the build folder, for clangd / clang-tidy (top-level builds).
+if(FMCWNET_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+endif()
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -63,12 +68,17 @@ set(FMCWNET_PUBLIC_HEADERS
     include/fmcwnet/detection/zoom.hpp
     include/fmcwnet/fmcwnet.hpp)
 
+# The version header, generated from project(... VERSION ...) above (the one place it is written).
+set(FMCWNET_GENERATED_INCLUDE_DIR "${PROJECT_BINARY_DIR}/generated/include")
+configure_file(cmake/version.hpp.in "${FMCWNET_GENERATED_INCLUDE_DIR}/fmcwnet/version_number.hpp" @ONLY)
+
 # The library: the public headers above, compiled parts and internal headers in src/.
 file(GLOB_RECURSE FMCWNET_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/*.cpp")
 add_library(fmcwnet STATIC ${FMCWNET_SOURCES})
 add_library(fmcwnet::fmcwnet ALIAS fmcwnet)
 target_compile_features(fmcwnet PUBLIC cxx_std_17)
 target_include_directories(fmcwnet PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                          $<BUILD_INTERFACE:${FMCWNET_GENERATED_INCLUDE_DIR}>
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                            PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(fmcwnet PUBLIC Eigen3::Eigen Threads::Threads
@@ -90,6 +100,8 @@ if(NOT SKBUILD)
     string(REGEX REPLACE "^include/?" "" header_dir "${header_dir}")
     install(FILES ${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${header_dir})
   endforeach()
+  install(FILES "${FMCWNET_GENERATED_INCLUDE_DIR}/fmcwnet/version_number.hpp"
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fmcwnet)
   install(EXPORT fmcwnetTargets NAMESPACE fmcwnet:: DESTINATION ${FMCWNET_CMAKE_DIR})
   configure_package_config_file(cmake/fmcwnetConfig.cmake.in
                                 "${PROJECT_BINARY_DIR}/fmcwnetConfig.cmake"

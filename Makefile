@@ -11,7 +11,7 @@ CMAKE_ARGS ?=
 PYTEST_ARGS ?=
 OUT      ?= out/example
 
-.PHONY: deps cpp python test test-cpp test-python bench demo clean
+.PHONY: deps cpp python stubs test test-cpp test-python bench demo clean
 
 deps:
 	@scripts/install-deps.sh
@@ -23,6 +23,10 @@ cpp: deps
 python: deps
 	CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(PY) -m pip install -q --disable-pip-version-check \
 	  --no-build-isolation --no-deps $(if $(CMAKE_ARGS),--config-settings=cmake.args="$(CMAKE_ARGS)") .
+
+# python/fmcwnet/_core.pyi from the built extension (tests/python/test_stubs.py checks it is current).
+stubs: python
+	$(PY) scripts/generate_stubs.py
 
 test-cpp: cpp
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

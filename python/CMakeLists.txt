@@ -13,7 +13,6 @@ find_package(pybind11 2.10 CONFIG REQUIRED)
 file(GLOB FMCWNET_BINDING_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp")
 python_add_library(_core MODULE ${FMCWNET_BINDING_SOURCES} WITH_SOABI)
 target_link_libraries(_core PRIVATE fmcwnet::fmcwnet pybind11::headers fmcwnet_warnings)
-target_compile_definitions(_core PRIVATE FMCWNET_VERSION="${PROJECT_VERSION}")
 set_target_properties(_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 if(SKBUILD)

@@ -1,780 +1,1362 @@
-# Type stubs of the compiled _core module. Each binding file keeps its own section.
-__version__: str
-
-# --- calibration (bind_calibration.cpp) ---
-# Network north calibration, Nowak et al. 2019. SI units (m, s, rad); radars are indices 0..n-1
-# into the site arrays (the Python layer maps string ids). Azimuths: clockwise from north,
-# measured from each radar's own (biased) north; wrapped to (-pi, pi].
-import numpy as np
-from numpy.typing import NDArray
-
+"""
+fmcwnet C++ core (Eigen, FFTW, GeographicLib). Use the fmcwnet package, not this module.
+"""
+from __future__ import annotations
+import collections.abc
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'simulate_flight', 'simulate_frame']
 class CalibrationOptions:
-    """Options of the paper's per-epoch method (eqs. (5), (12)-(25), Nowak 2019)."""
-
-    assumed_elevation_rad: float  # eq. (5) for plots without elevation; default 5 deg
-    drone_height_m: float  # known drone height in the sites' vertical datum; NaN = use elevation
-    min_radars: int  # radars needed in one epoch; default 3, at least 2
-    max_gap_s: float  # widest interpolation bracket (eq. 25); NaN = per radar max(gap_periods * median scan period, min_gap_s)
-    gap_periods: float  # default 3
-    min_gap_s: float  # default 4 s
-    max_iterations: int  # Gauss-Newton cap per epoch; default 20
-    convergence_m: float  # stop when |dx| and |dy| <= this (the paper's 1 m); default 1.0
-    max_hdop: float  # epochs with worse range-only HDOP are skipped (poor geometry); default 10
-    min_epochs: int  # fewer epochs for a radar -> warning; default 20
-    def __init__(self) -> None: ...
-
+    """
+    Options of the paper's per-epoch method (Nowak 2019).
+    """
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def assumed_elevation_rad(self) -> float:
+        ...
+    @assumed_elevation_rad.setter
+    def assumed_elevation_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def convergence_m(self) -> float:
+        ...
+    @convergence_m.setter
+    def convergence_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def drone_height_m(self) -> float:
+        ...
+    @drone_height_m.setter
+    def drone_height_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gap_periods(self) -> float:
+        ...
+    @gap_periods.setter
+    def gap_periods(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_gap_s(self) -> float:
+        ...
+    @max_gap_s.setter
+    def max_gap_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_hdop(self) -> float:
+        ...
+    @max_hdop.setter
+    def max_hdop(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_iterations(self) -> int:
+        ...
+    @max_iterations.setter
+    def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_epochs(self) -> int:
+        ...
+    @min_epochs.setter
+    def min_epochs(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_gap_s(self) -> float:
+        ...
+    @min_gap_s.setter
+    def min_gap_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_radars(self) -> int:
+        ...
+    @min_radars.setter
+    def min_radars(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
 class CalibrationResult:
-    """Per-radar corrections plus per-epoch data of one calibration flight."""
-
-    bias_rad: NDArray[np.float64]  # (n,) eq. (12): circular mean of per-epoch errors (NaN: no epochs)
-    correction_rad: NDArray[np.float64]  # (n,) eq. (23): -bias
-    std_rad: NDArray[np.float64]  # (n,) standard error: circular spread of per-epoch errors / sqrt(m_i)
-    radar_epochs: NDArray[np.int64]  # (n,) epochs used per radar
-    residual_rms_rad: NDArray[np.float64]  # (n,) RMS of wrap(per-epoch error - bias)
-    range_residual_rms_m: NDArray[np.float64]  # (n,) RMS horizontal-range residual at the solutions
-    epochs: int  # accepted epochs
-    rejected_poor_geometry: int
-    rejected_diverged: int  # hit max_iterations, non-finite, or moved farther than possible
-    warnings: list[str]
-    epoch_time_s: NDArray[np.float64]  # (m,)
-    epoch_reference_radar: NDArray[np.int64]  # (m,) the radar whose plot times define the epoch
-    epoch_iterations: NDArray[np.int64]  # (m,)
-    drone_en_m: NDArray[np.float64]  # (m, 2) estimated drone east/north per epoch (eq. 22)
-    epoch_bias_rad: NDArray[np.float64]  # (m, n) per-epoch azimuth errors, NaN where absent
-
-def geodetic_to_enu(
-    lat_deg: NDArray[np.float64],
-    lon_deg: NDArray[np.float64],
-    height_m: NDArray[np.float64],
-    origin_index: int = 0,
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """WGS84 sites -> (enu_m (n, 3), north_offset_rad (n,)) in the LocalCartesian frame of site
-    origin_index. north_offset_rad: azimuth, in the frame, of true north at each site (meridian
-    convergence); ValueError on non-finite or out-of-range input."""
-
-def enu_to_geodetic(
-    origin_lat_deg: float,
-    origin_lon_deg: float,
-    origin_height_m: float,
-    enu_m: NDArray[np.float64],  # (p, 3) east, north, up in the frame centred on the origin
-) -> NDArray[np.float64]:
-    """The inverse of geodetic_to_enu: (p, 3) rows lat_deg, lon_deg, height_m (ellipsoidal)."""
-
-def calibrate(
-    site_enu_m: NDArray[np.float64],  # (n, 3)
-    north_offset_rad: NDArray[np.float64],  # (n,)
-    time_s: NDArray[np.float64],  # (p,) any order, radars interleaved
-    radar: NDArray[np.int64],  # (p,) index 0..n-1
-    range_m: NDArray[np.float64],  # (p,) slant range
-    azimuth_rad: NDArray[np.float64],  # (p,) from the radar's own north
-    elevation_rad: NDArray[np.float64] | None = None,  # (p,) NaN where not measured
-    options: CalibrationOptions | None = None,
-    site_height_m: NDArray[np.float64] | None = None,  # (n,) datum of drone_height_m; None = up
-) -> CalibrationResult:
-    """The paper's method end to end. ValueError naming the field and row (0-based plot index)
-    on bad input, fewer than 2 radars, duplicate times of one radar, or no common epochs."""
-
-def apply_corrections(
-    azimuth_rad: NDArray[np.float64], radar: NDArray[np.int64], correction_rad: NDArray[np.float64]
-) -> NDArray[np.float64]:
-    """eq. (24): wrap(azimuth + correction[radar])."""
-
+    """
+    Per-radar corrections and per-epoch data of one flight.
+    """
+    @property
+    def bias_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def correction_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def drone_en_m(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def epoch_bias_rad(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def epoch_iterations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def epoch_reference_radar(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def epoch_time_s(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def epochs(self) -> int:
+        ...
+    @property
+    def radar_epochs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def range_residual_rms_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def rejected_diverged(self) -> int:
+        ...
+    @property
+    def rejected_poor_geometry(self) -> int:
+        ...
+    @property
+    def residual_rms_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def std_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def warnings(self) -> list[str]:
+        ...
 class Layout:
-    """Radar sites (ENU, true north = frame north) and a calibration route."""
-
-    name: str
-    radar_ids: list[str]
-    site_enu_m: NDArray[np.float64]  # (n, 3)
-    waypoints_en_m: NDArray[np.float64]  # (k, 2) polyline, flown in order
-    speed_mps: float
-    height_m: float  # drone up coordinate (same frame as the sites)
-    detection_range_m: float
-    def __init__(
-        self,
-        name: str,
-        radar_ids: list[str],
-        site_enu_m: NDArray[np.float64],
-        waypoints_en_m: NDArray[np.float64],
-        speed_mps: float = 10.0,
-        height_m: float = 20.0,
-        detection_range_m: float = 2500.0,
-    ) -> None: ...
+    """
+    Radar sites (ENU) and a calibration route.
+    """
+    def __init__(self, name: str, radar_ids: collections.abc.Sequence[str], site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], waypoints_en_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]", "flags.c_contiguous"], speed_mps: typing.SupportsFloat | typing.SupportsIndex = 10.0, height_m: typing.SupportsFloat | typing.SupportsIndex = 20.0, detection_range_m: typing.SupportsFloat | typing.SupportsIndex = 2500.0) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def drone_enu_at(self, time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        (t,) -> (t, 3) drone position on the route (clamped to it).
+        """
     @property
-    def route_length_m(self) -> float: ...
+    def detection_range_m(self) -> float:
+        ...
     @property
-    def duration_s(self) -> float: ...
-    def drone_enu_at(self, time_s: NDArray[np.float64]) -> NDArray[np.float64]:
-        """(t,) -> (t, 3) drone position on the route."""
-
-def builtin_layout(name: str) -> Layout:
-    """'triangle' or 'square' (identical to data/layouts/<name>.json)."""
-
-def builtin_layout_names() -> list[str]: ...
-def check_route(
-    layout: Layout, step_s: float = 0.1, turn_window_s: float = 5.0
-) -> dict[str, float | NDArray[np.float64]]:
-    """The paper's route criteria on a layout's route: 'length_m', 'duration_s' and per radar (n,)
-    'min_distance_m', 'max_distance_m' (slant), 'min_abs_radial_speed_mps' (outside turn_window_s
-    of a turn), 'min_radial_speed_mps' (fastest approach), 'max_radial_speed_mps' (recession)."""
-
+    def duration_s(self) -> float:
+        ...
+    @property
+    def height_m(self) -> float:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def radar_ids(self) -> list[str]:
+        ...
+    @property
+    def route_length_m(self) -> float:
+        ...
+    @property
+    def site_enu_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        ...
+    @property
+    def speed_mps(self) -> float:
+        ...
+    @property
+    def waypoints_en_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
+        ...
 class FlightScenario:
-    """One simulated calibration flight: a layout plus per-radar sensor settings."""
-
-    layout: Layout
-    scan_rate_hz: NDArray[np.float64]  # (n,)
-    sigma_range_m: NDArray[np.float64]  # (n,)
-    sigma_azimuth_rad: NDArray[np.float64]  # (n,)
-    bias_rad: NDArray[np.float64]  # (n,) constant azimuth error (eq. 3: A_m = A + bias)
-    scan_phase_s: NDArray[np.float64]  # (n,) first plot time; NaN = drawn in [0, 1/rate)
-    def __init__(
-        self,
-        layout: Layout,
-        scan_rate_hz: NDArray[np.float64],
-        sigma_range_m: NDArray[np.float64],
-        sigma_azimuth_rad: NDArray[np.float64],
-        bias_rad: NDArray[np.float64],
-        scan_phase_s: NDArray[np.float64] | None = None,
-    ) -> None: ...
-
-def simulate_flight(scenario: FlightScenario, seed: int = 1) -> dict[str, NDArray[np.float64]]:
-    """Plots in the real-data format, sorted by time: 'time_s', 'radar' (int64), 'range_m' (slant),
-    'azimuth_rad' (own north + bias + noise, wrapped); truth: 'true_range_m', 'true_azimuth_rad',
-    'drone_enu_m' (p, 3), 'bias_rad' (n,), 'scan_phase_s' (n,). No plot beyond detection_range_m."""
-
+    """
+    A layout plus per-radar sensor settings of one flight.
+    """
+    def __init__(self, layout: Layout, scan_rate_hz: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], sigma_range_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], sigma_azimuth_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], bias_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], scan_phase_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> None:
+        ...
+    @property
+    def bias_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def layout(self) -> Layout:
+        ...
+    @property
+    def scan_phase_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def scan_rate_hz(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def sigma_azimuth_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def sigma_range_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
 class MonteCarloResult:
-    layout: str
-    radar_ids: list[str]
-    runs: int
-    first_run: int
-    seed: int
-    elapsed_s: float
-    before_rad: NDArray[np.float64]  # (runs, n) constant azimuth error before calibration
-    after_rad: NDArray[np.float64]  # (runs, n) bias + correction after calibration (NaN: failed)
-    sigma_range_m: NDArray[np.float64]  # (runs, n) drawn per run
-    sigma_azimuth_rad: NDArray[np.float64]  # (runs, n)
-    scan_rate_hz: NDArray[np.float64]  # (runs, n)
-    epochs: NDArray[np.int64]  # (runs,)
-    def summary(self) -> list[dict[str, object]]:
-        """Per radar: {'before': S, 'after': S, 'worse_fraction': f, 'failed_runs': k}, where S =
-        {'mean_rad', 'std_rad', 'best_rad' (min |e|), 'worst_rad' (max |e|), 'above_6deg_fraction'}."""
-
-def montecarlo(
-    layout: Layout | str,
-    runs: int = 95000,
-    seed: int = 1,
-    threads: int = 0,
-    options: CalibrationOptions | None = None,
-    first_run: int = 0,  # runs first_run .. first_run + runs - 1 (chunks concatenate)
-) -> MonteCarloResult:
-    """Section 3 of the paper: per run and radar, sigma_range from {0.6, 0.8, 1.0, 1.2} m,
-    sigma_azimuth from {0.8, 1.0, 1.2, 1.4} deg, scan rate from {2, 1, 1.5, 0.5} Hz, bias uniform
-    in +-15 deg, random scan phase; run r uses Rng(seed, r): same numbers on any thread count."""
-
-def montecarlo_summary(
-    before_rad: NDArray[np.float64],  # (runs, n), e.g. chunks concatenated in run order
-    after_rad: NDArray[np.float64],  # (runs, n); ValueError if the shapes differ
-) -> list[dict[str, object]]:
-    """MonteCarloResult.summary() of these arrays (the same C++ statistics)."""
-
-# --- calibration batch (bind_calibration_batch.cpp) ---
-# Batch maximum-likelihood calibration (docs/calibration-batch.md): one robust solve over
-# every plot; its Cramer-Rao bound; realistic faults; the fault Monte Carlo (paper vs batch).
-# SI units; the frame is the sites' common ENU frame; radars are indices 0..n-1.
-from typing import TypedDict
-
+    """
+    Per-run errors of the Monte Carlo.
+    """
+    def summary(self) -> list:
+        """
+        Per radar: before/after mean, std, best (min |e|), worst (max |e|), fraction above 6 deg; the fraction of runs where the radar got worse.
+        """
+    @property
+    def after_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def before_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def elapsed_s(self) -> float:
+        ...
+    @property
+    def epochs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def first_run(self) -> int:
+        ...
+    @property
+    def layout(self) -> str:
+        ...
+    @property
+    def radar_ids(self) -> list[str]:
+        ...
+    @property
+    def runs(self) -> int:
+        ...
+    @property
+    def scan_rate_hz(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
+    @property
+    def sigma_azimuth_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def sigma_range_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
 class BatchOptions:
-    """Options of the batch solve (C++ BatchOptions, fmcwnet/calibration/batch.hpp)."""
-
-    knot_spacing_s: float  # spline knot spacing; default 1.0
-    acceleration_sigma_mps2: float  # motion prior on the knots' acceleration; default 1.0
-    acceleration_huber_k: float  # Huber threshold of the motion prior in sigmas (0 = Gaussian); default 2
-    max_speed_mps: float  # initialization: speed gate linking epochs into one track; default 30
-    estimate_clock_offset: bool  # per-radar clock offsets (relative to radar 0 without a track); default False
-    estimate_range_bias: bool  # per-radar range biases; default False
-    site_sigma_m: float  # prior std of each reported site's east/north (0.5 = SBAS); 0 = exact (default)
-    estimate_height: bool  # one constant drone height (frame up); default True
-    drone_height_m: float  # fixed height (estimate_height False) or initial value; NaN = unknown
-    assumed_elevation_rad: float  # eq. (5) when estimate_height is False and drone_height_m NaN; default 5 deg
-    huber_k: float  # Huber threshold on normalized residuals (0 = least squares); default 3
-    gate_sigma: float  # plots beyond this normalized (range, azimuth) distance are rejected; default 5
-    track_sigma_m: float  # drone-track prior, east/north; default 2
-    track_sigma_up_m: float  # drone-track prior, up; default 4
-    warn_probability: float  # chi-square warnings at the 1 - p quantile; default 1e-4
-    consistency_segments: int  # time segments per radar of the drift test; default 10
-    max_iterations: int  # Gauss-Newton / LM steps per pass; default 50
-    max_outer_iterations: int  # noise / gating / motion-weight passes; default 4
-    def __init__(self) -> None: ...
-
-class BatchResult:
-    """Per-radar estimates (arrays of n) of one batch calibration."""
-
-    bias_rad: NDArray[np.float64]  # measured = true + bias
-    correction_rad: NDArray[np.float64]  # eq. (23): -bias
-    std_rad: NDArray[np.float64]  # standard error (normal matrix)
-    crlb_rad: NDArray[np.float64]  # Cramer-Rao bound at the estimate
-    clock_offset_s: NDArray[np.float64]  # true time = radar time + offset (0 when not estimated)
-    clock_offset_std_s: NDArray[np.float64]  # NaN when not estimated; 0 for the reference radar 0
-    range_bias_m: NDArray[np.float64]  # measured range = true + bias
-    range_bias_std_m: NDArray[np.float64]  # NaN when not estimated
-    site_offset_m: NDArray[np.float64]  # (n, 2) true - reported site, east/north (0 without site_sigma_m)
-    site_offset_std_m: NDArray[np.float64]  # (n, 2) NaN when not estimated
-    sigma_range_m: NDArray[np.float64]  # noise used: given or estimated (robust, leverage-corrected)
-    sigma_azimuth_rad: NDArray[np.float64]
-    sigma_estimated: NDArray[np.bool_]
-    plots: NDArray[np.int64]  # input plots per radar
-    plots_used: NDArray[np.int64]
-    rejected_gate: NDArray[np.int64]  # beyond gate_sigma: false plot / other target / jump
-    rejected_outside_track: NDArray[np.int64]  # no friend track at that time
-    residual_rms_range_m: NDArray[np.float64]
-    residual_rms_azimuth_rad: NDArray[np.float64]
-    radar_chi2: NDArray[np.float64]  # normalized residuals of the used plots
-    radar_chi2_dof: NDArray[np.float64]
-    drift_chi2: NDArray[np.float64]  # segment means (radar moved?); NaN when too few plots
-    drift_dof: NDArray[np.int64]
-    drone_height_m: float  # NaN in the assumed-elevation mode
-    drone_height_std_m: float  # NaN when not estimated
-    plot_status: NDArray[np.int64]  # (p,) per input plot: 0 used, 1 gate, 2 outside_track
-    clock_reference: int  # radar the clock offsets are relative to; -1 with a drone track / no clocks
-    iterations: int
-    converged: bool
-    settled: bool
-    chi2: float
-    chi2_dof: float
-    warnings: list[str]
-    trajectory_t0_s: float
-    trajectory_t_end_s: float
-    trajectory_knot_spacing_s: float
-    trajectory_control_m: NDArray[np.float64]  # (segments + 3, 2) B-spline control points
-    def trajectory_at(self, time_s: NDArray[np.float64]) -> NDArray[np.float64]: ...  # (t, 2)
-
-def calibrate_batch(
-    site_enu_m: NDArray[np.float64],  # (n, 3)
-    north_offset_rad: NDArray[np.float64],  # (n,)
-    time_s: NDArray[np.float64],  # (p,)
-    radar: NDArray[np.int64],  # (p,)
-    range_m: NDArray[np.float64],  # (p,) slant range
-    azimuth_rad: NDArray[np.float64],  # (p,) from the radar's own north
-    elevation_rad: NDArray[np.float64] | None = None,  # (p,) NaN = not measured
-    sigma_range_m: NDArray[np.float64] | None = None,  # (n,) NaN / None = estimated
-    sigma_azimuth_rad: NDArray[np.float64] | None = None,  # (n,)
-    options: BatchOptions | None = None,
-    track_time_s: NDArray[np.float64] | None = None,  # (g,) drone GNSS log, true time
-    track_enu_m: NDArray[np.float64] | None = None,  # (g, 3) in the sites' frame
-    radar_ids: list[str] | None = None,  # names used in warnings
-) -> BatchResult: ...
-
-class CrlbDict(TypedDict):
-    bias_rad: NDArray[np.float64]  # (n,)
-    clock_offset_s: NDArray[np.float64]  # (n,) NaN where not estimated
-    range_bias_m: NDArray[np.float64]  # (n,) NaN where not estimated
-    drone_height_m: float  # NaN where not estimated
-
-def crlb(
-    site_enu_m: NDArray[np.float64],
-    north_offset_rad: NDArray[np.float64],
-    sigma_range_m: NDArray[np.float64],  # (n,) required
-    sigma_azimuth_rad: NDArray[np.float64],  # (n,) required
-    time_s: NDArray[np.float64],  # (p,) plot times, taken as true times
-    radar: NDArray[np.int64],  # (p,)
-    truth_time_s: NDArray[np.float64],  # (q,) true track
-    truth_enu_m: NDArray[np.float64],  # (q, 3); the height is its mean up
-    options: BatchOptions | None = None,
-    track_time_s: NDArray[np.float64] | None = None,
-    track_enu_m: NDArray[np.float64] | None = None,
-) -> CrlbDict: ...
-
+    """
+    Options of the batch maximum-likelihood calibration.
+    """
+    estimate_clock_offset: bool
+    estimate_height: bool
+    estimate_range_bias: bool
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def acceleration_huber_k(self) -> float:
+        ...
+    @acceleration_huber_k.setter
+    def acceleration_huber_k(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def acceleration_sigma_mps2(self) -> float:
+        ...
+    @acceleration_sigma_mps2.setter
+    def acceleration_sigma_mps2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def assumed_elevation_rad(self) -> float:
+        ...
+    @assumed_elevation_rad.setter
+    def assumed_elevation_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def consistency_segments(self) -> int:
+        ...
+    @consistency_segments.setter
+    def consistency_segments(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def drone_height_m(self) -> float:
+        ...
+    @drone_height_m.setter
+    def drone_height_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gate_sigma(self) -> float:
+        ...
+    @gate_sigma.setter
+    def gate_sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def huber_k(self) -> float:
+        ...
+    @huber_k.setter
+    def huber_k(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def knot_spacing_s(self) -> float:
+        ...
+    @knot_spacing_s.setter
+    def knot_spacing_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_iterations(self) -> int:
+        ...
+    @max_iterations.setter
+    def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_outer_iterations(self) -> int:
+        ...
+    @max_outer_iterations.setter
+    def max_outer_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_speed_mps(self) -> float:
+        ...
+    @max_speed_mps.setter
+    def max_speed_mps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def site_sigma_m(self) -> float:
+        ...
+    @site_sigma_m.setter
+    def site_sigma_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def track_sigma_m(self) -> float:
+        ...
+    @track_sigma_m.setter
+    def track_sigma_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def track_sigma_up_m(self) -> float:
+        ...
+    @track_sigma_up_m.setter
+    def track_sigma_up_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def warn_probability(self) -> float:
+        ...
+    @warn_probability.setter
+    def warn_probability(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class FaultOptions:
-    """Realistic faults (C++ FaultOptions, fmcwnet/calibration/faults.hpp)."""
-
-    clock: bool  # clock offsets uniform in +-clock_offset_max_s
-    missed: bool  # missed plots (fraction uniform per radar) and track drops
-    false_plots: bool  # false plots uniform within the coverage
-    height: bool  # drone height uniform in [height_min_m, height_max_m], not told
-    site: bool  # reported sites off by N(0, site_sigma_m) per axis
-    range_bias: bool  # range bias uniform in +-range_bias_max_m
-    clock_offset_max_s: float  # 0.5
-    missed_min_fraction: float  # 0.10
-    missed_max_fraction: float  # 0.30
-    track_drops: int  # 3 per radar and flight
-    drop_min_s: float  # 5
-    drop_max_s: float  # 20
-    false_fraction: float  # 0.02
-    height_min_m: float  # 20
-    height_max_m: float  # 120
-    site_sigma_m: float  # 0.5
-    range_bias_max_m: float  # 2
-    def __init__(self) -> None: ...
-    def any(self) -> bool: ...
-
-def parse_faults(faults: str) -> FaultOptions: ...  # "clock,missed,false,height,site,range-bias" | "realistic" | "none"
-def fault_names(faults: FaultOptions) -> str: ...
-
-class FaultedFlightDict(TypedDict):
-    time_s: NDArray[np.float64]  # radar time stamps, sorted
-    radar: NDArray[np.int64]
-    range_m: NDArray[np.float64]
-    azimuth_rad: NDArray[np.float64]
-    false_plot: NDArray[np.bool_]
-    true_time_s: NDArray[np.float64]  # time stamp + clock offset
-    site_enu_m: NDArray[np.float64]  # (n, 3) as reported (site errors)
-    clock_offset_s: NDArray[np.float64]  # (n,)
-    range_bias_m: NDArray[np.float64]  # (n,)
-    drone_height_m: float
-
-def apply_faults(
-    layout: Layout,
-    time_s: NDArray[np.float64],
-    radar: NDArray[np.int64],
-    range_m: NDArray[np.float64],
-    azimuth_rad: NDArray[np.float64],
-    drone_enu_m: NDArray[np.float64],  # (p, 3) per clean plot (simulate_flight's drone_enu_m)
-    faults: FaultOptions | str = "realistic",
-    seed: int = 1,
-) -> FaultedFlightDict: ...
-
-class MethodStatsDict(TypedDict):
-    mean_rad: float
-    std_rad: float
-    rmse_rad: float
-    p99_rad: float  # 99th percentile of |error|
-    worst_rad: float  # max |error|
-    worse_fraction: float  # runs with |after| > |before|
-    max_worsening_rad: float  # max(|after| - |before|), 0 if never worse
-    failed_runs: int
-
-class FaultRadarSummaryDict(TypedDict):
-    paper: MethodStatsDict
-    batch: MethodStatsDict
-    compared_runs: int  # runs in which both methods gave the radar a correction (the stats' runs)
-    crlb_rms_rad: float  # over the compared runs with a bound
-    rmse_over_crlb: float  # batch RMSE over those same runs / crlb_rms_rad
-
+    """
+    Realistic faults for the Monte Carlo.
+    """
+    clock: bool
+    false_plots: bool
+    height: bool
+    missed: bool
+    range_bias: bool
+    site: bool
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def any(self) -> bool:
+        ...
+    @property
+    def clock_offset_max_s(self) -> float:
+        ...
+    @clock_offset_max_s.setter
+    def clock_offset_max_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def drop_max_s(self) -> float:
+        ...
+    @drop_max_s.setter
+    def drop_max_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def drop_min_s(self) -> float:
+        ...
+    @drop_min_s.setter
+    def drop_min_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def false_fraction(self) -> float:
+        ...
+    @false_fraction.setter
+    def false_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def height_max_m(self) -> float:
+        ...
+    @height_max_m.setter
+    def height_max_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def height_min_m(self) -> float:
+        ...
+    @height_min_m.setter
+    def height_min_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def missed_max_fraction(self) -> float:
+        ...
+    @missed_max_fraction.setter
+    def missed_max_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def missed_min_fraction(self) -> float:
+        ...
+    @missed_min_fraction.setter
+    def missed_min_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_bias_max_m(self) -> float:
+        ...
+    @range_bias_max_m.setter
+    def range_bias_max_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def site_sigma_m(self) -> float:
+        ...
+    @site_sigma_m.setter
+    def site_sigma_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def track_drops(self) -> int:
+        ...
+    @track_drops.setter
+    def track_drops(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class BatchResult:
+    """
+    Per-radar estimates of one batch calibration (arrays of n).
+    """
+    def trajectory_at(self, time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
+        """
+        (t,) -> (t, 2) fitted drone east/north (frame time axis: radar 0's clock, or true time with a drone track).
+        """
+    @property
+    def bias_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def chi2(self) -> float:
+        ...
+    @property
+    def chi2_dof(self) -> float:
+        ...
+    @property
+    def clock_offset_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def clock_offset_std_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def clock_reference(self) -> int:
+        ...
+    @property
+    def converged(self) -> bool:
+        ...
+    @property
+    def correction_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def crlb_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def drift_chi2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def drift_dof(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def drone_height_m(self) -> float:
+        ...
+    @property
+    def drone_height_std_m(self) -> float:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def plot_status(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def plots(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def plots_used(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def radar_chi2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def radar_chi2_dof(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def range_bias_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def range_bias_std_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def rejected_gate(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def rejected_outside_track(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def residual_rms_azimuth_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def residual_rms_range_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def settled(self) -> bool:
+        ...
+    @property
+    def sigma_azimuth_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def sigma_estimated(self) -> typing.Annotated[numpy.typing.NDArray[numpy.bool], "[m, 1]"]:
+        ...
+    @property
+    def sigma_range_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def site_offset_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
+        ...
+    @property
+    def site_offset_std_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
+        ...
+    @property
+    def std_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def trajectory_control_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
+        ...
+    @property
+    def trajectory_knot_spacing_s(self) -> float:
+        ...
+    @property
+    def trajectory_t0_s(self) -> float:
+        ...
+    @property
+    def trajectory_t_end_s(self) -> float:
+        ...
+    @property
+    def warnings(self) -> list[str]:
+        ...
 class FaultMonteCarloResult:
-    """Per-run (rows) and per-radar (columns) results of the fault Monte Carlo."""
-
-    layout: str
-    radar_ids: list[str]
-    faults: str
-    runs: int
-    first_run: int
-    seed: int
-    elapsed_s: float
-    before_rad: NDArray[np.float64]  # (runs, n) drawn bias
-    paper_rad: NDArray[np.float64]  # (runs, n) after the paper's method (NaN: none)
-    batch_rad: NDArray[np.float64]  # (runs, n) after the batch solve (NaN: none)
-    batch_std_rad: NDArray[np.float64]
-    crlb_rad: NDArray[np.float64]  # the batch model's bound at the truth
-    sigma_range_m: NDArray[np.float64]
-    sigma_azimuth_rad: NDArray[np.float64]
-    scan_rate_hz: NDArray[np.float64]
-    clock_offset_s: NDArray[np.float64]  # drawn (0 when off)
-    range_bias_m: NDArray[np.float64]
-    batch_clock_error_s: NDArray[np.float64]  # relative to radar 0; NaN when not estimated
-    batch_range_bias_error_m: NDArray[np.float64]
-    drone_height_m: NDArray[np.float64]  # (runs,)
-    batch_height_m: NDArray[np.float64]
-    batch_warnings: NDArray[np.int64]
-    batch_rejected: NDArray[np.int64]
-    false_plots: NDArray[np.int64]
-    false_plots_rejected: NDArray[np.int64]
-    def summary(self) -> list[FaultRadarSummaryDict]: ...
-
-def fault_summary(
-    before_rad: NDArray[np.float64],  # (runs, n), e.g. chunks concatenated in run order
-    paper_rad: NDArray[np.float64],  # (runs, n); ValueError if a shape differs from before_rad's
-    batch_rad: NDArray[np.float64],
-    crlb_rad: NDArray[np.float64],
-) -> list[FaultRadarSummaryDict]:
-    """FaultMonteCarloResult.summary() of these arrays (the same C++ statistics)."""
-
-def fault_montecarlo(
-    layout: Layout | str,
-    runs: int = 1000,
-    seed: int = 1,
-    threads: int = 0,
-    faults: FaultOptions | str = "realistic",
-    batch_options: BatchOptions | None = None,
-    calibration_options: CalibrationOptions | None = None,
-    first_run: int = 0,
-    fit_fault_unknowns: bool = True,
-    batch_knows_noise: bool = False,
-    compute_crlb: bool = True,
-) -> FaultMonteCarloResult: ...
-
-# --- detection (bind_detection.cpp) ---
-# Choi 2018 MUSIC engine and the frame simulator. SI units; cubes are numpy (L, P, N) arrays
-# [rx antenna][chirp][fast-time sample], complex64 or complex128, C-contiguous, finite. Beat model
-# (conventions.md): y = a exp(j 2 pi (f_b n T_s + f_v p T_PRI + (d/lambda) sin(phi) l)), f_b = 2 S R / c,
-# f_v = 2 v / lambda; azimuth positive toward element 0; receding = positive velocity.
-# Sub-arrays are (L1, L2, L3) = (fast time, chirps, antennas); grids (Q, G, W) the same axes.
-# Bad input raises ValueError naming the field. Heavy calls release the GIL.
-
+    """
+    Per-run errors of the paper's method and the batch solve.
+    """
+    def summary(self) -> list:
+        """
+        Per radar, for 'paper' and 'batch': mean, std, rmse, p99 (99th percentile of |error|), worst, worse_fraction, max_worsening_rad, failed_runs; and the batch RMSE over the RMS bound.
+        """
+    @property
+    def batch_clock_error_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def batch_height_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def batch_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def batch_range_bias_error_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def batch_rejected(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def batch_std_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def batch_warnings(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def before_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def clock_offset_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def crlb_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def drone_height_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def elapsed_s(self) -> float:
+        ...
+    @property
+    def false_plots(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def false_plots_rejected(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def faults(self) -> str:
+        ...
+    @property
+    def first_run(self) -> int:
+        ...
+    @property
+    def layout(self) -> str:
+        ...
+    @property
+    def paper_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def radar_ids(self) -> list[str]:
+        ...
+    @property
+    def range_bias_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def runs(self) -> int:
+        ...
+    @property
+    def scan_rate_hz(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
+    @property
+    def sigma_azimuth_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def sigma_range_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
 class Waveform:
-    carrier_hz: float
-    bandwidth_hz: float
-    chirp_s: float  # T_sym, sampled part of the ramp
-    chirp_interval_s: float  # T_PRI
-    sample_rate_hz: float
-    samples_per_chirp: int  # N
-    chirps_per_frame: int  # P
-    rx: int  # L
-    element_spacing_m: float  # d; 0 = one wavelength
-    sampling: str  # "complex" (I + jQ) or "real" (I only: beat up to f_s / 2)
-    stated_field_of_view_rad: float | None  # validate() rejects a spacing that folds it
-    required_max_range_m: float | None  # validate() rejects a sample rate that cannot hold it
-    def __init__(
-        self,
-        carrier_hz: float = 24.025e9,
-        bandwidth_hz: float = 200e6,
-        chirp_s: float = 204.8e-6,
-        chirp_interval_s: float = 250e-6,
-        sample_rate_hz: float = 12.5e6,
-        samples_per_chirp: int = 2560,
-        chirps_per_frame: int = 64,
-        rx: int = 2,
-        element_spacing_m: float = 0.0,
-        sampling: str = "complex",
-        stated_field_of_view_rad: float | None = None,
-        required_max_range_m: float | None = None,
-    ) -> None: ...
-    @property
-    def slope_hz_per_s(self) -> float: ...  # S = B / T_sym
-    @property
-    def wavelength_m(self) -> float: ...
-    @property
-    def spacing_m(self) -> float: ...  # d actually used
-    @property
-    def sample_period_s(self) -> float: ...
-    @property
-    def sampled_bandwidth_hz(self) -> float: ...
-    @property
-    def range_resolution_m(self) -> float: ...  # c / (2 B_sampled)
-    @property
-    def max_range_m(self) -> float: ...
-    @property
-    def velocity_resolution_mps(self) -> float: ...
-    @property
-    def max_velocity_mps(self) -> float: ...  # +- lambda / (4 T_PRI)
-    @property
-    def field_of_view_rad(self) -> float: ...  # +- asin(lambda / (2 d))
-    @property
-    def frame_duration_s(self) -> float: ...  # P T_PRI
+    """
+    FMCW waveform and receive array (Choi 2018, section 2). SI units.
+    """
+    sampling: str
+    def __init__(self, carrier_hz: typing.SupportsFloat | typing.SupportsIndex = 24025000000.0, bandwidth_hz: typing.SupportsFloat | typing.SupportsIndex = 200000000.0, chirp_s: typing.SupportsFloat | typing.SupportsIndex = 0.0002048, chirp_interval_s: typing.SupportsFloat | typing.SupportsIndex = 0.00025, sample_rate_hz: typing.SupportsFloat | typing.SupportsIndex = 12500000.0, samples_per_chirp: typing.SupportsInt | typing.SupportsIndex = 2560, chirps_per_frame: typing.SupportsInt | typing.SupportsIndex = 64, rx: typing.SupportsInt | typing.SupportsIndex = 2, element_spacing_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, sampling: str = 'complex', stated_field_of_view_rad: typing.SupportsFloat | typing.SupportsIndex | None = None, required_max_range_m: typing.SupportsFloat | typing.SupportsIndex | None = None) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
     def validate(self) -> None:
-        """ValueError naming the field when the combination is not a valid radar."""
-
-def choi2018_waveform() -> Waveform:
-    """The paper's radar: 24.025 GHz + 200 MHz, 12.5 MHz ADC, N = 2560, P = 64, T_PRI = 250 us,
-    two elements spaced lambda (+-30 deg), 1.5 km required (docs/detection.md)."""
-
+        """
+        ValueError naming the field when the combination is not a valid radar.
+        """
+    @property
+    def bandwidth_hz(self) -> float:
+        ...
+    @bandwidth_hz.setter
+    def bandwidth_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def carrier_hz(self) -> float:
+        ...
+    @carrier_hz.setter
+    def carrier_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def chirp_interval_s(self) -> float:
+        ...
+    @chirp_interval_s.setter
+    def chirp_interval_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def chirp_s(self) -> float:
+        ...
+    @chirp_s.setter
+    def chirp_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def chirps_per_frame(self) -> int:
+        ...
+    @chirps_per_frame.setter
+    def chirps_per_frame(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def element_spacing_m(self) -> float:
+        ...
+    @element_spacing_m.setter
+    def element_spacing_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def field_of_view_rad(self) -> float:
+        ...
+    @property
+    def frame_duration_s(self) -> float:
+        ...
+    @property
+    def max_range_m(self) -> float:
+        ...
+    @property
+    def max_velocity_mps(self) -> float:
+        ...
+    @property
+    def range_resolution_m(self) -> float:
+        ...
+    @property
+    def required_max_range_m(self) -> float | None:
+        ...
+    @required_max_range_m.setter
+    def required_max_range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def rx(self) -> int:
+        ...
+    @rx.setter
+    def rx(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sample_period_s(self) -> float:
+        ...
+    @property
+    def sample_rate_hz(self) -> float:
+        ...
+    @sample_rate_hz.setter
+    def sample_rate_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sampled_bandwidth_hz(self) -> float:
+        ...
+    @property
+    def samples_per_chirp(self) -> int:
+        ...
+    @samples_per_chirp.setter
+    def samples_per_chirp(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def slope_hz_per_s(self) -> float:
+        ...
+    @property
+    def spacing_m(self) -> float:
+        ...
+    @property
+    def stated_field_of_view_rad(self) -> float | None:
+        ...
+    @stated_field_of_view_rad.setter
+    def stated_field_of_view_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def velocity_resolution_mps(self) -> float:
+        ...
+    @property
+    def wavelength_m(self) -> float:
+        ...
 class Scatterer:
-    range_m: float
-    azimuth_rad: float
-    radial_velocity_mps: float
-    snr_db: float  # per sample per element, against SimulationOptions.noise_power
-    amplitude: float | None  # linear beat amplitude; overrides snr_db
-    phase_rad: float | None  # None: seeded uniform draw
-    def __init__(
-        self,
-        range_m: float = 100.0,
-        azimuth_rad: float = 0.0,
-        radial_velocity_mps: float = 0.0,
-        snr_db: float = 20.0,
-        amplitude: float | None = None,
-        phase_rad: float | None = None,
-    ) -> None: ...
-
+    """
+    One point scatterer of the frame simulator (SI units).
+    """
+    def __init__(self, range_m: typing.SupportsFloat | typing.SupportsIndex = 100.0, azimuth_rad: typing.SupportsFloat | typing.SupportsIndex = 0.0, radial_velocity_mps: typing.SupportsFloat | typing.SupportsIndex = 0.0, snr_db: typing.SupportsFloat | typing.SupportsIndex = 20.0, amplitude: typing.SupportsFloat | typing.SupportsIndex | None = None, phase_rad: typing.SupportsFloat | typing.SupportsIndex | None = None) -> None:
+        ...
+    @property
+    def amplitude(self) -> float | None:
+        ...
+    @amplitude.setter
+    def amplitude(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def azimuth_rad(self) -> float:
+        ...
+    @azimuth_rad.setter
+    def azimuth_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def phase_rad(self) -> float | None:
+        ...
+    @phase_rad.setter
+    def phase_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def radial_velocity_mps(self) -> float:
+        ...
+    @radial_velocity_mps.setter
+    def radial_velocity_mps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_m(self) -> float:
+        ...
+    @range_m.setter
+    def range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def snr_db(self) -> float:
+        ...
+    @snr_db.setter
+    def snr_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class SimulationOptions:
-    # list fields return copies: assign a whole new list (options.targets = [...]), not .append
-    targets: list[Scatterer]
-    clutter: list[Scatterer]  # stationary: radial_velocity_mps must be 0
-    leakage_snr_db: float | None  # Tx->Rx leakage near zero range, zero Doppler
-    leakage_range_m: float
-    leakage_drift_hz: float  # slow phase drift of the leakage over the frame (0 = stationary)
-    noise_power: float  # E|w|^2 per complex sample
+    """
+    Frame simulator settings (simulation.hpp).
+    """
     noise: bool
-    range_doppler_coupling: bool  # exact intra-chirp Doppler (f_b + f_v, eq. (5) gamma)
-    range_migration: bool  # f_b follows R + v p T_PRI
-    adc_bits: int  # 0 = off; 12 = the paper's ADC
-    adc_full_scale: float  # 0 = the frame's peak |I|, |Q|
-    seed: int
-    def __init__(
-        self,
-        targets: list[Scatterer] = ...,
-        clutter: list[Scatterer] = ...,
-        leakage_snr_db: float | None = None,
-        leakage_range_m: float = 0.3,
-        leakage_drift_hz: float = 0.0,
-        noise_power: float = 1.0,
-        noise: bool = True,
-        range_doppler_coupling: bool = False,
-        range_migration: bool = False,
-        adc_bits: int = 0,
-        adc_full_scale: float = 0.0,
-        seed: int = 1,
-    ) -> None: ...
-
-class SimulationResult:
-    cube: NDArray[np.complex128]  # (L, P, N)
-    target_amplitudes: NDArray[np.complex128]  # beat amplitude a_k of each target
-    clutter_amplitudes: NDArray[np.complex128]
-    noise_power: float
-
-def simulate_frame(waveform: Waveform, options: SimulationOptions) -> SimulationResult: ...
-
-class MusicOptions:
-    subarray: tuple[int, int, int]  # (L1, L2, L3)
-    grid: tuple[int, int, int]  # (Q, G, W)
-    model_order: str | int  # "mdl" (Wax-Kailath, the paper's), "aic" or a fixed K >= 1
-    clutter: str  # "none" | "mean" | "subspace" (section 6.1)
-    forward_backward: bool
-    mode: str  # "paper" (the published method) | "zoom" (coarse FFT cells, zoomed MUSIC, NLS)
-    threads: int  # 0 = all cores
-    def __init__(
-        self,
-        subarray: tuple[int, int, int] = (8, 8, 2),
-        grid: tuple[int, int, int] = (512, 128, 64),
-        model_order: str | int = "mdl",
-        clutter: str = "none",
-        forward_backward: bool = False,
-        mode: str = "paper",
-        threads: int = 0,
-    ) -> None: ...
-
-class AutocorrelationResult:
-    matrix: NDArray[np.complex128]  # (L1 L2 L3, L1 L2 L3), index (i3 L2 + i2) L1 + i1
-    snapshots: int  # M = (N-L1+1)(P-L2+1)(L-L3+1)
-    effective_snapshots: float  # used by MDL/AIC (2M with forward-backward)
-
-def autocorrelation(
-    cube: NDArray[np.complex64] | NDArray[np.complex128],
-    subarray: tuple[int, int, int] = (8, 8, 2),
-    forward_backward: bool = False,
-    threads: int = 0,
-    method: str = "structured",
-) -> AutocorrelationResult:
-    """Smoothed 3D autocorrelation, eqs. (16)-(17), normalized by M; L2 = L3 = 1 gives eq. (8) and
-    L2 = 1 eq. (12) (each summed over the chirps/elements the cube holds). method "structured"
-    (block-Hankel face updates, the fast default) or "hermitian_product" (R = Y Y^H by blocks):
-    the same matrix."""
-
-def model_order(eigenvalues: NDArray[np.float64], snapshots: float, rule: str = "mdl") -> int:
-    """MDL or AIC (Wax-Kailath 1985) on eigenvalues in any order."""
-
-class MusicSpectrum:
-    values: NDArray[np.float64]  # (Q, G, W) pseudo-spectrum, eq. (20) corrected
-    model_order: int
-    eigenvalues: NDArray[np.float64]  # of R, descending
-    range_m: NDArray[np.float64]  # (Q,) range of each q
-    radial_velocity_mps: NDArray[np.float64]  # (G,) velocity of each g (centred: g - G/2)
-    azimuth_rad: NDArray[np.float64]  # (W,) azimuth of each w (centred; NaN outside +-90 deg)
-    def range_doppler(self) -> NDArray[np.float64]:
-        """(Q, G) max over azimuth (like Figs 17a-19a)."""
-    def range_azimuth(self) -> NDArray[np.float64]:
-        """(Q, W) max over Doppler (like Figs 17b-19b)."""
-
-def music_spectrum(
-    cube: NDArray[np.complex64] | NDArray[np.complex128],
-    waveform: Waveform,
-    options: MusicOptions = ...,
-    method: str = "fast",
-) -> MusicSpectrum:
-    """Paper-mode 3D pseudo-spectrum on the whole band after the options' clutter mitigation;
-    method "direct" evaluates it steering vector by steering vector (reference, slow)."""
-
-class Detection:
-    range_m: float
-    azimuth_rad: float
-    radial_velocity_mps: float
-    power_db: float
-    @property
-    def azimuth_deg(self) -> float: ...
-    def __init__(
-        self, range_m: float = 0.0, azimuth_rad: float = 0.0, radial_velocity_mps: float = 0.0, power_db: float = 0.0
-    ) -> None: ...
-
-class DetectionResult:
-    model_order: int
-    detections: list[Detection]  # strongest first
-    def __init__(self) -> None: ...
-    def to_dict(self) -> dict[str, object]:
-        """{"model_order": K, "detections": [{"range_m", "azimuth_deg", "radial_velocity_mps", "power_db"}]}"""
-
-def detect_music(
-    cube: NDArray[np.complex64] | NDArray[np.complex128], waveform: Waveform, options: MusicOptions = ...
-) -> DetectionResult:
-    """The paper's pipeline (mode "paper"); mode "zoom" runs the zoomed chain (detect_zoom)."""
-
-# --- detection fft (bind_detection_fft.cpp) ---
-# The conventional chain beside MUSIC, the Cramer-Rao bound, the full-data likelihood refinement
-# and the zoom mode (docs/detection-accuracy.md). Cubes as in the detection section. Map rows are
-# Doppler (centred: row P_fft/2 is zero velocity), columns range (f_b = k f_s / N_fft).
-from typing import overload
-
-class RangeDopplerOptions:
-    range_window: str  # "hann" | "hamming" | "blackman" | "rectangular" ("none")
-    doppler_window: str
-    range_padding: int  # range FFT length = padding * N, 1..64
-    doppler_padding: int  # Doppler FFT length = padding * P
-    remove_chirp_mean: bool  # stationary clutter: subtract the mean over chirps (section 6.1)
-    def __init__(
-        self,
-        range_window: str = "hann",
-        doppler_window: str = "hann",
-        range_padding: int = 1,
-        doppler_padding: int = 1,
-        remove_chirp_mean: bool = False,
-    ) -> None: ...
-
-class CfarOptions:
-    kind: str  # "ca" (cell averaging) | "os" (ordered statistic)
-    guard_range: int  # cells each side of the cell under test
-    guard_doppler: int
-    train_range: int  # training cells beyond the guard, each side
-    train_doppler: int
-    pfa: float  # false-alarm probability per cell; threshold factors derived analytically
-    os_rank_fraction: float  # OS: k = round(fraction * M)
-    threads: int  # 0 = all cores
-    def __init__(
-        self,
-        kind: str = "ca",
-        guard_range: int = 2,
-        guard_doppler: int = 2,
-        train_range: int = 8,
-        train_doppler: int = 4,
-        pfa: float = 1e-6,
-        os_rank_fraction: float = 0.75,
-        threads: int = 0,
-    ) -> None: ...
-
-class FftOptions:
-    map: RangeDopplerOptions
-    cfar: CfarOptions
-    range_doppler_coupling: bool  # subtract f_v from the beat frequency
-    max_detections: int  # 0 = every CFAR cluster
-    def __init__(
-        self,
-        map: RangeDopplerOptions = ...,
-        cfar: CfarOptions = ...,
-        range_doppler_coupling: bool = False,
-        max_detections: int = 0,
-    ) -> None: ...
-
-class RangeDopplerMap:
-    elements: int  # L
-    doppler_bins: int  # P_fft
-    range_bins: int  # N_fft
-    valid_range_bins: int  # N_fft (complex sampling) or N_fft / 2 (real)
-    coherent_gain: float  # |spectrum| of a unit-amplitude tone on a bin centre
-    noise_gain: float  # E|spectrum|^2 per unit noise power per element
-    @property
-    def power(self) -> NDArray[np.float64]: ...  # (P_fft, N_fft) sum over elements of |spectrum|^2
-    @property
-    def spectrum(self) -> NDArray[np.complex128]: ...  # (L, P_fft, N_fft)
-    def range_m(self, waveform: Waveform) -> NDArray[np.float64]:
-        """(N_fft,) range of each column (no coupling)."""
-    def radial_velocity_mps(self, waveform: Waveform) -> NDArray[np.float64]:
-        """(P_fft,) radial velocity of each row."""
-
-def range_doppler_map(
-    cube: NDArray[np.complex64] | NDArray[np.complex128], waveform: Waveform, options: RangeDopplerOptions = ...
-) -> RangeDopplerMap: ...
-
-class CfarPeak:
-    doppler_bin: int  # strongest cell of the cluster
-    range_bin: int
-    doppler_index: float  # off-grid peak, map bins (Jacobsen / log-parabola)
-    range_index: float
-    power: float
-    threshold: float
-    cells: int  # cells in the cluster
-
-def cfar(map: RangeDopplerMap, options: CfarOptions = ...) -> dict[str, object]:
-    """{'detected': bool (P_fft, N_fft), 'threshold': float (P_fft, N_fft), 'peaks': list[CfarPeak]}."""
-
-def detect_fft(
-    cube: NDArray[np.complex64] | NDArray[np.complex128], waveform: Waveform, options: FftOptions = ...
-) -> DetectionResult:
-    """Range-Doppler map, CFAR, clusters, off-grid peaks, phase-comparison azimuth; power_db =
-    10 log10 |a|^2 from the peak cell (scalloping not corrected)."""
-
-class CrbResult:
-    range_m: float  # standard deviations; inf on an axis with one sample
-    velocity_mps: float
-    azimuth_rad: float
-    @property
-    def azimuth_deg(self) -> float: ...
-
-def crb(waveform: Waveform, target: Detection, snr_db: float, coupling: bool = False) -> CrbResult:
-    """Cramer-Rao bound of one target (deterministic amplitude and phase, white noise); snr_db per
-    sample and element, |a|^2 / noise power (the simulator's snr_db); target.azimuth_rad matters."""
-
-class RefineOptions:
-    max_sweeps: int  # RELAX cycles over the targets
-    newton_iterations: int
-    tolerance_bins: float  # converged when no frequency moves more (FFT bins)
-    remove_chirp_mean: bool  # fit the mean-removed (clutter-mitigated) model
     range_doppler_coupling: bool
-    merge_bins: float  # fits closer than this on every axis are one target
-    min_snr_db: float  # drop fits below this integrated SNR |a|^2 ||u||^2 / noise
-    threads: int  # 0 = all cores
-    def __init__(
-        self,
-        max_sweeps: int = 50,
-        newton_iterations: int = 20,
-        tolerance_bins: float = 1e-6,
-        remove_chirp_mean: bool = False,
-        range_doppler_coupling: bool = False,
-        merge_bins: float = 0.25,
-        min_snr_db: float = 13.0,
-        threads: int = 1,
-    ) -> None: ...
-
+    range_migration: bool
+    def __init__(self, targets: collections.abc.Sequence[Scatterer] = [], clutter: collections.abc.Sequence[Scatterer] = [], leakage_snr_db: typing.SupportsFloat | typing.SupportsIndex | None = None, leakage_range_m: typing.SupportsFloat | typing.SupportsIndex = 0.3, leakage_drift_hz: typing.SupportsFloat | typing.SupportsIndex = 0.0, noise_power: typing.SupportsFloat | typing.SupportsIndex = 1.0, noise: bool = True, range_doppler_coupling: bool = False, range_migration: bool = False, adc_bits: typing.SupportsInt | typing.SupportsIndex = 0, adc_full_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
+        ...
+    @property
+    def adc_bits(self) -> int:
+        ...
+    @adc_bits.setter
+    def adc_bits(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def adc_full_scale(self) -> float:
+        ...
+    @adc_full_scale.setter
+    def adc_full_scale(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def clutter(self) -> list[Scatterer]:
+        ...
+    @clutter.setter
+    def clutter(self, arg0: collections.abc.Sequence[Scatterer]) -> None:
+        ...
+    @property
+    def leakage_drift_hz(self) -> float:
+        ...
+    @leakage_drift_hz.setter
+    def leakage_drift_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def leakage_range_m(self) -> float:
+        ...
+    @leakage_range_m.setter
+    def leakage_range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def leakage_snr_db(self) -> float | None:
+        ...
+    @leakage_snr_db.setter
+    def leakage_snr_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def noise_power(self) -> float:
+        ...
+    @noise_power.setter
+    def noise_power(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
+    @seed.setter
+    def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def targets(self) -> list[Scatterer]:
+        ...
+    @targets.setter
+    def targets(self, arg0: collections.abc.Sequence[Scatterer]) -> None:
+        ...
+class SimulationResult:
+    @property
+    def clutter_amplitudes(self) -> numpy.typing.NDArray[numpy.complex128]:
+        ...
+    @property
+    def cube(self) -> numpy.typing.NDArray[numpy.complex128]:
+        ...
+    @property
+    def noise_power(self) -> float:
+        ...
+    @property
+    def target_amplitudes(self) -> numpy.typing.NDArray[numpy.complex128]:
+        ...
+class MusicOptions:
+    """
+    The paper's MUSIC estimator settings (music.hpp).
+    """
+    clutter: str
+    forward_backward: bool
+    mode: str
+    model_order: typing.Any
+    def __init__(self, subarray: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (8, 8, 2), grid: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (512, 128, 64), model_order: typing.Any = 'mdl', clutter: str = 'none', forward_backward: bool = False, mode: str = 'paper', threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    @property
+    def grid(self) -> tuple[int, int, int]:
+        ...
+    @grid.setter
+    def grid(self, arg1: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def subarray(self) -> tuple[int, int, int]:
+        ...
+    @subarray.setter
+    def subarray(self, arg1: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def threads(self) -> int:
+        ...
+    @threads.setter
+    def threads(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class AutocorrelationResult:
+    @property
+    def effective_snapshots(self) -> float:
+        ...
+    @property
+    def matrix(self) -> typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, n]"]:
+        ...
+    @property
+    def snapshots(self) -> int:
+        ...
+class MusicSpectrum:
+    """
+    Paper-mode 3D pseudo-spectrum on the (Q, G, W) grid.
+    """
+    def range_azimuth(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (Q, W) max over Doppler (like Figs 17b-19b).
+        """
+    def range_doppler(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (Q, G) max over azimuth (like Figs 17a-19a).
+        """
+    @property
+    def azimuth_rad(self) -> list[float]:
+        ...
+    @property
+    def eigenvalues(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def model_order(self) -> int:
+        ...
+    @property
+    def radial_velocity_mps(self) -> list[float]:
+        ...
+    @property
+    def range_m(self) -> list[float]:
+        ...
+    @property
+    def values(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class Detection:
+    """
+    One detected target (SI; azimuth positive toward element 0).
+    """
+    def __init__(self, range_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, azimuth_rad: typing.SupportsFloat | typing.SupportsIndex = 0.0, radial_velocity_mps: typing.SupportsFloat | typing.SupportsIndex = 0.0, power_db: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def azimuth_deg(self) -> float:
+        ...
+    @property
+    def azimuth_rad(self) -> float:
+        ...
+    @azimuth_rad.setter
+    def azimuth_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def power_db(self) -> float:
+        ...
+    @power_db.setter
+    def power_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def radial_velocity_mps(self) -> float:
+        ...
+    @radial_velocity_mps.setter
+    def radial_velocity_mps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_m(self) -> float:
+        ...
+    @range_m.setter
+    def range_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class DetectionResult:
+    def __init__(self) -> None:
+        ...
+    def to_dict(self) -> dict:
+        ...
+    @property
+    def detections(self) -> list[Detection]:
+        ...
+    @detections.setter
+    def detections(self, arg0: collections.abc.Sequence[Detection]) -> None:
+        ...
+    @property
+    def model_order(self) -> int:
+        ...
+    @model_order.setter
+    def model_order(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class RangeDopplerOptions:
+    """
+    Windowed, zero-padded range and Doppler FFTs, summed over the elements.
+    """
+    doppler_window: str
+    range_window: str
+    remove_chirp_mean: bool
+    def __init__(self, range_window: str = 'hann', doppler_window: str = 'hann', range_padding: typing.SupportsInt | typing.SupportsIndex = 1, doppler_padding: typing.SupportsInt | typing.SupportsIndex = 1, remove_chirp_mean: bool = False) -> None:
+        ...
+    @property
+    def doppler_padding(self) -> int:
+        ...
+    @doppler_padding.setter
+    def doppler_padding(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_padding(self) -> int:
+        ...
+    @range_padding.setter
+    def range_padding(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class CfarOptions:
+    """
+    2D CA-/OS-CFAR on the range-Doppler map (Doppler wraps).
+    """
+    kind: str
+    def __init__(self, kind: str = 'ca', guard_range: typing.SupportsInt | typing.SupportsIndex = 2, guard_doppler: typing.SupportsInt | typing.SupportsIndex = 2, train_range: typing.SupportsInt | typing.SupportsIndex = 8, train_doppler: typing.SupportsInt | typing.SupportsIndex = 4, pfa: typing.SupportsFloat | typing.SupportsIndex = 1e-06, os_rank_fraction: typing.SupportsFloat | typing.SupportsIndex = 0.75, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    @property
+    def guard_doppler(self) -> int:
+        ...
+    @guard_doppler.setter
+    def guard_doppler(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def guard_range(self) -> int:
+        ...
+    @guard_range.setter
+    def guard_range(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def os_rank_fraction(self) -> float:
+        ...
+    @os_rank_fraction.setter
+    def os_rank_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def pfa(self) -> float:
+        ...
+    @pfa.setter
+    def pfa(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def threads(self) -> int:
+        ...
+    @threads.setter
+    def threads(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def train_doppler(self) -> int:
+        ...
+    @train_doppler.setter
+    def train_doppler(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def train_range(self) -> int:
+        ...
+    @train_range.setter
+    def train_range(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class FftOptions:
+    """
+    The conventional chain: range-Doppler map, CFAR, phase comparison.
+    """
+    cfar: CfarOptions
+    map: RangeDopplerOptions
+    range_doppler_coupling: bool
+    def __init__(self, map: RangeDopplerOptions = ..., cfar: CfarOptions = ..., range_doppler_coupling: bool = False, max_detections: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    @property
+    def max_detections(self) -> int:
+        ...
+    @max_detections.setter
+    def max_detections(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class RangeDopplerMap:
+    """
+    Range-Doppler spectra per element and the summed power map.
+    """
+    def radial_velocity_mps(self, waveform: Waveform) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (P_fft,) radial velocity of each row (centred: row P_fft/2 is 0).
+        """
+    def range_m(self, waveform: Waveform) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (N_fft,) range of each column, f_b = 2 S R / c (no coupling).
+        """
+    @property
+    def coherent_gain(self) -> float:
+        ...
+    @property
+    def doppler_bins(self) -> int:
+        ...
+    @property
+    def elements(self) -> int:
+        ...
+    @property
+    def noise_gain(self) -> float:
+        ...
+    @property
+    def power(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def range_bins(self) -> int:
+        ...
+    @property
+    def spectrum(self) -> numpy.typing.NDArray[numpy.complex128]:
+        ...
+    @property
+    def valid_range_bins(self) -> int:
+        ...
+class CfarPeak:
+    @property
+    def cells(self) -> int:
+        ...
+    @property
+    def doppler_bin(self) -> int:
+        ...
+    @property
+    def doppler_index(self) -> float:
+        ...
+    @property
+    def power(self) -> float:
+        ...
+    @property
+    def range_bin(self) -> int:
+        ...
+    @property
+    def range_index(self) -> float:
+        ...
+    @property
+    def threshold(self) -> float:
+        ...
+class CrbResult:
+    """
+    Cramer-Rao standard deviations (inf on an axis with one sample).
+    """
+    @property
+    def azimuth_deg(self) -> float:
+        ...
+    @property
+    def azimuth_rad(self) -> float:
+        ...
+    @property
+    def range_m(self) -> float:
+        ...
+    @property
+    def velocity_mps(self) -> float:
+        ...
+class RefineOptions:
+    """
+    Full-data likelihood refinement (Newton + cyclic RELAX).
+    """
+    range_doppler_coupling: bool
+    remove_chirp_mean: bool
+    def __init__(self, max_sweeps: typing.SupportsInt | typing.SupportsIndex = 50, newton_iterations: typing.SupportsInt | typing.SupportsIndex = 20, tolerance_bins: typing.SupportsFloat | typing.SupportsIndex = 1e-06, remove_chirp_mean: bool = False, range_doppler_coupling: bool = False, merge_bins: typing.SupportsFloat | typing.SupportsIndex = 0.25, min_snr_db: typing.SupportsFloat | typing.SupportsIndex = 13.0, threads: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
+        ...
+    @property
+    def max_sweeps(self) -> int:
+        ...
+    @max_sweeps.setter
+    def max_sweeps(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def merge_bins(self) -> float:
+        ...
+    @merge_bins.setter
+    def merge_bins(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_snr_db(self) -> float:
+        ...
+    @min_snr_db.setter
+    def min_snr_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def newton_iterations(self) -> int:
+        ...
+    @newton_iterations.setter
+    def newton_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def threads(self) -> int:
+        ...
+    @threads.setter
+    def threads(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tolerance_bins(self) -> float:
+        ...
+    @tolerance_bins.setter
+    def tolerance_bins(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class RefineResult:
-    detections: list[Detection]  # strongest first; power_db = 10 log10 |a|^2
-    noise_power: float  # from the final residual
-    sweeps: int
     @property
-    def amplitudes(self) -> NDArray[np.complex128]: ...  # (K,) a at (l, p, n) = (0, 0, 0)
+    def amplitudes(self) -> numpy.typing.NDArray[numpy.complex128]:
+        ...
     @property
-    def tones(self) -> NDArray[np.float64]: ...  # (K, 3) cycles per sample, chirp, element
+    def detections(self) -> list[Detection]:
+        ...
     @property
-    def snr_db(self) -> NDArray[np.float64]: ...  # (K,) integrated SNR of each fit
-
-@overload
-def refine(
-    cube: NDArray[np.complex64] | NDArray[np.complex128],
-    waveform: Waveform,
-    initial: list[Detection],
-    options: RefineOptions = ...,
-) -> RefineResult: ...
-@overload
-def refine(
-    cube: NDArray[np.complex64] | NDArray[np.complex128],
-    waveform: Waveform,
-    initial: DetectionResult,
-    options: RefineOptions = ...,
-) -> RefineResult: ...
-
+    def noise_power(self) -> float:
+        ...
+    @property
+    def snr_db(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def sweeps(self) -> int:
+        ...
+    @property
+    def tones(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
 class ZoomOptions:
-    coarse: FftOptions  # coarse range-Doppler CFAR
-    music: MusicOptions  # window estimator (sub-array, grid over the window, order, FB); clutter on the frame
-    range_decimation: int  # 0 = automatic (ZoomOptions.plan)
-    doppler_decimation: int
-    snapshot_ratio: float  # automatic: effective snapshots >= ratio * L1 L2 L3
-    stopband_db: float  # Kaiser low-pass, 21..150
-    max_cells: int  # strongest CFAR clusters zoomed
-    max_peaks_per_cell: int
+    """
+    Zoom mode: coarse CFAR, zoomed MUSIC per cell, full-data refinement.
+    """
+    coarse: FftOptions
+    music: MusicOptions
     refine: RefineOptions
-    def __init__(self) -> None: ...
-    def plan(self, waveform: Waveform) -> dict[str, int]:
-        """{'range_decimation', 'range_taps', 'range_samples', 'doppler_decimation', 'doppler_taps',
-        'doppler_chirps'} of the windows for this waveform."""
-
-@overload
-def detect_zoom(
-    cube: NDArray[np.complex64] | NDArray[np.complex128], waveform: Waveform, options: ZoomOptions = ...
-) -> DetectionResult: ...
-@overload
-def detect_zoom(
-    cube: NDArray[np.complex64] | NDArray[np.complex128], waveform: Waveform, options: MusicOptions
-) -> DetectionResult: ...
+    def __init__(self) -> None:
+        ...
+    def plan(self, waveform: Waveform) -> dict:
+        """
+        The window decimations chosen for this waveform (plan_zoom).
+        """
+    @property
+    def doppler_decimation(self) -> int:
+        ...
+    @doppler_decimation.setter
+    def doppler_decimation(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_cells(self) -> int:
+        ...
+    @max_cells.setter
+    def max_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_peaks_per_cell(self) -> int:
+        ...
+    @max_peaks_per_cell.setter
+    def max_peaks_per_cell(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_decimation(self) -> int:
+        ...
+    @range_decimation.setter
+    def range_decimation(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def snapshot_ratio(self) -> float:
+        ...
+    @snapshot_ratio.setter
+    def snapshot_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stopband_db(self) -> float:
+        ...
+    @stopband_db.setter
+    def stopband_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+def apply_corrections(azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], correction_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    eq. (24): wrap(azimuth + correction[radar]).
+    """
+def apply_faults(layout: Layout, time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], drone_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], faults: FaultOptions | str = 'realistic', seed: typing.SupportsInt | typing.SupportsIndex = 1) -> dict:
+    """
+    The realistic faults applied to a clean simulated flight (simulate_flight's arrays), drawn from Rng(seed): the faulted plots sorted by radar time stamp plus the drawn truth.
+    """
+def autocorrelation(cube: typing.Any, subarray: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (8, 8, 2), forward_backward: bool = False, threads: typing.SupportsInt | typing.SupportsIndex = 0, method: str = 'structured') -> AutocorrelationResult:
+    """
+    Smoothed 3D autocorrelation, eqs. (16)-(17) normalized by M (autocorrelation.hpp).
+    """
+def builtin_layout(name: str) -> Layout:
+    """
+    'triangle' or 'square' (identical to data/layouts/<name>.json).
+    """
+def builtin_layout_names() -> list[str]:
+    ...
+def calibrate(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, options: CalibrationOptions | None = None, site_height_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> CalibrationResult:
+    """
+    The paper's method end to end (eqs. (5), (12)-(25), Nowak 2019). ValueError naming the field and the 0-based plot index on bad input or when no common epoch exists.
+    """
+def calibrate_batch(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, sigma_range_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, sigma_azimuth_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, options: BatchOptions | None = None, track_time_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, track_enu_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None, radar_ids: collections.abc.Sequence[str] | None = None) -> BatchResult:
+    """
+    One robust maximum-likelihood solve over every plot (spline trajectory, per-radar biases, optional clock offsets / range biases / drone height). sigma_* NaN = estimated from the residuals. A drone track (true time, frame ENU) is a prior on the trajectory. ValueError naming the field on bad input.
+    """
+def cfar(map: RangeDopplerMap, options: CfarOptions = ...) -> dict:
+    """
+    CFAR on a RangeDopplerMap: {'detected': bool (P_fft, N_fft), 'threshold': (P_fft, N_fft) (0 outside the valid range bins), 'peaks': [CfarPeak] one per cluster, strongest first}.
+    """
+def check_route(layout: Layout, step_s: typing.SupportsFloat | typing.SupportsIndex = 0.1, turn_window_s: typing.SupportsFloat | typing.SupportsIndex = 5.0) -> dict:
+    """
+    The paper's route criteria measured on a layout's route (per-radar arrays).
+    """
+def choi2018_waveform() -> Waveform:
+    """
+    The paper's radar preset (docs/detection.md).
+    """
+def crb(waveform: Waveform, target: Detection, snr_db: typing.SupportsFloat | typing.SupportsIndex, coupling: bool = False) -> CrbResult:
+    """
+    CRB of one target's range, radial velocity and azimuth; snr_db per sample and element (|a|^2 / noise).
+    """
+def crlb(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], truth_time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], truth_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], options: BatchOptions | None = None, track_time_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, track_enu_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None) -> dict:
+    """
+    Cramer-Rao lower bounds (standard deviations) of the batch model for plots at the given (true) times and radars along the true track: {'bias_rad', 'clock_offset_s', 'range_bias_m' (NaN where not estimated), 'drone_height_m'}.
+    """
+def detect_fft(cube: typing.Any, waveform: Waveform, options: FftOptions = ...) -> DetectionResult:
+    """
+    The conventional chain: range-Doppler map, CFAR, clusters, off-grid peaks, phase-comparison azimuth.
+    """
+def detect_music(cube: typing.Any, waveform: Waveform, options: MusicOptions = ...) -> DetectionResult:
+    """
+    The paper's pipeline (mode 'paper'); mode 'zoom' runs the zoomed chain (detect_zoom).
+    """
+@typing.overload
+def detect_zoom(cube: typing.Any, waveform: Waveform, options: ZoomOptions = ...) -> DetectionResult:
+    """
+    Zoom mode: CFAR cells, band-pass + decimation per cell, 3D smoothed MUSIC on each window, refinement.
+    """
+@typing.overload
+def detect_zoom(cube: typing.Any, waveform: Waveform, options: MusicOptions) -> DetectionResult:
+    ...
+def enu_to_geodetic(origin_lat_deg: typing.SupportsFloat | typing.SupportsIndex, origin_lon_deg: typing.SupportsFloat | typing.SupportsIndex, origin_height_m: typing.SupportsFloat | typing.SupportsIndex, enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+    """
+    The inverse of geodetic_to_enu: (p, 3) ENU points of the frame centred on the origin -> (p, 3) rows lat_deg, lon_deg, height_m (GeographicLib LocalCartesian::Reverse).
+    """
+def fault_montecarlo(layout: Layout | str, runs: typing.SupportsInt | typing.SupportsIndex = 1000, seed: typing.SupportsInt | typing.SupportsIndex = 1, threads: typing.SupportsInt | typing.SupportsIndex = 0, faults: FaultOptions | str = 'realistic', batch_options: BatchOptions | None = None, calibration_options: CalibrationOptions | None = None, first_run: typing.SupportsInt | typing.SupportsIndex = 0, fit_fault_unknowns: bool = True, batch_knows_noise: bool = False, compute_crlb: bool = True) -> FaultMonteCarloResult:
+    """
+    The paper's section 3 study with faults, solved by the paper's method and the batch solve on the same runs (runs first_run .. first_run + runs - 1; chunks concatenate to the same numbers).
+    """
+def fault_names(faults: FaultOptions) -> str:
+    """
+    The enabled faults, comma-separated ('none').
+    """
+def fault_summary(before_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], paper_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], batch_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], crlb_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> list:
+    """
+    FaultMonteCarloResult.summary() of per-run arrays (runs, n), e.g. chunks of one study concatenated in run order: the same C++ statistics.
+    """
+def geodetic_to_enu(lat_deg: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], lon_deg: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], height_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], origin_index: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
+    """
+    WGS84 sites -> (enu_m (n, 3), north_offset_rad (n,)) around site origin_index (GeographicLib LocalCartesian; north_offset_rad = meridian convergence).
+    """
+def model_order(eigenvalues: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], snapshots: typing.SupportsFloat | typing.SupportsIndex, rule: str = 'mdl') -> int:
+    """
+    MDL or AIC (Wax-Kailath 1985).
+    """
+def montecarlo(layout: Layout | str, runs: typing.SupportsInt | typing.SupportsIndex = 95000, seed: typing.SupportsInt | typing.SupportsIndex = 1, threads: typing.SupportsInt | typing.SupportsIndex = 0, options: CalibrationOptions | None = None, first_run: typing.SupportsInt | typing.SupportsIndex = 0) -> MonteCarloResult:
+    """
+    Section 3 of the paper on a layout (or a built-in layout's name): runs first_run .. first_run + runs - 1, run r uses Rng(seed, r), so the numbers depend neither on the thread count nor on how a study is split into chunks.
+    """
+def montecarlo_summary(before_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], after_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> list:
+    """
+    MonteCarloResult.summary() of per-run arrays (runs, n), e.g. chunks of one study concatenated in run order: the same C++ statistics.
+    """
+def music_spectrum(cube: typing.Any, waveform: Waveform, options: MusicOptions = ..., method: str = 'fast') -> MusicSpectrum:
+    """
+    Paper-mode pseudo-spectrum (after the options' clutter mitigation); 'direct' is the slow reference.
+    """
+def parse_faults(faults: str) -> FaultOptions:
+    """
+    'clock,missed,false,height,site,range-bias' (any subset), 'realistic' (all) or 'none'. ValueError naming an unknown fault.
+    """
+def range_doppler_map(cube: typing.Any, waveform: Waveform, options: RangeDopplerOptions = ...) -> RangeDopplerMap:
+    """
+    Windowed range and Doppler FFTs of an (L, P, N) cube; power = sum over elements (for plots and CFAR).
+    """
+@typing.overload
+def refine(cube: typing.Any, waveform: Waveform, initial: collections.abc.Sequence[Detection], options: RefineOptions = ...) -> RefineResult:
+    """
+    Maximizes the full-data likelihood of every initial target jointly (cyclic RELAX of 3D periodograms).
+    """
+@typing.overload
+def refine(cube: typing.Any, waveform: Waveform, initial: DetectionResult, options: RefineOptions = ...) -> RefineResult:
+    ...
+def simulate_flight(scenario: FlightScenario, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> dict:
+    """
+    Plots in the real-data format, sorted by time, plus the truth (see _core.pyi).
+    """
+def simulate_frame(waveform: Waveform, options: SimulationOptions) -> SimulationResult:
+    """
+    One frame of beat samples, (L, P, N) complex128 (seeded).
+    """
+__version__: str = '0.1.0'

@@ -1,5 +1,7 @@
 #include "fmcwnet/core/version.hpp"
 
 namespace fmcwnet {
-const char* version() { return "0.1.0"; }
+const char* version() {
+  return FMCWNET_VERSION_STRING;
+}
 }  // namespace fmcwnet

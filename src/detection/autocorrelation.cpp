@@ -200,7 +200,9 @@ AutocorrelationResult smoothed_autocorrelation(CubeView<T> cube, const Autocorre
   return r;
 }
 
-template AutocorrelationResult smoothed_autocorrelation(CubeView<float>, const AutocorrelationOptions&);
-template AutocorrelationResult smoothed_autocorrelation(CubeView<double>, const AutocorrelationOptions&);
+template AutocorrelationResult smoothed_autocorrelation(CubeView<float>,
+                                                        const AutocorrelationOptions&);
+template AutocorrelationResult smoothed_autocorrelation(CubeView<double>,
+                                                        const AutocorrelationOptions&);
 
 }  // namespace fmcwnet::detection

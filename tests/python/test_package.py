@@ -1,10 +1,14 @@
-import subprocess
-import sys
+import importlib.metadata
+import re
 
 import fmcwnet
 
 
 def test_version_matches_core():
+    # Two independent paths from CMakeLists.txt's project(VERSION): the wheel's metadata (scikit-build-core's
+    # regex provider) and the C++ library (the generated version header, through fmcwnet::version()).
+    assert re.fullmatch(r"[0-9]+\.[0-9]+\.[0-9]+", fmcwnet._core.__version__)
+    assert importlib.metadata.version("fmcwnet") == fmcwnet._core.__version__
     assert fmcwnet.__version__ == fmcwnet._core.__version__
 
 

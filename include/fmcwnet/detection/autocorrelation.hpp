@@ -59,7 +59,9 @@ void check_subarray(const Subarray& s, int L, int P, int N, const char* where);
 // Explicitly instantiated for float (complex64 cubes) and double (complex128).
 template <typename T>
 AutocorrelationResult smoothed_autocorrelation(CubeView<T> cube, const AutocorrelationOptions& o);
-extern template AutocorrelationResult smoothed_autocorrelation(CubeView<float>, const AutocorrelationOptions&);
-extern template AutocorrelationResult smoothed_autocorrelation(CubeView<double>, const AutocorrelationOptions&);
+extern template AutocorrelationResult smoothed_autocorrelation(CubeView<float>,
+                                                               const AutocorrelationOptions&);
+extern template AutocorrelationResult smoothed_autocorrelation(CubeView<double>,
+                                                               const AutocorrelationOptions&);
 
 }  // namespace fmcwnet::detection

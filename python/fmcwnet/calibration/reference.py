@@ -45,7 +45,7 @@ def reference_solve_epoch(site_en: np.ndarray, distance_m: np.ndarray, azimuth_f
     a = np.zeros((2 * k, k + 2))
     a[2 * np.arange(k) + 1, 2 + np.arange(k)] = 1.0
     d = np.empty(2 * k)
-    for it in range(1, max_iterations + 1):
+    for it in range(1, max_iterations + 1):  # noqa: B007 (the count is returned)
         rel = p - site_en  # (k, 2): east, north from each radar
         r2 = np.sum(rel**2, axis=1)
         r = np.sqrt(r2)
