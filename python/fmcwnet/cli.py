@@ -12,6 +12,7 @@ from typing import List, Optional
 from . import __version__
 from .calibration import cli as calibration_cli
 from .detection import cli as detection_cli
+from .recording import cli as recording_cli
 
 __all__ = ["main", "build_parser"]
 
@@ -29,6 +30,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
     calibration_cli.register(sub)
     detection_cli.register(sub)
+    recording_cli.register(sub)
     return parser
 
 

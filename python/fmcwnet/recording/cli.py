@@ -1,0 +1,64 @@
+"""Subcommand ``fmcwnet simulate-recording`` (format: docs/formats.md).
+
+Bad input raises InputError; fmcwnet/cli.py turns it into one line on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from ..detection.api import Target
+from ..detection.cli import CLUTTER_SNR_DB, DEFAULT_TARGET_SNR_DB, _parse_ranges, _parse_target
+from ..detection.radar import load_radar
+from ..errors import InputError
+from ..tables import ensure_output_path
+
+__all__ = ["register"]
+
+
+def register(sub: "argparse._SubParsersAction") -> None:
+    """Add ``simulate-recording`` to the ``fmcwnet`` parser."""
+    s = sub.add_parser("simulate-recording", help="simulate a recording of moving targets (HDF5)",
+                       description="Simulate a radar's frame stream: point targets moving at their radial velocity "
+                                   "(range at each frame's start), stationary clutter, white noise; write an HDF5 "
+                                   "recording.")
+    s.add_argument("--radar", required=True, metavar="RADAR.json", help="waveform (and estimator settings)")
+    s.add_argument("--target", action="append", default=[], metavar="R_M,AZ_DEG,V_MPS[,SNR_DB]",
+                   help="a target at t = 0: range (m), azimuth (deg, + toward element 0), radial velocity (m/s, + "
+                        f"receding), SNR per sample per element (dB, default {DEFAULT_TARGET_SNR_DB:g}); repeat")
+    s.add_argument("--clutter", action="append", default=[], metavar="R_M,...",
+                   help=f"ranges (m) of stationary returns at boresight, {CLUTTER_SNR_DB:g} dB SNR each")
+    s.add_argument("--frames", type=int, required=True, help="number of frames")
+    s.add_argument("--frame-period-s", type=float, required=True, help="time from one frame start to the next (s)")
+    s.add_argument("--radar-id", default="radar", help="the radar's id in the network (default 'radar')")
+    s.add_argument("--heading-deg", type=float, help="boresight azimuth from north (deg), stored in the recording")
+    s.add_argument("--seed", type=int, default=1, help="random seed (phases and noise), default 1")
+    s.add_argument("--progress", action="store_true", help="show a progress bar")
+    s.add_argument("-o", "--output", required=True, metavar="REC.h5", help="the recording (HDF5)")
+    s.set_defaults(func=_simulate_recording)
+
+
+def _simulate_recording(args: argparse.Namespace) -> int:
+    from .simulate import simulate_recording
+
+    radar = load_radar(args.radar)
+    ensure_output_path(args.output, inputs=[args.radar], field="-o")
+    targets = [_parse_target(text, i) for i, text in enumerate(args.target, start=1)]
+    clutter = [Target(range_m=r, snr_db=CLUTTER_SNR_DB) for text in args.clutter for r in _parse_ranges(text)]
+    if args.seed < 0:
+        raise InputError(f"must be >= 0, got {args.seed}", field="--seed")
+    bar = None
+    if args.progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=args.frames, unit="frame", desc="simulate-recording")
+    try:
+        out = simulate_recording(args.output, radar, targets, frames=args.frames, frame_period_s=args.frame_period_s,
+                                 clutter=clutter, seed=args.seed, radar_id=args.radar_id, heading_deg=args.heading_deg,
+                                 inputs=[args.radar], progress=(lambda k: bar.update(1)) if bar else None)
+    finally:
+        if bar is not None:
+            bar.close()
+    print(f"simulate-recording: wrote {out}: {args.frames} frames every {args.frame_period_s:g} s, "
+          f"{len(targets)} target(s), {len(clutter)} clutter return(s), seed {args.seed}")
+    return 0

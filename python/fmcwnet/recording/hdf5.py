@@ -1,0 +1,235 @@
+"""The project's recording format: HDF5 through h5py (docs/formats.md).
+
+``/frames`` (F, L, P, N) complex64 or (F, L, P, N, 2) int16 I/Q, chunked one frame per chunk;
+``/time_s`` (F,) float64, the radar's clock at each frame start; attributes ``radar_json`` (the
+RADAR.json text), ``radar_id``, optional ``site`` (JSON text) and ``heading_deg``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any, Iterable, Mapping, Optional, Union
+
+import numpy as np
+
+from ..detection.radar import Radar, radar_from_dict
+from ..errors import InputError
+from ..tables import ensure_output_path
+from .source import (FrameSource, Reader, check_frame_shape, check_heading, check_site, check_times, read_magic,
+                     register_reader)
+
+__all__ = ["Hdf5Recording", "Writer", "write", "HDF5_MAGIC", "FORMAT_VERSION"]
+
+PathLike = Union[str, os.PathLike]
+HDF5_MAGIC = b"\x89HDF\r\n\x1a\n"
+FORMAT_VERSION = 1
+_TIME_CHUNK = 4096  # time stamps per chunk of /time_s
+
+
+def _h5py():
+    import h5py  # imported on use: the rest of the package works without it
+
+    return h5py
+
+
+class Hdf5Recording(FrameSource):
+    """An HDF5 recording opened for streaming: the metadata is read and checked on opening, frames
+    one chunk at a time. ``radar`` overrides the file's ``radar_json`` (shapes still checked)."""
+
+    def __init__(self, path: PathLike, *, radar: Optional[Radar] = None) -> None:
+        h5py = _h5py()
+        self.source = os.fspath(path)
+        try:
+            self._file = h5py.File(self.source, "r")
+        except FileNotFoundError:
+            raise InputError("file not found", source=self.source) from None
+        except (OSError, ValueError) as exc:
+            raise InputError(f"not a readable HDF5 recording (truncated or damaged? {' '.join(str(exc).split())})",
+                             source=self.source) from None
+        try:
+            self._load(radar)
+        except BaseException:
+            self._file.close()
+            raise
+
+    def _load(self, radar: Optional[Radar]) -> None:
+        f, src = self._file, self.source
+        for name in ("frames", "time_s"):
+            if name not in f:
+                raise InputError("missing dataset", source=src, field=f"/{name}")
+            if not isinstance(f[name], _h5py().Dataset):
+                raise InputError("must be a dataset", source=src, field=f"/{name}")
+        for name in ("radar_json", "radar_id"):
+            if name not in f.attrs:
+                raise InputError("missing attribute", source=src, field=name)
+        self.radar_id = _text_attr(f.attrs["radar_id"], src, "radar_id")
+        if not self.radar_id.strip():
+            raise InputError("must not be empty", source=src, field="radar_id")
+        text = _text_attr(f.attrs["radar_json"], src, "radar_json")
+        try:
+            doc = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise InputError(f"not JSON text ({exc.msg}, line {exc.lineno})", source=src, field="radar_json") from None
+        file_radar = radar_from_dict(doc, source=f"{src} (attribute radar_json)")
+        self.radar = file_radar if radar is None else radar
+        self._frames = f["frames"]
+        self.dtype = check_frame_shape(self._frames.shape, self._frames.dtype, self.radar, src, "/frames")
+        ds = f["time_s"]
+        self.time_s = check_times(ds[()], self._frames.shape[0], src, "/time_s")
+        self.site = check_site(_text_attr(f.attrs["site"], src, "site"), src) if "site" in f.attrs else None
+        self.heading_deg = check_heading(f.attrs["heading_deg"], src) if "heading_deg" in f.attrs else None
+
+    def _read(self, index: int) -> np.ndarray:
+        try:
+            return self._frames[index]
+        except (OSError, ValueError, RuntimeError) as exc:
+            raise InputError(f"cannot read frame {index} (truncated or damaged? {' '.join(str(exc).split())})",
+                             source=self.source, field="/frames") from None
+
+    def close(self) -> None:
+        self._file.close()
+
+
+def _text_attr(value: Any, source: str, field: str) -> str:
+    if isinstance(value, bytes):
+        try:
+            return value.decode("utf-8")
+        except UnicodeDecodeError:
+            raise InputError("not UTF-8 text", source=source, field=field) from None
+    if isinstance(value, str):
+        return value
+    raise InputError(f"must be text, got {type(value).__name__}", source=source, field=field)
+
+
+class Writer:
+    """Write a recording frame by frame; the file appears at ``path`` only when the writer closes
+    without an error (a temporary file in the same folder, renamed). Nothing is overwritten on
+    failure; ``KeyboardInterrupt`` also discards the partial file unless ``keep_partial``.
+
+    ``dtype`` "complex64" stores (L, P, N) complex cubes; "int16" stores (L, P, N, 2) int16 I/Q
+    (give int16 (L, P, N, 2) frames, or complex ones already in ADC counts: they are rounded and
+    must fit int16).
+    """
+
+    def __init__(self, path: PathLike, radar: Radar, *, radar_id: str, site: Optional[Mapping[str, float]] = None,
+                 heading_deg: Optional[float] = None, dtype: str = "complex64",
+                 inputs: Iterable[Optional[PathLike]] = (), keep_partial: bool = False) -> None:
+        h5py = _h5py()
+        if dtype not in ("complex64", "int16"):
+            raise InputError(f"must be 'complex64' or 'int16', got {dtype!r}", field="dtype")
+        if not isinstance(radar_id, str) or not radar_id.strip():
+            raise InputError(f"must be a non-empty string, got {radar_id!r}", field="radar_id")
+        self.path = ensure_output_path(path, inputs)
+        self.radar = radar
+        self.dtype = dtype
+        self.keep_partial = keep_partial
+        self.count = 0
+        self._last_time: Optional[float] = None
+        site = check_site(dict(site) if site is not None else None, os.fspath(path))
+        heading = check_heading(heading_deg, os.fspath(path))
+        w = radar.waveform
+        self._shape = (w.rx, w.chirps_per_frame, w.samples_per_chirp) + ((2,) if dtype == "int16" else ())
+        fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=self.path.parent)
+        os.close(fd)
+        self._tmp = Path(tmp)
+        try:
+            self._file = h5py.File(tmp, "w")
+            f = self._file
+            f.attrs["radar_json"] = json.dumps(radar.to_dict(), indent=2)
+            f.attrs["radar_id"] = radar_id
+            f.attrs["format_version"] = FORMAT_VERSION
+            if site is not None:
+                f.attrs["site"] = json.dumps(site)
+            if heading is not None:
+                f.attrs["heading_deg"] = heading
+            self._frames = f.create_dataset("frames", shape=(0,) + self._shape, maxshape=(None,) + self._shape,
+                                            dtype=np.complex64 if dtype == "complex64" else np.int16,
+                                            chunks=(1,) + self._shape)
+            self._times = f.create_dataset("time_s", shape=(0,), maxshape=(None,), dtype=np.float64,
+                                           chunks=(_TIME_CHUNK,))
+        except BaseException:
+            self._discard()
+            raise
+
+    def append(self, time_s: float, cube: np.ndarray) -> None:
+        """Append one frame taken at radar time ``time_s`` (after the previous frame's)."""
+        t = float(time_s)
+        if not np.isfinite(t):
+            raise InputError(f"frame {self.count}: time must be finite, got {time_s!r}", field="time_s")
+        if self._last_time is not None and t <= self._last_time:
+            raise InputError(f"frame {self.count}: time {t!r} s is not after the previous frame's "
+                             f"{self._last_time!r} s", field="time_s")
+        frame = self._convert(np.asarray(cube))
+        n = self.count
+        self._frames.resize(n + 1, axis=0)
+        self._frames[n] = frame
+        self._times.resize(n + 1, axis=0)
+        self._times[n] = t
+        self.count += 1
+        self._last_time = t
+
+    def _convert(self, cube: np.ndarray) -> np.ndarray:
+        where = f"frame {self.count}"
+        if self.dtype == "complex64":
+            if cube.shape != self._shape or not np.iscomplexobj(cube):
+                raise InputError(f"{where}: expected a complex cube of shape {self._shape}, got {cube.dtype} "
+                                 f"{cube.shape}", field="cube")
+            if not np.isfinite(cube).all():
+                raise InputError(f"{where}: non-finite sample", field="cube")
+            return cube.astype(np.complex64, copy=False)
+        if cube.dtype == np.int16 and cube.shape == self._shape:
+            return cube
+        if np.iscomplexobj(cube) and cube.shape == self._shape[:-1]:
+            iq = np.stack([np.rint(cube.real), np.rint(cube.imag)], axis=-1)
+            if not np.isfinite(iq).all() or np.abs(iq).max(initial=0) > 32767:
+                raise InputError(f"{where}: samples must be finite ADC counts within int16", field="cube")
+            return iq.astype(np.int16)
+        raise InputError(f"{where}: expected int16 {self._shape} or complex {self._shape[:-1]}, got {cube.dtype} "
+                         f"{cube.shape}", field="cube")
+
+    def close(self, *, commit: bool = True) -> None:
+        """Close; ``commit`` renames the temporary file onto ``path``, otherwise it is removed."""
+        if self._file is None:
+            return
+        self._file.close()
+        self._file = None
+        if commit:
+            os.replace(self._tmp, self.path)
+        else:
+            self._tmp.unlink(missing_ok=True)
+
+    def _discard(self) -> None:
+        f = getattr(self, "_file", None)
+        if f is not None:
+            f.close()
+        self._file = None
+        self._tmp.unlink(missing_ok=True)
+
+    def __enter__(self) -> "Writer":
+        return self
+
+    def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> None:
+        ok = exc_type is None or (self.keep_partial and exc_type is KeyboardInterrupt)
+        self.close(commit=ok)
+
+
+def write(path: PathLike, radar: Radar, frames: Iterable[np.ndarray], time_s: Iterable[float], *, radar_id: str,
+          site: Optional[Mapping[str, float]] = None, heading_deg: Optional[float] = None,
+          dtype: str = "complex64") -> Path:
+    """Write a whole recording (``frames`` and ``time_s`` of equal length) atomically."""
+    frames = list(frames) if not isinstance(frames, np.ndarray) else frames
+    times = np.asarray(list(time_s), dtype=float)
+    if len(frames) != times.size:
+        raise InputError(f"{len(frames)} frames but {times.size} times", field="time_s")
+    with Writer(path, radar, radar_id=radar_id, site=site, heading_deg=heading_deg, dtype=dtype) as w:
+        for t, cube in zip(times, frames):
+            w.append(t, cube)
+    return w.path
+
+
+register_reader(Reader(name="hdf5", description="fmcwnet HDF5 recording (/frames, /time_s, radar_json)",
+                       sniff=lambda path: read_magic(path, 8) == HDF5_MAGIC,
+                       open=Hdf5Recording))
