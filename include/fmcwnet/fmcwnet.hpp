@@ -3,3 +3,4 @@
 #include "fmcwnet/calibration.hpp"
 #include "fmcwnet/core.hpp"
 #include "fmcwnet/detection.hpp"
+#include "fmcwnet/tracking.hpp"
