@@ -13,6 +13,7 @@ from . import __version__
 from .calibration import cli as calibration_cli
 from .detection import cli as detection_cli
 from .recording import cli as recording_cli
+from .streaming import cli as streaming_cli
 
 __all__ = ["main", "build_parser"]
 
@@ -31,6 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
     calibration_cli.register(sub)
     detection_cli.register(sub)
     recording_cli.register(sub)
+    streaming_cli.register(sub)
     return parser
 
 

@@ -1,0 +1,83 @@
+"""Subcommand ``fmcwnet detect-stream`` (formats: docs/formats.md, docs/tracking.md).
+
+Bad input raises InputError; fmcwnet/cli.py turns it into one line on stderr and exit code 2.
+Ctrl-C stops the run and keeps the plots written so far (a valid, shorter file), exit code 130.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import Optional
+
+from ..detection.api import METHODS
+from ..errors import InputError
+from ..tables import ensure_output_path, read_csv_columns
+
+__all__ = ["register", "heading_from_sites"]
+
+
+def register(sub: "argparse._SubParsersAction") -> None:
+    """Add ``detect-stream`` to the ``fmcwnet`` parser."""
+    p = sub.add_parser("detect-stream", help="detect and track over a recording, write plots (CSV, ASTERIX)",
+                       description="Run the detector on every frame of a recording, track per radar, and write one "
+                                   "plot per confirmed track per frame: time_s,radar,range_m,azimuth_deg,"
+                                   "radial_velocity_mps,power_db,track_id (azimuth from north).")
+    p.add_argument("recording", metavar="REC.h5", help="the recording (HDF5, or another format with --format)")
+    p.add_argument("--radar", metavar="RADAR.json", help="override the recording's radar (or supply one)")
+    p.add_argument("--sites", metavar="SITES.csv", help="take heading_deg from this file's row for the radar")
+    p.add_argument("--heading-deg", type=float, help="boresight azimuth from north (deg), overrides the recording")
+    p.add_argument("--format", help="recording format (default: by content)")
+    p.add_argument("--method", choices=METHODS, default="music", help="detector (default: the radar's MUSIC mode)")
+    p.add_argument("--update-period-s", type=float, help="at most one plot per track per this period (s)")
+    p.add_argument("--threads", type=int, default=0, help="detector threads (0 = all cores)")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="progress bar with frames/s and real-time factor (default: when stderr is a terminal)")
+    p.add_argument("-o", "--output", required=True, metavar="plots.csv", help="the plots (CSV)")
+    p.set_defaults(func=_detect_stream)
+
+
+def heading_from_sites(path: str, radar_id: str) -> float:
+    """The ``heading_deg`` of radar ``radar_id`` in SITES.csv."""
+    t = read_csv_columns(path, [], text=["radar"], optional_numeric=["heading_deg"])
+    if "heading_deg" not in t:
+        raise InputError("no heading_deg column (needed to refer azimuths to north)", source=path, row=1)
+    for name, row, heading in zip(t["radar"], t["_rows"], t["heading_deg"]):
+        if name == radar_id:
+            if not math.isfinite(heading):
+                raise InputError("empty value", source=path, row=int(row), field="heading_deg")
+            return float(heading)
+    raise InputError(f"no row for radar '{radar_id}' (the recording's radar_id)", source=path, field="radar")
+
+
+def _detect_stream(args: argparse.Namespace) -> int:
+    from .. import recording
+    from ..detection.radar import load_radar
+    from .plots import PlotWriter
+    from .stream import StreamStats, iter_plots
+
+    inputs = [args.recording, args.radar, args.sites]
+    ensure_output_path(args.output, inputs, field="-o", create=False)
+    radar = load_radar(args.radar) if args.radar else None
+    progress = sys.stderr.isatty() if args.progress is None else args.progress
+    stats = StreamStats()
+    with recording.open(args.recording, format=args.format, **({"radar": radar} if radar else {})) as src:
+        heading: Optional[float] = args.heading_deg
+        if heading is None and args.sites is not None:
+            heading = heading_from_sites(args.sites, src.radar_id)
+        try:
+            with PlotWriter(args.output, inputs) as out:
+                for row in iter_plots(src, heading_deg=heading, update_period_s=args.update_period_s,
+                                      method=args.method, threads=args.threads, progress=progress, stats=stats):
+                    out.write(row)
+        except KeyboardInterrupt:
+            print(f"detect-stream: interrupted after {stats.frames} of {len(src)} frames; wrote {stats.plots} plots "
+                  f"to {args.output}", file=sys.stderr)
+            return 130
+    also = ""
+    print(f"detect-stream: {stats.frames} frames, {stats.confirmed_tracks} confirmed track(s), {stats.plots} plots "
+          f"-> {args.output}{also}; {stats.frames / max(stats.wall_s, 1e-9):.1f} frames/s, "
+          f"{stats.real_time_factor:.2f}x real time")
+    return 0
+
