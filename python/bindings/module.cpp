@@ -11,6 +11,7 @@ void bind_calibration_batch(py::module_& m);  // bind_calibration_batch.cpp (bat
 void bind_detection(py::module_& m);          // bind_detection.cpp (MUSIC, simulation)
 void bind_detection_fft_chain(py::module_& m);  // bind_detection_fft_chain.cpp (range-Doppler, CFAR)
 void bind_detection_refinement(py::module_& m);  // bind_detection_refinement.cpp (CRB, refine, zoom)
+void bind_tracking(py::module_& m);              // bind_tracking.cpp (per-radar tracker)
 }  // namespace fmcwnet::python
 
 PYBIND11_MODULE(_core, m) {
@@ -21,4 +22,5 @@ PYBIND11_MODULE(_core, m) {
   fmcwnet::python::bind_detection(m);
   fmcwnet::python::bind_detection_fft_chain(m);
   fmcwnet::python::bind_detection_refinement(m);
+  fmcwnet::python::bind_tracking(m);
 }
