@@ -295,6 +295,13 @@ void bind_calibration(py::module_& m) {
         d["min_abs_radial_speed_mps"] = r.min_abs_radial_speed_mps;
         d["min_radial_speed_mps"] = r.min_radial_speed_mps;
         d["max_radial_speed_mps"] = r.max_radial_speed_mps;
+        py::dict samples;
+        samples["time_s"] = r.sample_time_s;
+        samples["near_turn"] = r.sample_near_turn;
+        samples["distance_m"] = r.sample_distance_m;
+        samples["radial_speed_mps"] = r.sample_radial_speed_mps;
+        samples["azimuth_rad"] = r.sample_azimuth_rad;
+        d["samples"] = samples;
         return d;
       },
       py::arg("layout"), py::arg("step_s") = 0.1, py::arg("turn_window_s") = 5.0,

@@ -189,6 +189,7 @@ class Initializer {
     }
     const int ne = static_cast<int>(std::floor((t_max - t_min) / dt)) + 1;
     std::vector<std::vector<Candidate>> cands(ne);
+    std::vector<std::vector<int>> alone(ne);  // plots of epochs without a multi-radar candidate
     for (int e = 0; e < ne; ++e) {
       const double te = t_min + e * dt;
       std::vector<std::vector<int>> near(nr);
@@ -229,6 +230,8 @@ class Initializer {
             for (int q = 0; q < n; ++q) cands[e].push_back({x[q], {ka, kb}});
           }
       }
+      if (cands[e].empty())
+        for (int i : seen) alone[e].insert(alone[e].end(), near[i].begin(), near[i].end());
     }
 
     // Step 3: biases as the mode of the azimuth residuals over all candidates.
@@ -251,6 +254,19 @@ class Initializer {
     std::vector<double> bias(nr, kNaN);
     for (int i = 0; i < nr; ++i)
       if (!vote[i].empty()) bias[i] = vote[i].mode();
+
+    // Partial coverage: where fewer than two radars agree on a position, one radar's range and
+    // bias-corrected azimuth place the drone, so that the chain (and the trajectory) carries on
+    // through the stretches only one radar sees.
+    for (int e = 0; e < ne; ++e)
+      for (int k : alone[e]) {
+        const int i = plots_[k].radar;
+        if (!std::isfinite(bias[i])) continue;
+        const double az = plots_[k].azimuth_rad - bias[i] + sites_[i].north_offset_rad;
+        const Eigen::Vector2d p =
+            sites_[i].enu_m.head<2>() + dist[k] * Eigen::Vector2d(std::sin(az), std::cos(az));
+        cands[e].push_back({p, {k}});
+      }
 
     // Step 4: keep azimuth-consistent candidates (branch selection), then the longest chain.
     struct Node {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
 
 namespace fmcwnet::calibration {
@@ -112,6 +113,11 @@ RouteReport check_route(const Layout& layout, double step_s, double turn_window_
   rep.min_radial_speed_mps.setConstant(n, inf);
   rep.max_radial_speed_mps.setConstant(n, -inf);
   const auto steps = static_cast<long>(std::ceil(rep.duration_s / step_s));
+  rep.sample_time_s.resize(steps + 1);
+  rep.sample_near_turn.resize(steps + 1);
+  rep.sample_distance_m.resize(steps + 1, n);
+  rep.sample_radial_speed_mps.resize(steps + 1, n);
+  rep.sample_azimuth_rad.resize(steps + 1, n);
   int seg = 0;
   for (long s = 0; s <= steps; ++s) {
     const double t = std::min(double(s) * step_s, rep.duration_s);
@@ -120,9 +126,14 @@ RouteReport check_route(const Layout& layout, double step_s, double turn_window_
     bool near_turn = false;
     for (int w = 1; w + 1 < route.waypoints(); ++w)
       near_turn = near_turn || std::abs(t - route.waypoint_time_s(w)) < turn_window_s;
+    rep.sample_time_s[s] = t;
+    rep.sample_near_turn[s] = near_turn ? 1 : 0;
     for (Eigen::Index i = 0; i < n; ++i) {
       const Eigen::Vector3d los = p - layout.sites[std::size_t(i)].enu_m;
       const double d = los.norm(), vr = los.dot(v) / d;
+      rep.sample_distance_m(s, i) = d;
+      rep.sample_radial_speed_mps(s, i) = vr;
+      rep.sample_azimuth_rad(s, i) = azimuth_of(los.x(), los.y());
       rep.min_distance_m[i] = std::min(rep.min_distance_m[i], d);
       rep.max_distance_m[i] = std::max(rep.max_distance_m[i], d);
       rep.min_radial_speed_mps[i] = std::min(rep.min_radial_speed_mps[i], vr);

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from fmcwnet import _core
+from fmcwnet.calibration.flight import flight_area_heading_deg
 from fmcwnet.calibration import (Plots, Sites, calibrate, draw_scenario, load_layout, make_options, read_plots,
                                  read_sites, simulate_flight, write_flight)
 from fmcwnet.calibration.reference import reference_calibrate, reference_solve_epoch
@@ -213,7 +214,10 @@ def test_geodetic_sites_account_for_meridian_convergence(tmp_path):
 def test_builtin_layouts_equal_their_json_files(data_dir, name):
     builtin = _core.builtin_layout(name)
     from_file, sensors = load_layout(data_dir / "layouts" / f"{name}.json")
-    assert sensors == [{}] * len(builtin.radar_ids)
+    # The files add each radar's set-up heading toward the flight area (for sector radars only).
+    toward = flight_area_heading_deg(builtin)
+    assert [set(s) for s in sensors] == [{"heading_deg"}] * len(builtin.radar_ids)
+    np.testing.assert_allclose([s["heading_deg"] for s in sensors], toward, atol=0.05)
     assert list(from_file.radar_ids) == list(builtin.radar_ids)
     np.testing.assert_array_equal(np.asarray(from_file.site_enu_m), np.asarray(builtin.site_enu_m))
     np.testing.assert_array_equal(np.asarray(from_file.waypoints_en_m), np.asarray(builtin.waypoints_en_m))

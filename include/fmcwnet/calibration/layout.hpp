@@ -72,6 +72,12 @@ struct RouteReport {
   // approach (most negative) and recession (most positive) radial speeds (point 4).
   Eigen::VectorXd min_distance_m, max_distance_m, min_abs_radial_speed_mps;
   Eigen::VectorXd min_radial_speed_mps, max_radial_speed_mps;
+  // Every sample (step_s apart): its time, whether it lies within the turn window, and per radar
+  // (columns) the slant distance, the radial speed and the true azimuth of the drone (from north,
+  // clockwise), for the stretches that break a criterion.
+  Eigen::VectorXd sample_time_s;
+  Eigen::VectorXi sample_near_turn;  // 1 within turn_window_s of an inner waypoint
+  Eigen::MatrixXd sample_distance_m, sample_radial_speed_mps, sample_azimuth_rad;
 };
 
 // Samples the route every step_s; radial speeds within turn_window_s of an inner waypoint are

@@ -35,6 +35,7 @@ PAPER_SIGMA_AZIMUTH_DEG = (0.8, 1.0, 1.2, 1.4)
 PAPER_MAX_BIAS_DEG = 15.0
 
 _SENSOR_KEYS = ("scan_rate_hz", "sigma_range_m", "sigma_azimuth_deg", "bias_deg", "scan_phase_s")
+_SECTOR_KEYS = ("heading_deg", "fov_deg")  # a sector radar's set-up boresight (from true north) and field of view
 
 
 def _number(obj: Dict[str, Any], key: str, source: PathLike, where: str, default: Optional[float] = None,
@@ -53,7 +54,8 @@ def _number(obj: Dict[str, Any], key: str, source: PathLike, where: str, default
 
 def load_layout(spec: PathLike) -> "tuple[_core.Layout, List[Dict[str, float]]]":
     """A built-in layout name or a layout JSON file -> (``_core.Layout``, per-radar sensor settings
-    given in the file: a dict per radar, possibly empty)."""
+    given in the file: a dict per radar, possibly empty; a sector radar's ``heading_deg`` and
+    ``fov_deg`` among them)."""
     text = os.fspath(spec)
     if text in _core.builtin_layout_names() and not Path(text).is_file():
         layout = _core.builtin_layout(text)
@@ -81,8 +83,10 @@ def load_layout(spec: PathLike) -> "tuple[_core.Layout, List[Dict[str, float]]]"
             raise InputError(f"duplicate radar id '{rid.strip()}'", source=spec, field=f"{where}radar")
         ids.append(rid.strip())
         enu[i] = [_number(r, k, spec, where, 0.0 if k == "up_m" else None) for k in ("east_m", "north_m", "up_m")]
-        sensors.append({k: _number(r, k, spec, where, positive=k in ("scan_rate_hz",)) for k in _SENSOR_KEYS
-                        if k in r})
+        sensors.append({k: _number(r, k, spec, where, positive=k in ("scan_rate_hz", "fov_deg"))
+                        for k in _SENSOR_KEYS + _SECTOR_KEYS if k in r})
+        if sensors[-1].get("fov_deg", 0.0) > 360.0:
+            raise InputError(f"must be in (0, 360], got {sensors[-1]['fov_deg']:g}", source=spec, field=f"{where}fov_deg")
         for k in ("sigma_range_m", "sigma_azimuth_deg"):
             if k in sensors[-1] and sensors[-1][k] < 0:
                 raise InputError(f"must be >= 0, got {sensors[-1][k]!r}", source=spec, field=f"{where}{k}")
@@ -105,6 +109,17 @@ def load_layout(spec: PathLike) -> "tuple[_core.Layout, List[Dict[str, float]]]"
                           _number(route, "height_m", spec, "route.", 20.0),
                           _number(doc, "detection_range_m", spec, "", 2500.0, positive=True))
     return layout, sensors
+
+
+def flight_area_heading_deg(layout: "_core.Layout") -> np.ndarray:
+    """Each radar's boresight toward the layout's flight area (the drone's mean position over the
+    route, i.e. the length-weighted centre of its legs), degrees from north: the set-up heading of
+    a radar whose layout gives none."""
+    wp = np.asarray(layout.waypoints_en_m, dtype=float)
+    legs = np.linalg.norm(np.diff(wp, axis=0), axis=1)
+    centre = (legs[:, None] * 0.5 * (wp[1:] + wp[:-1])).sum(axis=0) / legs.sum()
+    d = centre - np.asarray(layout.site_enu_m, dtype=float)[:, :2]
+    return np.mod(np.degrees(np.arctan2(d[:, 0], d[:, 1])), 360.0)
 
 
 def draw_scenario(layout: "_core.Layout", seed: int, sensors: Optional[Sequence[Dict[str, float]]] = None

@@ -49,6 +49,9 @@ class Sites:
     sigma_azimuth_rad: np.ndarray  # (n,), NaN = not given
     geodetic: bool = False
     height_m: Optional[np.ndarray] = None  # (n,) ellipsoidal heights of geodetic input
+    # Sector radars: boresight azimuth from true north and the full field of view; NaN = omnidirectional.
+    heading_rad: Optional[np.ndarray] = None  # (n,)
+    fov_rad: Optional[np.ndarray] = None  # (n,)
     origin_geodetic: Optional[Tuple[float, float, float]] = None  # frame origin (lat_deg, lon_deg, height_m)
     source: Optional[str] = None
     rows: Optional[np.ndarray] = None
@@ -84,7 +87,8 @@ def read_sites(path: PathLike, *, origin_index: int = 0) -> Sites:
     a non-numeric or non-finite value, a duplicate radar id, a latitude/longitude out of range,
     a sigma that is not positive, or fewer than 2 radars.
     """
-    t = read_csv_columns(path, [], text=["radar"], optional_numeric=["sigma_range_m", "sigma_azimuth_deg"],
+    t = read_csv_columns(path, [], text=["radar"],
+                         optional_numeric=["sigma_range_m", "sigma_azimuth_deg", "heading_deg", "fov_deg"],
                          alternatives=[_GEODETIC, _ENU])
     rows = t["_rows"]
     ids: List[str] = t["radar"]
@@ -104,6 +108,16 @@ def read_sites(path: PathLike, *, origin_index: int = 0) -> Sites:
         if bad.size:
             raise InputError(f"must be positive (> 0; leave empty if unknown), got {values[bad[0]]:g}", source=path,
                              row=int(rows[bad[0]]), field=name)
+    fov = t.get("fov_deg", np.full(n, math.nan))
+    bad = np.flatnonzero(~((fov > 0) & (fov <= 360)) & ~np.isnan(fov))
+    if bad.size:
+        raise InputError(f"must be in (0, 360] (leave empty for an omnidirectional radar), got {fov[bad[0]]:g}",
+                         source=path, row=int(rows[bad[0]]), field="fov_deg")
+    heading = t.get("heading_deg", np.full(n, math.nan))
+    bad = np.flatnonzero(np.isfinite(fov) & np.isnan(heading))
+    if bad.size:
+        raise InputError("a sector radar (fov_deg given) needs its heading_deg", source=path, row=int(rows[bad[0]]),
+                         field="heading_deg")
     geodetic = "lat_deg" in t
     height = None
     if geodetic:
@@ -118,7 +132,8 @@ def read_sites(path: PathLike, *, origin_index: int = 0) -> Sites:
     origin = (float(lat[origin_index]), float(lon[origin_index]), float(height[origin_index])) if geodetic else None
     return Sites(radar=list(ids), enu_m=enu, north_offset_rad=north, sigma_range_m=sigma_r,
                  sigma_azimuth_rad=np.deg2rad(sigma_a), geodetic=geodetic, height_m=height,
-                 origin_geodetic=origin, source=os.fspath(path), rows=rows)
+                 origin_geodetic=origin, source=os.fspath(path), rows=rows, heading_rad=np.deg2rad(heading),
+                 fov_rad=np.deg2rad(fov))
 
 
 def read_plots(path: PathLike, sites: Sites) -> Plots:
@@ -218,14 +233,20 @@ def _check_lat_lon(path: PathLike, rows: np.ndarray, lat: np.ndarray, lon: np.nd
 
 
 def write_sites(path: PathLike, radar: Sequence[str], enu_m: np.ndarray, sigma_range_m: Optional[np.ndarray] = None,
-                sigma_azimuth_rad: Optional[np.ndarray] = None) -> Path:
-    """Write an ENU SITES.csv (``radar,east_m,north_m,up_m`` and the sigmas when given)."""
+                sigma_azimuth_rad: Optional[np.ndarray] = None, heading_rad: Optional[np.ndarray] = None,
+                fov_rad: Optional[np.ndarray] = None) -> Path:
+    """Write an ENU SITES.csv (``radar,east_m,north_m,up_m``, the sigmas, the headings and the
+    fields of view when given; NaN cells are left empty)."""
     enu = np.asarray(enu_m, dtype=float).reshape(-1, 3)
     header = ["radar", *_ENU]
     cols: List[Iterable[Any]] = [radar, *(enu[:, k] for k in range(3))]
     if sigma_range_m is not None and sigma_azimuth_rad is not None:
         header += ["sigma_range_m", "sigma_azimuth_deg"]
         cols += [np.asarray(sigma_range_m, float), np.rad2deg(np.asarray(sigma_azimuth_rad, float))]
+    for name, values in (("heading_deg", heading_rad), ("fov_deg", fov_rad)):
+        if values is not None:
+            header.append(name)
+            cols.append(np.rad2deg(np.asarray(values, float)))
     return _write_csv(path, header, cols)
 
 

@@ -99,12 +99,13 @@ def check_settings(sites: Union[Sites, PathLike], **settings: Any) -> None:
 def _assess(setup: SearchSetup, name: str, loop: np.ndarray, target_rad: float) -> RouteEvaluation:
     """Full evaluation of one loop at the setup's length, with the time to the target (1/sqrt(T)
     law) and the bound evaluated directly at those flight times."""
-    status, bound, criteria, plots = evaluate_loop(setup, loop, setup.length_m, bound_always=True)
+    status, bound, criteria, plots, _, broken = evaluate_loop(setup, loop, setup.length_m, bound_always=True)
     violations = [n for b, (n, _) in enumerate(REASONS) if status & (1 << b)]
     e = RouteEvaluation(name=name, loop_en_m=loop, waypoints_en_m=fly_loop(loop, setup.length_m),
                         length_m=setup.length_m, duration_s=setup.length_m / setup.speed_mps, crlb_rad=bound,
                         plots=plots, criteria={k: (np.asarray(v) if np.ndim(v) else float(v))
-                                               for k, v in (criteria or {}).items()}, violations=violations)
+                                               for k, v in (criteria or {}).items()}, violations=violations,
+                        stretches=broken)
     worst = e.worst_crlb_rad
     if math.isfinite(worst):
         e.time_to_target_s = e.duration_s * (worst / target_rad) ** 2

@@ -21,7 +21,8 @@ PAPER_FLIGHT_S = {3: 670.0, 4: 640.0}  # section 3, point 3: 11 min 10 s (3 rada
 class RouteEvaluation:
     """One route flown repeatedly and truncated to ``length_m`` (SI units; per-radar arrays in site
     order). ``crlb_rad``: bias Cramer-Rao bound per radar; ``plots``: plots per radar;
-    ``violations``: the criteria it fails (names of the rejection reasons, empty = all met).
+    ``violations``: the criteria it fails (names of the rejection reasons, empty = all met);
+    ``stretches``: where in the flight each radar's criterion breaks (time span, radar, criterion).
     ``time_to_target_s`` / ``time_to_target_p99_s``: flight time for the worst bound to reach
     the target (1 sigma) / target / 2.576 (99 % of flights within the target), from the
     1/sqrt(T) law; ``crlb_at_target_rad`` / ``crlb_at_target_p99_rad``: the worst bound evaluated
@@ -38,6 +39,7 @@ class RouteEvaluation:
     plots: np.ndarray
     criteria: Dict[str, Any]
     violations: List[str]
+    stretches: List[Dict[str, Any]] = field(default_factory=list)  # {"radar", "criterion", "start_s", "end_s"}
     time_to_target_s: float = math.nan
     time_to_target_p99_s: float = math.nan
     crlb_at_target_rad: float = math.nan
@@ -60,7 +62,7 @@ class RouteEvaluation:
                 "radars": [{"radar": r, "crlb_deg": deg_or_none(self.crlb_rad[i]), "plots": int(self.plots[i]),
                             **{k: float(np.asarray(v)[i]) for k, v in self.criteria.items() if np.ndim(v) == 1}}
                            for i, r in enumerate(radar)],
-                "violations": list(self.violations),
+                "violations": list(self.violations), "stretches": list(self.stretches),
                 "time_to_target_s": num(self.time_to_target_s),
                 "time_to_target_p99_s": num(self.time_to_target_p99_s),
                 "crlb_at_target_deg": deg_or_none(self.crlb_at_target_rad),
@@ -117,7 +119,9 @@ class RoutePlan:
         routes = [self.route] + ([self.compare] if self.compare is not None else [])
         parameters = ", ".join(f"{k}={v:g}" for k, v in self.parameters.items())
         lines = [f"planned route: {self.family} {parameters}; {self.candidates} candidates, "
-                 f"{self.feasible} meet the criteria ({self.elapsed_s:.1f} s)",
+                 f"{self.feasible} meet the criteria ({self.elapsed_s:.1f} s)"
+                 + ("; none does: the best found is planned, with the stretches that break a criterion"
+                    if self.feasible == 0 else ""),
                  f"noise: worst-case unless the sites give it; bound of the batch model with the unknowns: "
                  f"biases, trajectory, height{''.join(', ' + t for t in self.fit)}"]
         head = f"{'radar':<8}{'sigma_range_m':>14}{'sigma_az_deg':>13}{'scan_hz':>8}"
@@ -133,6 +137,7 @@ class RoutePlan:
             lines.append(f"{e.name}: {e.length_m / 1000:.2f} km, flight time {_time_text(e.duration_s)} at "
                          f"{self.speed_mps:g} m/s, {self.height_m:g} m; worst bound {_deg_text(e.worst_crlb_rad)}; "
                          + ("meets the criteria" if not e.violations else "fails: " + ", ".join(e.violations)))
+            lines += _stretch_lines(e.stretches)
             for what, law, there, flown in (
                     (f"worst bound {target:g} deg (1 sigma)", e.time_to_target_s, e.crlb_at_target_rad,
                      e.flown_to_target_s),
@@ -172,3 +177,14 @@ def _time_text(t: float) -> str:
         return "-"
     minutes, seconds = divmod(int(round(t)), 60)
     return f"{minutes} min {seconds:02d} s"
+
+
+MAX_STRETCH_LINES = 20  # the report lists this many; route_plan.json has them all
+
+
+def _stretch_lines(stretches: Sequence[Dict[str, Any]]) -> List[str]:
+    lines = [f"  breaks {x['criterion']} for radar {x['radar']}: {_time_text(x['start_s'])} .. "
+             f"{_time_text(x['end_s'])}" for x in stretches[:MAX_STRETCH_LINES]]
+    if len(stretches) > MAX_STRETCH_LINES:
+        lines.append(f"  ... and {len(stretches) - MAX_STRETCH_LINES} more stretches (route_plan.json)")
+    return lines

@@ -20,7 +20,7 @@ from ..executors import chunk_ranges, map_ordered
 from .io import Sites
 
 __all__ = ["SearchSetup", "make_setup", "FAMILIES", "LOOPS", "REASONS", "dedupe", "fly_loop", "close_loop",
-           "evaluate_loop", "search"]
+           "evaluate_loop", "search", "in_sector", "criterion_breaks", "stretches"]
 
 _CHECK_STEP_S = 0.1  # check_route sampling
 _TRUTH_STEP_S = 0.5  # true-trajectory samples handed to crlb (knots every 1 s)
@@ -29,7 +29,7 @@ _SEEDS = 3  # best candidates refined per round
 _ROUNDS = 2  # refinement rounds (the local step halves each round)
 
 # Rejection reasons (bit flags of the worker's status).
-REASONS = (("coverage", "outside some radar's detection range (point 1)"),
+REASONS = (("coverage", "outside some radar's detection range or field of view (point 1)"),
            ("distance", "closer to a radar than min_distance_m"),
            ("radial-speed", "low radial speed toward some radar outside the turns (point 2)"),
            ("approach", "some radar neither approached nor receded from fast enough (point 4)"),
@@ -75,6 +75,8 @@ class SearchSetup:
     turn_window_s: float
     estimate_clock_offset: bool
     estimate_range_bias: bool
+    heading_rad: np.ndarray  # (n,) boresight from true north; NaN = omnidirectional
+    fov_rad: np.ndarray  # (n,) full field of view; NaN = omnidirectional
 
 
 def make_setup(sites: Sites, *, length_m: float, speed_mps: float, height_m: float, detection_range_m: float,
@@ -98,7 +100,20 @@ def make_setup(sites: Sites, *, length_m: float, speed_mps: float, height_m: flo
                        speed_mps=speed_mps, drone_up_m=float(np.mean(enu[:, 2])) + height_m,
                        detection_range_m=detection_range_m, min_radial_speed_mps=min_radial_speed_mps,
                        min_distance_m=min_distance_m, turn_window_s=turn_window_s,
-                       estimate_clock_offset="clock" in fit, estimate_range_bias="range-bias" in fit)
+                       estimate_clock_offset="clock" in fit, estimate_range_bias="range-bias" in fit,
+                       heading_rad=_or_nan(sites.heading_rad, n), fov_rad=_or_nan(sites.fov_rad, n))
+
+
+def _or_nan(values: Optional[np.ndarray], n: int) -> np.ndarray:
+    return np.full(n, math.nan) if values is None else np.asarray(values, dtype=float)
+
+
+def in_sector(s: SearchSetup, azimuth_rad: np.ndarray) -> np.ndarray:
+    """Whether true azimuths (frame, from each radar; columns = radars) lie in the radars' fields of
+    view: within fov/2 of the boresight (true north = frame north + the site's north offset).
+    Omnidirectional radars see every azimuth."""
+    off = np.angle(np.exp(1j * (np.asarray(azimuth_rad) - s.north_offset_rad - s.heading_rad)))
+    return ~(np.abs(off) > 0.5 * s.fov_rad)  # NaN fov (omnidirectional): True
 
 
 def _per_radar(sites: Sites, given: np.ndarray, default: float, name: str) -> np.ndarray:
@@ -184,19 +199,47 @@ def close_loop(route_en_m: np.ndarray) -> np.ndarray:
 
 # --- evaluation (runs in the workers) --------------------------------------------------------------
 
-def _status(s: SearchSetup, criteria: Dict[str, Any]) -> int:
+def criterion_breaks(s: SearchSetup, samples: Dict[str, np.ndarray]) -> Dict[str, np.ndarray]:
+    """Per route sample (rows) and radar (columns) of ``_core.check_route``'s ``samples``: where
+    each criterion is broken. ``coverage``: beyond the detection range or outside the field of view
+    (point 1); ``distance``: closer than min_distance_m; ``radial-speed``: |radial speed| below
+    min_radial_speed_mps outside the turns (point 2); ``approach`` (point 4, a whole-flight
+    criterion): every sample of a radar never approached and receded from at that speed."""
+    d, vr = np.asarray(samples["distance_m"]), np.asarray(samples["radial_speed_mps"])
+    turn = np.asarray(samples["near_turn"]).astype(bool)[:, None]
     v = s.min_radial_speed_mps
+    approach = (vr.min(axis=0) > -v) | (vr.max(axis=0) < v)
+    return {"coverage": (d > s.detection_range_m) | ~in_sector(s, samples["azimuth_rad"]),
+            "distance": d < s.min_distance_m, "radial-speed": (np.abs(vr) < v) & ~turn,
+            "approach": np.broadcast_to(approach, d.shape)}
+
+
+def _status(breaks: Dict[str, np.ndarray]) -> int:
     status = 0
-    if np.any(np.asarray(criteria["max_distance_m"]) > s.detection_range_m):
-        status |= _COVERAGE
-    if np.any(np.asarray(criteria["min_distance_m"]) < s.min_distance_m):
-        status |= _DISTANCE
-    if np.any(np.asarray(criteria["min_abs_radial_speed_mps"]) < v):
-        status |= _RADIAL
-    if np.any(np.asarray(criteria["min_radial_speed_mps"]) > -v) or np.any(
-            np.asarray(criteria["max_radial_speed_mps"]) < v):
-        status |= _APPROACH
+    for bit, name in ((_COVERAGE, "coverage"), (_DISTANCE, "distance"), (_RADIAL, "radial-speed"),
+                      (_APPROACH, "approach")):
+        if np.any(breaks[name]):
+            status |= bit
     return status
+
+
+def _broken_s(breaks: Dict[str, np.ndarray], step_s: float) -> float:
+    """How badly a route breaks the criteria: radar-seconds of broken samples, all criteria."""
+    return float(sum(np.count_nonzero(b) for b in breaks.values())) * step_s
+
+
+def stretches(breaks: Dict[str, np.ndarray], time_s: np.ndarray, radar: Sequence[str]) -> List[Dict[str, Any]]:
+    """The contiguous stretches of the flight that break a criterion: ``{"radar", "criterion",
+    "start_s", "end_s"}`` in order of radar, criterion and time."""
+    out: List[Dict[str, Any]] = []
+    t = np.asarray(time_s)
+    for i, r in enumerate(radar):
+        for name, b in breaks.items():
+            col = np.asarray(b[:, i], dtype=np.int8)
+            edges = np.diff(np.concatenate([[0], col, [0]]))
+            for first, end in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
+                out.append({"radar": r, "criterion": name, "start_s": float(t[first]), "end_s": float(t[end - 1])})
+    return out
 
 
 def _bound(s: SearchSetup, layout: "_core.Layout") -> Tuple[np.ndarray, np.ndarray]:
@@ -208,7 +251,9 @@ def _bound(s: SearchSetup, layout: "_core.Layout") -> Tuple[np.ndarray, np.ndarr
     times, radars = [], []
     for i, rate in enumerate(s.scan_rate_hz):
         t = np.arange(0.0, duration + 1e-9, 1.0 / rate)
-        seen = np.linalg.norm(np.asarray(layout.drone_enu_at(t)) - s.site_enu_m[i], axis=1) <= s.detection_range_m
+        los = np.asarray(layout.drone_enu_at(t)) - s.site_enu_m[i]
+        sector = in_sector(s, np.arctan2(los[:, 0], los[:, 1])[:, None])[:, i]
+        seen = (np.linalg.norm(los, axis=1) <= s.detection_range_m) & sector
         times.append(t[seen])
         radars.append(np.full(int(seen.sum()), i, dtype=np.int64))
     plots = np.array([t.size for t in times], dtype=np.int64)
@@ -227,42 +272,58 @@ def _bound(s: SearchSetup, layout: "_core.Layout") -> Tuple[np.ndarray, np.ndarr
 
 
 def evaluate_loop(s: SearchSetup, loop: Optional[np.ndarray], length_m: float, bound_always: bool = False
-                  ) -> Tuple[int, np.ndarray, Optional[Dict[str, Any]], np.ndarray]:
+                  ) -> Tuple[int, np.ndarray, Optional[Dict[str, Any]], np.ndarray, float, List[Dict[str, Any]]]:
     """``loop`` flown ``length_m``: (status: bit ``k`` set = ``REASONS[k]``, bound per radar (rad),
-    the ``_core.check_route`` criteria, plots per radar). The bound only for a feasible route
-    unless ``bound_always``."""
+    the ``_core.check_route`` per-radar criteria, plots per radar, radar-seconds breaking a
+    criterion, the stretches that break one). The bound only for a feasible route unless
+    ``bound_always``."""
     n = len(s.radar)
     if loop is None or len(loop) < 3:
-        return _GEOMETRY, np.full(n, math.nan), None, np.zeros(n, dtype=np.int64)
+        return _GEOMETRY, np.full(n, math.nan), None, np.zeros(n, dtype=np.int64), math.inf, []
     layout = _core.Layout("route", list(s.radar), s.site_enu_m, fly_loop(loop, length_m), s.speed_mps, s.drone_up_m,
                           s.detection_range_m)
     criteria = _core.check_route(layout, _CHECK_STEP_S, s.turn_window_s)
-    status = _status(s, criteria)
+    samples = criteria.pop("samples")
+    breaks = criterion_breaks(s, samples)
+    status = _status(breaks)
+    broken = _broken_s(breaks, _CHECK_STEP_S)
     if status and not bound_always:
-        return status, np.full(n, math.nan), criteria, np.zeros(n, dtype=np.int64)
+        return status, np.full(n, math.nan), criteria, np.zeros(n, dtype=np.int64), broken, []
     bound, plots = _bound(s, layout)
     if not np.all(np.isfinite(bound)):
         status |= _BOUND
-    return status, bound, criteria, plots
+    return status, bound, criteria, plots, broken, stretches(breaks, samples["time_s"], s.radar)
 
 
 def _evaluate_chunk(family: str, params: np.ndarray, setup: SearchSetup) -> np.ndarray:
-    """Rows ``[status, bound_0 .. bound_(n-1)]`` for each candidate (rows of ``params``). A
-    module-level function of picklable arguments: it runs on any executor."""
-    out = np.full((params.shape[0], 1 + len(setup.radar)), math.nan)
+    """Rows ``[status, broken radar-seconds, bound_0 .. bound_(n-1)]`` for each candidate (rows of
+    ``params``). A module-level function of picklable arguments: it runs on any executor."""
+    out = np.full((params.shape[0], 2 + len(setup.radar)), math.nan)
     for k, p in enumerate(params):
-        status, bound, _, _ = evaluate_loop(setup, LOOPS[family](p, setup), setup.length_m)
+        status, bound, _, _, broken, _ = evaluate_loop(setup, LOOPS[family](p, setup), setup.length_m)
         out[k, 0] = status
-        out[k, 1:] = bound
+        out[k, 1] = broken
+        out[k, 2:] = bound
     return out
+
+
+def _ranking(res: np.ndarray) -> np.ndarray:
+    """Candidates best first: those meeting every criterion by their worst bound, then the others
+    by how long they break a criterion (radar-seconds); ties: the earlier candidate."""
+    status = res[:, 0]
+    worst = np.where(status == 0, np.max(res[:, 2:], axis=1), np.inf)
+    broken = np.where(status == 0, 0.0, res[:, 1])
+    return np.lexsort((np.arange(worst.size), worst, broken, status != 0))
 
 
 # --- the search ------------------------------------------------------------------------------------
 
 def search(setup: SearchSetup, executor) -> Tuple[str, np.ndarray, int, int, Dict[str, int]]:
     """Coarse grid of every family, then ``_ROUNDS`` rounds of a local grid (+-step, halving)
-    around the ``_SEEDS`` best candidates. Ties: the earlier candidate (deterministic). Returns
-    (family, best parameters, candidates, feasible, rejections per reason)."""
+    around the ``_SEEDS`` best candidates (:func:`_ranking`: where none meets every criterion, the
+    ones breaking them least). Ties: the earlier candidate (deterministic). Returns (family, best
+    parameters, candidates, feasible, rejections per reason); the best is returned even when no
+    candidate meets every criterion (feasible = 0)."""
     seen: Dict[Tuple[str, Tuple[float, ...]], int] = {}
     fams: List[str] = []
     params: List[np.ndarray] = []
@@ -286,23 +347,16 @@ def search(setup: SearchSetup, executor) -> Tuple[str, np.ndarray, int, int, Dic
         run(family, list(itertools.product(*spec["grid"])))
     for round_ in range(_ROUNDS):
         res = np.vstack(results)
-        worst = np.where(res[:, 0] == 0, np.max(res[:, 1:], axis=1), np.inf)
-        order = np.lexsort((np.arange(worst.size), worst))
-        for k in [int(i) for i in order[:_SEEDS] if np.isfinite(worst[i])]:
+        for k in [int(i) for i in _ranking(res)[:_SEEDS] if np.isfinite(res[i, 1])]:
             family = fams[k]
             steps = np.asarray(FAMILIES[family]["step"]) / 2 ** round_
             offsets = itertools.product(*[(-s, 0.0, s) if s > 0 else (0.0,) for s in steps])
             run(family, [tuple(params[k] + np.asarray(o)) for o in offsets])
     res = np.vstack(results)
     status = res[:, 0].astype(np.int64)
-    worst = np.where(status == 0, np.max(res[:, 1:], axis=1), np.inf)
     rejected = {name: int(np.count_nonzero(status & (1 << b))) for b, (name, _) in enumerate(REASONS)}
     feasible = int(np.count_nonzero(status == 0))
-    if feasible == 0:
-        worst_reason = max(rejected, key=lambda k: rejected[k])
-        text = dict(REASONS)[worst_reason]
-        raise InputError(f"no candidate route meets the criteria ({len(status)} tried; most rejected: {text}); "
-                         f"relax --min-radial-speed-mps / --min-distance-m, or raise --detection-range-m or "
-                         f"--max-length-m", field="--sites")
-    best = int(np.lexsort((np.arange(worst.size), worst))[0])
+    best = int(_ranking(res)[0])
+    if not np.isfinite(res[best, 1]):
+        raise InputError(f"no candidate route could be built for this layout ({len(status)} tried)", field="--sites")
     return fams[best], params[best], len(status), feasible, rejected

@@ -1,0 +1,86 @@
+"""Route planning on layouts no candidate satisfies in full: an irregular 5-radar layout with one
+radar inside the others, and sector radars. The planner returns the best route found and lists the
+stretches that break a criterion; each listed stretch is checked against the route's geometry
+computed here from the waypoints (independent of the planner's sampling)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from fmcwnet.calibration import plan_route, read_sites, write_sites
+
+IRREGULAR_EN_M = [(0.0, 0.0), (2600.0, 300.0), (2200.0, 2500.0), (-300.0, 1900.0), (1000.0, 1100.0)]
+
+
+def _route_state(waypoints_en_m, speed_mps, t):
+    """Position (east, north) and velocity on the polyline at time t (constant speed)."""
+    wp = np.asarray(waypoints_en_m)
+    legs = np.linalg.norm(np.diff(wp, axis=0), axis=1)
+    start = np.concatenate([[0.0], np.cumsum(legs)]) / speed_mps
+    k = min(int(np.searchsorted(start, t, side="right")) - 1, len(legs) - 1)
+    u = (wp[k + 1] - wp[k]) / legs[k]
+    return wp[k] + u * speed_mps * (t - start[k]), u * speed_mps
+
+
+def _check_stretch(plan, sites, x, height_up_m, heading=None, fov=None):
+    """The stretch's middle breaks its criterion for its radar, by the geometry computed here."""
+    i = sites.radar.index(x["radar"])
+    mid = 0.5 * (x["start_s"] + x["end_s"])
+    p, v = _route_state(plan.waypoints_en_m, plan.speed_mps, mid)
+    los = np.array([p[0] - sites.enu_m[i, 0], p[1] - sites.enu_m[i, 1], height_up_m - sites.enu_m[i, 2]])
+    d = np.linalg.norm(los)
+    if x["criterion"] == "coverage":
+        az = math.atan2(los[0], los[1])
+        outside = fov is not None and abs(math.remainder(az - heading[i], 2 * math.pi)) > fov[i] / 2
+        assert d > plan.detection_range_m or outside
+    elif x["criterion"] == "distance":
+        assert d < plan.min_distance_m
+    elif x["criterion"] == "radial-speed":
+        assert abs(los[:2] @ v / d) < plan.min_radial_speed_mps
+    else:
+        assert x["criterion"] == "approach"
+
+
+@pytest.fixture(scope="module")
+def irregular_sites(tmp_path_factory):
+    path = tmp_path_factory.mktemp("irregular") / "sites.csv"
+    write_sites(path, [f"R{i + 1}" for i in range(5)], np.array([[e, n, 0.0] for e, n in IRREGULAR_EN_M]))
+    return read_sites(path)
+
+
+@pytest.mark.parametrize("min_radial_speed_mps", [2.5, 0.5])
+def test_irregular_layout_gets_the_best_route_with_its_broken_stretches(irregular_sites, min_radial_speed_mps):
+    plan = plan_route(irregular_sites, min_radial_speed_mps=min_radial_speed_mps)
+    assert plan.waypoints_en_m.shape[0] >= 3 and math.isfinite(plan.route.worst_crlb_rad)
+    assert plan.feasible == 0 and plan.route.violations  # the case the planner used to refuse
+    listed = {x["criterion"] for x in plan.route.stretches}
+    assert listed == set(plan.route.violations) - {"bound"}
+    for x in plan.route.stretches:
+        assert x["radar"] in irregular_sites.radar and 0.0 <= x["start_s"] <= x["end_s"] <= plan.duration_s
+        _check_stretch(plan, irregular_sites, x, plan.height_m)
+    report = plan.format_report()
+    assert "none does" in report and "breaks " in report
+
+
+def test_sector_radars_are_planned_for(tmp_path):
+    """Triangle sites as 60 deg sector radars facing the centre: the bound counts only plots inside
+    each sector, and every stretch outside a sector is listed as coverage."""
+    enu = np.array([[0.0, 0.0, 0.0], [2000.0, 0.0, 0.0], [1000.0, 1732.05, 0.0]])
+    heading = np.deg2rad([60.0, 300.0, 180.0])
+    fov = np.deg2rad([60.0] * 3)
+    path = tmp_path / "sites.csv"
+    write_sites(path, ["R1", "R2", "R3"], enu, heading_rad=heading, fov_rad=fov)
+    sites = read_sites(path)
+    assert np.allclose(sites.heading_rad, heading) and np.allclose(sites.fov_rad, fov)
+    sector = plan_route(sites)
+    omni = plan_route(_omni(tmp_path, enu))
+    assert np.all(sector.route.plots <= omni.route.plots)
+    for x in sector.route.stretches:
+        _check_stretch(sector, sites, x, sector.height_m, heading, fov)
+
+
+def _omni(tmp_path, enu):
+    path = tmp_path / "omni.csv"
+    write_sites(path, ["R1", "R2", "R3"], enu)
+    return path
