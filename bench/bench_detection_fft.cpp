@@ -119,9 +119,9 @@ void BM_Refine(benchmark::State& state, bool preset) {
 
 void BM_DetectZoom(benchmark::State& state, bool preset) {
   const Config& c = config(preset);
-  ZoomOptions o;
-  o.music.grid = {128, 64, 32};
-  o.music.threads = o.coarse.cfar.threads = static_cast<int>(state.range(0));
+  MusicOptions o;
+  o.grid = {128, 64, 32};
+  o.threads = static_cast<int>(state.range(0));
   DetectionResult r;
   for (auto _ : state) r = detect_zoom(c.cube.view(), c.waveform, o);
   accuracy(state, c, r.detections);

@@ -23,8 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fmcwnet import _core
-from fmcwnet.detection import Estimator, Target, load_radar, radar_from_dict, simulate_frame
+from fmcwnet.detection import Detector, Estimator, Target, load_radar, radar_from_dict, simulate_frame
 from fmcwnet.detection.reference import music_reference
 
 REPO = Path(__file__).resolve().parents[2]
@@ -58,13 +57,13 @@ def main() -> int:
     radar = reference_radar()
     w = radar.waveform
     cube = simulate_frame(radar, TARGETS, seed=SEED, dtype=np.complex64)
-    options = ESTIMATOR.music_options(threads=args.threads)
+    detector = Detector(radar, args.threads, method="music")
 
-    fast = _core.detect_music(cube, w, options)
+    fast = detector.process(cube)
     times = []
     for _ in range(args.repeats):
         t0 = time.perf_counter()
-        _core.detect_music(cube, w, options)
+        detector.process(cube)
         times.append(time.perf_counter() - t0)
     t_fast = min(times)
     t0 = time.perf_counter()
@@ -81,21 +80,22 @@ def main() -> int:
     ok = fast.model_order == ref.model_order == len(TARGETS)
     ours = fast.detections
     for t in TARGETS:
-        i, j = nearest([d.range_m for d in ours], t.range_m), nearest(ref.range_m, t.range_m)
-        d = ours[i]
+        i, j = nearest(ours["range_m"], t.range_m), nearest(ref.range_m, t.range_m)
+        d = {"range_m": ours["range_m"][i], "azimuth_rad": math.radians(ours["azimuth_deg"][i]),
+             "radial_velocity_mps": ours["radial_velocity_mps"][i]}
         print(f"truth    : range {t.range_m:9.3f} m  azimuth {math.degrees(t.azimuth_rad):7.3f} deg  "
               f"velocity {t.radial_velocity_mps:7.3f} m/s")
-        print(f"  fmcwnet: range {d.range_m:9.3f} m  azimuth {math.degrees(d.azimuth_rad):7.3f} deg  "
-              f"velocity {d.radial_velocity_mps:7.3f} m/s")
+        print(f"  fmcwnet: range {d['range_m']:9.3f} m  azimuth {math.degrees(d['azimuth_rad']):7.3f} deg  "
+              f"velocity {d['radial_velocity_mps']:7.3f} m/s")
         print(f"  numpy  : range {ref.range_m[j]:9.3f} m  azimuth {math.degrees(ref.azimuth_rad[j]):7.3f} deg  "
               f"velocity {ref.radial_velocity_mps[j]:7.3f} m/s")
-        ok &= (abs(d.range_m - t.range_m) < res_r and abs(ref.range_m[j] - t.range_m) < res_r
-               and abs(d.radial_velocity_mps - t.radial_velocity_mps) < res_v
+        ok &= (abs(d["range_m"] - t.range_m) < res_r and abs(ref.range_m[j] - t.range_m) < res_r
+               and abs(d["radial_velocity_mps"] - t.radial_velocity_mps) < res_v
                and abs(ref.radial_velocity_mps[j] - t.radial_velocity_mps) < res_v
-               and abs(d.range_m - ref.range_m[j]) < step_r
-               and abs(d.radial_velocity_mps - ref.radial_velocity_mps[j]) < step_v)
+               and abs(d["range_m"] - ref.range_m[j]) < step_r
+               and abs(d["radial_velocity_mps"] - ref.radial_velocity_mps[j]) < step_v)
     print(f"model order K: fmcwnet {fast.model_order}, numpy {ref.model_order}")
-    print(f"fmcwnet detect_music : {t_fast * 1e3:10.2f} ms (best of {args.repeats}); frame duration P T_PRI = "
+    print(f"fmcwnet Detector    : {t_fast * 1e3:10.2f} ms (best of {args.repeats}); frame duration P T_PRI = "
           f"{w.frame_duration_s * 1e3:.2f} ms")
     print(f"numpy eqs. (16)-(22) : {t_ref * 1e3:10.2f} ms")
     print(f"ratio numpy / fmcwnet: {t_ref / t_fast:10.1f}x  (expected >= 100x)")

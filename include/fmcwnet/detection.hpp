@@ -6,6 +6,7 @@
 #include "fmcwnet/detection/clutter.hpp"
 #include "fmcwnet/detection/crb.hpp"
 #include "fmcwnet/detection/cube.hpp"
+#include "fmcwnet/detection/detector.hpp"
 #include "fmcwnet/detection/dft.hpp"
 #include "fmcwnet/detection/fft_chain.hpp"
 #include "fmcwnet/detection/music.hpp"

@@ -91,12 +91,6 @@ ClutterMitigation clutter_of(const std::string& s) {
   return ClutterMitigation::kSubspace;
 }
 
-MusicMode mode_of(const std::string& s) {
-  FMCWNET_REQUIRE(s == "paper" || s == "zoom",
-                  "estimator.mode must be 'paper' or 'zoom', got '" << s << "'");
-  return s == "paper" ? MusicMode::kPaper : MusicMode::kZoom;
-}
-
 OrderRule rule_of(const std::string& s) {
   FMCWNET_REQUIRE(
       s == "mdl" || s == "aic",
@@ -307,21 +301,20 @@ void bind_detection(py::module_& m) {
   // ---- estimator ----
   py::class_<MusicOptions>(m, "MusicOptions", "The paper's MUSIC estimator settings (music.hpp).")
       .def(py::init([](Triple subarray, Triple grid, const py::object& order,
-                       const std::string& clutter, bool fb, const std::string& mode, int threads) {
+                       const std::string& clutter, bool fb, int threads) {
              MusicOptions o;
              o.subarray = subarray_of(subarray);
              o.grid = grid_of(grid);
              o.model_order = order_of(order);
              o.clutter = clutter_of(clutter);
              o.forward_backward = fb;
-             o.mode = mode_of(mode);
              o.threads = threads;
              check_options(o);
              return o;
            }),
            py::arg("subarray") = Triple{8, 8, 2}, py::arg("grid") = Triple{512, 128, 64},
            py::arg("model_order") = py::str("mdl"), py::arg("clutter") = "none",
-           py::arg("forward_backward") = false, py::arg("mode") = "paper", py::arg("threads") = 0)
+           py::arg("forward_backward") = false, py::arg("threads") = 0)
       .def_property(
           "subarray", [](const MusicOptions& o) { return triple_of(o.subarray); },
           [](MusicOptions& o, Triple t) {
@@ -344,12 +337,6 @@ void bind_detection(py::module_& m) {
           "clutter", [](const MusicOptions& o) { return std::string(clutter_name(o.clutter)); },
           [](MusicOptions& o, const std::string& s) { o.clutter = clutter_of(s); })
       .def_readwrite("forward_backward", &MusicOptions::forward_backward)
-      .def_property(
-          "mode",
-          [](const MusicOptions& o) {
-            return std::string(o.mode == MusicMode::kPaper ? "paper" : "zoom");
-          },
-          [](MusicOptions& o, const std::string& s) { o.mode = mode_of(s); })
       .def_property(
           "threads", [](const MusicOptions& o) { return o.threads; },
           [](MusicOptions& o, int t) {
@@ -461,6 +448,8 @@ void bind_detection(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("model_order", &DetectionResult::model_order)
       .def_readwrite("detections", &DetectionResult::detections)
+      .def_readwrite("objects", &DetectionResult::objects)
+      .def_readwrite("windows_dropped", &DetectionResult::windows_dropped)
       .def("to_dict", [](const DetectionResult& r) {
         py::list dets;
         for (const Detection& d : r.detections) {
@@ -477,13 +466,6 @@ void bind_detection(py::module_& m) {
         return out;
       });
 
-  m.def(
-      "detect_music",
-      [](const py::object& cube, const Waveform& w, const MusicOptions& o) {
-        return with_cube(cube, [&](auto v) { return detect_music(v, w, o); });
-      },
-      py::arg("cube"), py::arg("waveform"), py::arg("options") = MusicOptions{},
-      "The paper's pipeline (mode 'paper'); mode 'zoom' runs the zoomed chain (detect_zoom).");
 }
 
 }  // namespace fmcwnet::python

@@ -10,6 +10,7 @@
 #include <fmcwnet/detection/cfar.hpp>
 #include <fmcwnet/detection/crb.hpp>
 #include <fmcwnet/detection/fft_chain.hpp>
+#include <fmcwnet/detection/music.hpp>
 #include <fmcwnet/detection/range_doppler.hpp>
 #include <fmcwnet/detection/refine.hpp>
 #include <fmcwnet/detection/zoom.hpp>
@@ -210,15 +211,6 @@ void bind_detection_fft(py::module_& m) {
       "outside the "
       "valid range bins), 'peaks': [CfarPeak] one per cluster, strongest first}.");
 
-  m.def(
-      "detect_fft",
-      [](const py::object& cube, const Waveform& w, const FftOptions& o) {
-        return with_cube(cube, [&](auto v) { return detect_fft(v, w, o); });
-      },
-      py::arg("cube"), py::arg("waveform"), py::arg("options") = FftOptions(),
-      "The conventional chain: range-Doppler map, CFAR, clusters, off-grid peaks, phase-comparison "
-      "azimuth.");
-
   py::class_<CrbResult>(m, "CrbResult",
                         "Cramer-Rao standard deviations (inf on an axis with one sample).")
       .def_readonly("range_m", &CrbResult::range_m)
@@ -292,21 +284,22 @@ void bind_detection_fft(py::module_& m) {
       py::arg("options") = RefineOptions());
 
   py::class_<ZoomOptions>(m, "ZoomOptions",
-                          "Zoom mode: coarse CFAR, zoomed MUSIC per cell, full-data refinement.")
+                          "Zoom method settings (zoom.hpp); the windows' estimator is a "
+                          "MusicOptions and the coarse stage an FftOptions (Detector).")
       .def(py::init<>())
-      .def_readwrite("coarse", &ZoomOptions::coarse)
-      .def_readwrite("music", &ZoomOptions::music)
       .def_readwrite("range_decimation", &ZoomOptions::range_decimation)
       .def_readwrite("doppler_decimation", &ZoomOptions::doppler_decimation)
       .def_readwrite("snapshot_ratio", &ZoomOptions::snapshot_ratio)
       .def_readwrite("stopband_db", &ZoomOptions::stopband_db)
-      .def_readwrite("max_cells", &ZoomOptions::max_cells)
-      .def_readwrite("max_peaks_per_cell", &ZoomOptions::max_peaks_per_cell)
+      .def_readwrite("max_windows", &ZoomOptions::max_windows)
+      .def_readwrite("max_peaks_per_window", &ZoomOptions::max_peaks_per_window)
+      .def_readwrite("max_model_order", &ZoomOptions::max_model_order)
       .def_readwrite("refine", &ZoomOptions::refine)
       .def(
           "plan",
-          [](const ZoomOptions& o, const Waveform& w) {
-            const ZoomPlan p = plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, o);
+          [](const ZoomOptions& o, const Waveform& w, const MusicOptions& estimator) {
+            const ZoomPlan p =
+                plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, estimator, o);
             py::dict d;
             d["range_decimation"] = p.fast.factor;
             d["range_taps"] = p.fast.taps;
@@ -316,21 +309,8 @@ void bind_detection_fft(py::module_& m) {
             d["doppler_chirps"] = p.slow.outputs;
             return d;
           },
-          py::arg("waveform"), "The window decimations chosen for this waveform (plan_zoom).");
-  m.def(
-      "detect_zoom",
-      [](const py::object& cube, const Waveform& w, const ZoomOptions& o) {
-        return with_cube(cube, [&](auto v) { return detect_zoom(v, w, o); });
-      },
-      py::arg("cube"), py::arg("waveform"), py::arg("options") = ZoomOptions(),
-      "Zoom mode: CFAR cells, band-pass + decimation per cell, 3D smoothed MUSIC on each window, "
-      "refinement.");
-  m.def(
-      "detect_zoom",
-      [](const py::object& cube, const Waveform& w, const MusicOptions& o) {
-        return with_cube(cube, [&](auto v) { return detect_zoom(v, w, o); });
-      },
-      py::arg("cube"), py::arg("waveform"), py::arg("options"));
+          py::arg("waveform"), py::arg("estimator") = MusicOptions{},
+          "The window decimations chosen for this waveform (plan_zoom).");
 }
 
 }  // namespace fmcwnet::python

@@ -10,6 +10,7 @@ void bind_calibration(py::module_& m);        // bind_calibration.cpp (paper met
 void bind_calibration_batch(py::module_& m);  // bind_calibration_batch.cpp (batch ML solve)
 void bind_detection(py::module_& m);          // bind_detection.cpp (MUSIC, simulation)
 void bind_detection_fft(py::module_& m);      // bind_detection_fft.cpp (FFT chain, CFAR, CRB, zoom)
+void bind_detector(py::module_& m);           // bind_detector.cpp (the streaming Detector)
 }  // namespace fmcwnet::python
 
 PYBIND11_MODULE(_core, m) {
@@ -19,4 +20,5 @@ PYBIND11_MODULE(_core, m) {
   fmcwnet::python::bind_calibration_batch(m);
   fmcwnet::python::bind_detection(m);
   fmcwnet::python::bind_detection_fft(m);
+  fmcwnet::python::bind_detector(m);
 }

@@ -213,7 +213,7 @@ double os_cfar_factor(double pfa, int M, int k, int L) {
   return solve_decreasing(f, pfa);
 }
 
-CfarResult cfar(const RangeDopplerMap& map, const CfarOptions& o) {
+void check_cfar_options(const CfarOptions& o, int doppler_bins) {
   FMCWNET_REQUIRE(o.guard_range >= 0 && o.guard_doppler >= 0, "cfar guard cells must be >= 0");
   FMCWNET_REQUIRE(o.train_range >= 0 && o.train_doppler >= 0, "cfar training cells must be >= 0");
   FMCWNET_REQUIRE(o.train_range + o.train_doppler > 0,
@@ -221,12 +221,18 @@ CfarResult cfar(const RangeDopplerMap& map, const CfarOptions& o) {
   FMCWNET_REQUIRE(o.pfa > 0.0 && o.pfa < 1.0, "cfar.pfa must be in (0, 1), got " << o.pfa);
   FMCWNET_REQUIRE(o.os_rank_fraction > 0.0 && o.os_rank_fraction <= 1.0,
                   "cfar.os_rank_fraction must be in (0, 1], got " << o.os_rank_fraction);
+  FMCWNET_REQUIRE(o.threads >= 0, "cfar.threads must be >= 0 (0 = all cores), got " << o.threads);
+  const int E = o.guard_doppler + o.train_doppler;
+  FMCWNET_REQUIRE(2 * E + 1 <= doppler_bins,
+                  "cfar: the Doppler window 2 (guard_doppler + train_doppler) + 1 = "
+                      << 2 * E + 1 << " exceeds the " << doppler_bins << " Doppler bins");
+}
+
+CfarResult cfar(const RangeDopplerMap& map, const CfarOptions& o) {
+  check_cfar_options(o, map.doppler_bins);
   const Geometry g{o.guard_range, o.guard_doppler, o.train_range, o.train_doppler,
                    o.guard_doppler + o.train_doppler};
   const int Pf = map.doppler_bins, Nf = map.range_bins, K = map.valid_range_bins, L = map.elements;
-  FMCWNET_REQUIRE(2 * g.E + 1 <= Pf,
-                  "cfar: the Doppler window 2 (guard_doppler + train_doppler) + 1 = "
-                      << 2 * g.E + 1 << " exceeds the " << Pf << " Doppler bins");
   FMCWNET_REQUIRE(static_cast<std::size_t>(Pf) * Nf == map.power.size() && K >= 1,
                   "cfar: the map is empty or inconsistent");
   auto wrap_m = [Pf](int i) { return ((i % Pf) + Pf) % Pf; };

@@ -19,22 +19,4 @@ Detection detection_of_peak(const RangeDopplerMap& map, const CfarPeak& peak, co
   return d;
 }
 
-template <typename T>
-DetectionResult detect_fft(CubeView<T> cube, const Waveform& w, const FftOptions& o) {
-  FMCWNET_REQUIRE(o.max_detections >= 0,
-                  "fft.max_detections must be >= 0, got " << o.max_detections);
-  const RangeDopplerMap map = range_doppler_map(cube, w, o.map);
-  const CfarResult c = cfar(map, o.cfar);
-  DetectionResult r;
-  for (const CfarPeak& p : c.peaks) {
-    if (o.max_detections > 0 && static_cast<int>(r.detections.size()) >= o.max_detections) break;
-    r.detections.push_back(detection_of_peak(map, p, w, o.range_doppler_coupling));
-  }
-  r.model_order = static_cast<int>(r.detections.size());
-  return r;
-}
-
-template DetectionResult detect_fft<float>(CubeView<float>, const Waveform&, const FftOptions&);
-template DetectionResult detect_fft<double>(CubeView<double>, const Waveform&, const FftOptions&);
-
 }  // namespace fmcwnet::detection

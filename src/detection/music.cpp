@@ -5,7 +5,6 @@
 
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "fmcwnet/detection/zoom.hpp"
 
 namespace fmcwnet::detection {
 namespace {
@@ -28,18 +27,6 @@ void check_window(const Subarray& s, const Grid& grid, const char* where) {
   FMCWNET_REQUIRE(s.L3 > 1 || grid.W == 1,
                   where << ": grid.W must be 1 when subarray.L3 is 1 (no azimuth aperture)");
   FMCWNET_REQUIRE(s.size() >= 2, where << ": the sub-array L1*L2*L3 must hold at least 2 samples");
-}
-
-MusicWindowOptions window_options(const Waveform& w, const MusicOptions& o) {
-  MusicWindowOptions wo;
-  wo.subarray = o.subarray;
-  wo.grid = o.grid;
-  wo.grid.fast_centered = false;  // the whole band: f_b in [0, f_s)
-  wo.model_order = o.model_order;
-  wo.forward_backward = o.forward_backward;
-  wo.real_sampling = w.sampling == Sampling::kReal;
-  wo.threads = o.threads;
-  return wo;
 }
 
 template <typename T>
@@ -103,6 +90,7 @@ MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions
   r.eigenvalues = eig.values();
   r.effective_snapshots = ac.effective_snapshots;
   r.model_order = model_order(eig.values(), ac.effective_snapshots, o.model_order);
+  if (o.max_model_order > 0) r.model_order = std::min(r.model_order, o.max_model_order);
   if (r.model_order == 0) return r;
   const Eigen::MatrixXcd Us = eig.leading_vectors(r.model_order);
   int count = o.real_sampling ? (r.model_order + 1) / 2 : r.model_order;  // I only: mirrored pairs
@@ -127,9 +115,23 @@ MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions
   return r;
 }
 
+void check_music_options(const Waveform& w, const MusicOptions& o) {
+  w.validate();
+  check_subarray(o.subarray, w.rx, w.chirps_per_frame, w.samples_per_chirp, "estimator");
+  check_window(o.subarray, o.grid, "estimator");
+  FMCWNET_REQUIRE(o.model_order.rule != OrderRule::kFixed ||
+                      (o.model_order.fixed >= 1 && o.model_order.fixed < o.subarray.size()),
+                  "estimator.model_order: a fixed K must be in [1, L1*L2*L3 - 1 = "
+                      << o.subarray.size() - 1 << "], got " << o.model_order.fixed);
+  FMCWNET_REQUIRE(o.clutter == ClutterMitigation::kNone || w.chirps_per_frame >= 2,
+                  "estimator.clutter needs at least 2 chirps per frame");
+  FMCWNET_REQUIRE(o.threads >= 0,
+                  "estimator.threads must be >= 0 (0 = all cores), got " << o.threads);
+}
+
 template <typename T>
 void check_music_input(CubeView<T> cube, const Waveform& w, const MusicOptions& o) {
-  w.validate();
+  check_music_options(w, o);
   FMCWNET_REQUIRE(cube.data != nullptr, "cube is empty");
   FMCWNET_REQUIRE(cube.L == w.rx && cube.P == w.chirps_per_frame && cube.N == w.samples_per_chirp,
                   "cube shape (" << cube.L << ", " << cube.P << ", " << cube.N
@@ -139,14 +141,6 @@ void check_music_input(CubeView<T> cube, const Waveform& w, const MusicOptions& 
   for (std::size_t i = 0; i < cube.size(); ++i)
     FMCWNET_REQUIRE(std::isfinite(cube.data[i].real()) && std::isfinite(cube.data[i].imag()),
                     "cube has a non-finite sample at flat index " << i);
-  check_subarray(o.subarray, cube.L, cube.P, cube.N, "estimator");
-  check_window(o.subarray, o.grid, "estimator");
-  FMCWNET_REQUIRE(o.model_order.rule != OrderRule::kFixed ||
-                      (o.model_order.fixed >= 1 && o.model_order.fixed < o.subarray.size()),
-                  "estimator.model_order: a fixed K must be in [1, L1*L2*L3 - 1 = "
-                      << o.subarray.size() - 1 << "], got " << o.model_order.fixed);
-  FMCWNET_REQUIRE(o.clutter == ClutterMitigation::kNone || cube.P >= 2,
-                  "estimator.clutter needs at least 2 chirps per frame");
 }
 
 template <typename T>
@@ -173,37 +167,12 @@ MusicSpectrumResult music_frame_spectrum(CubeView<T> cube, const Waveform& w, co
   return r;
 }
 
-template <typename T>
-DetectionResult detect_music(CubeView<T> cube, const Waveform& w, const MusicOptions& o) {
-  if (o.mode == MusicMode::kZoom) return detect_zoom(cube, w, o);  // zoom.hpp
-  check_music_input(cube, w, o);
-  MusicPeaksResult peaks;
-  if (o.clutter == ClutterMitigation::kNone) {
-    peaks = music_spectrum_peaks(cube, window_options(w, o));
-  } else {
-    const Cube<T> clean =
-        mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0}).cube;  // section 6.1
-    peaks = music_spectrum_peaks(clean.view(), window_options(w, o));
-  }
-  DetectionResult r;
-  r.model_order = peaks.model_order;
-  for (const MusicPeak& p : peaks.peaks) {
-    Detection d = target_of_tone(w, p.tone, false);  // eq. (22) corrected
-    d.power_db = 10.0 * std::log10(std::max(std::norm(p.amplitude), 1e-300));
-    r.detections.push_back(d);
-  }
-  std::stable_sort(r.detections.begin(), r.detections.end(),
-                   [](const Detection& a, const Detection& b) { return a.power_db > b.power_db; });
-  return r;
-}
-
 #define FMCWNET_MUSIC_INSTANTIATE(T)                                                         \
   template std::vector<cd> tone_amplitudes(CubeView<T>, const std::vector<NormalizedTone>&); \
   template MusicPeaksResult music_spectrum_peaks(CubeView<T>, const MusicWindowOptions&);    \
   template void check_music_input(CubeView<T>, const Waveform&, const MusicOptions&);        \
   template MusicSpectrumResult music_frame_spectrum(CubeView<T>, const Waveform&,            \
-                                                    const MusicOptions&, bool);              \
-  template DetectionResult detect_music(CubeView<T>, const Waveform&, const MusicOptions&);
+                                                    const MusicOptions&, bool);
 FMCWNET_MUSIC_INSTANTIATE(float)
 FMCWNET_MUSIC_INSTANTIATE(double)
 #undef FMCWNET_MUSIC_INSTANTIATE

@@ -87,14 +87,18 @@ void check_cube(CubeView<T> cube, const Waveform& w, const char* where) {
   }
 }
 
-template <typename T>
-RangeDopplerMap range_doppler_map(CubeView<T> cube, const Waveform& w,
-                                  const RangeDopplerOptions& o) {
-  check_cube(cube, w, "range_doppler_map");
+void check_range_doppler_options(const RangeDopplerOptions& o) {
   FMCWNET_REQUIRE(o.range_padding >= 1 && o.range_padding <= 64,
                   "range_doppler.range_padding must be in [1, 64], got " << o.range_padding);
   FMCWNET_REQUIRE(o.doppler_padding >= 1 && o.doppler_padding <= 64,
                   "range_doppler.doppler_padding must be in [1, 64], got " << o.doppler_padding);
+}
+
+template <typename T>
+RangeDopplerMap range_doppler_map(CubeView<T> cube, const Waveform& w,
+                                  const RangeDopplerOptions& o) {
+  check_cube(cube, w, "range_doppler_map");
+  check_range_doppler_options(o);
   const int L = cube.L, P = cube.P, N = cube.N;
   const int Nf = N * o.range_padding, Pf = P * o.doppler_padding;
   const std::size_t plane = static_cast<std::size_t>(Pf) * Nf;

@@ -379,10 +379,7 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
 
 }  // namespace
 
-template <typename T>
-RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& initial,
-                    const RefineOptions& o) {
-  check_cube(cube, wf, "refine");
+void check_refine_options(const RefineOptions& o) {
   FMCWNET_REQUIRE(o.max_sweeps >= 1, "refine.max_sweeps must be >= 1, got " << o.max_sweeps);
   FMCWNET_REQUIRE(o.newton_iterations >= 1,
                   "refine.newton_iterations must be >= 1, got " << o.newton_iterations);
@@ -391,6 +388,14 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
   FMCWNET_REQUIRE(std::isfinite(o.merge_bins) && o.merge_bins >= 0.0,
                   "refine.merge_bins must be >= 0, got " << o.merge_bins);
   FMCWNET_REQUIRE(!std::isnan(o.min_snr_db), "refine.min_snr_db must not be NaN");
+  FMCWNET_REQUIRE(o.threads >= 0, "refine.threads must be >= 0 (0 = all cores), got " << o.threads);
+}
+
+template <typename T>
+RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& initial,
+                    const RefineOptions& o) {
+  check_cube(cube, wf, "refine");
+  check_refine_options(o);
   for (std::size_t i = 0; i < initial.size(); ++i) {
     const Detection& d = initial[i];
     FMCWNET_REQUIRE(std::isfinite(d.range_m) && std::isfinite(d.radial_velocity_mps) &&

@@ -5,8 +5,6 @@
 
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "fmcwnet/core/parallel.hpp"
-#include "fmcwnet/detection/clutter.hpp"
 
 namespace fmcwnet::detection {
 namespace {
@@ -67,8 +65,8 @@ Decimation decimation(int samples, int D, double A) {
   return d;
 }
 
-ZoomPlan plan_zoom(int N, int P, int L, const ZoomOptions& o) {
-  const Subarray& s = o.music.subarray;
+ZoomPlan plan_zoom(int N, int P, int L, const MusicOptions& e, const ZoomOptions& o) {
+  const Subarray& s = e.subarray;
   FMCWNET_REQUIRE(o.range_decimation >= 0 && o.doppler_decimation >= 0,
                   "zoom decimations must be >= 0 (0 = automatic)");
   FMCWNET_REQUIRE(std::isfinite(o.snapshot_ratio) && o.snapshot_ratio > 0.0,
@@ -85,7 +83,7 @@ ZoomPlan plan_zoom(int N, int P, int L, const ZoomOptions& o) {
     return {checked(N, o.range_decimation, s.L1, "range_decimation"),
             checked(P, o.doppler_decimation, s.L2, "doppler_decimation")};
   const double need =
-      o.snapshot_ratio * s.size() / ((L - s.L3 + 1) * (o.music.forward_backward ? 2.0 : 1.0));
+      o.snapshot_ratio * s.size() / ((L - s.L3 + 1) * (e.forward_backward ? 2.0 : 1.0));
   ZoomPlan best{decimation(N, 1, o.stopband_db), decimation(P, 1, o.stopband_db)};
   double best_aperture = -1.0;
   const int r_lo = o.range_decimation > 0 ? o.range_decimation : 1;
@@ -164,89 +162,9 @@ ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Dec
   return w;
 }
 
-template <typename T>
-DetectionResult detect_zoom(CubeView<T> cube, const Waveform& wf, const ZoomOptions& o) {
-  MusicOptions mo = o.music;
-  mo.mode = MusicMode::kPaper;  // the checks of the window estimator
-  check_music_input(cube, wf, mo);
-  FMCWNET_REQUIRE(o.max_cells >= 1, "zoom.max_cells must be >= 1, got " << o.max_cells);
-  FMCWNET_REQUIRE(o.max_peaks_per_cell >= 1,
-                  "zoom.max_peaks_per_cell must be >= 1, got " << o.max_peaks_per_cell);
-  const Subarray& sa = o.music.subarray;
-  const ZoomPlan plan = plan_zoom(cube.N, cube.P, cube.L, o);
-  const bool coupling = o.coarse.range_doppler_coupling;
-
-  // Clutter mitigation of the whole frame (section 6.1), then the coarse range-Doppler CFAR.
-  Cube<T> mitigated;
-  if (o.music.clutter != ClutterMitigation::kNone)
-    mitigated = mitigate_clutter(cube, ClutterOptions{o.music.clutter, 0.0}).cube;
-  const CubeView<T> data = o.music.clutter != ClutterMitigation::kNone ? mitigated.view() : cube;
-  const RangeDopplerMap map = range_doppler_map(data, wf, o.coarse.map);
-  const CfarResult coarse = cfar(map, o.coarse.cfar);
-  const std::size_t cells =
-      std::min<std::size_t>(coarse.peaks.size(), static_cast<std::size_t>(o.max_cells));
-
-  // Per cell: window, MUSIC, passband peaks (or the coarse peak when MUSIC keeps none).
-  std::vector<std::vector<NormalizedTone>> found(cells);
-  parallel_for(cells, o.music.threads, [&](std::size_t i) {
-    const CfarPeak& peak = coarse.peaks[i];
-    const NormalizedTone centre{map.fast_cycles(peak.range_index),
-                                map.slow_cycles(peak.doppler_index), 0.0};
-    const ZoomWindow win = zoom_window(data, centre, plan.fast, plan.slow, o.stopband_db);
-    MusicWindowOptions wo;
-    wo.subarray = sa;
-    wo.grid = o.music.grid;
-    wo.grid.fast_centered = true;  // the window is mixed down to the cell
-    wo.model_order = o.music.model_order;
-    wo.forward_backward = o.music.forward_backward;
-    wo.map = win.map;
-    wo.max_peaks = o.max_peaks_per_cell;
-    wo.threads = 1;  // cells run in parallel
-    const MusicPeaksResult r = music_spectrum_peaks(win.cube.view(), wo);
-    for (const MusicPeak& p : r.peaks)
-      if (std::abs(p.window_tone.fast) <= win.fast_passband &&
-          std::abs(p.window_tone.slow) <= win.slow_passband)
-        found[i].push_back(p.tone);
-    if (found[i].empty()) {
-      const Detection d = detection_of_peak(map, peak, wf, coupling);
-      found[i].push_back(tone_of_target(wf, d, coupling));
-    }
-  });
-
-  // Initial targets, strongest cell first, duplicates (same target from two cells) dropped.
-  RefineOptions ro = o.refine;
-  ro.remove_chirp_mean = ro.remove_chirp_mean || o.music.clutter != ClutterMitigation::kNone ||
-                         o.coarse.map.remove_chirp_mean;
-  ro.range_doppler_coupling = coupling;
-  std::vector<NormalizedTone> tones;
-  for (const auto& cell : found)
-    for (const NormalizedTone& t : cell) {
-      bool duplicate = false;
-      for (const NormalizedTone& u : tones)
-        duplicate |= bins_apart(t, u, cube.N, cube.P, cube.L) < ro.merge_bins;
-      if (!duplicate) tones.push_back(t);
-    }
-  std::vector<Detection> initial;
-  for (const NormalizedTone& t : tones) initial.push_back(target_of_tone(wf, t, coupling));
-  const RefineResult fit = refine(data, wf, initial, ro);
-  DetectionResult res;
-  res.detections = fit.detections;
-  res.model_order = static_cast<int>(res.detections.size());
-  return res;
-}
-
-template <typename T>
-DetectionResult detect_zoom(CubeView<T> cube, const Waveform& wf, const MusicOptions& music) {
-  ZoomOptions o;
-  o.music = music;
-  return detect_zoom(cube, wf, o);
-}
-
 #define FMCWNET_ZOOM_INSTANTIATE(T)                                                       \
   template ZoomWindow zoom_window(CubeView<T>, const NormalizedTone&, const Decimation&,  \
-                                  const Decimation&, double);                             \
-  template DetectionResult detect_zoom(CubeView<T>, const Waveform&, const ZoomOptions&); \
-  template DetectionResult detect_zoom(CubeView<T>, const Waveform&, const MusicOptions&);
+                                  const Decimation&, double);
 FMCWNET_ZOOM_INSTANTIATE(float)
 FMCWNET_ZOOM_INSTANTIATE(double)
 #undef FMCWNET_ZOOM_INSTANTIATE

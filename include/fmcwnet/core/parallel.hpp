@@ -1,14 +1,17 @@
 #pragma once
-// Deterministic parallel loop: each index is computed independently and writes its own slot, so
-// the result does not depend on the thread count or the schedule.
+// Deterministic parallel loops on a persistent worker pool: each index is computed independently
+// and writes its own slot, so the result does not depend on the thread count or the schedule.
+//
+// Threads are started once (a WorkerPool, or the process-wide default pool on first use) and
+// reused by every parallel_for; no thread is created per call. A pool runs one loop at a time: a
+// parallel_for issued while its pool is busy (from another host thread, or nested inside a loop
+// body) runs serially on the calling thread, which gives the same result.
 
-#include <algorithm>
-#include <atomic>
 #include <cstddef>
 #include <exception>
-#include <mutex>
+#include <memory>
 #include <thread>
-#include <vector>
+#include <type_traits>
 
 namespace fmcwnet {
 
@@ -19,36 +22,57 @@ inline int resolve_threads(int requested) {
   return hw == 0 ? 1 : static_cast<int>(hw);
 }
 
-// Calls f(i) for i in [0, n) on up to `threads` threads (0 = all cores). The first exception
-// thrown by any f(i) is rethrown on the calling thread after all workers stop.
+class WorkerPool {
+ public:
+  // `threads` in all, the calling thread included (0 = all cores): threads - 1 workers are started.
+  explicit WorkerPool(int threads = 0);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  int threads() const;  // workers + the caller
+
+  // Calls f(i) for i in [0, n) on at most `max_threads` threads (0 = all of the pool's). The first
+  // exception thrown by any f(i) is rethrown on the calling thread after the loop stops.
+  // No allocation: f is passed by reference through a function pointer.
+  template <typename F>
+  void run(std::size_t n, int max_threads, F&& f) {
+    using Fn = std::remove_reference_t<F>;
+    run_erased(n, max_threads, [](void* ctx, std::size_t i) { (*static_cast<Fn*>(ctx))(i); },
+               const_cast<void*>(static_cast<const void*>(&f)));
+  }
+
+ private:
+  void run_erased(std::size_t n, int max_threads, void (*call)(void*, std::size_t), void* ctx);
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// The pool parallel_for uses on this thread: the innermost PoolScope's, else a process-wide pool
+// of all cores (started on first use).
+WorkerPool& current_pool();
+
+// Routes this thread's parallel_for calls to `pool` while the scope lives (a Detector's pool).
+class PoolScope {
+ public:
+  explicit PoolScope(WorkerPool& pool);
+  ~PoolScope();
+  PoolScope(const PoolScope&) = delete;
+  PoolScope& operator=(const PoolScope&) = delete;
+
+ private:
+  WorkerPool* previous_;
+};
+
+// Calls f(i) for i in [0, n) on up to `threads` threads (0 = all cores) of current_pool().
 template <typename F>
 void parallel_for(std::size_t n, int threads, F&& f) {
-  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(resolve_threads(threads)), n);
-  if (workers <= 1) {
+  if (n == 0) return;
+  if (n == 1 || threads == 1) {
     for (std::size_t i = 0; i < n; ++i) f(i);
     return;
   }
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&]() {
-    for (std::size_t i = next.fetch_add(1); i < n && !failed.load(); i = next.fetch_add(1)) {
-      try {
-        f(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        failed = true;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(workers - 1);
-  for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
-  work();
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
+  current_pool().run(n, threads, f);
 }
 
 }  // namespace fmcwnet

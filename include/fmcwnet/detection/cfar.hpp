@@ -51,6 +51,9 @@ struct CfarResult {
 
 CfarResult cfar(const RangeDopplerMap& map, const CfarOptions& options = {});
 
+// Throws InvalidInput naming the field unless the options fit a map of `doppler_bins` rows.
+void check_cfar_options(const CfarOptions& options, int doppler_bins);
+
 // Threshold factors and their false-alarm probabilities (see the header comment).
 double ca_cfar_pfa(double alpha, double effective_cells, int elements);
 double ca_cfar_factor(double pfa, double effective_cells, int elements);

@@ -51,6 +51,8 @@ struct Detection {
 struct DetectionResult {
   int model_order = 0;                // K (MDL/AIC or given); the FFT chain: number of detections
   std::vector<Detection> detections;  // strongest first
+  int objects = 0;          // zoom: objects (grouped CFAR clusters) found in the frame
+  int windows_dropped = 0;  // zoom: objects beyond max_windows, not zoomed (weakest first)
 };
 
 }  // namespace fmcwnet::detection

@@ -1,6 +1,7 @@
 #pragma once
 // The conventional FMCW chain beside MUSIC: windowed range and Doppler FFTs, non-coherent sum over
-// the elements, 2D CFAR, clustering with off-grid peaks, phase-comparison azimuth.
+// the elements, 2D CFAR, clustering with off-grid peaks, phase-comparison azimuth (run by
+// Detector, method kFft: detector.hpp).
 
 #include "fmcwnet/detection/cfar.hpp"
 #include "fmcwnet/detection/cube.hpp"
@@ -22,9 +23,5 @@ struct FftOptions {
 // power_db = 10 log10 of |a|^2 estimated from the peak cell (per element and sample).
 Detection detection_of_peak(const RangeDopplerMap& map, const CfarPeak& peak,
                             const Waveform& waveform, bool coupling);
-
-template <typename T>
-DetectionResult detect_fft(CubeView<T> cube, const Waveform& waveform,
-                           const FftOptions& options = {});
 
 }  // namespace fmcwnet::detection

@@ -4,14 +4,11 @@
 // corrected), the K strongest peaks (eq. (21)) mapped to range, velocity, azimuth (eq. (22),
 // corrected: tone_map.hpp) and refined off the grid.
 //
-// Two entry points:
-//  - detect_music(cube, waveform, options): the whole pipeline on a frame; mode kPaper is the
-//    published method on the whole band; mode kZoom is the zoomed chain (coarse range-Doppler
-//    detection, per cell band-pass + decimation, music_spectrum_peaks on the window, full-data
-//    likelihood refinement), orchestrated by detect_zoom (zoom.hpp).
-//  - music_spectrum_peaks(cube, window options): the same MUSIC on any (already mixed down and
-//    decimated) cube; each peak's tone is mapped back to the original cube's normalized
-//    frequencies through a FrequencyMap, so target_of_tone(waveform, peak.tone) gives physics.
+// The whole pipeline on a frame is run by Detector (detector.hpp; method kMusic is the published
+// method on the whole band, kZoom the zoomed chain of zoom.hpp). Here the building block:
+// music_spectrum_peaks(cube, window options), the MUSIC on any (whole or already mixed down and
+// decimated) cube; each peak's tone is mapped back to the original cube's normalized frequencies
+// through a FrequencyMap, so target_of_tone(waveform, peak.tone) gives physics.
 
 #include <complex>
 #include <vector>
@@ -26,16 +23,13 @@
 
 namespace fmcwnet::detection {
 
-enum class MusicMode { kPaper, kZoom };
-
 struct MusicOptions {
   Subarray subarray;              // (L1, L2, L3) = (fast time, chirps, antennas)
   Grid grid;                      // (Q, G, W), same axes
   ModelOrderOptions model_order;  // MDL (the paper's), AIC or a fixed K
   ClutterMitigation clutter = ClutterMitigation::kNone;
   bool forward_backward = false;
-  MusicMode mode = MusicMode::kPaper;
-  int threads = 0;  // 0 = all cores
+  int threads = 0;  // 0 = all cores (a Detector uses DetectorOptions::threads instead)
 };
 
 // Original-cube normalized frequency of a window tone: nu = offset + scale * nu_window per axis.
@@ -56,6 +50,7 @@ struct MusicWindowOptions {
   bool forward_backward = false;
   bool real_sampling = false;  // I-only data: search positive fast frequencies, K/2 peaks
   int max_peaks = 0;           // report at most this many peaks (0: K)
+  int max_model_order = 0;     // K is at most this (0: no bound)
   FrequencyMap map;            // window -> original-cube frequencies
   int threads = 0;
 };
@@ -96,15 +91,12 @@ template <typename T>
 MusicSpectrumResult music_frame_spectrum(CubeView<T> cube, const Waveform& waveform,
                                          const MusicOptions& options, bool direct = false);
 
-// Throws InvalidInput naming the field (cube shape vs waveform, sub-array vs cube, grid sizes,
-// model order vs L1 L2 L3, non-finite samples).
+// Throws InvalidInput naming the field (estimator.*): sub-array vs the waveform's cube, grid
+// sizes, model order vs L1 L2 L3, clutter mitigation vs chirps.
+void check_music_options(const Waveform& waveform, const MusicOptions& options);
+
+// check_music_options plus the cube: shape vs waveform, non-finite samples.
 template <typename T>
 void check_music_input(CubeView<T> cube, const Waveform& waveform, const MusicOptions& options);
-
-// The pipeline. power_db = 10 log10 |a|^2 of the least-squares amplitude (data units squared:
-// the per-sample SNR when the noise power is 1). Strongest power first.
-template <typename T>
-DetectionResult detect_music(CubeView<T> cube, const Waveform& waveform,
-                             const MusicOptions& options);
 
 }  // namespace fmcwnet::detection

@@ -50,6 +50,9 @@ struct RangeDopplerMap {
 template <typename T>
 void check_cube(CubeView<T> cube, const Waveform& waveform, const char* where);
 
+// Throws InvalidInput naming the field (paddings in [1, 64]).
+void check_range_doppler_options(const RangeDopplerOptions& options);
+
 template <typename T>
 RangeDopplerMap range_doppler_map(CubeView<T> cube, const Waveform& waveform,
                                   const RangeDopplerOptions& options = {});

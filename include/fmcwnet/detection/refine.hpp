@@ -44,6 +44,9 @@ struct RefineResult {
   int sweeps = 0;              // RELAX sweeps run
 };
 
+// Throws InvalidInput naming the field (refine.*).
+void check_refine_options(const RefineOptions& options);
+
 template <typename T>
 RefineResult refine(CubeView<T> cube, const Waveform& waveform,
                     const std::vector<Detection>& initial, const RefineOptions& options = {});

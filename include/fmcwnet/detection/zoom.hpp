@@ -1,6 +1,7 @@
 #pragma once
-// Zoom mode (issue 3: the mode a radar engineer would run beside the paper's): coarse detection on
-// the range-Doppler map (CA/OS-CFAR), then per detected cell a band-passed, decimated window of
+// Zoom mode (the method a radar engineer would run beside the paper's; run by Detector,
+// detector.hpp): coarse detection on the range-Doppler map (CA/OS-CFAR), detected cells grouped
+// into objects, then per object a band-passed, decimated window of
 // the frame, the same 3D smoothed MUSIC on it (music_spectrum_peaks, music.hpp) so that the
 // sub-array spans most of the observation time instead of L1 of N samples, its peaks mapped back
 // to the frame's frequencies, and the final full-data likelihood refinement of all of them
@@ -24,17 +25,19 @@
 
 namespace fmcwnet::detection {
 
+// The zoom method's own settings; the windows' estimator (sub-array, grid, model order,
+// forward-backward, clutter) is the MusicOptions beside it and the coarse stage the FftOptions
+// (DetectorOptions, detector.hpp).
 struct ZoomOptions {
-  FftOptions coarse;            // range-Doppler map + CFAR of the coarse stage
-  MusicOptions music;           // sub-array, grid, model order, forward-backward for each window;
-                                // music.clutter is applied to the whole frame first
   int range_decimation = 0;     // D along fast time; 0 = automatic (plan_zoom)
   int doppler_decimation = 0;   // D along chirps; 0 = automatic
   double snapshot_ratio = 2.0;  // automatic D: effective snapshots >= ratio * L1 L2 L3
   double stopband_db = 50.0;    // Kaiser low-pass attenuation
-  int max_cells = 8;            // strongest CFAR clusters zoomed
-  int max_peaks_per_cell = 4;   // MUSIC peaks kept per window (strongest pseudo-spectrum first)
-  RefineOptions refine;         // final fit (remove_chirp_mean and coupling follow the rest)
+  int max_windows = 8;          // objects zoomed per frame, strongest first; the rest are counted
+                                // in DetectionResult::windows_dropped
+  int max_peaks_per_window = 4;  // MUSIC peaks kept per window (strongest pseudo-spectrum first)
+  int max_model_order = 8;       // K of a window's MUSIC is at most this (bounded cost per window)
+  RefineOptions refine;          // final fit (remove_chirp_mean and coupling follow the rest)
 };
 
 // Decimation of one axis: factor D, low-pass taps, window length (fully overlapped outputs).
@@ -54,7 +57,8 @@ Decimation decimation(int samples, int factor, double stopband_db);
 struct ZoomPlan {
   Decimation fast, slow;
 };
-ZoomPlan plan_zoom(int samples, int chirps, int elements, const ZoomOptions& options);
+ZoomPlan plan_zoom(int samples, int chirps, int elements, const MusicOptions& estimator,
+                   const ZoomOptions& options);
 
 // Taps of the Kaiser low-pass for decimation by D: odd, (A - 7.95) / (2.285 pi / D) + 1 rounded up.
 int lowpass_length(int decimation, double stopband_db);
@@ -72,12 +76,5 @@ struct ZoomWindow {
 template <typename T>
 ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Decimation& fast,
                        const Decimation& slow, double stopband_db);
-
-template <typename T>
-DetectionResult detect_zoom(CubeView<T> cube, const Waveform& waveform, const ZoomOptions& options);
-
-// detect_music's mode "zoom": the default ZoomOptions with `music` as the window estimator.
-template <typename T>
-DetectionResult detect_zoom(CubeView<T> cube, const Waveform& waveform, const MusicOptions& music);
 
 }  // namespace fmcwnet::detection

@@ -9,48 +9,20 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
-from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
+from typing import Any, Iterable, List, Optional, Sequence, Union
 
 import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from .maps import DetectionMaps, fft_maps, music_maps
+from .detector import DETECTION_DTYPE, Detector, FrameDetections
+from .maps import fft_maps, music_maps
 from .radar import Radar
 
 __all__ = ["DETECTION_DTYPE", "FrameDetections", "check_cube", "load_cube", "detect", "Target",
            "simulate_frame"]
 
 METHODS = ("music", "fft")
-
-# One detection: range (m), azimuth (deg, positive toward element 0), radial velocity (m/s,
-# positive = receding) and power (dB).
-DETECTION_DTYPE = np.dtype([("range_m", "f8"), ("azimuth_deg", "f8"), ("radial_velocity_mps", "f8"),
-                            ("power_db", "f8")])
-
-
-@dataclass
-class FrameDetections:
-    """What :func:`detect` found in one frame.
-
-    ``detections`` is a structured array of :data:`DETECTION_DTYPE`, strongest first;
-    ``model_order`` is K (MDL/AIC or the given K for MUSIC, the number of detections for the FFT
-    chain); ``maps`` holds the range-Doppler and range-azimuth maps when they were asked for.
-    """
-
-    model_order: int
-    detections: np.ndarray
-    method: str
-    mode: str
-    maps: Optional[DetectionMaps] = None
-
-    def __len__(self) -> int:
-        return len(self.detections)
-
-    def to_dict(self) -> Dict[str, Any]:
-        """The detections.json document."""
-        return {"model_order": int(self.model_order),
-                "detections": [{name: float(d[name]) for name in DETECTION_DTYPE.names} for d in self.detections]}
 
 
 def check_cube(cube: Any, radar: Optional[Radar] = None, *, source: Optional[str] = None) -> np.ndarray:
@@ -108,21 +80,14 @@ def detect(cube: np.ndarray, radar: Radar, method: str = "music", *, mode: Optio
     if mode is not None and mode not in ("paper", "zoom"):
         raise InputError(f"must be 'paper' or 'zoom', got {mode!r}", field="mode")
     cube = check_cube(cube, radar)
-    est = radar.estimator
     if method == "music":
-        options = est.music_options(threads, mode)
-        result = _core.detect_music(cube, radar.waveform, options)
-        used_mode = options.mode
+        mode = radar.estimator.mode if mode is None else mode
+        found = Detector(radar, threads, method="music" if mode == "paper" else "zoom").process(cube)
     else:
-        result = _core.detect_fft(cube, radar.waveform, radar.fft.fft_options(est.clutter, threads))
-        used_mode = "cfar"
-    table = np.array([(d.range_m, math.degrees(d.azimuth_rad), d.radial_velocity_mps, d.power_db)
-                      for d in result.detections], dtype=DETECTION_DTYPE)
-    frame_maps = None
+        found = Detector(radar, threads, method="fft").process(cube)
     if maps:
-        frame_maps = music_maps(cube, radar, threads) if method == "music" else fft_maps(cube, radar, threads)
-    return FrameDetections(model_order=int(result.model_order), detections=table, method=method, mode=used_mode,
-                           maps=frame_maps)
+        found.maps = music_maps(cube, radar, threads) if method == "music" else fft_maps(cube, radar, threads)
+    return found
 
 
 @dataclass(frozen=True)

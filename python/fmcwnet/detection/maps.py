@@ -39,7 +39,7 @@ class DetectionMaps:
 
 def music_maps(cube: np.ndarray, radar: "Radar", threads: int = 0) -> DetectionMaps:
     """Max projections of the paper-mode pseudo-spectrum on the estimator's grid (fast evaluation)."""
-    spectrum = _core.music_spectrum(cube, radar.waveform, radar.estimator.music_options(threads, "paper"), "fast")
+    spectrum = _core.music_spectrum(cube, radar.waveform, radar.estimator.music_options(threads), "fast")
     azimuth = np.degrees(np.asarray(spectrum.azimuth_rad))
     keep = np.isfinite(azimuth)  # grid points beyond +-90 deg (d < lambda / 2) map to no angle
     return DetectionMaps(range_m=np.asarray(spectrum.range_m),

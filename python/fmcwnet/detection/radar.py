@@ -51,11 +51,15 @@ class Estimator:
     forward_backward: bool = False
     mode: str = "paper"
 
-    def music_options(self, threads: int = 0, mode: Optional[str] = None) -> "_core.MusicOptions":
-        """These settings as the core's MusicOptions (``mode`` overrides the file's mode)."""
+    def music_options(self, threads: int = 0) -> "_core.MusicOptions":
+        """These settings as the core's MusicOptions (the mode picks the Detector's method)."""
         return _core.MusicOptions(subarray=self.subarray, grid=self.grid, model_order=self.model_order,
-                                  clutter=self.clutter, forward_backward=self.forward_backward,
-                                  mode=self.mode if mode is None else mode, threads=threads)
+                                  clutter=self.clutter, forward_backward=self.forward_backward, threads=threads)
+
+    @property
+    def method(self) -> str:
+        """The core Detector's method for this mode: "music" (paper) or "zoom"."""
+        return "music" if self.mode == "paper" else "zoom"
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@
 
 #include "fixtures.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "fmcwnet/detection/fft_chain.hpp"
+#include "fmcwnet/detection/detector.hpp"
 #include "fmcwnet/detection/refine.hpp"
 
 namespace fmcwnet::detection {

@@ -6,7 +6,7 @@
 
 #include "fixtures.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "fmcwnet/detection/zoom.hpp"
+#include "fmcwnet/detection/detector.hpp"
 
 namespace fmcwnet::detection {
 namespace {
@@ -17,10 +17,20 @@ using testing::small_waveform;
 using testing::target;
 using testing::truth_of;
 
-ZoomOptions zoom_options() {
-  ZoomOptions z;
+// The zoom method's settings: the windows' estimator, the zoom settings, the coarse stage.
+struct ZoomSetup {
+  MusicOptions music;
+  ZoomOptions zoom;
+  FftOptions coarse;
+};
+ZoomSetup zoom_options() {
+  ZoomSetup z;
   z.music.grid = {128, 64, 32};  // per window: the decimated band, not the whole band
   return z;
+}
+template <typename T>
+DetectionResult run_zoom(const Cube<T>& cube, const Waveform& w, const ZoomSetup& z) {
+  return detect_zoom<T>(cube, w, z.music, z.zoom, z.coarse);
 }
 
 // Matches detections to targets (nearest range) and checks each within `sigmas` CRB standard
@@ -76,17 +86,18 @@ TEST(ZoomWindow, IsAnExactSinusoidOfTheShiftedDecimatedFrequency) {
 
 TEST(ZoomPlan, SubArraySpansMoreOfTheFrameAndTheCovarianceIsFullRank) {
   const Waveform w = choi2018_waveform();
-  const ZoomOptions z = zoom_options();
-  const ZoomPlan plan = plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, z);
+  const ZoomSetup z = zoom_options();
+  const ZoomPlan plan = plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, z.music, z.zoom);
   const Subarray& s = z.music.subarray;
   const double snapshots =
       double(plan.fast.outputs - s.L1 + 1) * (plan.slow.outputs - s.L2 + 1) * (w.rx - s.L3 + 1);
-  EXPECT_GE(snapshots, z.snapshot_ratio * s.size());
+  EXPECT_GE(snapshots, z.zoom.snapshot_ratio * s.size());
   // The paper's whole-band sub-array spans L1 / N = 0.3 % of a chirp; the zoomed one ~30 %.
   EXPECT_GT(double(s.L1) * plan.fast.factor / w.samples_per_chirp, 0.25);
-  ZoomOptions bad = z;
+  ZoomOptions bad = z.zoom;
   bad.range_decimation = 400;
-  EXPECT_THROW(plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, bad), InvalidInput);
+  EXPECT_THROW(plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, z.music, bad),
+               InvalidInput);
 }
 
 // The paper's three experiments (section 6.2) with the preset radar at -20 dB per sample and
@@ -103,7 +114,7 @@ TEST(DetectZoom, PaperExperiments) {
   std::uint64_t seed = 40;
   for (const auto& truth : experiments()) {
     const SimulationResult sim = simulate(w, truth, ++seed);
-    const DetectionResult r = detect_zoom<float>(cube_cast<float>(sim.cube), w, zoom_options());
+    const DetectionResult r = run_zoom(cube_cast<float>(sim.cube), w, zoom_options());
     expect_found(r, truth, numeric_crb(w, truth), 5.0);
   }
 }
@@ -122,9 +133,9 @@ TEST(DetectZoom, PaperExperimentsUnderStrongStationaryClutter) {
     o.leakage_snr_db = 30.0;
     o.seed = ++seed;
     const SimulationResult sim = simulate_frame(w, o);
-    ZoomOptions z = zoom_options();
+    ZoomSetup z = zoom_options();
     z.music.clutter = ClutterMitigation::kMean;
-    const DetectionResult r = detect_zoom<double>(sim.cube, w, z);
+    const DetectionResult r = run_zoom(sim.cube, w, z);
     expect_found(r, truth, numeric_crb(w, truth, false, true), 5.0);
   }
 }
@@ -140,9 +151,9 @@ TEST(DetectZoom, PhysicalEchoWithCouplingAndMigration) {
   o.range_doppler_coupling = o.range_migration = true;
   o.seed = 60;
   const SimulationResult sim = simulate_frame(w, o);
-  ZoomOptions z = zoom_options();
+  ZoomSetup z = zoom_options();
   z.coarse.range_doppler_coupling = true;
-  const DetectionResult r = detect_zoom<double>(sim.cube, w, z);
+  const DetectionResult r = run_zoom(sim.cube, w, z);
   const double migration =
       std::abs(truth[0].radial_velocity_mps) * (w.chirps_per_frame - 1) * w.chirp_interval_s / 2;
   expect_found(r, truth, {crb(w, truth_of(truth[0]), truth[0].snr_db, true)}, 5.0, migration);
@@ -157,9 +168,9 @@ TEST(DetectZoom, ResolvesTwoTargetsCloserThanTheFftResolution) {
   int near_pair = 0;
   for (const Detection& d : fft.detections) near_pair += std::abs(d.range_m - 60.25) < 2.0 ? 1 : 0;
   EXPECT_EQ(near_pair, 1) << "the FFT chain sees one target";
-  ZoomOptions z = zoom_options();
+  ZoomSetup z = zoom_options();
   z.music.forward_backward = true;  // the two echoes are coherent (same Doppler and azimuth)
-  const DetectionResult zoom = detect_zoom<double>(sim.cube, w, z);
+  const DetectionResult zoom = run_zoom(sim.cube, w, z);
   expect_found(zoom, truth, numeric_crb(w, truth), 5.0);
 }
 
@@ -174,7 +185,7 @@ TEST(DetectZoom, RmseWithinTwiceTheCrbAboveThreshold) {
     const int runs = 20;
     for (int i = 0; i < runs; ++i) {
       const SimulationResult sim = simulate(w, {s}, 700 + i);
-      const DetectionResult r = detect_zoom<double>(sim.cube, w, zoom_options());
+      const DetectionResult r = run_zoom(sim.cube, w, zoom_options());
       ASSERT_EQ(r.model_order, 1) << snr_db << " run " << i;
       er += std::pow(r.detections[0].range_m - s.range_m, 2);
       ev += std::pow(r.detections[0].radial_velocity_mps - s.radial_velocity_mps, 2);
@@ -190,25 +201,22 @@ TEST(DetectZoom, SameResultOnOneAndTwoThreadsAndBadOptions) {
   const Waveform w = small_waveform();
   const SimulationResult sim =
       simulate(w, {target(40.0, 3.0, 1.0, -5.0), target(130.0, -8.0, -6.0, -5.0)}, 2);
-  ZoomOptions z = zoom_options();
+  ZoomSetup z = zoom_options();
   z.music.threads = 1;
-  const DetectionResult one = detect_zoom<double>(sim.cube, w, z);
+  const DetectionResult one = run_zoom(sim.cube, w, z);
   z.music.threads = 2;
-  const DetectionResult two = detect_zoom<double>(sim.cube, w, z);
+  const DetectionResult two = run_zoom(sim.cube, w, z);
   ASSERT_EQ(one.model_order, 2);
   ASSERT_EQ(two.model_order, 2);
   for (int i = 0; i < 2; ++i) {
     EXPECT_EQ(one.detections[i].range_m, two.detections[i].range_m);
     EXPECT_EQ(one.detections[i].azimuth_rad, two.detections[i].azimuth_rad);
   }
-  const DetectionResult via_music =
-      detect_zoom<double>(sim.cube, w, z.music);  // detect_music's "zoom"
-  EXPECT_EQ(via_music.model_order, 2);
-  z.max_cells = 0;
-  EXPECT_THROW(detect_zoom<double>(sim.cube, w, z), InvalidInput);
+  z.zoom.max_windows = 0;
+  EXPECT_THROW(run_zoom(sim.cube, w, z), InvalidInput);
   z = zoom_options();
   z.music.subarray.L1 = 300;
-  EXPECT_THROW(detect_zoom<double>(sim.cube, w, z), InvalidInput);
+  EXPECT_THROW(run_zoom(sim.cube, w, z), InvalidInput);
 }
 
 }  // namespace

@@ -1,0 +1,322 @@
+#include "fmcwnet/detection/detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "fmcwnet/core/error.hpp"
+#include "fmcwnet/core/parallel.hpp"
+#include "fmcwnet/detection/cfar.hpp"
+#include "fmcwnet/detection/clutter.hpp"
+#include "fmcwnet/detection/range_doppler.hpp"
+#include "fmcwnet/detection/refine.hpp"
+#include "fmcwnet/detection/tone_map.hpp"
+
+namespace fmcwnet::detection {
+namespace {
+
+void check_fft_options(const Waveform& w, const FftOptions& o) {
+  check_range_doppler_options(o.map);
+  check_cfar_options(o.cfar, w.chirps_per_frame * o.map.doppler_padding);
+  FMCWNET_REQUIRE(o.max_detections >= 0,
+                  "fft.max_detections must be >= 0, got " << o.max_detections);
+}
+
+void check_zoom_options(const Waveform& w, const MusicOptions& e, const ZoomOptions& o) {
+  FMCWNET_REQUIRE(o.max_windows >= 1, "zoom.max_windows must be >= 1, got " << o.max_windows);
+  FMCWNET_REQUIRE(o.max_peaks_per_window >= 1,
+                  "zoom.max_peaks_per_window must be >= 1, got " << o.max_peaks_per_window);
+  FMCWNET_REQUIRE(o.max_model_order >= 1,
+                  "zoom.max_model_order must be >= 1, got " << o.max_model_order);
+  lowpass_length(1, o.stopband_db);  // zoom.stopband_db range
+  plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, e, o);  // decimations, snapshot_ratio
+  check_refine_options(o.refine);
+}
+
+// A window of the frame around `centre` covers the frame tones within its passband of it.
+struct Passband {
+  double range_bins = 0.0, doppler_bins = 0.0;
+};
+
+// Circular distance of two Doppler rows.
+double doppler_apart(double a, double b, int rows) {
+  const double d = std::fmod(std::abs(a - b), static_cast<double>(rows));
+  return std::min(d, rows - d);
+}
+
+}  // namespace
+
+void DetectorOptions::validate(const Waveform& w) const {
+  w.validate();
+  FMCWNET_REQUIRE(threads >= 0, "threads must be >= 0 (0 = all cores), got " << threads);
+  switch (method) {
+    case DetectionMethod::kMusic:
+      check_music_options(w, estimator);
+      break;
+    case DetectionMethod::kZoom:
+      check_music_options(w, estimator);
+      check_fft_options(w, fft);
+      check_zoom_options(w, estimator, zoom);
+      break;
+    case DetectionMethod::kFft:
+      check_fft_options(w, fft);
+      break;
+  }
+}
+
+struct Detector::Impl {
+  Waveform waveform;
+  DetectorOptions options;
+  std::optional<WorkerPool> pool;  // threads - 1 workers; none for one thread
+  ZoomPlan plan;                   // kZoom
+  CubeF converted;                 // int16 frames as float
+  DetectionResult result;
+
+  Impl(const Waveform& w, const DetectorOptions& o) : waveform(w), options(o) {
+    options.validate(waveform);
+    const int threads = resolve_threads(options.threads);
+    options.threads = options.estimator.threads = options.fft.cfar.threads =
+        options.zoom.refine.threads = threads;
+    if (threads > 1) pool.emplace(threads);
+    if (options.method == DetectionMethod::kZoom)
+      plan = plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, options.estimator,
+                       options.zoom);
+  }
+
+  template <typename T>
+  void check_frame(CubeView<T> c) const {
+    const Waveform& w = waveform;
+    FMCWNET_REQUIRE(c.data != nullptr, "frame has no data");
+    FMCWNET_REQUIRE(c.L == w.rx && c.P == w.chirps_per_frame && c.N == w.samples_per_chirp,
+                    "frame shape (" << c.L << ", " << c.P << ", " << c.N
+                                    << ") does not match the waveform (rx, chirps_per_frame, "
+                                       "samples_per_chirp) = ("
+                                    << w.rx << ", " << w.chirps_per_frame << ", "
+                                    << w.samples_per_chirp << ")");
+    const T* x = reinterpret_cast<const T*>(c.data);
+    bool finite = true;
+    for (std::size_t i = 0; i < 2 * c.size(); ++i) finite &= std::isfinite(x[i]);
+    if (finite) return;
+    for (std::size_t i = 0; i < c.size(); ++i)
+      FMCWNET_REQUIRE(std::isfinite(c.data[i].real()) && std::isfinite(c.data[i].imag()),
+                      "frame sample (" << i / (static_cast<std::size_t>(c.P) * c.N) << ", "
+                                       << (i / c.N) % c.P << ", " << i % c.N
+                                       << ") is not finite");
+  }
+
+  template <typename T>
+  const DetectionResult& process(CubeView<T> frame) {
+    check_frame(frame);
+    std::optional<PoolScope> scope;
+    if (pool) scope.emplace(*pool);
+    result.detections.clear();
+    result.model_order = result.objects = result.windows_dropped = 0;
+    switch (options.method) {
+      case DetectionMethod::kMusic:
+        music(frame);
+        break;
+      case DetectionMethod::kZoom:
+        zoom(frame);
+        break;
+      case DetectionMethod::kFft:
+        fft(frame);
+        break;
+    }
+    return result;
+  }
+
+  // The paper's method on the whole band (eqs. (16)-(22), corrected).
+  template <typename T>
+  void music(CubeView<T> cube) {
+    const MusicOptions& o = options.estimator;
+    MusicWindowOptions wo;
+    wo.subarray = o.subarray;
+    wo.grid = o.grid;
+    wo.grid.fast_centered = false;  // the whole band: f_b in [0, f_s)
+    wo.model_order = o.model_order;
+    wo.forward_backward = o.forward_backward;
+    wo.real_sampling = waveform.sampling == Sampling::kReal;
+    wo.threads = o.threads;
+    MusicPeaksResult peaks;
+    if (o.clutter == ClutterMitigation::kNone) {
+      peaks = music_spectrum_peaks(cube, wo);
+    } else {
+      const Cube<T> clean = mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0}).cube;  // 6.1
+      peaks = music_spectrum_peaks(clean.view(), wo);
+    }
+    result.model_order = peaks.model_order;
+    for (const MusicPeak& p : peaks.peaks) {
+      Detection d = target_of_tone(waveform, p.tone, false);  // eq. (22) corrected
+      d.power_db = 10.0 * std::log10(std::max(std::norm(p.amplitude), 1e-300));
+      result.detections.push_back(d);
+    }
+    std::stable_sort(
+        result.detections.begin(), result.detections.end(),
+        [](const Detection& a, const Detection& b) { return a.power_db > b.power_db; });
+  }
+
+  template <typename T>
+  void fft(CubeView<T> cube) {
+    const FftOptions& o = options.fft;
+    const RangeDopplerMap map = range_doppler_map(cube, waveform, o.map);
+    const CfarResult c = cfar(map, o.cfar);
+    for (const CfarPeak& p : c.peaks) {
+      if (o.max_detections > 0 && static_cast<int>(result.detections.size()) >= o.max_detections)
+        break;
+      result.detections.push_back(detection_of_peak(map, p, waveform, o.range_doppler_coupling));
+    }
+    result.model_order = static_cast<int>(result.detections.size());
+  }
+
+  template <typename T>
+  void zoom(CubeView<T> cube) {
+    const MusicOptions& e = options.estimator;
+    const ZoomOptions& o = options.zoom;
+    const bool coupling = options.fft.range_doppler_coupling;
+
+    // Clutter mitigation of the whole frame (section 6.1), then the coarse range-Doppler CFAR.
+    Cube<T> mitigated;
+    if (e.clutter != ClutterMitigation::kNone)
+      mitigated = mitigate_clutter(cube, ClutterOptions{e.clutter, 0.0}).cube;
+    const CubeView<T> data = e.clutter != ClutterMitigation::kNone ? mitigated.view() : cube;
+    const RangeDopplerMap map = range_doppler_map(data, waveform, options.fft.map);
+    const CfarResult coarse = cfar(map, options.fft.cfar);
+
+    // Objects: CFAR clusters (strongest first) within the passband of a stronger cluster's window
+    // belong to that window (its MUSIC resolves them); one window per object.
+    const Passband pass{(plan.fast.factor > 1 ? 0.25 / plan.fast.factor : 0.5) * map.range_bins,
+                        (plan.slow.factor > 1 ? 0.25 / plan.slow.factor : 0.5) * map.doppler_bins};
+    std::vector<std::size_t> objects;  // index of each object's strongest peak
+    for (std::size_t i = 0; i < coarse.peaks.size(); ++i) {
+      const CfarPeak& p = coarse.peaks[i];
+      bool grouped = false;
+      for (std::size_t j : objects) {
+        const CfarPeak& q = coarse.peaks[j];
+        grouped |= std::abs(p.range_index - q.range_index) <= pass.range_bins &&
+                   doppler_apart(p.doppler_index, q.doppler_index, map.doppler_bins) <=
+                       pass.doppler_bins;
+      }
+      if (!grouped) objects.push_back(i);
+    }
+    result.objects = static_cast<int>(objects.size());
+    const std::size_t windows =
+        std::min<std::size_t>(objects.size(), static_cast<std::size_t>(o.max_windows));
+    result.windows_dropped = static_cast<int>(objects.size() - windows);
+
+    // Per window: MUSIC, passband peaks (or the coarse peak when MUSIC keeps none).
+    std::vector<std::vector<NormalizedTone>> found(windows);
+    parallel_for(windows, e.threads, [&](std::size_t i) {
+      const CfarPeak& peak = coarse.peaks[objects[i]];
+      const NormalizedTone centre{map.fast_cycles(peak.range_index),
+                                  map.slow_cycles(peak.doppler_index), 0.0};
+      const ZoomWindow win = zoom_window(data, centre, plan.fast, plan.slow, o.stopband_db);
+      MusicWindowOptions wo;
+      wo.subarray = e.subarray;
+      wo.grid = e.grid;
+      wo.grid.fast_centered = true;  // the window is mixed down to the object
+      wo.model_order = e.model_order;
+      wo.forward_backward = e.forward_backward;
+      wo.map = win.map;
+      wo.max_peaks = o.max_peaks_per_window;
+      wo.max_model_order = o.max_model_order;
+      wo.threads = 1;  // windows run in parallel
+      const MusicPeaksResult r = music_spectrum_peaks(win.cube.view(), wo);
+      for (const MusicPeak& p : r.peaks)
+        if (std::abs(p.window_tone.fast) <= win.fast_passband &&
+            std::abs(p.window_tone.slow) <= win.slow_passband)
+          found[i].push_back(p.tone);
+      if (found[i].empty()) {
+        const Detection d = detection_of_peak(map, peak, waveform, coupling);
+        found[i].push_back(tone_of_target(waveform, d, coupling));
+      }
+    });
+
+    // Initial targets, strongest window first, duplicates (same target from two windows) dropped.
+    RefineOptions ro = o.refine;
+    ro.remove_chirp_mean = ro.remove_chirp_mean || e.clutter != ClutterMitigation::kNone ||
+                           options.fft.map.remove_chirp_mean;
+    ro.range_doppler_coupling = coupling;
+    std::vector<NormalizedTone> tones;
+    for (const auto& window : found)
+      for (const NormalizedTone& t : window) {
+        bool duplicate = false;
+        for (const NormalizedTone& u : tones)
+          duplicate |= bins_apart(t, u, cube.N, cube.P, cube.L) < ro.merge_bins;
+        if (!duplicate) tones.push_back(t);
+      }
+    std::vector<Detection> initial;
+    for (const NormalizedTone& t : tones) initial.push_back(target_of_tone(waveform, t, coupling));
+    result.detections = refine(data, waveform, initial, ro).detections;
+    result.model_order = static_cast<int>(result.detections.size());
+  }
+};
+
+Detector::Detector(const Waveform& w, const DetectorOptions& o)
+    : impl_(std::make_unique<Impl>(w, o)) {}
+Detector::~Detector() = default;
+Detector::Detector(Detector&&) noexcept = default;
+Detector& Detector::operator=(Detector&&) noexcept = default;
+
+const DetectionResult& Detector::process(CubeView<float> frame) { return impl_->process(frame); }
+const DetectionResult& Detector::process(CubeView<double> frame) { return impl_->process(frame); }
+
+const DetectionResult& Detector::process(Int16CubeView frame) {
+  const Waveform& w = impl_->waveform;
+  FMCWNET_REQUIRE(frame.data != nullptr, "frame has no data");
+  FMCWNET_REQUIRE(
+      frame.L == w.rx && frame.P == w.chirps_per_frame && frame.N == w.samples_per_chirp,
+      "frame shape (" << frame.L << ", " << frame.P << ", " << frame.N
+                      << ", 2) does not match the waveform (rx, chirps_per_frame, "
+                         "samples_per_chirp, 2) = ("
+                      << w.rx << ", " << w.chirps_per_frame << ", " << w.samples_per_chirp
+                      << ", 2)");
+  CubeF& c = impl_->converted;
+  if (c.data.size() != frame.size()) c = CubeF(frame.L, frame.P, frame.N);
+  for (std::size_t i = 0; i < frame.size(); ++i)
+    c.data[i] = {static_cast<float>(frame.data[2 * i]), static_cast<float>(frame.data[2 * i + 1])};
+  return impl_->process(c.view());
+}
+
+const Waveform& Detector::waveform() const { return impl_->waveform; }
+const DetectorOptions& Detector::options() const { return impl_->options; }
+
+template <typename T>
+DetectionResult detect_music(CubeView<T> cube, const Waveform& w, const MusicOptions& o) {
+  DetectorOptions d;
+  d.method = DetectionMethod::kMusic;
+  d.estimator = o;
+  d.threads = o.threads;
+  return Detector(w, d).process(cube);
+}
+
+template <typename T>
+DetectionResult detect_zoom(CubeView<T> cube, const Waveform& w, const MusicOptions& e,
+                            const ZoomOptions& z, const FftOptions& coarse) {
+  DetectorOptions d;
+  d.method = DetectionMethod::kZoom;
+  d.estimator = e;
+  d.zoom = z;
+  d.fft = coarse;
+  d.threads = e.threads;
+  return Detector(w, d).process(cube);
+}
+
+template <typename T>
+DetectionResult detect_fft(CubeView<T> cube, const Waveform& w, const FftOptions& o) {
+  DetectorOptions d;
+  d.method = DetectionMethod::kFft;
+  d.fft = o;
+  d.threads = o.cfar.threads;
+  return Detector(w, d).process(cube);
+}
+
+#define FMCWNET_DETECTOR_INSTANTIATE(T)                                                        \
+  template DetectionResult detect_music(CubeView<T>, const Waveform&, const MusicOptions&);    \
+  template DetectionResult detect_zoom(CubeView<T>, const Waveform&, const MusicOptions&,      \
+                                       const ZoomOptions&, const FftOptions&);                 \
+  template DetectionResult detect_fft(CubeView<T>, const Waveform&, const FftOptions&);
+FMCWNET_DETECTOR_INSTANTIATE(float)
+FMCWNET_DETECTOR_INSTANTIATE(double)
+#undef FMCWNET_DETECTOR_INSTANTIATE
+
+}  // namespace fmcwnet::detection
