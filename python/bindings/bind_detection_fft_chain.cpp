@@ -201,14 +201,6 @@ void bind_detection_fft_chain(py::module_& m) {
       "outside the "
       "valid range bins), 'peaks': [CfarPeak] one per cluster, strongest first}.");
 
-  m.def(
-      "detect_fft",
-      [](const py::object& cube, const Waveform& w, const FftOptions& o) {
-        return with_cube(cube, [&](auto v) { return detect_fft(v, w, o); });
-      },
-      py::arg("cube"), py::arg("waveform"), py::arg("options") = FftOptions(),
-      "The conventional chain: range-Doppler map, CFAR, clusters, off-grid peaks, phase-comparison "
-      "azimuth.");
 }
 
 }  // namespace fmcwnet::python
