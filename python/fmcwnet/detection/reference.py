@@ -3,7 +3,10 @@
 Independent of the C++ core: it is the check of fmcwnet's spectrum in the tests and the baseline
 of bench/python/bench_detection.py. Nothing here is fast on purpose: the autocorrelation is the
 sum of eq. (16) written as one product of the snapshot matrix, the EVD is ``np.linalg.eigh``, and
-the pseudo-spectrum of eq. (20) is evaluated steering vector by steering vector over the grid.
+the pseudo-spectrum of eq. (20) is evaluated steering vector by steering vector over the grid
+(``spectrum="direct"``) or, as a numpy user would speed it up, by one zero-padded FFT per
+signal-subspace vector (``spectrum="fft"``, :func:`music_spectrum_fft`; the baseline of
+bench/python/bench_detector.py).
 
 Snapshot ordering (eq. (17), one order kept everywhere): index ``i = (i3 * L2 + i2) * L1 + i1``
 with i1 along fast time, i2 along chirps, i3 along antennas, so the steering vector of eq. (19)
@@ -23,6 +26,7 @@ __all__ = [
     "smoothed_autocorrelation",
     "model_order",
     "music_spectrum_direct",
+    "music_spectrum_fft",
     "grid_frequencies",
     "spectrum_peaks",
     "ReferenceResult",
@@ -38,12 +42,17 @@ def smoothed_autocorrelation(cube: np.ndarray, subarray: Tuple[int, int, int],
     ``forward_backward``, R <- (R + J conj(R) J) / 2 (J the exchange matrix).
     """
     l1, l2, l3 = subarray
+    m = l1 * l2 * l3
     windows = np.lib.stride_tricks.sliding_window_view(np.asarray(cube, dtype=np.complex128), (l3, l2, l1))
-    snapshots = windows.reshape(-1, l1 * l2 * l3)  # rows y^T, column index (i3*L2 + i2)*L1 + i1
-    r = snapshots.T @ snapshots.conj()
+    r = np.zeros((m, m), dtype=np.complex128)
+    count = 0
+    for p in range(windows.shape[1]):  # one chirp offset at a time: the snapshot copy stays small
+        snapshots = windows[:, p].reshape(-1, m)  # rows y^T, column index (i3*L2 + i2)*L1 + i1
+        r += snapshots.T @ snapshots.conj()
+        count += snapshots.shape[0]
     if forward_backward:
         r = 0.5 * (r + r[::-1, ::-1].conj())
-    return r, snapshots.shape[0]
+    return r, count
 
 
 def model_order(eigenvalues: np.ndarray, snapshots: int, criterion: str = "mdl") -> int:
@@ -98,6 +107,23 @@ def music_spectrum_direct(signal_subspace: np.ndarray, subarray: Tuple[int, int,
     return out
 
 
+def music_spectrum_fft(signal_subspace: np.ndarray, subarray: Tuple[int, int, int],
+                       grid: Tuple[int, int, int]) -> np.ndarray:
+    """Eq. (20) corrected as :func:`music_spectrum_direct`, with a^T conj(u_k) over the whole grid
+    from one zero-padded inverse FFT of conj(u_k) (shape (L3, L2, L1) padded to (W, G, Q)); the
+    grid of :func:`grid_frequencies` (Doppler and azimuth centred). Shape (Q, G, W)."""
+    l1, l2, l3 = subarray
+    m = l1 * l2 * l3
+    q, g, w = grid
+    projection = np.zeros((w, g, q))
+    for u in np.asarray(signal_subspace, dtype=np.complex128).T:
+        padded = np.zeros((w, g, q), dtype=np.complex128)
+        padded[:l3, :l2, :l1] = u.conj().reshape(l3, l2, l1)
+        projection += np.abs(np.fft.ifftn(padded) * (w * g * q)) ** 2  # sum_i e^{+j 2 pi f i} conj(u)_i
+    projection = np.fft.fftshift(projection, axes=(0, 1))  # g, w from -G/2, -W/2
+    return (1.0 / np.maximum(m - projection, 1e-12 * m)).transpose(2, 1, 0)
+
+
 def spectrum_peaks(spectrum: np.ndarray, count: int) -> List[Tuple[float, float, float, float]]:
     """Eq. (21): the ``count`` largest local maxima of a (Q, G, W) spectrum, strongest first.
 
@@ -145,9 +171,11 @@ class ReferenceResult:
 
 def music_reference(cube: np.ndarray, waveform: Any, subarray: Tuple[int, int, int],
                     grid: Tuple[int, int, int], order: Union[str, int] = "mdl",
-                    forward_backward: bool = False, clutter: str = "none") -> ReferenceResult:
+                    forward_backward: bool = False, clutter: str = "none",
+                    spectrum: str = "direct") -> ReferenceResult:
     """Eqs. (16)-(22) end to end on one frame of shape (L, P, N): the paper's mode. ``waveform``
-    is anything with the RADAR.json waveform fields (e.g. the core Waveform)."""
+    is anything with the RADAR.json waveform fields (e.g. the core Waveform); ``spectrum``
+    "direct" (:func:`music_spectrum_direct`) or "fft" (:func:`music_spectrum_fft`)."""
     cube = np.asarray(cube, dtype=np.complex128)
     if clutter == "mean":  # section 6.1: remove the zero-Doppler part (mean over chirps)
         cube = cube - cube.mean(axis=1, keepdims=True)
@@ -157,8 +185,9 @@ def music_reference(cube: np.ndarray, waveform: Any, subarray: Tuple[int, int, i
     eigenvalues, eigenvectors = np.linalg.eigh(r)  # eq. (18), ascending
     k = order if isinstance(order, int) else model_order(eigenvalues, snapshots, order)
     k = max(k, 1)
-    spectrum = music_spectrum_direct(eigenvectors[:, ::-1][:, :k], subarray, grid)
-    peaks = np.array(spectrum_peaks(spectrum, k)).reshape(-1, 4)
+    evaluate = {"direct": music_spectrum_direct, "fft": music_spectrum_fft}[spectrum]
+    values = evaluate(eigenvectors[:, ::-1][:, :k], subarray, grid)
+    peaks = np.array(spectrum_peaks(values, k)).reshape(-1, 4)
     q, g, w = grid
     slope = waveform.bandwidth_hz / waveform.chirp_s  # S = B / T_sym, Hz/s (eq. (1) erratum)
     wavelength = SPEED_OF_LIGHT / waveform.carrier_hz
@@ -167,5 +196,5 @@ def music_reference(cube: np.ndarray, waveform: Any, subarray: Tuple[int, int, i
     range_m = SPEED_OF_LIGHT * (peaks[:, 0] / q * waveform.sample_rate_hz) / (2.0 * slope)
     velocity = peaks[:, 1] / g / waveform.chirp_interval_s * wavelength / 2.0
     sin_az = np.clip(peaks[:, 2] / w * wavelength / spacing, -1.0, 1.0)
-    return ReferenceResult(model_order=k, spectrum=spectrum, range_m=range_m, azimuth_rad=np.arcsin(sin_az),
+    return ReferenceResult(model_order=k, spectrum=values, range_m=range_m, azimuth_rad=np.arcsin(sin_az),
                            radial_velocity_mps=velocity, power_db=10 * np.log10(peaks[:, 3]))
