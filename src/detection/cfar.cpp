@@ -228,7 +228,24 @@ void check_cfar_options(const CfarOptions& o, int doppler_bins) {
                       << 2 * E + 1 << " exceeds the " << doppler_bins << " Doppler bins");
 }
 
+namespace {
+
+bool same_factors(const CfarOptions& a, const CfarOptions& b) {  // every field but threads
+  return a.kind == b.kind && a.guard_range == b.guard_range && a.guard_doppler == b.guard_doppler &&
+         a.train_range == b.train_range && a.train_doppler == b.train_doppler && a.pfa == b.pfa &&
+         a.os_rank_fraction == b.os_rank_fraction;
+}
+
+}  // namespace
+
 CfarResult cfar(const RangeDopplerMap& map, const CfarOptions& o) {
+  CfarWorkspace ws;
+  CfarResult res;
+  cfar(map, o, ws, res);
+  return res;
+}
+
+void cfar(const RangeDopplerMap& map, const CfarOptions& o, CfarWorkspace& ws, CfarResult& res) {
   check_cfar_options(o, map.doppler_bins);
   const Geometry g{o.guard_range, o.guard_doppler, o.train_range, o.train_doppler,
                    o.guard_doppler + o.train_doppler};
@@ -238,60 +255,97 @@ CfarResult cfar(const RangeDopplerMap& map, const CfarOptions& o) {
   auto wrap_m = [Pf](int i) { return ((i % Pf) + Pf) % Pf; };
   const int R = g.Gr + g.Tr;  // range half-extent
 
-  // Threshold factor per range-edge configuration (left, right extents available).
-  const std::vector<double> rho_r = correlation(map.range_window, Nf, 2 * R);
-  const std::vector<double> rho_d = correlation(map.doppler_window, Pf, Pf - 1);
-  std::map<std::pair<int, int>, std::pair<double, int>> factors;  // -> (alpha, training cells)
-  auto factor = [&](int a, int b) -> std::pair<double, int> {
-    auto it = factors.find({a, b});
-    if (it != factors.end()) return it->second;
-    // Training cells = outer rectangle minus guard rectangle (both separable in range x Doppler).
-    const int ga = std::min(g.Gr, a), gb = std::min(g.Gr, b);
-    const int M = (a + b + 1) * (2 * g.E + 1) - (ga + gb + 1) * (2 * g.Gd + 1);
-    double alpha = std::numeric_limits<double>::infinity();
-    if (M > 0 && o.kind == CfarKind::kCellAveraging) {
-      // sum_ij |rho_ij|^2 over training pairs = oo - 2 og + gg (o: outer, g: guard rectangle).
-      const double r_oo = pair_sum(rho_r, -a, b, -a, b, 0),
-                   r_og = pair_sum(rho_r, -a, b, -ga, gb, 0),
-                   r_gg = pair_sum(rho_r, -ga, gb, -ga, gb, 0);
-      const double d_oo = pair_sum(rho_d, -g.E, g.E, -g.E, g.E, Pf),
-                   d_og = pair_sum(rho_d, -g.E, g.E, -g.Gd, g.Gd, Pf),
-                   d_gg = pair_sum(rho_d, -g.Gd, g.Gd, -g.Gd, g.Gd, Pf);
-      const double s = r_oo * d_oo - 2.0 * r_og * d_og + r_gg * d_gg;
-      alpha = cached_factor(CfarKind::kCellAveraging, o.pfa, static_cast<double>(M) * M / s, 0, L);
-    } else if (M > 0) {
-      const int k = std::clamp(static_cast<int>(std::lround(o.os_rank_fraction * M)), 1, M);
-      alpha = cached_factor(CfarKind::kOrderedStatistic, o.pfa, M, k, L);
-    }
-    return factors[{a, b}] = {alpha, M};
-  };
-  std::vector<std::pair<double, int>> per_k(K);
-  for (int k = 0; k < K; ++k) per_k[k] = factor(std::min(R, k), std::min(R, K - 1 - k));
+  // Threshold factor per range bin (its left, right extents available); kept while the options,
+  // the map's size and windows stay the same.
+  const bool cached = ws.valid && same_factors(ws.options, o) && ws.doppler_bins == Pf &&
+                      ws.range_bins == Nf && ws.valid_range_bins == K && ws.elements == L &&
+                      ws.range_window == map.range_window &&
+                      ws.doppler_window == map.doppler_window;
+  if (!cached) {
+    const std::vector<double> rho_r = correlation(map.range_window, Nf, 2 * R);
+    const std::vector<double> rho_d = correlation(map.doppler_window, Pf, Pf - 1);
+    std::map<std::pair<int, int>, std::pair<double, int>> factors;  // -> (alpha, training cells)
+    auto factor = [&](int a, int b) -> std::pair<double, int> {
+      auto it = factors.find({a, b});
+      if (it != factors.end()) return it->second;
+      // Training cells = outer rectangle minus guard rectangle (both separable in range x
+      // Doppler).
+      const int ga = std::min(g.Gr, a), gb = std::min(g.Gr, b);
+      const int M = (a + b + 1) * (2 * g.E + 1) - (ga + gb + 1) * (2 * g.Gd + 1);
+      double alpha = std::numeric_limits<double>::infinity();
+      if (M > 0 && o.kind == CfarKind::kCellAveraging) {
+        // sum_ij |rho_ij|^2 over training pairs = oo - 2 og + gg (o: outer, g: guard rectangle).
+        const double r_oo = pair_sum(rho_r, -a, b, -a, b, 0),
+                     r_og = pair_sum(rho_r, -a, b, -ga, gb, 0),
+                     r_gg = pair_sum(rho_r, -ga, gb, -ga, gb, 0);
+        const double d_oo = pair_sum(rho_d, -g.E, g.E, -g.E, g.E, Pf),
+                     d_og = pair_sum(rho_d, -g.E, g.E, -g.Gd, g.Gd, Pf),
+                     d_gg = pair_sum(rho_d, -g.Gd, g.Gd, -g.Gd, g.Gd, Pf);
+        const double s = r_oo * d_oo - 2.0 * r_og * d_og + r_gg * d_gg;
+        alpha =
+            cached_factor(CfarKind::kCellAveraging, o.pfa, static_cast<double>(M) * M / s, 0, L);
+      } else if (M > 0) {
+        const int k = std::clamp(static_cast<int>(std::lround(o.os_rank_fraction * M)), 1, M);
+        alpha = cached_factor(CfarKind::kOrderedStatistic, o.pfa, M, k, L);
+      }
+      return factors[{a, b}] = {alpha, M};
+    };
+    ws.per_k.resize(K);
+    for (int k = 0; k < K; ++k) ws.per_k[k] = factor(std::min(R, k), std::min(R, K - 1 - k));
+    ws.options = o;
+    ws.doppler_bins = Pf;
+    ws.range_bins = Nf;
+    ws.valid_range_bins = K;
+    ws.elements = L;
+    ws.range_window = map.range_window;
+    ws.doppler_window = map.doppler_window;
+    ws.valid = true;
+  }
+  const std::vector<std::pair<double, int>>& per_k = ws.per_k;
 
-  CfarResult res;
   res.detected.assign(map.power.size(), 0);
   res.threshold.assign(map.power.size(), 0.0);
-  // CA: column sums over the Doppler extent (all rows, and training rows only), then along range.
-  std::vector<double> outer, train;
+  res.peaks.clear();
   if (o.kind == CfarKind::kCellAveraging) {
-    outer.assign(map.power.size(), 0.0);
-    train.assign(map.power.size(), 0.0);
-    for (int m = 0; m < Pf; ++m)
-      for (int dm = -g.E; dm <= g.E; ++dm) {
-        const double* src = &map.power[static_cast<std::size_t>(wrap_m(m + dm)) * Nf];
-        double* o_row = &outer[static_cast<std::size_t>(m) * Nf];
-        double* t_row = &train[static_cast<std::size_t>(m) * Nf];
-        const bool t = std::abs(dm) > g.Gd;
-        for (int k = 0; k < K; ++k) {
-          o_row[k] += src[k];
-          if (t) t_row[k] += src[k];
-        }
+    // Summed-area sums: per row m, the Doppler sums over the whole extent |dm| <= E and over the
+    // guard rows |dm| <= Gd (sliding along m, Doppler wraps), then their prefix sums along range:
+    // the training sum of a cell is (outer rectangle) - (guard rectangle) in O(1).
+    ws.outer_prefix.assign(static_cast<std::size_t>(Pf) * (K + 1), 0.0);
+    ws.guard_prefix.assign(static_cast<std::size_t>(Pf) * (K + 1), 0.0);
+    ws.outer_rows.assign(K, 0.0);
+    ws.guard_rows.assign(K, 0.0);
+    double* so = ws.outer_rows.data();
+    double* sg = ws.guard_rows.data();
+    for (int dm = -g.E; dm <= g.E; ++dm) {
+      const double* src = &map.power[static_cast<std::size_t>(wrap_m(dm)) * Nf];
+      const bool guard = std::abs(dm) <= g.Gd;
+      for (int k = 0; k < K; ++k) {
+        so[k] += src[k];
+        if (guard) sg[k] += src[k];
       }
+    }
+    for (int m = 0; m < Pf; ++m) {
+      double* po = &ws.outer_prefix[static_cast<std::size_t>(m) * (K + 1)];
+      double* pg = &ws.guard_prefix[static_cast<std::size_t>(m) * (K + 1)];
+      for (int k = 0; k < K; ++k) {
+        po[k + 1] = po[k] + so[k];
+        pg[k + 1] = pg[k] + sg[k];
+      }
+      if (m + 1 == Pf) break;
+      const double* add_o = &map.power[static_cast<std::size_t>(wrap_m(m + g.E + 1)) * Nf];
+      const double* sub_o = &map.power[static_cast<std::size_t>(wrap_m(m - g.E)) * Nf];
+      const double* add_g = &map.power[static_cast<std::size_t>(wrap_m(m + g.Gd + 1)) * Nf];
+      const double* sub_g = &map.power[static_cast<std::size_t>(wrap_m(m - g.Gd)) * Nf];
+      for (int k = 0; k < K; ++k) {
+        so[k] += add_o[k] - sub_o[k];
+        sg[k] += add_g[k] - sub_g[k];
+      }
+    }
   }
   parallel_for(static_cast<std::size_t>(Pf), o.threads, [&](std::size_t mi) {
     const int m = static_cast<int>(mi);
     const std::size_t row = static_cast<std::size_t>(m) * Nf;
-    std::vector<double> values, lo, hi;
+    std::vector<double> values, lo, hi;  // OS only
     double guess = 0.0;
     for (int k = 0; k < K; ++k) {
       const auto [alpha, M] = per_k[k];
@@ -299,9 +353,11 @@ CfarResult cfar(const RangeDopplerMap& map, const CfarOptions& o) {
       const int a = std::min(R, k), b = std::min(R, K - 1 - k);
       double stat;
       if (o.kind == CfarKind::kCellAveraging) {
-        double s = 0.0;
-        for (int dk = -a; dk <= b; ++dk) s += (std::abs(dk) > g.Gr ? outer : train)[row + k + dk];
-        stat = s / M;
+        const double* po = &ws.outer_prefix[mi * (K + 1)];
+        const double* pg = &ws.guard_prefix[mi * (K + 1)];
+        const int ga = std::min(g.Gr, a), gb = std::min(g.Gr, b);
+        const double s = (po[k + b + 1] - po[k - a]) - (pg[k + gb + 1] - pg[k - ga]);
+        stat = std::max(s, 0.0) / M;
       } else {
         values.clear();
         for (int dm = -g.E; dm <= g.E; ++dm) {
@@ -318,8 +374,9 @@ CfarResult cfar(const RangeDopplerMap& map, const CfarOptions& o) {
   });
 
   // Clusters of 8-connected detected cells (Doppler wraps): one peak each.
-  std::vector<std::uint8_t> seen(map.power.size(), 0);
-  std::vector<std::pair<int, int>> stack;
+  std::vector<std::uint8_t>& seen = ws.seen;
+  seen.assign(map.power.size(), 0);
+  std::vector<std::pair<int, int>>& stack = ws.stack;
   for (int m0 = 0; m0 < Pf; ++m0)
     for (int k0 = 0; k0 < K; ++k0) {
       const std::size_t i0 = static_cast<std::size_t>(m0) * Nf + k0;
@@ -355,9 +412,10 @@ CfarResult cfar(const RangeDopplerMap& map, const CfarOptions& o) {
       peak.range_index = c.range_index;
       res.peaks.push_back(peak);
     }
-  std::stable_sort(res.peaks.begin(), res.peaks.end(),
-                   [](const CfarPeak& a, const CfarPeak& b) { return a.power > b.power; });
-  return res;
+  // Strongest first, ties in scan order (a stable insertion sort: no temporary buffer).
+  for (std::size_t i = 1; i < res.peaks.size(); ++i)
+    for (std::size_t j = i; j > 0 && res.peaks[j].power > res.peaks[j - 1].power; --j)
+      std::swap(res.peaks[j], res.peaks[j - 1]);
 }
 
 }  // namespace fmcwnet::detection

@@ -64,12 +64,17 @@ void DetectorOptions::validate(const Waveform& w) const {
   }
 }
 
+constexpr std::size_t kReservedDetections = 256;
+
 struct Detector::Impl {
   Waveform waveform;
   DetectorOptions options;
   std::optional<WorkerPool> pool;  // threads - 1 workers; none for one thread
   ZoomPlan plan;                   // kZoom
   CubeF converted;                 // int16 frames as float
+  RangeDopplerMap map;             // kFft, kZoom: reused frame after frame
+  CfarWorkspace cfar_workspace;
+  CfarResult coarse;
   DetectionResult result;
 
   Impl(const Waveform& w, const DetectorOptions& o) : waveform(w), options(o) {
@@ -78,6 +83,10 @@ struct Detector::Impl {
     options.threads = options.estimator.threads = options.fft.cfar.threads =
         options.zoom.refine.threads = threads;
     if (threads > 1) pool.emplace(threads);
+    // Room for the detections and CFAR clusters of a busy frame: no reallocation per frame below
+    // this many.
+    result.detections.reserve(kReservedDetections);
+    coarse.peaks.reserve(kReservedDetections);
     if (options.method == DetectionMethod::kZoom)
       plan = plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, options.estimator,
                        options.zoom);
@@ -158,9 +167,9 @@ struct Detector::Impl {
   template <typename T>
   void fft(CubeView<T> cube) {
     const FftOptions& o = options.fft;
-    const RangeDopplerMap map = range_doppler_map(cube, waveform, o.map);
-    const CfarResult c = cfar(map, o.cfar);
-    for (const CfarPeak& p : c.peaks) {
+    range_doppler_map(cube, waveform, o.map, map);
+    cfar(map, o.cfar, cfar_workspace, coarse);
+    for (const CfarPeak& p : coarse.peaks) {
       if (o.max_detections > 0 && static_cast<int>(result.detections.size()) >= o.max_detections)
         break;
       result.detections.push_back(detection_of_peak(map, p, waveform, o.range_doppler_coupling));
@@ -179,8 +188,8 @@ struct Detector::Impl {
     if (e.clutter != ClutterMitigation::kNone)
       mitigated = mitigate_clutter(cube, ClutterOptions{e.clutter, 0.0}).cube;
     const CubeView<T> data = e.clutter != ClutterMitigation::kNone ? mitigated.view() : cube;
-    const RangeDopplerMap map = range_doppler_map(data, waveform, options.fft.map);
-    const CfarResult coarse = cfar(map, options.fft.cfar);
+    range_doppler_map(data, waveform, options.fft.map, map);
+    cfar(map, options.fft.cfar, cfar_workspace, coarse);
 
     // Objects: CFAR clusters (strongest first) within the passband of a stronger cluster's window
     // belong to that window (its MUSIC resolves them); one window per object.

@@ -21,11 +21,11 @@ class PlanCache {
   }
   // The plan for this layout, made on a scratch buffer (FFTW_ESTIMATE does not touch it, but the
   // planner needs an array of the right alignment and in-place-ness).
-  fftw_plan get(const std::vector<int>& shape, int howmany, int stride, int dist, int sign,
+  fftw_plan get(const int* shape, int rank, int howmany, int stride, int dist, int sign,
                 std::complex<double>* data) {
     const int aligned = fftw_alignment_of(reinterpret_cast<double*>(data)) == 0 ? 1 : 0;
     int dims[3] = {0, 0, 0};
-    for (std::size_t i = 0; i < shape.size(); ++i) dims[i] = shape[i];
+    for (int i = 0; i < rank; ++i) dims[i] = shape[i];
     const PlanKey key{dims[0], dims[1], dims[2], howmany, stride, dist, sign, aligned};
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = plans_.find(key);
@@ -34,7 +34,7 @@ class PlanCache {
     if (!aligned) flags |= FFTW_UNALIGNED;
     auto* buf = reinterpret_cast<fftw_complex*>(data);  // ESTIMATE plans never write the array
     const fftw_plan plan =
-        fftw_plan_many_dft(static_cast<int>(shape.size()), shape.data(), howmany, buf, nullptr,
+        fftw_plan_many_dft(rank, shape, howmany, buf, nullptr,
                            stride, dist, buf, nullptr, stride, dist, sign, flags);
     FMCWNET_REQUIRE(plan != nullptr, "FFTW could not plan a DFT of this layout");
     plans_.emplace(key, plan);
@@ -51,10 +51,11 @@ PlanCache& cache() {
   return c;
 }
 
-void execute(const std::vector<int>& shape, int howmany, int stride, int dist, DftDirection dir,
+// No allocation once the plan exists (the host's per-frame path).
+void execute(const int* shape, int rank, int howmany, int stride, int dist, DftDirection dir,
              std::complex<double>* data) {
   const int sign = dir == DftDirection::kForward ? FFTW_FORWARD : FFTW_BACKWARD;
-  fftw_plan plan = cache().get(shape, howmany, stride, dist, sign, data);
+  fftw_plan plan = cache().get(shape, rank, howmany, stride, dist, sign, data);
   auto* buf = reinterpret_cast<fftw_complex*>(data);
   fftw_execute_dft(plan, buf, buf);  // new-array execute: thread-safe
 }
@@ -65,7 +66,7 @@ void dft_batch(std::complex<double>* data, int n, int howmany, int stride, int d
                DftDirection dir) {
   FMCWNET_REQUIRE(n >= 1 && howmany >= 1 && stride >= 1 && dist >= 0,
                   "dft_batch: invalid layout n=" << n << " howmany=" << howmany);
-  execute({n}, howmany, stride, dist, dir, data);
+  execute(&n, 1, howmany, stride, dist, dir, data);
 }
 
 void dft_nd(std::complex<double>* data, const std::vector<int>& shape, DftDirection dir) {
@@ -76,7 +77,7 @@ void dft_nd(std::complex<double>* data, const std::vector<int>& shape, DftDirect
     FMCWNET_REQUIRE(s >= 1, "dft_nd: every axis must have at least one sample, got " << s);
     total *= s;
   }
-  execute(shape, 1, 1, total, dir, data);
+  execute(shape.data(), static_cast<int>(shape.size()), 1, 1, total, dir, data);
 }
 
 }  // namespace fmcwnet::detection

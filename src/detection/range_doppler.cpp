@@ -6,7 +6,6 @@
 
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "fmcwnet/detection/clutter.hpp"
 #include "fmcwnet/detection/dft.hpp"
 
 namespace fmcwnet::detection {
@@ -97,36 +96,55 @@ void check_range_doppler_options(const RangeDopplerOptions& o) {
 template <typename T>
 RangeDopplerMap range_doppler_map(CubeView<T> cube, const Waveform& w,
                                   const RangeDopplerOptions& o) {
+  RangeDopplerMap map;
+  range_doppler_map(cube, w, o, map);
+  return map;
+}
+
+template <typename T>
+void range_doppler_map(CubeView<T> cube, const Waveform& w, const RangeDopplerOptions& o,
+                       RangeDopplerMap& map) {
   check_cube(cube, w, "range_doppler_map");
   check_range_doppler_options(o);
   const int L = cube.L, P = cube.P, N = cube.N;
   const int Nf = N * o.range_padding, Pf = P * o.doppler_padding;
   const std::size_t plane = static_cast<std::size_t>(Pf) * Nf;
 
-  RangeDopplerMap map;
+  // Windows and gains: made once per layout (a stream reuses them).
+  const bool same = map.elements == L && map.doppler_bins == Pf && map.range_bins == Nf &&
+                    map.range_window.size() == static_cast<std::size_t>(N) &&
+                    map.doppler_window.size() == static_cast<std::size_t>(P) &&
+                    map.options.range_window == o.range_window &&
+                    map.options.doppler_window == o.doppler_window;
   map.elements = L;
   map.doppler_bins = Pf;
   map.range_bins = Nf;
   map.valid_range_bins = w.sampling == Sampling::kComplex ? Nf : Nf / 2;
   map.options = o;
-  map.range_window = window_coefficients(o.range_window, N);
-  map.doppler_window = window_coefficients(o.doppler_window, P);
-  map.coherent_gain = sum(map.range_window, false) * sum(map.doppler_window, false);
-  map.noise_gain = sum(map.range_window, true) * sum(map.doppler_window, true);
+  if (!same) {
+    map.range_window = window_coefficients(o.range_window, N);
+    map.doppler_window = window_coefficients(o.doppler_window, P);
+    map.coherent_gain = sum(map.range_window, false) * sum(map.doppler_window, false);
+    map.noise_gain = sum(map.range_window, true) * sum(map.doppler_window, true);
+  }
 
-  // Rows p < P of each element's plane: windowed, zero-padded samples of the (optionally
-  // mean-removed, section 6.1) cube.
-  Cube<T> clean;
-  if (o.remove_chirp_mean)
-    clean = mitigate_clutter(cube, ClutterOptions{ClutterMitigation::kMean, 0.0}).cube;
-  const CubeView<T> data = o.remove_chirp_mean ? clean.view() : cube;
+  // Rows p < P of each element's plane: windowed, zero-padded samples of the cube, with the mean
+  // over chirps removed first (section 6.1) when asked.
   map.spectrum.assign(static_cast<std::size_t>(L) * plane, cd(0.0));
-  for (int l = 0; l < L; ++l)
-    for (int p = 0; p < P; ++p) {
-      cd* row = &map.spectrum[l * plane + static_cast<std::size_t>(p) * Nf];
-      const double wd = map.doppler_window[p];
-      for (int n = 0; n < N; ++n) row[n] = cd(data(l, p, n)) * (wd * map.range_window[n]);
+  for (int l = 0; l < L; ++l) {
+    cd* base = &map.spectrum[l * plane];
+    for (int n = 0; n < N; ++n) {
+      cd mean(0.0);
+      if (o.remove_chirp_mean) {
+        for (int p = 0; p < P; ++p) mean += cd(cube(l, p, n));
+        mean /= static_cast<double>(P);
+      }
+      const double wr = map.range_window[n];
+      for (int p = 0; p < P; ++p)
+        base[static_cast<std::size_t>(p) * Nf + n] =
+            (cd(cube(l, p, n)) - mean) * (map.doppler_window[p] * wr);
     }
+  }
   for (int l = 0; l < L; ++l) {
     cd* base = &map.spectrum[l * plane];
     dft_batch(base, Nf, P, 1, Nf, DftDirection::kForward);   // range FFT of the P rows
@@ -137,7 +155,6 @@ RangeDopplerMap range_doppler_map(CubeView<T> cube, const Waveform& w,
   map.power.assign(plane, 0.0);
   for (int l = 0; l < L; ++l)
     for (std::size_t i = 0; i < plane; ++i) map.power[i] += std::norm(map.spectrum[l * plane + i]);
-  return map;
 }
 
 FractionalCell interpolate_peak(const RangeDopplerMap& map, int m, int k) {
@@ -178,5 +195,9 @@ template RangeDopplerMap range_doppler_map<float>(CubeView<float>, const Wavefor
                                                   const RangeDopplerOptions&);
 template RangeDopplerMap range_doppler_map<double>(CubeView<double>, const Waveform&,
                                                    const RangeDopplerOptions&);
+template void range_doppler_map<float>(CubeView<float>, const Waveform&,
+                                       const RangeDopplerOptions&, RangeDopplerMap&);
+template void range_doppler_map<double>(CubeView<double>, const Waveform&,
+                                        const RangeDopplerOptions&, RangeDopplerMap&);
 
 }  // namespace fmcwnet::detection

@@ -1,7 +1,8 @@
 #pragma once
-// 2D CFAR on the range-Doppler power map: cell-averaging (CA) and ordered-statistic (OS), guard and
-// training cells around the cell under test (Doppler wraps, range does not), adjacent detected
-// cells clustered into one detection with an off-grid peak.
+// 2D CFAR on the range-Doppler power map: cell-averaging (CA, training sums from summed-area
+// tables in O(1) per cell) and ordered-statistic (OS), guard and training cells around the cell
+// under test (Doppler wraps, range does not), adjacent detected cells clustered into one
+// detection with an off-grid peak.
 //
 // Noise model: the power of a noise-only cell summed over L elements is Gamma(L, s) (exponential
 // for L = 1). Threshold factors are derived analytically from Pfa:
@@ -14,6 +15,7 @@
 //       E[S_L(alpha Z_(k))] integrated numerically over the order-statistic density.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "fmcwnet/detection/range_doppler.hpp"
@@ -50,6 +52,22 @@ struct CfarResult {
 };
 
 CfarResult cfar(const RangeDopplerMap& map, const CfarOptions& options = {});
+
+// Storage cfar() reuses over a stream of maps (threshold factors per range bin, kept while the
+// options, map size and windows stay the same; summed-area sums; clustering scratch): with the
+// same workspace and result, no allocation after the first map (CA-CFAR).
+struct CfarWorkspace {
+  bool valid = false;
+  CfarOptions options;
+  int doppler_bins = 0, range_bins = 0, valid_range_bins = 0, elements = 0;
+  std::vector<double> range_window, doppler_window;
+  std::vector<std::pair<double, int>> per_k;  // (threshold factor, training cells) per range bin
+  std::vector<double> outer_rows, guard_rows, outer_prefix, guard_prefix;
+  std::vector<std::uint8_t> seen;
+  std::vector<std::pair<int, int>> stack;
+};
+void cfar(const RangeDopplerMap& map, const CfarOptions& options, CfarWorkspace& workspace,
+          CfarResult& result);
 
 // Throws InvalidInput naming the field unless the options fit a map of `doppler_bins` rows.
 void check_cfar_options(const CfarOptions& options, int doppler_bins);

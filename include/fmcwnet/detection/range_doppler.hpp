@@ -56,6 +56,10 @@ void check_range_doppler_options(const RangeDopplerOptions& options);
 template <typename T>
 RangeDopplerMap range_doppler_map(CubeView<T> cube, const Waveform& waveform,
                                   const RangeDopplerOptions& options = {});
+// The same into `map`, reusing its storage: no allocation for a stream of frames of one layout.
+template <typename T>
+void range_doppler_map(CubeView<T> cube, const Waveform& waveform,
+                       const RangeDopplerOptions& options, RangeDopplerMap& map);
 
 // Off-grid peak of cell (m, k): fractional (doppler_index, range_index). Jacobsen's estimator with
 // Candan's bias correction for an unpadded rectangular window, else a parabola through the log
