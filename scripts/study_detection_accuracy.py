@@ -5,7 +5,14 @@
 Writes OUT/detection_rmse_vs_crb.png, .csv and .json (default OUT = docs/figures). Seeded: the
 same arguments give the same numbers. ``--quick`` runs a short sweep (a few SNRs, few trials).
 
+``--velocity`` instead sweeps the radial velocity from -0.95 to +0.95 of the unambiguous limit at one SNR
+(``--snr``, default -15 dB) on the exact de-chirp of a moving target (reference.dechirped_cube) and writes
+the bias and RMSE against the CRB to OUT/detection_bias_vs_velocity_<radar>.csv, .json and .md;
+``--separable`` reads the same cubes with every model term off (what the estimators did before the
+moving-target model), suffix ``_separable``.
+
     PYTHONPATH=build/<dir>/python python scripts/study_detection_accuracy.py [--quick] [--out DIR]
+    python scripts/study_detection_accuracy.py --velocity --radar data/radars/choi2018.json --trials 40
 """
 
 from __future__ import annotations
@@ -21,6 +28,7 @@ REPO = Path(__file__).resolve().parents[1]
 
 FULL_SNRS = [-35.0, -32.5, -30.0, -27.5, -25.0, -22.5, -20.0, -15.0, -10.0, -5.0, 0.0]
 QUICK_SNRS = [-35.0, -20.0, -5.0]
+VELOCITY_FRACTIONS = [-0.95, -0.5, 0.0, 0.25, 0.5, 0.75, 0.95]
 
 
 def main() -> int:
@@ -35,9 +43,13 @@ def main() -> int:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--threads", type=int, default=0, help="0 = all cores")
     ap.add_argument("--out", default=str(REPO / "docs/figures"), help="output folder")
+    ap.add_argument("--velocity", action="store_true", help="bias and RMSE/CRB against radial velocity")
+    ap.add_argument("--separable", action="store_true", help="with --velocity: every model term off")
     args = ap.parse_args()
 
     radar = load_radar(args.radar)
+    if args.velocity:
+        return velocity_main(radar, args)
     snrs = args.snr or (QUICK_SNRS if args.quick else FULL_SNRS)
     trials = args.trials or (8 if args.quick else 100)
     out = Path(args.out)
@@ -55,6 +67,40 @@ def main() -> int:
              f"sub-array {list(radar.estimator.subarray)}, {trials} frames per SNR, seed {args.seed}")
     plot_study(str(stem.with_suffix(".png")), points, title)
     print(f"wrote {stem}.png, .csv, .json ({elapsed:.1f} s)")
+    return 0
+
+
+def velocity_main(radar, args) -> int:
+    import os
+
+    from fmcwnet.detection import radar_from_dict
+    from fmcwnet.detection.study import velocity_study, velocity_table, write_csv
+
+    if args.separable:
+        doc = radar.to_dict()
+        doc["model"] = {"range_doppler_coupling": False, "range_migration": False, "instantaneous_frequency": False}
+        radar = radar_from_dict(doc, source=args.radar)
+    w = radar.waveform
+    velocities = [f * w.max_velocity_mps for f in VELOCITY_FRACTIONS]
+    snr = args.snr[0] if args.snr else -15.0
+    trials = args.trials or (4 if args.quick else 40)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    load = os.getloadavg()[0]
+    points = velocity_study(radar, velocities, trials, snr_db=snr, seed=args.seed, threads=args.threads,
+                            progress=print)
+    elapsed = time.perf_counter() - t0
+    stem = out / f"detection_bias_vs_velocity_{Path(args.radar).stem}{'_separable' if args.separable else ''}"
+    write_csv(str(stem.with_suffix(".csv")), points)
+    doc = {"radar": radar.to_dict(), "radar_file": args.radar, "snr_db": snr, "trials": trials, "seed": args.seed,
+           "velocities_mps": velocities, "seconds": elapsed, "load_average_1min_at_start": load,
+           "points": [dict(asdict(p), hit_fraction=p.hit_fraction) for p in points]}
+    stem.with_suffix(".json").write_text(json.dumps(doc, indent=1) + "\n")
+    table = velocity_table(points)
+    stem.with_suffix(".md").write_text(table)
+    print(table)
+    print(f"wrote {stem}.csv, .json, .md ({elapsed:.1f} s, load {load:.1f})")
     return 0
 
 

@@ -127,16 +127,18 @@ void check_options(const MusicOptions& o) {  // shape-independent checks, at con
                   "estimator.threads must be >= 0 (0 = all cores), got " << o.threads);
 }
 
-// Physical axes of the paper-mode grid (eq. (22) corrected, tone_map.hpp).
+// Physical axes of the paper-mode grid (eq. (22) corrected, tone_map.hpp): the separable map (axes
+// cannot carry the model's range-dependent terms; detections do, by a fraction of a grid cell).
 struct Axes {
   std::vector<double> range_m, velocity_mps, azimuth_rad;
 };
-Axes grid_axes(const Waveform& w, const Grid& g) {
+Axes grid_axes(Waveform w, const Grid& g) {
+  w.model = SignalModel{false, false, false};
   Axes a;
   for (int q = 0; q < g.Q; ++q)
-    a.range_m.push_back(target_of_tone(w, g.tone(q, g.G / 2, g.W / 2), false).range_m);
+    a.range_m.push_back(target_of_tone(w, g.tone(q, g.G / 2, g.W / 2)).range_m);
   for (int i = 0; i < g.G; ++i)
-    a.velocity_mps.push_back(target_of_tone(w, g.tone(0, i, g.W / 2), false).radial_velocity_mps);
+    a.velocity_mps.push_back(target_of_tone(w, g.tone(0, i, g.W / 2)).radial_velocity_mps);
   for (int i = 0; i < g.W; ++i) {
     const double s = g.spatial(i) * w.wavelength_m() / w.spacing_m();
     a.azimuth_rad.push_back(std::abs(s) <= 1.0 ? std::asin(s) : std::nan(""));
@@ -169,11 +171,36 @@ py::array_t<double> max_projection(const Spectrum& s, bool over_azimuth) {
 
 void bind_detection(py::module_& m) {
   // ---- waveform ----
+  py::class_<SignalModel>(m, "SignalModel",
+                          "Terms of the exact de-chirped phase the data hold (tone_map.hpp); all on "
+                          "by default, off only for data already compensated for a term.")
+      .def(py::init([](bool coupling, bool migration, bool instantaneous) {
+             return SignalModel{coupling, migration, instantaneous};
+           }),
+           py::arg("range_doppler_coupling") = true, py::arg("range_migration") = true,
+           py::arg("instantaneous_frequency") = true)
+      .def_readwrite("range_doppler_coupling", &SignalModel::range_doppler_coupling)
+      .def_readwrite("range_migration", &SignalModel::range_migration)
+      .def_readwrite("instantaneous_frequency", &SignalModel::instantaneous_frequency)
+      .def("__eq__",
+           [](const SignalModel& a, const SignalModel& b) {
+             return a.range_doppler_coupling == b.range_doppler_coupling &&
+                    a.range_migration == b.range_migration &&
+                    a.instantaneous_frequency == b.instantaneous_frequency;
+           })
+      .def("__repr__", [](const SignalModel& s) {
+        auto b = [](bool x) { return x ? std::string("True") : std::string("False"); };
+        return "SignalModel(range_doppler_coupling=" + b(s.range_doppler_coupling) +
+               ", range_migration=" + b(s.range_migration) +
+               ", instantaneous_frequency=" + b(s.instantaneous_frequency) + ")";
+      });
+
   py::class_<Waveform>(m, "Waveform",
                        "FMCW waveform and receive array (Choi 2018, section 2). SI units.")
       .def(py::init([](double carrier, double bandwidth, double chirp, double interval, double fs,
                        int n, int p, int l, double spacing, const std::string& sampling,
-                       std::optional<double> fov, std::optional<double> max_range) {
+                       std::optional<double> fov, std::optional<double> max_range,
+                       const SignalModel& model) {
              Waveform w;
              w.carrier_hz = carrier;
              w.bandwidth_hz = bandwidth;
@@ -187,6 +214,7 @@ void bind_detection(py::module_& m) {
              w.sampling = sampling_of(sampling);
              w.stated_field_of_view_rad = fov;
              w.required_max_range_m = max_range;
+             w.model = model;
              return w;
            }),
            py::arg("carrier_hz") = 24.025e9, py::arg("bandwidth_hz") = 200e6,
@@ -194,7 +222,7 @@ void bind_detection(py::module_& m) {
            py::arg("sample_rate_hz") = 12.5e6, py::arg("samples_per_chirp") = 2560,
            py::arg("chirps_per_frame") = 64, py::arg("rx") = 2, py::arg("element_spacing_m") = 0.0,
            py::arg("sampling") = "complex", py::arg("stated_field_of_view_rad") = py::none(),
-           py::arg("required_max_range_m") = py::none())
+           py::arg("required_max_range_m") = py::none(), py::arg("model") = SignalModel{})
       .def_readwrite("carrier_hz", &Waveform::carrier_hz)
       .def_readwrite("bandwidth_hz", &Waveform::bandwidth_hz)
       .def_readwrite("chirp_s", &Waveform::chirp_s)
@@ -209,6 +237,7 @@ void bind_detection(py::module_& m) {
           [](Waveform& w, const std::string& s) { w.sampling = sampling_of(s); })
       .def_readwrite("stated_field_of_view_rad", &Waveform::stated_field_of_view_rad)
       .def_readwrite("required_max_range_m", &Waveform::required_max_range_m)
+      .def_readwrite("model", &Waveform::model)
       .def_property_readonly("slope_hz_per_s", &Waveform::slope_hz_per_s)
       .def_property_readonly("wavelength_m", &Waveform::wavelength_m)
       .def_property_readonly("spacing_m", &Waveform::spacing_m)
@@ -254,7 +283,7 @@ void bind_detection(py::module_& m) {
                                 "Frame simulator settings (simulation.hpp).")
       .def(py::init([](std::vector<Scatterer> targets, std::vector<Scatterer> clutter,
                        std::optional<double> leak, double leak_range, double drift,
-                       double noise_power, bool noise, bool coupling, bool migration, int adc_bits,
+                       double noise_power, bool noise, int adc_bits,
                        double full_scale, std::uint64_t seed) {
              SimulationOptions o;
              o.targets = std::move(targets);
@@ -264,8 +293,6 @@ void bind_detection(py::module_& m) {
              o.leakage_drift_hz = drift;
              o.noise_power = noise_power;
              o.noise = noise;
-             o.range_doppler_coupling = coupling;
-             o.range_migration = migration;
              o.adc_bits = adc_bits;
              o.adc_full_scale = full_scale;
              o.seed = seed;
@@ -275,7 +302,6 @@ void bind_detection(py::module_& m) {
            py::arg("clutter") = std::vector<Scatterer>{}, py::arg("leakage_snr_db") = py::none(),
            py::arg("leakage_range_m") = 0.3, py::arg("leakage_drift_hz") = 0.0,
            py::arg("noise_power") = 1.0, py::arg("noise") = true,
-           py::arg("range_doppler_coupling") = false, py::arg("range_migration") = false,
            py::arg("adc_bits") = 0, py::arg("adc_full_scale") = 0.0, py::arg("seed") = 1)
       .def_readwrite("targets", &SimulationOptions::targets)
       .def_readwrite("clutter", &SimulationOptions::clutter)
@@ -284,8 +310,6 @@ void bind_detection(py::module_& m) {
       .def_readwrite("leakage_drift_hz", &SimulationOptions::leakage_drift_hz)
       .def_readwrite("noise_power", &SimulationOptions::noise_power)
       .def_readwrite("noise", &SimulationOptions::noise)
-      .def_readwrite("range_doppler_coupling", &SimulationOptions::range_doppler_coupling)
-      .def_readwrite("range_migration", &SimulationOptions::range_migration)
       .def_readwrite("adc_bits", &SimulationOptions::adc_bits)
       .def_readwrite("adc_full_scale", &SimulationOptions::adc_full_scale)
       .def_readwrite("seed", &SimulationOptions::seed);

@@ -124,13 +124,13 @@ void bind_detection_fft(py::module_& m) {
   py::class_<FftOptions>(m, "FftOptions",
                          "The conventional chain: range-Doppler map, CFAR, phase comparison.")
       .def(py::init(
-               [](const RangeDopplerOptions& map, const CfarOptions& cfar, bool coupling,
-                  int max_detections) { return FftOptions{map, cfar, coupling, max_detections}; }),
+               [](const RangeDopplerOptions& map, const CfarOptions& cfar, int max_detections) {
+                 return FftOptions{map, cfar, max_detections};
+               }),
            py::arg("map") = RangeDopplerOptions(), py::arg("cfar") = CfarOptions(),
-           py::arg("range_doppler_coupling") = false, py::arg("max_detections") = 0)
+           py::arg("max_detections") = 0)
       .def_readwrite("map", &FftOptions::map)
       .def_readwrite("cfar", &FftOptions::cfar)
-      .def_readwrite("range_doppler_coupling", &FftOptions::range_doppler_coupling)
       .def_readwrite("max_detections", &FftOptions::max_detections);
 
   py::class_<RangeDopplerMap>(m, "RangeDopplerMap",
@@ -227,27 +227,25 @@ void bind_detection_fft(py::module_& m) {
       .def_property_readonly("azimuth_deg",
                              [](const CrbResult& r) { return rad_to_deg(r.azimuth_rad); });
   m.def("crb", &crb, py::arg("waveform"), py::arg("target"), py::arg("snr_db"),
-        py::arg("coupling") = false,
-        "CRB of one target's range, radial velocity and azimuth; snr_db per sample and element "
-        "(|a|^2 / noise).");
+        "CRB of one target's range, radial velocity and azimuth at the frame start under "
+        "waveform.model; snr_db per sample and element (|a|^2 / noise).");
 
   py::class_<RefineOptions>(m, "RefineOptions",
                             "Full-data likelihood refinement (Newton + cyclic RELAX).")
       .def(py::init([](int max_sweeps, int newton_iterations, double tolerance_bins,
-                       bool remove_chirp_mean, bool coupling, double merge_bins, double min_snr_db,
-                       int threads) {
-             return RefineOptions{max_sweeps, newton_iterations, tolerance_bins, remove_chirp_mean,
-                                  coupling,   merge_bins,        min_snr_db,     threads};
+                       bool remove_chirp_mean, double merge_bins, double min_snr_db, int threads) {
+             return RefineOptions{max_sweeps,        newton_iterations, tolerance_bins,
+                                  remove_chirp_mean, merge_bins,        min_snr_db,
+                                  threads};
            }),
            py::arg("max_sweeps") = 50, py::arg("newton_iterations") = 20,
            py::arg("tolerance_bins") = 1e-6, py::arg("remove_chirp_mean") = false,
-           py::arg("range_doppler_coupling") = false, py::arg("merge_bins") = 0.25,
+           py::arg("merge_bins") = 0.25,
            py::arg("min_snr_db") = 13.0, py::arg("threads") = 1)
       .def_readwrite("max_sweeps", &RefineOptions::max_sweeps)
       .def_readwrite("newton_iterations", &RefineOptions::newton_iterations)
       .def_readwrite("tolerance_bins", &RefineOptions::tolerance_bins)
       .def_readwrite("remove_chirp_mean", &RefineOptions::remove_chirp_mean)
-      .def_readwrite("range_doppler_coupling", &RefineOptions::range_doppler_coupling)
       .def_readwrite("merge_bins", &RefineOptions::merge_bins)
       .def_readwrite("min_snr_db", &RefineOptions::min_snr_db)
       .def_readwrite("threads", &RefineOptions::threads);

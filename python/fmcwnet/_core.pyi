@@ -409,8 +409,19 @@ def fault_montecarlo(
 # Sub-arrays are (L1, L2, L3) = (fast time, chirps, antennas); grids (Q, G, W) the same axes.
 # Bad input raises ValueError naming the field. Heavy calls release the GIL.
 
+class SignalModel:
+    range_doppler_coupling: bool  # the Doppler adds to the beat frequency (motion within a chirp)
+    range_migration: bool  # the range follows R_0 + v t over the frame
+    instantaneous_frequency: bool  # Doppler and array phases at f_0 + S (t_n - tau), not carrier_hz
+    def __init__(
+        self,
+        range_doppler_coupling: bool = True,
+        range_migration: bool = True,
+        instantaneous_frequency: bool = True,
+    ) -> None: ...
+
 class Waveform:
-    carrier_hz: float
+    carrier_hz: float  # f_0, the start of the sweep
     bandwidth_hz: float
     chirp_s: float  # T_sym, sampled part of the ramp
     chirp_interval_s: float  # T_PRI
@@ -422,6 +433,7 @@ class Waveform:
     sampling: str  # "complex" (I + jQ) or "real" (I only: beat up to f_s / 2)
     stated_field_of_view_rad: float | None  # validate() rejects a spacing that folds it
     required_max_range_m: float | None  # validate() rejects a sample rate that cannot hold it
+    model: SignalModel  # the beat-signal model of the data (default: the full physics)
     def __init__(
         self,
         carrier_hz: float = 24.025e9,
@@ -436,6 +448,7 @@ class Waveform:
         sampling: str = "complex",
         stated_field_of_view_rad: float | None = None,
         required_max_range_m: float | None = None,
+        model: SignalModel = ...,
     ) -> None: ...
     @property
     def slope_hz_per_s(self) -> float: ...  # S = B / T_sym
@@ -492,8 +505,6 @@ class SimulationOptions:
     leakage_drift_hz: float  # slow phase drift of the leakage over the frame (0 = stationary)
     noise_power: float  # E|w|^2 per complex sample
     noise: bool
-    range_doppler_coupling: bool  # exact intra-chirp Doppler (f_b + f_v, eq. (5) gamma)
-    range_migration: bool  # f_b follows R + v p T_PRI
     adc_bits: int  # 0 = off; 12 = the paper's ADC
     adc_full_scale: float  # 0 = the frame's peak |I|, |Q|
     seed: int
@@ -506,8 +517,6 @@ class SimulationOptions:
         leakage_drift_hz: float = 0.0,
         noise_power: float = 1.0,
         noise: bool = True,
-        range_doppler_coupling: bool = False,
-        range_migration: bool = False,
         adc_bits: int = 0,
         adc_full_scale: float = 0.0,
         seed: int = 1,
@@ -649,13 +658,11 @@ class CfarOptions:
 class FftOptions:
     map: RangeDopplerOptions
     cfar: CfarOptions
-    range_doppler_coupling: bool  # subtract f_v from the beat frequency
     max_detections: int  # 0 = every CFAR cluster
     def __init__(
         self,
         map: RangeDopplerOptions = ...,
         cfar: CfarOptions = ...,
-        range_doppler_coupling: bool = False,
         max_detections: int = 0,
     ) -> None: ...
 
@@ -704,16 +711,16 @@ class CrbResult:
     @property
     def azimuth_deg(self) -> float: ...
 
-def crb(waveform: Waveform, target: Detection, snr_db: float, coupling: bool = False) -> CrbResult:
-    """Cramer-Rao bound of one target (deterministic amplitude and phase, white noise); snr_db per
-    sample and element, |a|^2 / noise power (the simulator's snr_db); target.azimuth_rad matters."""
+def crb(waveform: Waveform, target: Detection, snr_db: float) -> CrbResult:
+    """Cramer-Rao bound of one target at the frame start under waveform.model (deterministic
+    amplitude and phase, white noise); snr_db per sample and element, |a|^2 / noise power (the
+    simulator's snr_db)."""
 
 class RefineOptions:
     max_sweeps: int  # RELAX cycles over the targets
     newton_iterations: int
     tolerance_bins: float  # converged when no frequency moves more (FFT bins)
     remove_chirp_mean: bool  # fit the mean-removed (clutter-mitigated) model
-    range_doppler_coupling: bool
     merge_bins: float  # fits closer than this on every axis are one target
     min_snr_db: float  # drop fits below this integrated SNR |a|^2 ||u||^2 / noise
     threads: int  # 0 = all cores
@@ -723,7 +730,6 @@ class RefineOptions:
         newton_iterations: int = 20,
         tolerance_bins: float = 1e-6,
         remove_chirp_mean: bool = False,
-        range_doppler_coupling: bool = False,
         merge_bins: float = 0.25,
         min_snr_db: float = 13.0,
         threads: int = 1,

@@ -1,5 +1,6 @@
 #include "fmcwnet/detection/crb.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
 
@@ -22,7 +23,7 @@ std::array<double, 3> frequency_crb(int N, int P, int L, double snr) {
   return {bound(N), bound(P), bound(L)};
 }
 
-CrbResult crb(const Waveform& w, const Detection& target, double snr_db, bool coupling) {
+CrbResult crb(const Waveform& w, const Detection& target, double snr_db) {
   w.validate();
   FMCWNET_REQUIRE(std::isfinite(snr_db), "crb: snr_db must be finite, got " << snr_db);
   FMCWNET_REQUIRE(
@@ -30,20 +31,35 @@ CrbResult crb(const Waveform& w, const Detection& target, double snr_db, bool co
       "crb: target azimuth_rad must be inside (-pi/2, pi/2), got " << target.azimuth_rad);
   const auto var =
       frequency_crb(w.samples_per_chirp, w.chirps_per_frame, w.rx, std::pow(10.0, snr_db / 10.0));
-  const double lambda = w.wavelength_m();
-  // Jacobian d(w_r, w_d, w_s) / d(R, v, phi): upper triangular.
-  const double j_rr = 2.0 * kPi * w.sample_period_s() * 2.0 * w.slope_hz_per_s() / kSpeedOfLight;
-  const double j_rv = coupling ? 2.0 * kPi * w.sample_period_s() * 2.0 / lambda : 0.0;
-  const double j_vv = 2.0 * kPi * w.chirp_interval_s * 2.0 / lambda;
-  const double j_ss = 2.0 * kPi * w.spacing_m() / lambda * std::cos(target.azimuth_rad);
-  const double var_v = var[1] / (j_vv * j_vv);  // v = w_d / j_vv
-  const double var_r = (var[0] + (j_rv == 0.0 ? 0.0 : j_rv * j_rv * var_v)) /
-                       (j_rr * j_rr);  // R = (w_r - j_rv v) / j_rr
-  CrbResult r;
-  r.range_m = std::sqrt(var_r);
-  r.velocity_mps = std::sqrt(var_v);
-  r.azimuth_rad = std::sqrt(var[2]) / j_ss;
-  return r;
+  const auto J = tone_jacobian(w, target);  // cycles per (m, m/s, rad)
+  // Fisher information of (R, v, phi): sum over the axes with two or more samples of
+  // (2 pi J_i)^T (2 pi J_i) / var_i, normalised to a unit diagonal before the eigen-decomposition.
+  Eigen::Matrix3d F = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(var[i])) continue;
+    Eigen::Vector3d g(J[i][0], J[i][1], J[i][2]);
+    g *= 2.0 * kPi;
+    F += g * g.transpose() / var[i];
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  double sigma[3] = {inf, inf, inf};
+  Eigen::Vector3d scale;
+  for (int j = 0; j < 3; ++j) scale(j) = F(j, j) > 0.0 ? 1.0 / std::sqrt(F(j, j)) : 0.0;
+  const Eigen::Matrix3d Fn = scale.asDiagonal() * F * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Fn);
+  for (int j = 0; j < 3; ++j) {
+    if (scale(j) == 0.0) continue;  // no information at all
+    double v = 0.0, null = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double u = eig.eigenvectors()(j, k), lambda = eig.eigenvalues()(k);
+      if (lambda > 1e-12 * eig.eigenvalues().maxCoeff())
+        v += u * u / lambda;
+      else
+        null += u * u;
+    }
+    if (null < 1e-12) sigma[j] = std::sqrt(v) * scale(j);  // not confounded with a blind direction
+  }
+  return {sigma[0], sigma[1], sigma[2]};
 }
 
 }  // namespace fmcwnet::detection

@@ -7,13 +7,12 @@
 
 namespace fmcwnet::detection {
 
-Detection detection_of_peak(const RangeDopplerMap& map, const CfarPeak& peak, const Waveform& w,
-                            bool coupling) {
+Detection detection_of_peak(const RangeDopplerMap& map, const CfarPeak& peak, const Waveform& w) {
   NormalizedTone tone;
   tone.fast = map.fast_cycles(peak.range_index);
   tone.slow = map.slow_cycles(peak.doppler_index);
   tone.spatial = phase_comparison_cycles(map, peak.doppler_bin, peak.range_bin);
-  Detection d = target_of_tone(w, tone, coupling);
+  Detection d = target_of_tone(w, tone);
   const double gain = map.elements * map.coherent_gain * map.coherent_gain;
   d.power_db = 10.0 * std::log10(std::max(peak.power / gain, 1e-300));
   return d;
@@ -28,7 +27,7 @@ DetectionResult detect_fft(CubeView<T> cube, const Waveform& w, const FftOptions
   DetectionResult r;
   for (const CfarPeak& p : c.peaks) {
     if (o.max_detections > 0 && static_cast<int>(r.detections.size()) >= o.max_detections) break;
-    r.detections.push_back(detection_of_peak(map, p, w, o.range_doppler_coupling));
+    r.detections.push_back(detection_of_peak(map, p, w));
   }
   r.model_order = static_cast<int>(r.detections.size());
   return r;

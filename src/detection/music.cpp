@@ -188,7 +188,7 @@ DetectionResult detect_music(CubeView<T> cube, const Waveform& w, const MusicOpt
   DetectionResult r;
   r.model_order = peaks.model_order;
   for (const MusicPeak& p : peaks.peaks) {
-    Detection d = target_of_tone(w, p.tone, false);  // eq. (22) corrected
+    Detection d = target_of_tone(w, p.tone);  // eq. (22) corrected, the model of w.model
     d.power_db = 10.0 * std::log10(std::max(std::norm(p.amplitude), 1e-300));
     r.detections.push_back(d);
   }

@@ -31,15 +31,40 @@ struct Eval {
   double g = 0.0;  // ||P u||^2
 };
 
+// out[n] = base[n] exp(j delta (n - centre)), n = 0..N-1: blocks of 64 from two short recurrences
+// (no sine per sample, products independent of each other).
+void rotate_row(const std::vector<cd>& base, double delta, double centre, cd* out) {
+  constexpr int kBlock = 64;
+  const int N = static_cast<int>(base.size());
+  cd G[kBlock];
+  const cd step = std::polar(1.0, delta);
+  G[0] = 1.0;
+  for (int k = 1; k < kBlock; ++k) G[k] = G[k - 1] * step;
+  const cd block_step = std::polar(1.0, delta * kBlock);
+  cd H = std::polar(1.0, -delta * centre);
+  for (int b = 0; b * kBlock < N; ++b, H *= block_step) {
+    const int end = std::min(N, (b + 1) * kBlock);
+    for (int n = b * kBlock; n < end; ++n) out[n] = base[n] * (H * G[n - b * kBlock]);
+  }
+}
+
 // Residual cube and the periodogram of one sinusoid on it. Axis 0 = fast time (n), 1 = chirps (p),
 // 2 = elements (l); indices are centred in the sums (same |u^H r|, better-conditioned moments).
+// The sinusoid carries the model's range-migration term kappa (p - p_c)(n - n_c), kappa = migration
+// * w_d (tone_map.hpp: the fast-time tone drifts with the chirp), so that overlapping targets do not
+// leave each other's migration in the residual. Not in the projected (chirp-mean removed) model:
+// there the norm ||P u|| and its derivatives would need the term too, and without them a fit started
+// near zero Doppler ran into the degenerate w_d -> 0 (||P u|| -> 0); a single target needs no term.
 class ToneFitter {
  public:
-  ToneFitter(int L, int P, int N, bool projected, int threads)
+  ToneFitter(int L, int P, int N, bool projected, double migration, int threads)
       : size_{N, P, L},
         projected_(projected),
+        migration_(projected ? 0.0 : migration),
         threads_(threads),
         r(static_cast<std::size_t>(L) * P * N) {}
+
+  double kappa(const Freq& w) const { return migration_ * w[1]; }
 
   int size(int axis) const { return size_[axis]; }
   bool projected() const { return projected_; }
@@ -94,10 +119,17 @@ class ToneFitter {
     std::vector<std::array<cd, 3>> A(rows);
     std::vector<double> xn(N);
     for (int n = 0; n < N; ++n) xn[n] = n - centre(0);
+    const double k = kappa(w);
     parallel_for(rows, threads_, [&](std::size_t row) {
       // Real arithmetic (std::complex products carry NaN checks that block the pipeline).
       const double* x = reinterpret_cast<const double*>(&r[row * N]);
+      thread_local std::vector<cd> rotated;
       const double* e = reinterpret_cast<const double*>(en.data());
+      if (k != 0.0) {  // this chirp's fast-time frequency w_r + kappa (p - p_c)
+        rotated.resize(N);
+        rotate_row(en, -k * (static_cast<int>(row % P) - centre(1)), centre(0), rotated.data());
+        e = reinterpret_cast<const double*>(rotated.data());
+      }
       double s0r = 0.0, s0i = 0.0, s1r = 0.0, s1i = 0.0, s2r = 0.0, s2i = 0.0;
       if (order == 0) {
         for (int n = 0; n < N; ++n) {
@@ -184,20 +216,26 @@ class ToneFitter {
     return e;
   }
 
-  // r += a * P u(w), indices from 0.
+  // r += a * P u(w), indices from 0, with the migration term centred (never with the projection).
   void add(const Freq& w, cd a) {
     const int N = size_[0], P = size_[1], L = size_[2];
-    std::vector<cd> en(N), fp(P);
+    std::vector<cd> en(N), fp(P), row;
     for (int n = 0; n < N; ++n) en[n] = std::polar(1.0, w[0] * n);
     cd mean(0.0);
     for (int p = 0; p < P; ++p) mean += fp[p] = std::polar(1.0, w[1] * p);
     mean /= static_cast<double>(P);
+    const double k = kappa(w);
+    if (k != 0.0) row.resize(N);
     for (int l = 0; l < L; ++l) {
       const cd al = a * std::polar(1.0, w[2] * l);
       for (int p = 0; p < P; ++p) {
         const cd c = al * (projected_ ? fp[p] - mean : fp[p]);
         double* x = reinterpret_cast<double*>(&r[(static_cast<std::size_t>(l) * P + p) * N]);
         const double* e = reinterpret_cast<const double*>(en.data());
+        if (k != 0.0) {
+          rotate_row(en, k * (p - centre(1)), centre(0), row.data());
+          e = reinterpret_cast<const double*>(row.data());
+        }
         const double cr = c.real(), ci = c.imag();
         for (int n = 0; n < N; ++n) {
           x[2 * n] += cr * e[2 * n] - ci * e[2 * n + 1];
@@ -263,11 +301,19 @@ class ToneFitter {
  private:
   int size_[3];
   bool projected_;
+  double migration_;  // kappa / w_d
   int threads_;
 
  public:
   std::vector<cd> r;  // residual [l][p][n]
 };
+
+// kappa / w_d of the model (both scale with v): the migration rate per unit slow-time frequency.
+double migration_per_doppler(const Waveform& w) {
+  Detection t;
+  t.radial_velocity_mps = 1.0;
+  return migration_cycles(w, t) / tone_of_target(w, t).slow;
+}
 
 struct Fit {
   Freq w{0.0, 0.0, 0.0};
@@ -398,7 +444,7 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
                     "refine: initial[" << i << "] has a non-finite range, velocity or azimuth");
   }
   const int L = cube.L, P = cube.P, N = cube.N;
-  ToneFitter fit(L, P, N, o.remove_chirp_mean, o.threads);
+  ToneFitter fit(L, P, N, o.remove_chirp_mean, migration_per_doppler(wf), o.threads);
   if (o.remove_chirp_mean) {  // section 6.1 mean removal; the model is projected to match
     const Cube<T> clean =
         mitigate_clutter(cube, ClutterOptions{ClutterMitigation::kMean, 0.0}).cube;
@@ -409,7 +455,7 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
 
   std::vector<Fit> fits;
   for (const Detection& d : initial) {
-    const NormalizedTone t = tone_of_target(wf, d, o.range_doppler_coupling);
+    const NormalizedTone t = tone_of_target(wf, d);
     Fit f;
     f.w = {2.0 * kPi * t.fast, P > 1 ? 2.0 * kPi * t.slow : 0.0,
            L > 1 ? 2.0 * kPi * t.spatial : 0.0};
@@ -494,10 +540,11 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
     const double fast = f.w[0] / (2.0 * kPi);
     NormalizedTone t{fast - std::floor(fast), centred(f.w[1] / (2.0 * kPi)),
                      centred(f.w[2] / (2.0 * kPi))};
-    Detection d = target_of_tone(wf, t, o.range_doppler_coupling);
+    Detection d = target_of_tone(wf, t);
     d.power_db = 10.0 * std::log10(std::max(std::norm(f.a), 1e-300));
     res.detections.push_back(d);
-    res.amplitudes.push_back(f.a);
+    // The fitted model's value at (0, 0, 0) (the migration term is centred).
+    res.amplitudes.push_back(f.a * std::polar(1.0, fit.kappa(f.w) * fit.centre(1) * fit.centre(0)));
     res.tones.push_back(t);
     res.snr_db.push_back(10.0 * std::log10(std::max(f.strength() / res.noise_power, 1e-300)));
   }

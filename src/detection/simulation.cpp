@@ -7,6 +7,7 @@
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "fmcwnet/core/random.hpp"
+#include "fmcwnet/detection/tone_map.hpp"
 
 namespace fmcwnet::detection {
 namespace {
@@ -44,55 +45,24 @@ cd beat_amplitude(const Scatterer& s, double noise_power, Rng& rng) {
   return std::polar(mag, phase);
 }
 
-// De-chirped phase in cycles relative to its value at (0, 0, 0) of the analytic model:
-// f_c tau_c + S tau_b t - S tau_b^2 / 2 - (f_c tau0 - S tau0^2 / 2) with
-// tau_c = 2 (R + v (p T_PRI + C t)) / c + l d sin(phi) / c and
-// tau_b = 2 (R + v (M p T_PRI + C t)) / c + C l d sin(phi) / c (C: coupling, M: migration flags).
-double beat_cycles(const Waveform& w, const Scatterer& s, int l, int p, double t, bool coupling,
-                   bool migration) {
-  const double c = kSpeedOfLight, S = w.slope_hz_per_s(), v = s.radial_velocity_mps;
-  const double tp = p * w.chirp_interval_s;
-  const double tau0 = 2.0 * s.range_m / c;
-  const double element_delay = l * w.spacing_m() * std::sin(s.azimuth_rad) / c;
-  const double dtau_c = 2.0 * v * (tp + (coupling ? t : 0.0)) / c + element_delay;
-  const double dtau_b = 2.0 * v * ((migration ? tp : 0.0) + (coupling ? t : 0.0)) / c +
-                        (coupling ? element_delay : 0.0);
-  const double tau_b = tau0 + dtau_b;
-  return w.carrier_hz * dtau_c + S * tau_b * t - 0.5 * S * dtau_b * (tau_b + tau0);
-}
-
-// Adds a * exp(j 2 pi beat_cycles) of one scatterer to the cube.
-void add_scatterer(const Waveform& w, const Scatterer& s, cd a, bool coupling, bool migration,
-                   CubeD& cube) {
-  const double Ts = w.sample_period_s();
-  if (!coupling && !migration) {  // separable analytic model: fast-time tone times slow phases
-    const BeatTone tone = beat_tone(w, s);
-    std::vector<cd> fast(cube.N);
-    for (int n = 0; n < cube.N; ++n) fast[n] = cis_cycles(tone.fast_time_hz * Ts * n);
-    for (int l = 0; l < cube.L; ++l)
-      for (int p = 0; p < cube.P; ++p) {
-        const cd slow =
-            a * cis_cycles(tone.slow_time_hz * w.chirp_interval_s * p + tone.spatial_cycles * l);
-        cd* row = &cube(l, p, 0);
-        for (int n = 0; n < cube.N; ++n) row[n] += slow * fast[n];
-      }
-    return;
-  }
+// Adds a * exp(j 2 pi beat_cycles) of one scatterer to the cube (the model of waveform.model,
+// tone_map.hpp). Each row (l, p) is a quadratic in n: three evaluations give its coefficients.
+void add_scatterer(const Waveform& w, const Scatterer& s, cd a, CubeD& cube) {
+  Detection t;
+  t.range_m = s.range_m;
+  t.radial_velocity_mps = s.radial_velocity_mps;
+  t.azimuth_rad = s.azimuth_rad;
   for (int l = 0; l < cube.L; ++l)
-    for (int p = 0; p < cube.P; ++p)
-      for (int n = 0; n < cube.N; ++n)
-        cube(l, p, n) += a * cis_cycles(beat_cycles(w, s, l, p, n * Ts, coupling, migration));
+    for (int p = 0; p < cube.P; ++p) {
+      const double c0 = beat_cycles(w, t, l, p, 0.0), c1 = beat_cycles(w, t, l, p, 1.0),
+                   c2 = beat_cycles(w, t, l, p, 2.0);
+      const double quad = 0.5 * (c2 - 2.0 * c1 + c0), lin = c1 - c0 - quad;
+      cd* row = &cube(l, p, 0);
+      for (int n = 0; n < cube.N; ++n) row[n] += a * cis_cycles(c0 + (lin + quad * n) * n);
+    }
 }
 
 }  // namespace
-
-BeatTone beat_tone(const Waveform& w, const Scatterer& s) {
-  BeatTone t;
-  t.fast_time_hz = 2.0 * w.slope_hz_per_s() * s.range_m / kSpeedOfLight;
-  t.slow_time_hz = 2.0 * s.radial_velocity_mps / w.wavelength_m();
-  t.spatial_cycles = w.spacing_m() / w.wavelength_m() * std::sin(s.azimuth_rad);
-  return t;
-}
 
 std::vector<cd> transmit_chirp(const Waveform& w) {
   w.validate();
@@ -160,12 +130,11 @@ SimulationResult simulate_frame(const Waveform& w, const SimulationOptions& o) {
   Rng phases(o.seed, 0), noise(o.seed, 1);
   for (const Scatterer& s : o.targets) {
     r.target_amplitudes.push_back(beat_amplitude(s, o.noise_power, phases));
-    add_scatterer(w, s, r.target_amplitudes.back(), o.range_doppler_coupling, o.range_migration,
-                  r.cube);
+    add_scatterer(w, s, r.target_amplitudes.back(), r.cube);
   }
   for (const Scatterer& s : o.clutter) {
     r.clutter_amplitudes.push_back(beat_amplitude(s, o.noise_power, phases));
-    add_scatterer(w, s, r.clutter_amplitudes.back(), false, false, r.cube);
+    add_scatterer(w, s, r.clutter_amplitudes.back(), r.cube);
   }
   if (o.leakage_snr_db) {  // a (near) zero-Doppler tone near DC with its own coupling phase per
                            // element
@@ -177,7 +146,7 @@ SimulationResult simulate_frame(const Waveform& w, const SimulationOptions& o) {
     CubeD one(1, w.chirps_per_frame, w.samples_per_chirp);
     for (int l = 0; l < w.rx; ++l) {
       std::fill(one.data.begin(), one.data.end(), cd(0.0));
-      add_scatterer(w, leak, beat_amplitude(leak, o.noise_power, phases), false, false, one);
+      add_scatterer(w, leak, beat_amplitude(leak, o.noise_power, phases), one);
       cd* dst = &r.cube(l, 0, 0);
       for (std::size_t i = 0; i < one.data.size(); ++i) dst[i] += one.data[i];
     }

@@ -174,7 +174,6 @@ DetectionResult detect_zoom(CubeView<T> cube, const Waveform& wf, const ZoomOpti
                   "zoom.max_peaks_per_cell must be >= 1, got " << o.max_peaks_per_cell);
   const Subarray& sa = o.music.subarray;
   const ZoomPlan plan = plan_zoom(cube.N, cube.P, cube.L, o);
-  const bool coupling = o.coarse.range_doppler_coupling;
 
   // Clutter mitigation of the whole frame (section 6.1), then the coarse range-Doppler CFAR.
   Cube<T> mitigated;
@@ -208,8 +207,8 @@ DetectionResult detect_zoom(CubeView<T> cube, const Waveform& wf, const ZoomOpti
           std::abs(p.window_tone.slow) <= win.slow_passband)
         found[i].push_back(p.tone);
     if (found[i].empty()) {
-      const Detection d = detection_of_peak(map, peak, wf, coupling);
-      found[i].push_back(tone_of_target(wf, d, coupling));
+      const Detection d = detection_of_peak(map, peak, wf);
+      found[i].push_back(tone_of_target(wf, d));
     }
   });
 
@@ -217,7 +216,6 @@ DetectionResult detect_zoom(CubeView<T> cube, const Waveform& wf, const ZoomOpti
   RefineOptions ro = o.refine;
   ro.remove_chirp_mean = ro.remove_chirp_mean || o.music.clutter != ClutterMitigation::kNone ||
                          o.coarse.map.remove_chirp_mean;
-  ro.range_doppler_coupling = coupling;
   std::vector<NormalizedTone> tones;
   for (const auto& cell : found)
     for (const NormalizedTone& t : cell) {
@@ -227,7 +225,7 @@ DetectionResult detect_zoom(CubeView<T> cube, const Waveform& wf, const ZoomOpti
       if (!duplicate) tones.push_back(t);
     }
   std::vector<Detection> initial;
-  for (const NormalizedTone& t : tones) initial.push_back(target_of_tone(wf, t, coupling));
+  for (const NormalizedTone& t : tones) initial.push_back(target_of_tone(wf, t));
   const RefineResult fit = refine(data, wf, initial, ro);
   DetectionResult res;
   res.detections = fit.detections;

@@ -12,16 +12,15 @@ namespace fmcwnet::detection {
 struct FftOptions {
   RangeDopplerOptions map;
   CfarOptions cfar;
-  bool range_doppler_coupling = false;  // subtract f_v from the beat frequency (conventions.md)
   int max_detections = 0;               // 0 = every CFAR cluster
 };
 
-// One CFAR peak in physical units: range from the fast-time frequency f_b = 2 S R / c (minus f_v
-// with coupling), velocity from the slow-time frequency f_v = 2 v / lambda, azimuth from the
-// phase comparison of the elements at the peak cell, sin(phi) = (lambda / d) * cycles.
+// One CFAR peak in physical units: its tone (fast- and slow-time frequency of the peak, the phase
+// comparison of the elements at the peak cell) mapped by the beat-signal model of waveform.model
+// (target_of_tone: coupling, migration and the instantaneous frequency; frame-start range).
 // power_db = 10 log10 of |a|^2 estimated from the peak cell (per element and sample).
 Detection detection_of_peak(const RangeDopplerMap& map, const CfarPeak& peak,
-                            const Waveform& waveform, bool coupling);
+                            const Waveform& waveform);
 
 template <typename T>
 DetectionResult detect_fft(CubeView<T> cube, const Waveform& waveform,

@@ -28,7 +28,6 @@ struct RefineOptions {
   int newton_iterations = 20;    // per target and sweep
   double tolerance_bins = 1e-6;  // converged when no frequency moves more than this (FFT bins)
   bool remove_chirp_mean = false;
-  bool range_doppler_coupling = false;  // f_b = 2 S R / c + f_v (conventions.md)
   double merge_bins = 0.25;  // two fits closer than this on every axis (bins) are one target
   double min_snr_db = 13.0;  // drop fits with |a|^2 ||u||^2 / s2 below this (integrated SNR)
   int threads = 1;           // threads for the passes over the cube (0 = all cores)

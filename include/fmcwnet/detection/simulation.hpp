@@ -36,15 +36,6 @@ inline Scatterer point_target(double range_m, double azimuth_rad, double radial_
   return s;
 }
 
-// Beat frequencies of one scatterer under the analytic model (conventions.md):
-// y[l,p,n] = a exp(j 2 pi (fast_time_hz n T_s + slow_time_hz p T_PRI + spatial_cycles l)).
-struct BeatTone {
-  double fast_time_hz = 0.0;    // f_b = 2 S R / c
-  double slow_time_hz = 0.0;    // f_v = 2 v / lambda
-  double spatial_cycles = 0.0;  // (d / lambda) sin(phi), cycles per element
-};
-BeatTone beat_tone(const Waveform& waveform, const Scatterer& s);
-
 // Complex-baseband transmitted chirp of one ramp, tx[n] = exp(j pi S (n T_s)^2) (eq. (1) with the
 // slope in Hz/s, erratum), n = 0..N-1.
 std::vector<std::complex<double>> transmit_chirp(const Waveform& waveform);
@@ -70,10 +61,6 @@ struct SimulationOptions {
   double leakage_drift_hz = 0.0;         // slow phase drift over the frame (oscillator, heat)
   double noise_power = 1.0;              // E|w|^2 per complex sample (the 0 dB of snr_db)
   bool noise = true;                     // false: noiseless (snr_db still scales amplitudes)
-  // Off: the analytic model of conventions.md (constant beat frequency, Doppler only as a
-  // chirp-to-chirp phase). On: the exact de-chirped phase terms of a moving scatterer.
-  bool range_doppler_coupling = false;  // f_v added to f_b within each chirp (eq. (5) gamma too)
-  bool range_migration = false;         // f_b follows R + v p T_PRI over the frame
   int adc_bits = 0;                     // 0 = no quantization; 12 = the paper's ADC (section 5.3)
   double adc_full_scale = 0.0;          // clip level of I and Q; 0 = the frame's peak |I|, |Q|
   std::uint64_t seed = 1;               // phases from Rng(seed, 0), noise from Rng(seed, 1)
@@ -88,6 +75,8 @@ struct SimulationResult {
 
 // Simulates one frame of beat samples (L = waveform.rx, P = chirps_per_frame, N =
 // samples_per_chirp). waveform.sampling == kReal keeps only I = Re(y) (imaginary part zero).
+// Every return follows waveform.model (tone_map.hpp; default: the exact de-chirped phase of a
+// moving scatterer, range and velocity at the frame start).
 SimulationResult simulate_frame(const Waveform& waveform, const SimulationOptions& options);
 
 // Element-wise cast, e.g. to the complex64 cube a 12-bit front end delivers.

@@ -8,8 +8,24 @@ namespace fmcwnet::detection {
 
 enum class Sampling { kComplex, kReal };
 
+// Which terms of the exact de-chirped phase of a moving target the data hold (conventions.md,
+// "Beat signal"; docs/detection.md, "Signal model"). All on is the physics of raw data; switch a
+// term off only for data already compensated for it. One model for the simulator, every
+// estimator and the CRB: beat_cycles() in tone_map.hpp.
+struct SignalModel {
+  // The motion during each chirp: the Doppler shift adds f_v to the beat frequency (v f_0 / S of
+  // range) and the delay grows within the chirp (eq. (5)'s gamma).
+  bool range_doppler_coupling = true;
+  // The motion from chirp to chirp in the beat frequency: the range follows R_0 + v t over the
+  // frame (the fast-time tone drifts by 2 S v T_PRI / c per chirp).
+  bool range_migration = true;
+  // The slow-time (Doppler) and array phases advance at the instantaneous frequency of the echo,
+  // f_0 + S (t_n - tau), on average near the sweep's centre f_0 + B / 2, not at carrier_hz.
+  bool instantaneous_frequency = true;
+};
+
 struct Waveform {
-  double carrier_hz = 24.025e9;  // start frequency of the chirp
+  double carrier_hz = 24.025e9;  // f_0: the frequency at the start of the sweep
   double bandwidth_hz = 200e6;
   double chirp_s = 204.8e-6;         // T_sym, sampled part of the ramp
   double chirp_interval_s = 250e-6;  // T_PRI
@@ -19,6 +35,7 @@ struct Waveform {
   int rx = 2;                        // L
   double element_spacing_m = 0.0;    // d; 0 = one wavelength
   Sampling sampling = Sampling::kComplex;
+  SignalModel model;  // the beat-signal model of this radar's data (default: the full physics)
   // Requirements the radar states; validate() rejects the waveform when it cannot meet them.
   std::optional<double>
       stated_field_of_view_rad;                // +- half-angle; must not exceed asin(lambda / 2d)
@@ -28,7 +45,7 @@ struct Waveform {
   double slope_hz_per_s() const {
     return bandwidth_hz / chirp_s;
   }  // S = B / T_sym (eq. (1) erratum)
-  double wavelength_m() const;
+  double wavelength_m() const;  // c / f_0 (carrier_hz: the start of the sweep)
   double spacing_m() const { return element_spacing_m > 0.0 ? element_spacing_m : wavelength_m(); }
   double sample_period_s() const { return 1.0 / sample_rate_hz; }
   double sampled_bandwidth_hz() const {

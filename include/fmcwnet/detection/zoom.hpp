@@ -34,7 +34,7 @@ struct ZoomOptions {
   double stopband_db = 50.0;    // Kaiser low-pass attenuation
   int max_cells = 8;            // strongest CFAR clusters zoomed
   int max_peaks_per_cell = 4;   // MUSIC peaks kept per window (strongest pseudo-spectrum first)
-  RefineOptions refine;         // final fit (remove_chirp_mean and coupling follow the rest)
+  RefineOptions refine;         // final fit (remove_chirp_mean follows the rest)
 };
 
 // Decimation of one axis: factor D, low-pass taps, window length (fully overlapped outputs).

@@ -9,7 +9,13 @@ Layout (SI units, degrees only in names saying so)::
      "estimator": {"subarray": [L1, L2, L3], "grid": [Q, G, W], "model_order": "mdl" | "aic" | K,
                    "clutter": "none" | "mean" | "subspace", "forward_backward": bool,
                    "mode": "paper" | "zoom"},
-     "fft":       optional, the FFT + CFAR chain (see fmcwnet.detection.fftconfig)}
+     "fft":       optional, the FFT + CFAR chain (see fmcwnet.detection.fftconfig),
+     "model":     optional, the beat-signal model of the data: {"range_doppler_coupling",
+                  "range_migration", "instantaneous_frequency"}, each true or false, all true by
+                  default (the physics of raw data; false only for data compensated for that term)}
+
+``carrier_hz`` is the frequency at the start of the sweep. Reported ranges and velocities refer to
+the frame start (docs/detection.md, "Signal model").
 
 (L1, Q along fast time; L2, G along chirps; L3, W along antennas.) Unknown keys are rejected with
 a message naming the key. The format is documented in docs/detection-cli.md.
@@ -36,6 +42,8 @@ _MODEL_ORDERS = ("mdl", "aic")
 _CLUTTER = ("none", "mean", "subspace")
 _MODES = ("paper", "zoom")
 _SAMPLING = ("complex", "real")
+# The terms of the exact de-chirped phase (the core's SignalModel, tone_map.hpp), all on by default.
+_MODEL_FIELDS = ("range_doppler_coupling", "range_migration", "instantaneous_frequency")
 
 
 @dataclass(frozen=True)
@@ -79,12 +87,15 @@ class Radar:
         if w.required_max_range_m is not None:
             wf["required_max_range_m"] = w.required_max_range_m
         e = self.estimator
-        doc = {"waveform": wf,
+        doc: Dict[str, Any] = {"waveform": wf,
                "estimator": {"subarray": list(e.subarray), "grid": list(e.grid), "model_order": e.model_order,
                              "clutter": e.clutter, "forward_backward": e.forward_backward, "mode": e.mode}}
         fft = self.fft.to_dict()
         if fft:
             doc["fft"] = fft
+        model = {k: getattr(w.model, k) for k in _MODEL_FIELDS if not getattr(w.model, k)}
+        if model:
+            doc["model"] = model
         return doc
 
 
@@ -96,7 +107,7 @@ def load_radar(path: Union[str, os.PathLike]) -> Radar:
 def radar_from_dict(doc: Any, source: Optional[str] = None) -> Radar:
     """Validate a RADAR.json document (already parsed) and return a :class:`Radar`."""
     v = _Validator(source)
-    top = v.section(doc, "", ("waveform", "estimator"), ("fft",))
+    top = v.section(doc, "", ("waveform", "estimator"), ("fft", "model"))
     wf = v.section(top["waveform"], "waveform", tuple(_WAVEFORM_FIELDS), _WAVEFORM_OPTIONAL)
     values: Dict[str, Any] = {k: v.number(wf[k], f"waveform.{k}", kind) for k, kind in _WAVEFORM_FIELDS.items()}
     if "sampling" in wf:
@@ -107,6 +118,9 @@ def radar_from_dict(doc: Any, source: Optional[str] = None) -> Radar:
     if "required_max_range_m" in wf:
         values["required_max_range_m"] = v.number(wf["required_max_range_m"], "waveform.required_max_range_m",
                                                   "float")
+    if "model" in top:
+        section = v.section(top["model"], "model", (), _MODEL_FIELDS)
+        values["model"] = _core.SignalModel(**{k: v.boolean(section[k], f"model.{k}") for k in section})
     waveform = _core.Waveform(**values)
     try:
         waveform.validate()  # the core's cross-field checks; its messages name the field

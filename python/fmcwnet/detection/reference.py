@@ -13,7 +13,7 @@ is ``s_w (antennas) kron s_g (chirps) kron s_q (fast time)``.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, List, Tuple, Union
+from typing import Any, Iterable, List, Tuple, Union
 
 import numpy as np
 
@@ -27,6 +27,7 @@ __all__ = [
     "spectrum_peaks",
     "ReferenceResult",
     "music_reference",
+    "dechirped_cube",
 ]
 
 
@@ -169,3 +170,41 @@ def music_reference(cube: np.ndarray, waveform: Any, subarray: Tuple[int, int, i
     sin_az = np.clip(peaks[:, 2] / w * wavelength / spacing, -1.0, 1.0)
     return ReferenceResult(model_order=k, spectrum=spectrum, range_m=range_m, azimuth_rad=np.arcsin(sin_az),
                            radial_velocity_mps=velocity, power_db=10 * np.log10(peaks[:, 3]))
+
+
+def dechirped_cube(waveform: Any, targets: Iterable[Any], seed: int = 1, noise: bool = True) -> np.ndarray:
+    """The exact de-chirp of moving point targets (conventions.md, "Beat signal"), written from the
+    physics alone, independent of the core's simulator and model: the check of every estimator.
+
+    Sample n of chirp p on element l is taken at ``t = p T_PRI + n T_s`` from the frame start
+    (``t_n = n T_s`` from the chirp start). A target at range ``R(t) = R_0 + v t`` and azimuth phi
+    returns with the delay ``tau(t) = 2 R(t) / c + l d sin(phi) / c`` (element l sits at
+    ``x_l = -l d``); the de-chirp ``tx conj(rx)`` of the chirp ``exp(j 2 pi (f_0 t + S t^2 / 2))``
+    (``f_0`` = carrier_hz, the start of the sweep) has the phase
+    ``2 pi (f_0 tau + S tau t_n - S tau^2 / 2)``, residual video phase included. Each target has
+    amplitude ``sqrt(10^(snr_db / 10))`` over unit-power complex white noise and a uniform random
+    phase (seeded). ``targets``: anything with range_m, azimuth_rad, radial_velocity_mps, snr_db.
+    Returns complex128 of shape (L, P, N).
+    """
+    c = SPEED_OF_LIGHT
+    slope = waveform.bandwidth_hz / waveform.chirp_s
+    f0 = waveform.carrier_hz
+    spacing = waveform.element_spacing_m or c / f0
+    big_l, big_p, big_n = waveform.rx, waveform.chirps_per_frame, waveform.samples_per_chirp
+    t_n = np.arange(big_n) / waveform.sample_rate_hz
+    t_p = np.arange(big_p) * waveform.chirp_interval_s
+    rng = np.random.default_rng(seed)
+    cube = np.zeros((big_l, big_p, big_n), dtype=np.complex128)
+    for tgt in targets:
+        tau0 = 2.0 * tgt.range_m / c
+        l = np.arange(big_l)[:, None, None]
+        t = t_p[None, :, None] + t_n[None, None, :]
+        # tau - tau0 kept apart so that the large constant phase f_0 tau0 does not cost precision.
+        dtau = 2.0 * tgt.radial_velocity_mps * t / c + l * spacing * np.sin(tgt.azimuth_rad) / c
+        tau = tau0 + dtau
+        cycles = f0 * dtau + slope * tau * t_n[None, None, :] - 0.5 * slope * dtau * (tau + tau0)
+        amplitude = np.sqrt(10.0 ** (tgt.snr_db / 10.0)) * np.exp(1j * rng.uniform(-np.pi, np.pi))
+        cube += amplitude * np.exp(2j * np.pi * (cycles - np.round(cycles)))
+    if noise:
+        cube += np.sqrt(0.5) * (rng.standard_normal(cube.shape) + 1j * rng.standard_normal(cube.shape))
+    return cube

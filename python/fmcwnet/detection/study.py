@@ -14,15 +14,17 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import asdict, dataclass
-from typing import Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from .. import _core
 from .api import Target, detect, simulate_frame
 from .radar import Radar
+from .reference import dechirped_cube
 
-__all__ = ["METHODS", "StudyPoint", "accuracy_study", "write_csv", "plot_study"]
+__all__ = ["METHODS", "StudyPoint", "VelocityPoint", "accuracy_study", "velocity_study", "write_csv",
+           "velocity_table", "plot_study"]
 
 # (name, detect method, MUSIC mode)
 METHODS: Tuple[Tuple[str, str, Optional[str]], ...] = (
@@ -107,8 +109,110 @@ def accuracy_study(radar: Radar, snrs_db: Sequence[float], trials: int, *, seed:
     return points
 
 
-def write_csv(path: str, points: Sequence[StudyPoint]) -> None:
-    """One row per (method, SNR), the StudyPoint fields as columns."""
+@dataclass
+class VelocityPoint:
+    """One method at one radial velocity: bias and RMSE over the hits, in SI units and in units of each
+    frame's own CRB (frame start, the radar's model), and the hit fraction."""
+
+    method: str
+    velocity_mps: float
+    snr_db: float
+    trials: int
+    hits: int
+    bias_range_m: float
+    bias_velocity_mps: float
+    bias_azimuth_deg: float
+    bias_range_crb: float
+    bias_velocity_crb: float
+    bias_azimuth_crb: float
+    rmse_range_crb: float
+    rmse_velocity_crb: float
+    rmse_azimuth_crb: float
+    crb_range_m: float
+    crb_velocity_mps: float
+    crb_azimuth_deg: float
+
+    @property
+    def hit_fraction(self) -> float:
+        return self.hits / self.trials if self.trials else 0.0
+
+
+def velocity_study(radar: Radar, velocities: Sequence[float], trials: int, *, snr_db: float = -15.0,
+                   seed: int = 1, base: Target = Target(range_m=600.0, azimuth_rad=math.radians(5.0)),
+                   methods: Sequence[Tuple[str, str, Optional[str]]] = METHODS, threads: int = 0,
+                   progress: Optional[Callable[[str], None]] = None) -> List[VelocityPoint]:
+    """Bias and RMSE against the CRB over radial velocity, on the exact de-chirp of a moving target
+    (:func:`fmcwnet.detection.reference.dechirped_cube`, independent of the core's simulator and model).
+
+    Trial t at velocity index k: range ``base.range_m`` + U(0, one range cell), sin(azimuth) within half
+    a DFT cell of the base azimuth, the velocity exactly ``velocities[k]``; cube seed
+    ``seed * 1_000_003 + k * 10_007 + t``. Association and gate as in :func:`accuracy_study`.
+    """
+    w = radar.waveform
+    res_r, res_v = w.range_resolution_m, w.velocity_resolution_mps
+    l1, l2, _ = radar.estimator.subarray
+    gate_r = 0.5 * res_r * w.samples_per_chirp / l1
+    gate_v = 0.5 * res_v * w.chirps_per_frame / l2
+    sin_step = w.wavelength_m / (w.rx * w.spacing_m)
+    points: List[VelocityPoint] = []
+    for k, v in enumerate(velocities):
+        errors: Dict[str, List[Tuple[float, ...]]] = {m[0]: [] for m in methods}
+        for t in range(trials):
+            frame_seed = seed * 1_000_003 + k * 10_007 + t
+            rng = np.random.default_rng(frame_seed)
+            sin_az = math.sin(base.azimuth_rad) + rng.uniform(-0.5, 0.5) * sin_step
+            truth = Target(range_m=base.range_m + rng.uniform(0.0, res_r),
+                           azimuth_rad=math.asin(max(-1.0, min(1.0, sin_az))), radial_velocity_mps=float(v),
+                           snr_db=snr_db)
+            bound = _core.crb(w, _core.Detection(range_m=truth.range_m, azimuth_rad=truth.azimuth_rad,
+                                                 radial_velocity_mps=truth.radial_velocity_mps), snr_db)
+            cube = dechirped_cube(w, [truth], seed=frame_seed)
+            for name, method, mode in methods:
+                found = detect(cube, radar, method, mode=mode, threads=threads).detections
+                if len(found) == 0:
+                    continue
+                dr = found["range_m"] - truth.range_m
+                dv = found["radial_velocity_mps"] - truth.radial_velocity_mps
+                i = int(np.argmin((dr / res_r) ** 2 + (dv / res_v) ** 2))
+                if abs(dr[i]) <= gate_r and abs(dv[i]) <= gate_v:
+                    da = math.radians(found["azimuth_deg"][i]) - truth.azimuth_rad
+                    errors[name].append((dr[i], dv[i], math.degrees(da), dr[i] / bound.range_m,
+                                         dv[i] / bound.velocity_mps, da / bound.azimuth_rad, bound.range_m,
+                                         bound.velocity_mps, math.degrees(bound.azimuth_rad)))
+        for name, _, _ in methods:
+            e = np.array(errors[name]).reshape(-1, 9)
+            mean = e.mean(axis=0) if len(e) else np.full(9, np.nan)
+            rms = np.sqrt(np.mean(e[:, 3:6] ** 2, axis=0)) if len(e) else np.full(3, np.nan)
+            p = VelocityPoint(method=name, velocity_mps=float(v), snr_db=float(snr_db), trials=trials, hits=len(e),
+                              bias_range_m=float(mean[0]), bias_velocity_mps=float(mean[1]),
+                              bias_azimuth_deg=float(mean[2]), bias_range_crb=float(mean[3]),
+                              bias_velocity_crb=float(mean[4]), bias_azimuth_crb=float(mean[5]),
+                              rmse_range_crb=float(rms[0]), rmse_velocity_crb=float(rms[1]),
+                              rmse_azimuth_crb=float(rms[2]), crb_range_m=float(mean[6]),
+                              crb_velocity_mps=float(mean[7]), crb_azimuth_deg=float(mean[8]))
+            points.append(p)
+            if progress is not None:
+                progress(f"{name:12s} v {v:+7.2f} m/s  hits {p.hits:4d}/{trials}  bias/CRB "
+                         f"{p.bias_range_crb:+.2f} {p.bias_velocity_crb:+.2f} {p.bias_azimuth_crb:+.2f}  RMSE/CRB "
+                         f"{p.rmse_range_crb:.2f} {p.rmse_velocity_crb:.2f} {p.rmse_azimuth_crb:.2f}")
+    return points
+
+
+def velocity_table(points: Sequence[VelocityPoint]) -> str:
+    """A Markdown table of :func:`velocity_study` points (bias in mm, mm/s, deg and in CRB; RMSE in CRB)."""
+    rows = ["| method | v (m/s) | hits | range bias mm (CRB) | velocity bias mm/s (CRB) | azimuth bias deg (CRB) "
+            "| RMSE/CRB range, velocity, azimuth |", "|---|---|---|---|---|---|---|"]
+    for p in points:
+        rows.append(f"| {p.method} | {p.velocity_mps:+.2f} | {p.hits}/{p.trials} "
+                    f"| {1e3 * p.bias_range_m:+.1f} ({p.bias_range_crb:+.2f}) "
+                    f"| {1e3 * p.bias_velocity_mps:+.2f} ({p.bias_velocity_crb:+.2f}) "
+                    f"| {p.bias_azimuth_deg:+.3f} ({p.bias_azimuth_crb:+.2f}) "
+                    f"| {p.rmse_range_crb:.2f}, {p.rmse_velocity_crb:.2f}, {p.rmse_azimuth_crb:.2f} |")
+    return "\n".join(rows) + "\n"
+
+
+def write_csv(path: str, points: Sequence[Any]) -> None:
+    """One row per point (method and SNR or velocity), the point's fields as columns."""
     import csv
 
     names = list(asdict(points[0]).keys()) + ["hit_fraction"]

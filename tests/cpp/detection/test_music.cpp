@@ -295,7 +295,9 @@ TEST(MusicPeaks, PeakAtSimulatedTargetAndPhysicalMap) {
   // Grid -> physical map, eq. (22) corrected: q -> R = (q / Q) f_s c / (2 S), g -> v, w ->
   // sin(phi).
   const Grid& g = mo.grid;
-  const Detection cell = target_of_tone(w, g.tone(10, 40, 20), false);
+  Waveform separable = w;  // the eq. (22) map itself: no moving-target terms
+  separable.model = SignalModel{false, false, false};
+  const Detection cell = target_of_tone(separable, g.tone(10, 40, 20));
   EXPECT_NEAR(cell.range_m,
               10.0 / 256 * w.sample_rate_hz * kSpeedOfLight / (2.0 * w.slope_hz_per_s()), 1e-9);
   EXPECT_NEAR(cell.radial_velocity_mps,

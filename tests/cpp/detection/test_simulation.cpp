@@ -26,6 +26,16 @@ std::vector<cd> dechirped(const Waveform& w, const Scatterer& s, int l, int p) {
   return dechirp(transmit_chirp(w), echo_chirp(w, s, cd(1.0, 0.0), l, p));
 }
 
+// The separable stationary-range tone (all model terms off), Hz and cycles per element.
+struct SeparableTone {
+  double fast_time_hz, slow_time_hz, spatial_cycles;
+};
+SeparableTone separable_tone(const Waveform& w, const Scatterer& s) {
+  return {2.0 * w.slope_hz_per_s() * s.range_m / kSpeedOfLight,
+          2.0 * s.radial_velocity_mps / w.wavelength_m(),
+          w.spacing_m() / w.wavelength_m() * std::sin(s.azimuth_rad)};
+}
+
 class Dechirp : public ::testing::TestWithParam<std::tuple<double, double, double>> {};
 
 // The tone of a de-chirped, delayed, Doppler-shifted echo sits where the analytic model puts it,
@@ -38,7 +48,7 @@ TEST_P(Dechirp, ToneMatchesBeatModelWithSigns) {
   s.range_m = range;
   s.azimuth_rad = deg_to_rad(az_deg);
   s.radial_velocity_mps = v;
-  const BeatTone tone = beat_tone(w, s);
+  const SeparableTone tone = separable_tone(w, s);
   const auto y00 = dechirped(w, s, 0, 0), y01 = dechirped(w, s, 0, 1), y10 = dechirped(w, s, 1, 0);
 
   // Fast time: phase step per sample; the exact echo adds the coupling f_v and < 20 Hz of
@@ -79,7 +89,7 @@ INSTANTIATE_TEST_SUITE_P(Signs, Dechirp,
                                            std::make_tuple(247.0, -11.5, -3.0),
                                            std::make_tuple(1005.0, -4.5, 3.4)));
 
-// With coupling and migration on, the frame simulator is the exact de-chirp, sample by sample.
+// With the default model, the frame simulator is the exact de-chirp, sample by sample.
 TEST(FrameSimulator, ExactModelEqualsDechirpedEcho) {
   Waveform w = choi2018_waveform();
   w.samples_per_chirp = 512;
@@ -93,7 +103,6 @@ TEST(FrameSimulator, ExactModelEqualsDechirpedEcho) {
   s.phase_rad = 0.0;
   o.targets = {s};
   o.noise = false;
-  o.range_doppler_coupling = o.range_migration = true;
   const CubeD cube = simulate_frame(w, o).cube;
   for (int l = 0; l < w.rx; ++l)
     for (int p = 0; p < w.chirps_per_frame; ++p) {
@@ -102,9 +111,10 @@ TEST(FrameSimulator, ExactModelEqualsDechirpedEcho) {
     }
 }
 
-// Flags off: exactly a exp(j 2 pi (f_b n T_s + f_v p T_PRI + (d/lambda) sin(phi) l)).
+// Model terms off: exactly a exp(j 2 pi (f_b n T_s + f_v p T_PRI + (d/lambda) sin(phi) l)).
 TEST(FrameSimulator, AnalyticModelAndAmplitudes) {
   Waveform w = choi2018_waveform();
+  w.model = SignalModel{false, false, false};
   w.samples_per_chirp = 256;
   w.chirps_per_frame = 8;
   SimulationOptions o;
@@ -119,7 +129,7 @@ TEST(FrameSimulator, AnalyticModelAndAmplitudes) {
   const SimulationResult r = simulate_frame(w, o);
   const cd a = r.target_amplitudes.at(0);
   EXPECT_NEAR(std::norm(a), 2.0 * std::pow(10.0, 1.3), 1e-9);
-  const BeatTone t = beat_tone(w, s);
+  const SeparableTone t = separable_tone(w, s);
   for (int l = 0; l < w.rx; ++l)
     for (int p = 0; p < w.chirps_per_frame; ++p)
       for (int n = 0; n < w.samples_per_chirp; n += 17) {

@@ -11,6 +11,7 @@
 #include "fmcwnet/detection/crb.hpp"
 #include "fmcwnet/detection/cube.hpp"
 #include "fmcwnet/detection/simulation.hpp"
+#include "fmcwnet/detection/tone_map.hpp"
 #include "fmcwnet/detection/waveform.hpp"
 
 namespace fmcwnet::detection::testing {
@@ -46,7 +47,14 @@ inline Detection truth_of(const Scatterer& s) {
   return d;
 }
 
-// The beat contract of conventions.md written out directly (independent of the simulator):
+// The waveform with every moving-target term of the model off: the separable contract below.
+inline Waveform separable(Waveform w) {
+  w.model = SignalModel{false, false, false};
+  return w;
+}
+
+// The separable beat contract of conventions.md written out directly (independent of the
+// simulator; the data of a radar whose model terms are all off, see separable()):
 // y[l,p,n] = a exp(j 2 pi (f_b n T_s + f_v p T_PRI + (d / lambda) sin(phi) l)) + noise.
 inline CubeD contract_cube(const Waveform& w, const std::vector<Scatterer>& targets,
                            double noise_power, std::uint64_t seed, bool add_noise = true) {
@@ -79,12 +87,14 @@ inline SimulationResult simulate(const Waveform& w, const std::vector<Scatterer>
   return simulate_frame(w, o);
 }
 
-// Numerical CRB (standard deviations of R, v, phi per target) of y = sum_k a_k P u_k + w, complex
-// white noise of power 1, from the Fisher matrix J = 2 Re(D^H D) over (R, v, phi, Re a, Im a) of
-// every target with analytic derivative columns D; P removes the mean over chirps when
-// `mean_removed` (the clutter-mitigated model). Independent of crb()'s closed form.
+// Numerical CRB (standard deviations of R, v, phi per target at the frame start) of
+// y = sum_k a_k P u_k + w, u_k = exp(j 2 pi beat_cycles) the full (non-separable) model of
+// w.model, complex white noise of power 1, from the Fisher matrix J = 2 Re(D^H D) over
+// (R, v, phi, Re a, Im a) of every target, derivative columns by central differences of the phase;
+// P removes the mean over chirps when `mean_removed` (the clutter-mitigated model). Independent of
+// crb()'s tone Jacobian and frequency decoupling.
 inline std::vector<CrbResult> numeric_crb(const Waveform& w, const std::vector<Scatterer>& targets,
-                                          bool coupling = false, bool mean_removed = false) {
+                                          bool mean_removed = false) {
   const int L = w.rx, P = w.chirps_per_frame, N = w.samples_per_chirp,
             K = static_cast<int>(targets.size());
   const int M = L * P * N;
@@ -93,20 +103,24 @@ inline std::vector<CrbResult> numeric_crb(const Waveform& w, const std::vector<S
     const Scatterer& s = targets[k];
     const std::complex<double> a =
         std::polar(std::sqrt(std::pow(10.0, s.snr_db / 10.0)), s.phase_rad.value_or(0.0));
-    const double fv = 2.0 * s.radial_velocity_mps / w.wavelength_m();
-    const double fb = 2.0 * w.slope_hz_per_s() * s.range_m / kSpeedOfLight + (coupling ? fv : 0.0);
-    const double sp = w.spacing_m() / w.wavelength_m() * std::sin(s.azimuth_rad);
+    const Detection t = truth_of(s);
+    const double step[3] = {1e-3, 1e-4, 1e-6};
     const std::complex<double> j2pi(0.0, 2.0 * kPi);
     int i = 0;
     for (int l = 0; l < L; ++l)
       for (int p = 0; p < P; ++p)
         for (int n = 0; n < N; ++n, ++i) {
-          const double t = n * w.sample_period_s(), tp = p * w.chirp_interval_s;
-          const std::complex<double> u = std::polar(1.0, 2.0 * kPi * (fb * t + fv * tp + sp * l));
-          D(i, 5 * k + 0) = a * u * j2pi * (2.0 * w.slope_hz_per_s() / kSpeedOfLight) * t;
-          D(i, 5 * k + 1) = a * u * j2pi * (2.0 / w.wavelength_m()) * (tp + (coupling ? t : 0.0));
-          D(i, 5 * k + 2) = a * u * j2pi * (w.spacing_m() / w.wavelength_m()) *
-                            std::cos(s.azimuth_rad) * double(l);
+          const std::complex<double> u = std::polar(1.0, 2.0 * kPi * beat_cycles(w, t, l, p, n));
+          for (int j = 0; j < 3; ++j) {
+            Detection hi = t, lo = t;
+            double* hp[3] = {&hi.range_m, &hi.radial_velocity_mps, &hi.azimuth_rad};
+            double* lp[3] = {&lo.range_m, &lo.radial_velocity_mps, &lo.azimuth_rad};
+            *hp[j] += step[j];
+            *lp[j] -= step[j];
+            const double d =
+                (beat_cycles(w, hi, l, p, n) - beat_cycles(w, lo, l, p, n)) / (2.0 * step[j]);
+            D(i, 5 * k + j) = a * u * j2pi * d;
+          }
           D(i, 5 * k + 3) = u;
           D(i, 5 * k + 4) = std::complex<double>(0.0, 1.0) * u;
         }

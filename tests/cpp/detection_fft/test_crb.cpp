@@ -17,7 +17,7 @@ using testing::target;
 TEST(Crb, OneDimensionalSinusoidTextbookForm) {
   // One chirp, one element: var(w) >= 6 / (SNR N (N^2 - 1)) (Rife & Boorstyn 1974), R = c w / (4 pi
   // S T_s).
-  Waveform w = small_waveform();
+  Waveform w = testing::separable(small_waveform());  // the textbook sinusoid
   w.chirps_per_frame = 1;
   w.rx = 1;
   const double snr_db = 3.0, snr = std::pow(10.0, 0.3), N = w.samples_per_chirp;
@@ -28,11 +28,15 @@ TEST(Crb, OneDimensionalSinusoidTextbookForm) {
   EXPECT_NEAR(b.range_m / sigma_r, 1.0, 1e-12);
   EXPECT_TRUE(std::isinf(b.velocity_mps));
   EXPECT_TRUE(std::isinf(b.azimuth_rad));
+  // With the Doppler in the beat frequency, one chirp cannot tell range from velocity.
+  w.model = SignalModel{};
+  EXPECT_TRUE(std::isinf(crb(w, Detection{}, snr_db).range_m));
 }
 
-// The numerical Fisher matrix of the 3D model (fixtures.hpp: analytic derivative columns, amplitude
-// and phase as nuisance), with range-Doppler coupling, agrees with the closed form + Jacobian.
-TEST(Crb, MatchesANumericalFisherMatrixWithCoupling) {
+// The numerical Fisher matrix of the full moving-target model (fixtures.hpp: non-separable phase,
+// derivative columns by differences, amplitude and phase as nuisance) agrees with the closed form
+// + tone Jacobian: the non-separable terms carry a negligible share of the information.
+TEST(Crb, MatchesANumericalFisherMatrixOfTheMovingTargetModel) {
   Waveform w = small_waveform();
   w.samples_per_chirp = 32;
   w.chirp_s = 32 / w.sample_rate_hz;
@@ -40,11 +44,18 @@ TEST(Crb, MatchesANumericalFisherMatrixWithCoupling) {
   w.rx = 3;
   w.element_spacing_m = 0.5 * w.wavelength_m();
   const Scatterer s = target(40.0, 23.0, 2.5, -3.0, 0.7);
-  const CrbResult n = testing::numeric_crb(w, {s}, true)[0];
-  const CrbResult b = crb(w, testing::truth_of(s), s.snr_db, true);
-  EXPECT_NEAR(b.range_m / n.range_m, 1.0, 1e-9);
-  EXPECT_NEAR(b.velocity_mps / n.velocity_mps, 1.0, 1e-9);
-  EXPECT_NEAR(b.azimuth_rad / n.azimuth_rad, 1.0, 1e-9);
+  // Separable model: exact. Full model: the bilinear and quadratic terms add a share of about
+  // (B / f_0)^2 / 12 = 6e-6 to the information, which the closed form leaves out.
+  const double share = std::pow(w.bandwidth_hz / w.carrier_hz, 2) / 12.0;
+  for (const SignalModel& m : {SignalModel{}, SignalModel{false, false, false}}) {
+    w.model = m;
+    const double tol = m.range_migration ? 2.0 * share : 1e-9;
+    const CrbResult n = testing::numeric_crb(w, {s})[0];
+    const CrbResult b = crb(w, testing::truth_of(s), s.snr_db);
+    EXPECT_NEAR(b.range_m / n.range_m, 1.0, tol);
+    EXPECT_NEAR(b.velocity_mps / n.velocity_mps, 1.0, tol);
+    EXPECT_NEAR(b.azimuth_rad / n.azimuth_rad, 1.0, tol);
+  }
 }
 
 // The NLS estimator (refine) attains the bound at moderate SNR: the sample variance of 400 seeded

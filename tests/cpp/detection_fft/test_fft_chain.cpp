@@ -41,7 +41,7 @@ double azimuth_tolerance(const Waveform& w, const Scatterer& s, const RangeDoppl
 }
 
 TEST(RangeDopplerMap, UnitToneOnABinHasTheCoherentGain) {
-  const Waveform w = small_waveform();
+  const Waveform w = testing::separable(small_waveform());
   const Scatterer s =
       target(40 * w.range_resolution_m(), 0.0, 5 * w.velocity_resolution_mps(), 0.0);
   const CubeD clean = contract_cube(w, {s}, 1.0, 1, false);  // |a| = 1, no noise
@@ -71,7 +71,7 @@ TEST(RangeDopplerMap, RejectsBadInput) {
 }
 
 TEST(PhaseComparison, SignAndValueFollowTheContract) {
-  const Waveform w = small_waveform();
+  const Waveform w = testing::separable(small_waveform());
   for (double az_deg : {20.0, -20.0, 13.5, -11.5}) {
     const Scatterer s = target(70.0, az_deg, 1.5, 0.0);
     const CubeD cube = contract_cube(w, {s}, 1.0, 3);  // independent of the simulator
@@ -112,25 +112,22 @@ TEST(DetectFft, PaperExperimentOneWithThePreset) {
   EXPECT_NEAR(r.detections[0].azimuth_rad, s.azimuth_rad, azimuth_tolerance(w, s, map));
 }
 
-TEST(DetectFft, RangeDopplerCouplingIsRemovedWhenModelled) {
+TEST(DetectFft, MovingTargetTermsAreRemovedWhenModelled) {
+  // The exact echo (default model) read with the model, and read as if the data were separable:
+  // the latter is off by the coupling v f_0 / S plus the migration to mid-frame.
   const Waveform w = choi2018_waveform();
   const Scatterer s = target(500.0, 0.0, 10.0, -15.0);
-  SimulationOptions o;
-  o.targets = {s};
-  o.range_doppler_coupling = true;
-  o.seed = 2;
-  const SimulationResult sim = simulate_frame(w, o);
-  FftOptions f;
-  const DetectionResult plain = detect_fft<double>(sim.cube, w, f);
-  f.range_doppler_coupling = true;
-  const DetectionResult coupled = detect_fft<double>(sim.cube, w, f);
+  const SimulationResult sim = simulate(w, {s}, 2);
+  const DetectionResult modelled = detect_fft<double>(sim.cube, w);
+  const DetectionResult plain = detect_fft<double>(sim.cube, testing::separable(w));
   ASSERT_EQ(plain.model_order, 1);
-  ASSERT_EQ(coupled.model_order, 1);
+  ASSERT_EQ(modelled.model_order, 1);
   const double shift =
-      (2.0 * s.radial_velocity_mps / w.wavelength_m()) * kSpeedOfLight / (2.0 * w.slope_hz_per_s());
+      s.radial_velocity_mps * (w.carrier_hz / w.slope_hz_per_s() + 0.5 * w.frame_duration_s());
   const Tolerance tol = fft_tolerance(w, s);
   EXPECT_NEAR(plain.detections[0].range_m, s.range_m + shift, tol.range_m);
-  EXPECT_NEAR(coupled.detections[0].range_m, s.range_m, tol.range_m);
+  EXPECT_NEAR(modelled.detections[0].range_m, s.range_m, tol.range_m);
+  EXPECT_NEAR(modelled.detections[0].radial_velocity_mps, s.radial_velocity_mps, tol.velocity_mps);
   EXPECT_GT(shift, 3.0 * tol.range_m);  // the test separates the two
 }
 

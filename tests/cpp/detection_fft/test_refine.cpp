@@ -66,7 +66,7 @@ TEST(Refine, ProjectedModelStaysUnbiasedNearZeroDopplerUnderClutter) {
   o.remove_chirp_mean = true;
   const RefineResult r = refine<double>(sim.cube, w, {truth_of(s)}, o);
   ASSERT_EQ(r.detections.size(), 1u);
-  expect_within(r.detections[0], s, numeric_crb(w, {s}, false, true)[0], 5.0);
+  expect_within(r.detections[0], s, numeric_crb(w, {s}, true)[0], 5.0);
 }
 
 TEST(Refine, SameResultOnOneAndTwoThreads) {

@@ -24,16 +24,16 @@ ZoomOptions zoom_options() {
 }
 
 // Matches detections to targets (nearest range) and checks each within `sigmas` CRB standard
-// deviations plus a stated model term on range.
+// deviations.
 void expect_found(const DetectionResult& r, const std::vector<Scatterer>& truth,
-                  const std::vector<CrbResult>& bound, double sigmas, double range_model_m = 0.0) {
+                  const std::vector<CrbResult>& bound, double sigmas) {
   ASSERT_EQ(r.detections.size(), truth.size());
   for (std::size_t k = 0; k < truth.size(); ++k) {
     const Detection* best = &r.detections[0];
     for (const Detection& d : r.detections)
       if (std::abs(d.range_m - truth[k].range_m) < std::abs(best->range_m - truth[k].range_m))
         best = &d;
-    EXPECT_NEAR(best->range_m, truth[k].range_m, sigmas * bound[k].range_m + range_model_m) << k;
+    EXPECT_NEAR(best->range_m, truth[k].range_m, sigmas * bound[k].range_m) << k;
     EXPECT_NEAR(best->radial_velocity_mps, truth[k].radial_velocity_mps,
                 sigmas * bound[k].velocity_mps)
         << k;
@@ -42,10 +42,10 @@ void expect_found(const DetectionResult& r, const std::vector<Scatterer>& truth,
 }
 
 TEST(ZoomWindow, IsAnExactSinusoidOfTheShiftedDecimatedFrequency) {
-  const Waveform w = small_waveform();
+  const Waveform w = testing::separable(small_waveform());
   const Scatterer s = target(61.3, 9.0, 2.7, 0.0);
   const CubeD cube = testing::contract_cube(w, {s}, 1.0, 1, false);
-  const NormalizedTone tone = tone_of_target(w, truth_of(s), false);
+  const NormalizedTone tone = tone_of_target(w, truth_of(s));
   const NormalizedTone centre{tone.fast + 0.9 / w.samples_per_chirp,
                               tone.slow - 0.3 / w.chirps_per_frame, 0.0};
   const Decimation fast = decimation(w.samples_per_chirp, 12, 50.0),
@@ -125,27 +125,22 @@ TEST(DetectZoom, PaperExperimentsUnderStrongStationaryClutter) {
     ZoomOptions z = zoom_options();
     z.music.clutter = ClutterMitigation::kMean;
     const DetectionResult r = detect_zoom<double>(sim.cube, w, z);
-    expect_found(r, truth, numeric_crb(w, truth, false, true), 5.0);
+    expect_found(r, truth, numeric_crb(w, truth, true), 5.0);
   }
 }
 
-TEST(DetectZoom, PhysicalEchoWithCouplingAndMigration) {
-  // Experiment 2 with the exact de-chirped phase (range-Doppler coupling modelled by the detector;
-  // range migration over the frame is the stated model term: R is estimated at mid-frame,
-  // |v| (P - 1) T_PRI / 2 = 2.7 cm away from R at the first chirp).
+TEST(DetectZoom, PhysicalEchoAtTheFrameStart) {
+  // Experiment 2 de-chirped from the physical echo (echo_chirp: exact delay, Doppler during the
+  // chirp and over the frame): found at the frame-start range and velocity within 5 CRB, where the
+  // separable model would be 2.4 m / m/s * 3.4 + 2.7 cm off.
   const Waveform w = choi2018_waveform();
   const std::vector<Scatterer> truth = {target(1005.0, 4.5, 3.4, -20.0, 2.2)};
   SimulationOptions o;
   o.targets = truth;
-  o.range_doppler_coupling = o.range_migration = true;
   o.seed = 60;
   const SimulationResult sim = simulate_frame(w, o);
-  ZoomOptions z = zoom_options();
-  z.coarse.range_doppler_coupling = true;
-  const DetectionResult r = detect_zoom<double>(sim.cube, w, z);
-  const double migration =
-      std::abs(truth[0].radial_velocity_mps) * (w.chirps_per_frame - 1) * w.chirp_interval_s / 2;
-  expect_found(r, truth, {crb(w, truth_of(truth[0]), truth[0].snr_db, true)}, 5.0, migration);
+  const DetectionResult r = detect_zoom<double>(sim.cube, w, zoom_options());
+  expect_found(r, truth, {crb(w, truth_of(truth[0]), truth[0].snr_db)}, 5.0);
 }
 
 TEST(DetectZoom, ResolvesTwoTargetsCloserThanTheFftResolution) {
