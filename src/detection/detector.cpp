@@ -155,7 +155,7 @@ struct Detector::Impl {
     }
     result.model_order = peaks.model_order;
     for (const MusicPeak& p : peaks.peaks) {
-      Detection d = target_of_tone(waveform, p.tone, false);  // eq. (22) corrected
+      Detection d = target_of_tone(waveform, p.tone);  // eq. (22) corrected, the model of w.model
       d.power_db = 10.0 * std::log10(std::max(std::norm(p.amplitude), 1e-300));
       result.detections.push_back(d);
     }
@@ -172,7 +172,7 @@ struct Detector::Impl {
     for (const CfarPeak& p : coarse.peaks) {
       if (o.max_detections > 0 && static_cast<int>(result.detections.size()) >= o.max_detections)
         break;
-      result.detections.push_back(detection_of_peak(map, p, waveform, o.range_doppler_coupling));
+      result.detections.push_back(detection_of_peak(map, p, waveform));
     }
     result.model_order = static_cast<int>(result.detections.size());
   }
@@ -181,7 +181,6 @@ struct Detector::Impl {
   void zoom(CubeView<T> cube) {
     const MusicOptions& e = options.estimator;
     const ZoomOptions& o = options.zoom;
-    const bool coupling = options.fft.range_doppler_coupling;
 
     // Clutter mitigation of the whole frame (section 6.1), then the coarse range-Doppler CFAR.
     Cube<T> mitigated;
@@ -235,8 +234,8 @@ struct Detector::Impl {
             std::abs(p.window_tone.slow) <= win.slow_passband)
           found[i].push_back(p.tone);
       if (found[i].empty()) {
-        const Detection d = detection_of_peak(map, peak, waveform, coupling);
-        found[i].push_back(tone_of_target(waveform, d, coupling));
+        const Detection d = detection_of_peak(map, peak, waveform);
+        found[i].push_back(tone_of_target(waveform, d));
       }
     });
 
@@ -244,7 +243,6 @@ struct Detector::Impl {
     RefineOptions ro = o.refine;
     ro.remove_chirp_mean = ro.remove_chirp_mean || e.clutter != ClutterMitigation::kNone ||
                            options.fft.map.remove_chirp_mean;
-    ro.range_doppler_coupling = coupling;
     std::vector<NormalizedTone> tones;
     for (const auto& window : found)
       for (const NormalizedTone& t : window) {
@@ -254,7 +252,7 @@ struct Detector::Impl {
         if (!duplicate) tones.push_back(t);
       }
     std::vector<Detection> initial;
-    for (const NormalizedTone& t : tones) initial.push_back(target_of_tone(waveform, t, coupling));
+    for (const NormalizedTone& t : tones) initial.push_back(target_of_tone(waveform, t));
     result.detections = refine(data, waveform, initial, ro).detections;
     result.model_order = static_cast<int>(result.detections.size());
   }
