@@ -4,7 +4,7 @@
 #include <mutex>
 #include <vector>
 
-#include "fmcwnet/core/parallel.hpp"
+#include "core/parallel.hpp"
 
 namespace fmcwnet {
 

@@ -5,7 +5,7 @@
 #include <optional>
 
 #include "fmcwnet/core/error.hpp"
-#include "fmcwnet/core/parallel.hpp"
+#include "core/parallel.hpp"
 #include "fmcwnet/detection/cfar.hpp"
 #include "fmcwnet/detection/clutter.hpp"
 #include "fmcwnet/detection/range_doppler.hpp"

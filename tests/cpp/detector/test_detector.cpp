@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "../detection_fft/fixtures.hpp"
+#include "../detection/estimator_fixtures.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "fmcwnet/detection/detector.hpp"
 
