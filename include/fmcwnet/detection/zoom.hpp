@@ -37,7 +37,7 @@ struct ZoomOptions {
                                 // in DetectionResult::windows_dropped
   int max_peaks_per_window = 4;  // MUSIC peaks kept per window (strongest pseudo-spectrum first)
   int max_model_order = 8;       // K of a window's MUSIC is at most this (bounded cost per window)
-  RefineOptions refine;          // final fit (remove_chirp_mean and coupling follow the rest)
+  RefineOptions refine;          // final fit (remove_chirp_mean follows the rest)
 };
 
 // Decimation of one axis: factor D, low-pass taps, window length (fully overlapped outputs).
