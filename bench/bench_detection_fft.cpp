@@ -7,6 +7,9 @@
 //    targets 300 m / 10 deg / +4 m/s and 700 m / -15 deg / -6 m/s at 0 dB per sample).
 // complex64 cubes; zoom windows use a (128, 64, 32) grid and the (8, 8, 2) sub-array; frame_ratio
 // = wall time per frame / the frame's duration P T_PRI. Argument: threads (wall time throughout).
+// Frames follow the full moving-target model (docs/detection.md, "Signal model"); the zoom mode's
+// preset_separable runs the same frame with every model term off (the separable path, without the
+// refinement's migration term), for the cost of the model.
 #include <benchmark/benchmark.h>
 
 #include <fmcwnet/detection.hpp>
@@ -23,9 +26,10 @@ struct Config {
   CubeF cube;
 };
 
-Config make_config(bool preset) {
+Config make_config(bool preset, bool separable = false) {
   Config c;
   c.waveform = choi2018_waveform();
+  if (separable) c.waveform.model = SignalModel{false, false, false};
   if (preset) {
     c.targets = {point_target(339.0, deg_to_rad(8.8), 3.1, -20.0),
                  point_target(247.0, deg_to_rad(-11.5), -3.0, -20.0)};
@@ -45,6 +49,11 @@ Config make_config(bool preset) {
 const Config& config(bool preset) {
   static const Config p = make_config(true), r = make_config(false);
   return preset ? p : r;
+}
+
+const Config& separable_preset() {
+  static const Config p = make_config(true, true);
+  return p;
 }
 
 // Worst error over the targets in CRB standard deviations (nearest detection in range); NaN-free:
@@ -117,8 +126,8 @@ void BM_Refine(benchmark::State& state, bool preset) {
   state.counters["sweeps"] = r.sweeps;
 }
 
-void BM_DetectZoom(benchmark::State& state, bool preset) {
-  const Config& c = config(preset);
+void BM_DetectZoom(benchmark::State& state, bool preset, bool separable = false) {
+  const Config& c = separable ? separable_preset() : config(preset);
   ZoomOptions o;
   o.music.grid = {128, 64, 32};
   o.music.threads = o.coarse.cfar.threads = static_cast<int>(state.range(0));
@@ -165,6 +174,11 @@ BENCHMARK_CAPTURE(BM_Refine, reference, false)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_DetectZoom, preset, true)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DetectZoom, preset_separable, true, true)
     ->Arg(1)
     ->Arg(2)
     ->UseRealTime()

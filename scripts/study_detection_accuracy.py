@@ -28,7 +28,7 @@ REPO = Path(__file__).resolve().parents[1]
 
 FULL_SNRS = [-35.0, -32.5, -30.0, -27.5, -25.0, -22.5, -20.0, -15.0, -10.0, -5.0, 0.0]
 QUICK_SNRS = [-35.0, -20.0, -5.0]
-VELOCITY_FRACTIONS = [-0.95, -0.5, 0.0, 0.25, 0.5, 0.75, 0.95]
+VELOCITY_FRACTIONS = [-0.95, -0.5, 0.0, 0.1, 0.25, 0.5, 0.75, 0.95]
 
 
 def main() -> int:

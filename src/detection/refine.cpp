@@ -36,15 +36,26 @@ struct Eval {
 void rotate_row(const std::vector<cd>& base, double delta, double centre, cd* out) {
   constexpr int kBlock = 64;
   const int N = static_cast<int>(base.size());
-  cd G[kBlock];
+  double G[2 * kBlock];
   const cd step = std::polar(1.0, delta);
-  G[0] = 1.0;
-  for (int k = 1; k < kBlock; ++k) G[k] = G[k - 1] * step;
+  cd g(1.0);
+  for (int k = 0; k < kBlock; ++k, g *= step) {
+    G[2 * k] = g.real();
+    G[2 * k + 1] = g.imag();
+  }
   const cd block_step = std::polar(1.0, delta * kBlock);
   cd H = std::polar(1.0, -delta * centre);
-  for (int b = 0; b * kBlock < N; ++b, H *= block_step) {
-    const int end = std::min(N, (b + 1) * kBlock);
-    for (int n = b * kBlock; n < end; ++n) out[n] = base[n] * (H * G[n - b * kBlock]);
+  const double* b = reinterpret_cast<const double*>(base.data());
+  double* o = reinterpret_cast<double*>(out);
+  for (int blk = 0; blk * kBlock < N; ++blk, H *= block_step) {  // real arithmetic: no NaN checks
+    const int start = blk * kBlock, end = std::min(N, start + kBlock);
+    const double hr = H.real(), hi = H.imag();
+    for (int n = start; n < end; ++n) {
+      const double gr = G[2 * (n - start)], gi = G[2 * (n - start) + 1];
+      const double er = hr * gr - hi * gi, ei = hr * gi + hi * gr;
+      o[2 * n] = b[2 * n] * er - b[2 * n + 1] * ei;
+      o[2 * n + 1] = b[2 * n] * ei + b[2 * n + 1] * er;
+    }
   }
 }
 
@@ -64,7 +75,8 @@ class ToneFitter {
         threads_(threads),
         r(static_cast<std::size_t>(L) * P * N) {}
 
-  double kappa(const Freq& w) const { return migration_ * w[1]; }
+  // The migration rate of a sinusoid at w; 0 for one fitted without the term.
+  double kappa(const Freq& w, bool migrating) const { return migrating ? migration_ * w[1] : 0.0; }
 
   int size(int axis) const { return size_[axis]; }
   bool projected() const { return projected_; }
@@ -107,8 +119,14 @@ class ToneFitter {
     return {LN * (P - h / P), -LN * h1 / P, -LN * h2 / P};
   }
 
-  // M[a][b][c] = sum x_n^a x_p^b x_l^c r exp(-j w.x) over the cube (centred x), a + b + c <= order.
-  Moments moments(const Freq& w, int order) const {
+  // M[a][b][c] = sum x_n^a x_p^b x_l^c r exp(-j w.x) over the cube (centred x), a + b + c <= order,
+  // with the migration term of w.
+  Moments moments(const Freq& w, int order, bool migrating) const {
+    return moments_of(r, w, order, kappa(w, migrating));
+  }
+
+  // The same sums over `data` with migration rate k.
+  Moments moments_of(const std::vector<cd>& data, const Freq& w, int order, double k) const {
     const int N = size_[0], P = size_[1], L = size_[2];
     std::vector<cd> en(N), fp(P), gl(L);
     for (int n = 0; n < N; ++n) en[n] = std::polar(1.0, -w[0] * (n - centre(0)));
@@ -119,10 +137,9 @@ class ToneFitter {
     std::vector<std::array<cd, 3>> A(rows);
     std::vector<double> xn(N);
     for (int n = 0; n < N; ++n) xn[n] = n - centre(0);
-    const double k = kappa(w);
     parallel_for(rows, threads_, [&](std::size_t row) {
       // Real arithmetic (std::complex products carry NaN checks that block the pipeline).
-      const double* x = reinterpret_cast<const double*>(&r[row * N]);
+      const double* x = reinterpret_cast<const double*>(&data[row * N]);
       thread_local std::vector<cd> rotated;
       const double* e = reinterpret_cast<const double*>(en.data());
       if (k != 0.0) {  // this chirp's fast-time frequency w_r + kappa (p - p_c)
@@ -183,8 +200,11 @@ class ToneFitter {
     return mo;
   }
 
-  Eval evaluate(const Freq& w, bool derivatives) const {
-    const Moments mo = moments(w, derivatives ? 2 : 0);
+  // The periodogram at w; with `demigrated`, of demigrated_ (the residual with the migration term
+  // of demigrated_kappa_ removed) instead of the residual.
+  Eval evaluate(const Freq& w, bool derivatives, bool demigrated = false) const {
+    const Moments mo = demigrated ? moments_of(demigrated_, w, derivatives ? 2 : 0, 0.0)
+                                  : moments(w, derivatives ? 2 : 0, false);
     const auto& M = mo.M;
     Eval e;
     const std::array<double, 3> g = model_norm(w[1]);
@@ -217,14 +237,14 @@ class ToneFitter {
   }
 
   // r += a * P u(w), indices from 0, with the migration term centred (never with the projection).
-  void add(const Freq& w, cd a) {
+  void add(const Freq& w, cd a, bool migrating) {
     const int N = size_[0], P = size_[1], L = size_[2];
     std::vector<cd> en(N), fp(P), row;
     for (int n = 0; n < N; ++n) en[n] = std::polar(1.0, w[0] * n);
     cd mean(0.0);
     for (int p = 0; p < P; ++p) mean += fp[p] = std::polar(1.0, w[1] * p);
     mean /= static_cast<double>(P);
-    const double k = kappa(w);
+    const double k = kappa(w, migrating);
     if (k != 0.0) row.resize(N);
     for (int l = 0; l < L; ++l) {
       const cd al = a * std::polar(1.0, w[2] * l);
@@ -247,8 +267,13 @@ class ToneFitter {
 
   // Damped Newton ascent of the log periodogram from w (axes with one sample stay fixed); the step
   // is limited to half a bin per axis and halved until the periodogram does not decrease.
-  Eval maximize(Freq& w, int iterations, double tol_bins) const {
-    Eval e = evaluate(w, true);
+  // The migration rate is held at its value at the start (it moves with w_d by far less than the
+  // tolerance within one call; the next RELAX sweep starts from the new w_d), so the residual is
+  // de-migrated once per call instead of once per evaluation.
+  Eval maximize(Freq& w, int iterations, double tol_bins, bool migrating) {
+    const bool demigrated = kappa(w, migrating) != 0.0;
+    if (demigrated) demigrate(kappa(w, migrating));
+    Eval e = evaluate(w, true, demigrated);
     std::vector<int> axes;
     for (int i = 0; i < 3; ++i)
       if (size_[i] >= 2) axes.push_back(i);
@@ -283,7 +308,7 @@ class ToneFitter {
       for (int halving = 0; halving < 30 && !accepted; ++halving, step *= 0.5) {
         trial = w;
         for (int a = 0; a < k; ++a) trial[axes[a]] += step(a);
-        et = evaluate(trial, true);
+        et = evaluate(trial, true, demigrated);
         accepted = et.f >= e.f;
       }
       if (!accepted) break;
@@ -299,8 +324,31 @@ class ToneFitter {
   }
 
  private:
+  // demigrated_ = r exp(-j k (p - p_c)(n - n_c)).
+  void demigrate(double k) {
+    const int N = size_[0], P = size_[1], L = size_[2];
+    demigrated_.resize(r.size());
+    std::vector<cd> ones(N, cd(1.0));
+    parallel_for(static_cast<std::size_t>(P), threads_, [&](std::size_t p) {
+      thread_local std::vector<cd> phase;
+      phase.resize(N);
+      rotate_row(ones, -k * (static_cast<double>(p) - centre(1)), centre(0), phase.data());
+      const double* e = reinterpret_cast<const double*>(phase.data());
+      for (int l = 0; l < L; ++l) {
+        const std::size_t off = (static_cast<std::size_t>(l) * P + p) * N;
+        const double* x = reinterpret_cast<const double*>(&r[off]);
+        double* y = reinterpret_cast<double*>(&demigrated_[off]);
+        for (int n = 0; n < N; ++n) {
+          y[2 * n] = x[2 * n] * e[2 * n] - x[2 * n + 1] * e[2 * n + 1];
+          y[2 * n + 1] = x[2 * n] * e[2 * n + 1] + x[2 * n + 1] * e[2 * n];
+        }
+      }
+    });
+  }
+
   int size_[3];
   bool projected_;
+  std::vector<cd> demigrated_;
   double migration_;  // kappa / w_d
   int threads_;
 
@@ -320,6 +368,7 @@ struct Fit {
   cd a{0.0};
   double g = 0.0;
   bool fitted = false;
+  bool migrating = false;  // subtracted with the migration term (fits near another one)
   double strength() const { return std::norm(a) * g; }
 };
 
@@ -339,6 +388,12 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
   auto phase_c = [&](const Freq& w) {
     return w[0] * fit.centre(0) + w[1] * fit.centre(1) + w[2] * fit.centre(2);
   };
+  for (Fit& f : fits)  // every fit with the migration term: the pairs here overlap
+    if (!f.migrating) {
+      fit.add(f.w, f.a, false);
+      fit.add(f.w, -f.a, true);
+      f.migrating = true;
+    }
   const int P = fit.size(1);
   double cost = fit.residual_norm(), lambda = 1e-3;
   for (int it = 0; it < iterations; ++it) {
@@ -352,7 +407,7 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
     auto power_axis = [&](int s) { return s < na ? axes[s] : -1; };
     Eigen::VectorXd g(dim);
     for (int k = 0; k < K; ++k) {
-      const Moments mo = fit.moments(fits[k].w, 1);
+      const Moments mo = fit.moments(fits[k].w, 1, true);
       for (int s = 0; s < per; ++s) {
         const int ax = power_axis(s);
         int idx[3] = {0, 0, 0};
@@ -401,8 +456,8 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
         const cd nb = b[k] + cd(step(k * per + na), step(k * per + na + 1));
         trial[k].a = nb * std::polar(1.0, -phase_c(trial[k].w));
         trial[k].g = fit.model_norm(trial[k].w[1])[0];
-        fit.add(fits[k].w, fits[k].a);
-        fit.add(trial[k].w, -trial[k].a);
+        fit.add(fits[k].w, fits[k].a, true);
+        fit.add(trial[k].w, -trial[k].a, true);
       }
       const double c = fit.residual_norm();
       if (c <= cost) {
@@ -413,8 +468,8 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
         if (moved < tol_bins) return;
       } else {
         for (int k = 0; k < K; ++k) {
-          fit.add(trial[k].w, trial[k].a);
-          fit.add(fits[k].w, -fits[k].a);
+          fit.add(trial[k].w, trial[k].a, true);
+          fit.add(fits[k].w, -fits[k].a, true);
         }
         lambda *= 4.0;
       }
@@ -462,24 +517,29 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
     fits.push_back(f);
   }
   RefineResult res;
+  auto tone = [](const Fit& f) {
+    return NormalizedTone{f.w[0] / (2.0 * kPi), f.w[1] / (2.0 * kPi), f.w[2] / (2.0 * kPi)};
+  };
   auto refine_one = [&](Fit& f) {
-    if (f.fitted) fit.add(f.w, f.a);  // back into the residual
+    if (f.fitted) fit.add(f.w, f.a, f.migrating);  // back into the residual
+    // The migration term only where another fit overlaps (within 2 bins): a lone sinusoid's fit is
+    // unbiased without it (docs/detection.md, "Signal model").
+    f.migrating = false;
+    for (const Fit& g : fits)
+      if (&g != &f && bins_apart(tone(f), tone(g), N, P, L) < 2.0) f.migrating = true;
     const Freq old = f.w;
-    const Eval e = fit.maximize(f.w, o.newton_iterations, o.tolerance_bins);
+    const Eval e = fit.maximize(f.w, o.newton_iterations, o.tolerance_bins, f.migrating);
     f.a = e.y_raw / e.g;
     f.g = e.g;
-    fit.add(f.w, -f.a);
+    fit.add(f.w, -f.a, f.migrating);
     f.fitted = true;
     double moved = 0.0;
     for (int i = 0; i < 3; ++i)
       moved = std::max(moved, std::abs(f.w[i] - old[i]) * fit.size(i) / (2.0 * kPi));
     return moved;
   };
-  auto tone = [](const Fit& f) {
-    return NormalizedTone{f.w[0] / (2.0 * kPi), f.w[1] / (2.0 * kPi), f.w[2] / (2.0 * kPi)};
-  };
   auto drop = [&](std::size_t i) {
-    fit.add(fits[i].w, fits[i].a);
+    fit.add(fits[i].w, fits[i].a, fits[i].migrating);
     fits.erase(fits.begin() + static_cast<std::ptrdiff_t>(i));
   };
   const double dof = static_cast<double>(L) * N * (o.remove_chirp_mean ? P - 1 : P);
@@ -543,8 +603,9 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
     Detection d = target_of_tone(wf, t);
     d.power_db = 10.0 * std::log10(std::max(std::norm(f.a), 1e-300));
     res.detections.push_back(d);
-    // The fitted model's value at (0, 0, 0) (the migration term is centred).
-    res.amplitudes.push_back(f.a * std::polar(1.0, fit.kappa(f.w) * fit.centre(1) * fit.centre(0)));
+    // The model's value at (0, 0, 0): the migration term is centred (fitted or, for a lone fit, the
+    // symmetric part a separable fit leaves out), kappa p_c n_c from the origin.
+    res.amplitudes.push_back(f.a * std::polar(1.0, fit.kappa(f.w, true) * fit.centre(1) * fit.centre(0)));
     res.tones.push_back(t);
     res.snr_db.push_back(10.0 * std::log10(std::max(f.strength() / res.noise_power, 1e-300)));
   }
