@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "fixtures.hpp"
+#include "estimator_fixtures.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "fmcwnet/detection/crb.hpp"
 #include "fmcwnet/detection/refine.hpp"
@@ -33,7 +33,7 @@ TEST(Crb, OneDimensionalSinusoidTextbookForm) {
   EXPECT_TRUE(std::isinf(crb(w, Detection{}, snr_db).range_m));
 }
 
-// The numerical Fisher matrix of the full moving-target model (fixtures.hpp: non-separable phase,
+// The numerical Fisher matrix of the full moving-target model (estimator_fixtures.hpp: non-separable phase,
 // derivative columns by differences, amplitude and phase as nuisance) agrees with the closed form
 // + tone Jacobian: the non-separable terms carry a negligible share of the information.
 TEST(Crb, MatchesANumericalFisherMatrixOfTheMovingTargetModel) {
