@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'simulate_flight', 'simulate_frame']
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SignalModel', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'simulate_flight', 'simulate_frame', 'solve_assignment']
 class CalibrationOptions:
     """
     Options of the paper's per-epoch method (Nowak 2019).
@@ -616,12 +616,27 @@ class FaultMonteCarloResult:
     @property
     def sigma_range_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
+class SignalModel:
+    """
+    Terms of the exact de-chirped phase the data hold (tone_map.hpp); all on by default, off only for data already compensated for a term.
+    """
+    __hash__: typing.ClassVar[None] = None
+    instantaneous_frequency: bool
+    range_doppler_coupling: bool
+    range_migration: bool
+    def __eq__(self, arg0: SignalModel) -> bool:
+        ...
+    def __init__(self, range_doppler_coupling: bool = True, range_migration: bool = True, instantaneous_frequency: bool = True) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
 class Waveform:
     """
     FMCW waveform and receive array (Choi 2018, section 2). SI units.
     """
+    model: SignalModel
     sampling: str
-    def __init__(self, carrier_hz: typing.SupportsFloat | typing.SupportsIndex = 24025000000.0, bandwidth_hz: typing.SupportsFloat | typing.SupportsIndex = 200000000.0, chirp_s: typing.SupportsFloat | typing.SupportsIndex = 0.0002048, chirp_interval_s: typing.SupportsFloat | typing.SupportsIndex = 0.00025, sample_rate_hz: typing.SupportsFloat | typing.SupportsIndex = 12500000.0, samples_per_chirp: typing.SupportsInt | typing.SupportsIndex = 2560, chirps_per_frame: typing.SupportsInt | typing.SupportsIndex = 64, rx: typing.SupportsInt | typing.SupportsIndex = 2, element_spacing_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, sampling: str = 'complex', stated_field_of_view_rad: typing.SupportsFloat | typing.SupportsIndex | None = None, required_max_range_m: typing.SupportsFloat | typing.SupportsIndex | None = None) -> None:
+    def __init__(self, carrier_hz: typing.SupportsFloat | typing.SupportsIndex = 24025000000.0, bandwidth_hz: typing.SupportsFloat | typing.SupportsIndex = 200000000.0, chirp_s: typing.SupportsFloat | typing.SupportsIndex = 0.0002048, chirp_interval_s: typing.SupportsFloat | typing.SupportsIndex = 0.00025, sample_rate_hz: typing.SupportsFloat | typing.SupportsIndex = 12500000.0, samples_per_chirp: typing.SupportsInt | typing.SupportsIndex = 2560, chirps_per_frame: typing.SupportsInt | typing.SupportsIndex = 64, rx: typing.SupportsInt | typing.SupportsIndex = 2, element_spacing_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, sampling: str = 'complex', stated_field_of_view_rad: typing.SupportsFloat | typing.SupportsIndex | None = None, required_max_range_m: typing.SupportsFloat | typing.SupportsIndex | None = None, model: SignalModel = ...) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -775,9 +790,7 @@ class SimulationOptions:
     Frame simulator settings (simulation.hpp).
     """
     noise: bool
-    range_doppler_coupling: bool
-    range_migration: bool
-    def __init__(self, targets: collections.abc.Sequence[Scatterer] = [], clutter: collections.abc.Sequence[Scatterer] = [], leakage_snr_db: typing.SupportsFloat | typing.SupportsIndex | None = None, leakage_range_m: typing.SupportsFloat | typing.SupportsIndex = 0.3, leakage_drift_hz: typing.SupportsFloat | typing.SupportsIndex = 0.0, noise_power: typing.SupportsFloat | typing.SupportsIndex = 1.0, noise: bool = True, range_doppler_coupling: bool = False, range_migration: bool = False, adc_bits: typing.SupportsInt | typing.SupportsIndex = 0, adc_full_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
+    def __init__(self, targets: collections.abc.Sequence[Scatterer] = [], clutter: collections.abc.Sequence[Scatterer] = [], leakage_snr_db: typing.SupportsFloat | typing.SupportsIndex | None = None, leakage_range_m: typing.SupportsFloat | typing.SupportsIndex = 0.3, leakage_drift_hz: typing.SupportsFloat | typing.SupportsIndex = 0.0, noise_power: typing.SupportsFloat | typing.SupportsIndex = 1.0, noise: bool = True, adc_bits: typing.SupportsInt | typing.SupportsIndex = 0, adc_full_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
         ...
     @property
     def adc_bits(self) -> int:
@@ -1042,8 +1055,7 @@ class FftOptions:
     """
     cfar: CfarOptions
     map: RangeDopplerOptions
-    range_doppler_coupling: bool
-    def __init__(self, map: RangeDopplerOptions = ..., cfar: CfarOptions = ..., range_doppler_coupling: bool = False, max_detections: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+    def __init__(self, map: RangeDopplerOptions = ..., cfar: CfarOptions = ..., max_detections: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
     @property
     def max_detections(self) -> int:
@@ -1129,9 +1141,8 @@ class RefineOptions:
     """
     Full-data likelihood refinement (Newton + cyclic RELAX).
     """
-    range_doppler_coupling: bool
     remove_chirp_mean: bool
-    def __init__(self, max_sweeps: typing.SupportsInt | typing.SupportsIndex = 50, newton_iterations: typing.SupportsInt | typing.SupportsIndex = 20, tolerance_bins: typing.SupportsFloat | typing.SupportsIndex = 1e-06, remove_chirp_mean: bool = False, range_doppler_coupling: bool = False, merge_bins: typing.SupportsFloat | typing.SupportsIndex = 0.25, min_snr_db: typing.SupportsFloat | typing.SupportsIndex = 13.0, threads: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
+    def __init__(self, max_sweeps: typing.SupportsInt | typing.SupportsIndex = 50, newton_iterations: typing.SupportsInt | typing.SupportsIndex = 20, tolerance_bins: typing.SupportsFloat | typing.SupportsIndex = 1e-06, remove_chirp_mean: bool = False, merge_bins: typing.SupportsFloat | typing.SupportsIndex = 0.25, min_snr_db: typing.SupportsFloat | typing.SupportsIndex = 13.0, threads: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
         ...
     @property
     def max_sweeps(self) -> int:
@@ -1237,6 +1248,153 @@ class ZoomOptions:
     @stopband_db.setter
     def stopband_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class TrackerOptions:
+    """
+    Per-radar tracker settings (tracker.hpp, docs/tracking.md); validated on construction and by validate().
+    """
+    def __init__(self, **kwargs) -> None:
+        """
+        TrackerOptions(**fields): defaults for every field not given.
+        """
+    def is_valid(self) -> bool:
+        ...
+    def validate(self) -> None:
+        """
+        Raise ValueError naming the first bad field.
+        """
+    @property
+    def azimuth_acceleration_sigma_radps2(self) -> float:
+        ...
+    @azimuth_acceleration_sigma_radps2.setter
+    def azimuth_acceleration_sigma_radps2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def azimuth_sigma_rad(self) -> float:
+        ...
+    @azimuth_sigma_rad.setter
+    def azimuth_sigma_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def confirm_hits(self) -> int:
+        ...
+    @confirm_hits.setter
+    def confirm_hits(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def confirm_window(self) -> int:
+        ...
+    @confirm_window.setter
+    def confirm_window(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gate_chi2(self) -> float:
+        ...
+    @gate_chi2.setter
+    def gate_chi2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def initial_azimuth_rate_sigma_radps(self) -> float:
+        ...
+    @initial_azimuth_rate_sigma_radps.setter
+    def initial_azimuth_rate_sigma_radps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_misses(self) -> int:
+        ...
+    @max_misses.setter
+    def max_misses(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_tracks(self) -> int:
+        ...
+    @max_tracks.setter
+    def max_tracks(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def radial_velocity_sigma_mps(self) -> float:
+        ...
+    @radial_velocity_sigma_mps.setter
+    def radial_velocity_sigma_mps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_acceleration_sigma_mps2(self) -> float:
+        ...
+    @range_acceleration_sigma_mps2.setter
+    def range_acceleration_sigma_mps2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_sigma_m(self) -> float:
+        ...
+    @range_sigma_m.setter
+    def range_sigma_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class TrackReport:
+    """
+    One live track after a frame's update (tracker.hpp).
+    """
+    @property
+    def azimuth_rad(self) -> float:
+        ...
+    @property
+    def azimuth_rate_radps(self) -> float:
+        ...
+    @property
+    def azimuth_sigma_rad(self) -> float:
+        ...
+    @property
+    def confirmed(self) -> bool:
+        ...
+    @property
+    def detection(self) -> int:
+        ...
+    @property
+    def hits(self) -> int:
+        ...
+    @property
+    def misses(self) -> int:
+        ...
+    @property
+    def power_db(self) -> float:
+        ...
+    @property
+    def radial_velocity_mps(self) -> float:
+        ...
+    @property
+    def radial_velocity_sigma_mps(self) -> float:
+        ...
+    @property
+    def range_m(self) -> float:
+        ...
+    @property
+    def range_sigma_m(self) -> float:
+        ...
+    @property
+    def track_id(self) -> int:
+        ...
+    @property
+    def updated(self) -> bool:
+        ...
+class Tracker:
+    """
+    Per-radar tracker: CV Kalman filters, gating, GNN, M-of-N (tracker.hpp). Not thread-safe: one per radar.
+    """
+    def __init__(self, options: TrackerOptions = ...) -> None:
+        ...
+    def reset(self) -> None:
+        ...
+    def update(self, time_s: typing.SupportsFloat | typing.SupportsIndex, detections: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 4]", "flags.c_contiguous"]) -> list[TrackReport]:
+        """
+        One frame: detections (n, 4) [range_m, azimuth_rad, radial_velocity_mps, power_db]; returns every live track (TrackReport list).
+        """
+    @property
+    def confirmed_count(self) -> int:
+        ...
+    @property
+    def frames(self) -> int:
+        ...
+    @property
+    def options(self) -> TrackerOptions:
+        ...
 def apply_corrections(azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], correction_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
     eq. (24): wrap(azimuth + correction[radar]).
@@ -1275,9 +1433,9 @@ def choi2018_waveform() -> Waveform:
     """
     The paper's radar preset (docs/detection.md).
     """
-def crb(waveform: Waveform, target: Detection, snr_db: typing.SupportsFloat | typing.SupportsIndex, coupling: bool = False) -> CrbResult:
+def crb(waveform: Waveform, target: Detection, snr_db: typing.SupportsFloat | typing.SupportsIndex) -> CrbResult:
     """
-    CRB of one target's range, radial velocity and azimuth; snr_db per sample and element (|a|^2 / noise).
+    CRB of one target's range, radial velocity and azimuth at the frame start under waveform.model; snr_db per sample and element (|a|^2 / noise).
     """
 def crlb(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], truth_time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], truth_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], options: BatchOptions | None = None, track_time_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, track_enu_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None) -> dict:
     """
@@ -1358,5 +1516,9 @@ def simulate_flight(scenario: FlightScenario, seed: typing.SupportsInt | typing.
 def simulate_frame(waveform: Waveform, options: SimulationOptions) -> SimulationResult:
     """
     One frame of beat samples, (L, P, N) complex128 (seeded).
+    """
+def solve_assignment(cost: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"]) -> list[int]:
+    """
+    Minimum-cost assignment (Hungarian): per row the column or -1.
     """
 __version__: str = '0.1.0'
