@@ -6,7 +6,7 @@ Writes OUT/detection_rmse_vs_crb.png, .csv and .json (default OUT = docs/figures
 same arguments give the same numbers. ``--quick`` runs a short sweep (a few SNRs, few trials).
 
 ``--velocity`` instead sweeps the radial velocity from -0.95 to +0.95 of the unambiguous limit at one SNR
-(``--snr``, default -15 dB) on the exact de-chirp of a moving target (reference.dechirped_cube) and writes
+(``--snr``, default -15 dB), target near min(600 m, half the maximum range) and 5 deg, on the exact de-chirp of a moving target (reference.dechirped_cube) and writes
 the bias and RMSE against the CRB to OUT/detection_bias_vs_velocity_<radar>.csv, .json and .md;
 ``--separable`` reads the same cubes with every model term off (what the estimators did before the
 moving-target model), suffix ``_separable``.
@@ -73,7 +73,9 @@ def main() -> int:
 def velocity_main(radar, args) -> int:
     import os
 
-    from fmcwnet.detection import radar_from_dict
+    import math
+
+    from fmcwnet.detection import Target, radar_from_dict
     from fmcwnet.detection.study import velocity_study, velocity_table, write_csv
 
     if args.separable:
@@ -88,13 +90,14 @@ def velocity_main(radar, args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     load = os.getloadavg()[0]
-    points = velocity_study(radar, velocities, trials, snr_db=snr, seed=args.seed, threads=args.threads,
+    base = Target(range_m=min(600.0, 0.5 * w.max_range_m), azimuth_rad=math.radians(5.0))
+    points = velocity_study(radar, velocities, trials, snr_db=snr, seed=args.seed, threads=args.threads, base=base,
                             progress=print)
     elapsed = time.perf_counter() - t0
     stem = out / f"detection_bias_vs_velocity_{Path(args.radar).stem}{'_separable' if args.separable else ''}"
     write_csv(str(stem.with_suffix(".csv")), points)
     doc = {"radar": radar.to_dict(), "radar_file": args.radar, "snr_db": snr, "trials": trials, "seed": args.seed,
-           "velocities_mps": velocities, "seconds": elapsed, "load_average_1min_at_start": load,
+           "velocities_mps": velocities, "base_range_m": base.range_m, "base_azimuth_deg": 5.0, "seconds": elapsed, "load_average_1min_at_start": load,
            "points": [dict(asdict(p), hit_fraction=p.hit_fraction) for p in points]}
     stem.with_suffix(".json").write_text(json.dumps(doc, indent=1) + "\n")
     table = velocity_table(points)
