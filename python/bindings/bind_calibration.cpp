@@ -19,6 +19,7 @@
 #include "fmcwnet/calibration/simulate.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "layout_arg.hpp"
+#include "struct_dict.hpp"
 
 namespace py = pybind11;
 
@@ -118,31 +119,27 @@ py::dict flight_dict(const fc::SimulatedFlight& f) {
   return d;
 }
 
-py::dict stats_dict(const fc::ErrorStats& s) {
-  py::dict d;
-  d["mean_rad"] = s.mean_rad;
-  d["std_rad"] = s.std_rad;
-  d["best_rad"] = s.best_rad;
-  d["worst_rad"] = s.worst_rad;
-  d["above_6deg_fraction"] = s.above_6deg_fraction;
-  return d;
-}
-
-// MonteCarloResult.summary() and montecarlo_summary(): one dict per radar.
-py::list montecarlo_summary_list(const fc::MonteCarloResult& r) {
-  py::list out;
-  for (const fc::RadarSummary& s : fc::summarize(r)) {
-    py::dict d;
-    d["before"] = stats_dict(s.before);
-    d["after"] = stats_dict(s.after);
-    d["worse_fraction"] = s.worse_fraction;
-    d["failed_runs"] = s.failed_runs;
-    out.append(d);
-  }
-  return out;
-}
-
 }  // namespace
+
+// The Monte Carlo summary (MonteCarloResult.summary(), montecarlo_summary()): one dict per radar.
+template <>
+struct Fields<fc::ErrorStats> {
+  static auto list() {
+    using S = fc::ErrorStats;
+    return std::make_tuple(field("mean_rad", &S::mean_rad), field("std_rad", &S::std_rad),
+                           field("best_rad", &S::best_rad), field("worst_rad", &S::worst_rad),
+                           field("above_6deg_fraction", &S::above_6deg_fraction));
+  }
+};
+template <>
+struct Fields<fc::RadarSummary> {
+  static auto list() {
+    using S = fc::RadarSummary;
+    return std::make_tuple(field("before", &S::before), field("after", &S::after),
+                           field("worse_fraction", &S::worse_fraction),
+                           field("failed_runs", &S::failed_runs));
+  }
+};
 
 void bind_calibration(py::module_& m) {
   py::class_<fc::CalibrationOptions>(m, "CalibrationOptions",
@@ -338,6 +335,48 @@ void bind_calibration(py::module_& m) {
       py::arg("scenario"), py::arg("seed") = 1,
       "Plots in the real-data format, sorted by time, plus the truth (see _core.pyi).");
 
+  m.def(
+      "paper_sensor_sets",
+      []() {
+        const fc::MonteCarloOptions o;
+        py::dict d;
+        d["sigma_range_set_m"] = o.sigma_range_set_m;
+        d["sigma_azimuth_set_rad"] = o.sigma_azimuth_set_rad;
+        d["scan_rate_set_hz"] = o.scan_rate_set_hz;
+        d["max_bias_rad"] = o.max_bias_rad;
+        return d;
+      },
+      "The sets the Monte Carlo draws each radar's settings from (Nowak 2019, section 3, points "
+      "2e-2h), and the bias limit: {sigma_range_set_m, sigma_azimuth_set_rad, scan_rate_set_hz, "
+      "max_bias_rad}.");
+  m.def(
+      "run_settings",
+      [](const LayoutArg& layout, std::uint64_t run, std::uint64_t seed) {
+        fc::MonteCarloOptions o;
+        o.seed = seed;
+        return fc::run_settings(layout_of(layout), o, run);
+      },
+      py::arg("layout"), py::arg("run"), py::arg("seed") = 1,
+      "Run `run`'s sensor settings of montecarlo(layout, seed=seed): Rng(seed, run), the paper's "
+      "sets (scan phases NaN: drawn by the simulator).");
+  m.def(
+      "simulate_run",
+      [](const fc::FlightScenario& s, std::uint64_t run, std::uint64_t seed) {
+        fc::MonteCarloOptions o;
+        o.seed = seed;
+        fc::SimulatedFlight f;
+        {
+          py::gil_scoped_release release;
+          f = fc::simulate_run(s, o, run);
+        }
+        py::dict d = flight_dict(f);
+        d["bias_rad"] = s.bias_rad;
+        return d;
+      },
+      py::arg("scenario"), py::arg("run"), py::arg("seed") = 1,
+      "Run `run` of montecarlo(seed=seed) as a flight (same dict as simulate_flight): with the "
+      "scenario of run_settings(layout, run, seed) exactly the plots that run solves.");
+
   py::class_<fc::MonteCarloResult>(m, "MonteCarloResult", "Per-run errors of the Monte Carlo.")
       .def_readonly("layout", &fc::MonteCarloResult::layout)
       .def_readonly("radar_ids", &fc::MonteCarloResult::radar_ids)
@@ -352,7 +391,7 @@ void bind_calibration(py::module_& m) {
       .def_readonly("scan_rate_hz", &fc::MonteCarloResult::scan_rate_hz)
       .def_property_readonly("epochs",
                              [](const fc::MonteCarloResult& r) { return to_i64(r.epochs); })
-      .def("summary", &montecarlo_summary_list,
+      .def("summary", [](const fc::MonteCarloResult& r) { return list_of(fc::summarize(r)); },
            "Per radar: before/after mean, std, best (min |e|), worst (max |e|), fraction above "
            "6 deg; the fraction of runs where the radar got worse.");
 
@@ -366,7 +405,7 @@ void bind_calibration(py::module_& m) {
         fc::MonteCarloResult r;
         r.before_rad = before;
         r.after_rad = after;
-        return montecarlo_summary_list(r);
+        return list_of(fc::summarize(r));
       },
       py::arg("before_rad"), py::arg("after_rad"),
       "MonteCarloResult.summary() of per-run arrays (runs, n), e.g. chunks of one study "

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <type_traits>
 #include <string>
 #include <utility>
 #include <variant>
@@ -19,6 +20,7 @@
 #include "fmcwnet/calibration/layout.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "layout_arg.hpp"
+#include "struct_dict.hpp"
 
 namespace py = pybind11;
 
@@ -43,54 +45,50 @@ fc::DroneTrack make_track(const std::optional<Vec>& time_s, const std::optional<
   return t;
 }
 
-template <typename F>
-Vec per_radar(const fc::BatchResult& r, F f) {
-  Vec v(static_cast<Eigen::Index>(r.radars.size()));
-  for (std::size_t i = 0; i < r.radars.size(); ++i) v[Eigen::Index(i)] = f(r.radars[i]);
-  return v;
-}
-
-template <typename F>
-VecI64 per_radar_int(const fc::BatchResult& r, F f) {
-  VecI64 v(static_cast<Eigen::Index>(r.radars.size()));
-  for (std::size_t i = 0; i < r.radars.size(); ++i) v[Eigen::Index(i)] = f(r.radars[i]);
-  return v;
-}
-
-template <typename F>
-RowsX2 per_radar_rows(const fc::BatchResult& r, F f) {
-  RowsX2 v(static_cast<Eigen::Index>(r.radars.size()), 2);
-  for (std::size_t i = 0; i < r.radars.size(); ++i) v.row(Eigen::Index(i)) = f(r.radars[i]);
-  return v;
-}
-
-py::dict method_stats(const fc::MethodErrorStats& s) {
-  py::dict d;
-  d["mean_rad"] = s.mean_rad;
-  d["std_rad"] = s.std_rad;
-  d["rmse_rad"] = s.rmse_rad;
-  d["p99_rad"] = s.p99_rad;
-  d["worst_rad"] = s.worst_rad;
-  d["worse_fraction"] = s.worse_fraction;
-  d["max_worsening_rad"] = s.max_worsening_rad;
-  d["failed_runs"] = s.failed_runs;
-  return d;
-}
-
-// FaultMonteCarloResult.summary() and fault_summary(): one dict per radar.
-py::list fault_summary_list(const fc::FaultMonteCarloResult& r) {
-  py::list out;
-  for (const fc::FaultRadarSummary& s : fc::summarize(r)) {
-    py::dict d;
-    d["paper"] = method_stats(s.paper);
-    d["batch"] = method_stats(s.batch);
-    d["compared_runs"] = s.compared_runs;
-    d["crlb_rms_rad"] = s.crlb_rms_rad;
-    d["rmse_over_crlb"] = s.rmse_over_crlb;
-    out.append(d);
+// One per-radar field of BatchResult (a member of BatchRadarResult) as an array over the radars:
+// (n,) float64 / int64 / bool, or (n, 2) for the east/north pairs.
+template <typename M>
+auto per_radar(const fc::BatchResult& r, M fc::BatchRadarResult::*field) {
+  const auto n = static_cast<Eigen::Index>(r.radars.size());
+  if constexpr (std::is_same_v<M, Eigen::Vector2d>) {
+    RowsX2 v(n, 2);
+    for (Eigen::Index i = 0; i < n; ++i) v.row(i) = (r.radars[std::size_t(i)].*field).transpose();
+    return v;
+  } else {
+    using Out = std::conditional_t<std::is_same_v<M, bool>, bool,
+                                   std::conditional_t<std::is_same_v<M, int>, std::int64_t, double>>;
+    Eigen::Matrix<Out, Eigen::Dynamic, 1> v(n);
+    for (Eigen::Index i = 0; i < n; ++i) v[i] = static_cast<Out>(r.radars[std::size_t(i)].*field);
+    return v;
   }
-  return out;
 }
+
+}  // namespace
+
+// The fault Monte Carlo summary (FaultMonteCarloResult.summary(), fault_summary()): one dict per radar.
+template <>
+struct Fields<fc::MethodErrorStats> {
+  static auto list() {
+    using S = fc::MethodErrorStats;
+    return std::make_tuple(field("mean_rad", &S::mean_rad), field("std_rad", &S::std_rad),
+                           field("rmse_rad", &S::rmse_rad), field("p99_rad", &S::p99_rad),
+                           field("worst_rad", &S::worst_rad), field("worse_fraction", &S::worse_fraction),
+                           field("max_worsening_rad", &S::max_worsening_rad),
+                           field("failed_runs", &S::failed_runs));
+  }
+};
+template <>
+struct Fields<fc::FaultRadarSummary> {
+  static auto list() {
+    using S = fc::FaultRadarSummary;
+    return std::make_tuple(field("paper", &S::paper), field("batch", &S::batch),
+                           field("compared_runs", &S::compared_runs),
+                           field("crlb_rms_rad", &S::crlb_rms_rad),
+                           field("rmse_over_crlb", &S::rmse_over_crlb));
+  }
+};
+
+namespace {
 
 fc::FaultOptions faults_of(const std::variant<fc::FaultOptions, std::string>& faults) {
   return std::holds_alternative<std::string>(faults)
@@ -158,102 +156,38 @@ void bind_options(py::module_& m) {
 }
 
 void bind_result(py::module_& m) {
-  py::class_<fc::BatchResult>(m, "BatchResult",
-                              "Per-radar estimates of one batch calibration (arrays of n).")
-      .def_property_readonly(
-          "bias_rad",
-          [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.bias_rad; }); })
-      .def_property_readonly("correction_rad",
-                             [](const fc::BatchResult& r) {
-                               return per_radar(r, [](auto& x) { return x.correction_rad; });
-                             })
-      .def_property_readonly(
-          "std_rad",
-          [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.std_rad; }); })
-      .def_property_readonly(
-          "crlb_rad",
-          [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.crlb_rad; }); })
-      .def_property_readonly("clock_offset_s",
-                             [](const fc::BatchResult& r) {
-                               return per_radar(r, [](auto& x) { return x.clock_offset_s; });
-                             })
-      .def_property_readonly("clock_offset_std_s",
-                             [](const fc::BatchResult& r) {
-                               return per_radar(r, [](auto& x) { return x.clock_offset_std_s; });
-                             })
-      .def_property_readonly("range_bias_m",
-                             [](const fc::BatchResult& r) {
-                               return per_radar(r, [](auto& x) { return x.range_bias_m; });
-                             })
-      .def_property_readonly("range_bias_std_m",
-                             [](const fc::BatchResult& r) {
-                               return per_radar(r, [](auto& x) { return x.range_bias_std_m; });
-                             })
-      .def_property_readonly("site_offset_m",
-                             [](const fc::BatchResult& r) {
-                               return per_radar_rows(r, [](auto& x) { return x.site_offset_m; });
-                             })
-      .def_property_readonly("site_offset_std_m",
-                             [](const fc::BatchResult& r) {
-                               return per_radar_rows(r,
-                                                     [](auto& x) { return x.site_offset_std_m; });
-                             })
-      .def_property_readonly("sigma_range_m",
-                             [](const fc::BatchResult& r) {
-                               return per_radar(r, [](auto& x) { return x.sigma_range_m; });
-                             })
-      .def_property_readonly("sigma_azimuth_rad",
-                             [](const fc::BatchResult& r) {
-                               return per_radar(r, [](auto& x) { return x.sigma_azimuth_rad; });
-                             })
-      .def_property_readonly("sigma_estimated",
-                             [](const fc::BatchResult& r) {
-                               VecBool v(static_cast<Eigen::Index>(r.radars.size()));
-                               for (std::size_t i = 0; i < r.radars.size(); ++i)
-                                 v[Eigen::Index(i)] = r.radars[i].sigma_estimated;
-                               return v;
-                             })
-      .def_property_readonly("plots",
-                             [](const fc::BatchResult& r) {
-                               return per_radar_int(r, [](auto& x) { return x.plots; });
-                             })
-      .def_property_readonly("plots_used",
-                             [](const fc::BatchResult& r) {
-                               return per_radar_int(r, [](auto& x) { return x.plots_used; });
-                             })
-      .def_property_readonly("rejected_gate",
-                             [](const fc::BatchResult& r) {
-                               return per_radar_int(r, [](auto& x) { return x.rejected_gate; });
-                             })
-      .def_property_readonly("rejected_outside_track",
-                             [](const fc::BatchResult& r) {
-                               return per_radar_int(
-                                   r, [](auto& x) { return x.rejected_outside_track; });
-                             })
-      .def_property_readonly("residual_rms_range_m",
-                             [](const fc::BatchResult& r) {
-                               return per_radar(r, [](auto& x) { return x.residual_rms_range_m; });
-                             })
-      .def_property_readonly("residual_rms_azimuth_rad",
-                             [](const fc::BatchResult& r) {
-                               return per_radar(r,
-                                                [](auto& x) { return x.residual_rms_azimuth_rad; });
-                             })
-      .def_property_readonly(
-          "radar_chi2",
-          [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.chi2; }); })
-      .def_property_readonly(
-          "radar_chi2_dof",
-          [](const fc::BatchResult& r) { return per_radar(r, [](auto& x) { return x.chi2_dof; }); })
-      .def_property_readonly("drift_chi2",
-                             [](const fc::BatchResult& r) {
-                               return per_radar(r, [](auto& x) { return x.drift_chi2; });
-                             })
-      .def_property_readonly("drift_dof",
-                             [](const fc::BatchResult& r) {
-                               return per_radar_int(r, [](auto& x) { return x.drift_dof; });
-                             })
-      .def_readonly("drone_height_m", &fc::BatchResult::drone_height_m)
+  using R = fc::BatchRadarResult;
+  py::class_<fc::BatchResult> result(m, "BatchResult",
+                                     "Per-radar estimates of one batch calibration (arrays of n).");
+  // The per-radar fields: BatchRadarResult's members under their own names (chi2 and chi2_dof of
+  // one radar as radar_chi2, radar_chi2_dof: BatchResult has its own).
+  const auto field = [&result](const char* name, auto member) {
+    result.def_property_readonly(name, [member](const fc::BatchResult& r) { return per_radar(r, member); });
+  };
+  field("bias_rad", &R::bias_rad);
+  field("correction_rad", &R::correction_rad);
+  field("std_rad", &R::std_rad);
+  field("crlb_rad", &R::crlb_rad);
+  field("clock_offset_s", &R::clock_offset_s);
+  field("clock_offset_std_s", &R::clock_offset_std_s);
+  field("range_bias_m", &R::range_bias_m);
+  field("range_bias_std_m", &R::range_bias_std_m);
+  field("site_offset_m", &R::site_offset_m);
+  field("site_offset_std_m", &R::site_offset_std_m);
+  field("sigma_range_m", &R::sigma_range_m);
+  field("sigma_azimuth_rad", &R::sigma_azimuth_rad);
+  field("sigma_estimated", &R::sigma_estimated);
+  field("plots", &R::plots);
+  field("plots_used", &R::plots_used);
+  field("rejected_gate", &R::rejected_gate);
+  field("rejected_outside_track", &R::rejected_outside_track);
+  field("residual_rms_range_m", &R::residual_rms_range_m);
+  field("residual_rms_azimuth_rad", &R::residual_rms_azimuth_rad);
+  field("radar_chi2", &R::chi2);
+  field("radar_chi2_dof", &R::chi2_dof);
+  field("drift_chi2", &R::drift_chi2);
+  field("drift_dof", &R::drift_dof);
+  result      .def_readonly("drone_height_m", &fc::BatchResult::drone_height_m)
       .def_readonly("drone_height_std_m", &fc::BatchResult::drone_height_std_m)
       .def_property_readonly("plot_status",
                              [](const fc::BatchResult& r) {
@@ -332,7 +266,7 @@ void bind_montecarlo(py::module_& m) {
                              [](const fc::FaultMonteCarloResult& r) {
                                return VecI64(r.false_plots_rejected.cast<std::int64_t>());
                              })
-      .def("summary", &fault_summary_list,
+      .def("summary", [](const fc::FaultMonteCarloResult& r) { return list_of(fc::summarize(r)); },
            "Per radar, for 'paper' and 'batch': mean, std, rmse, p99 (99th percentile of |error|), "
            "worst, worse_fraction, max_worsening_rad, failed_runs; and the batch RMSE over the RMS "
            "bound.");
@@ -353,7 +287,7 @@ void bind_montecarlo(py::module_& m) {
                           name << ": shape (" << m->rows() << ", " << m->cols()
                                << ") differs from before_rad's (" << before.rows() << ", "
                                << before.cols() << ")");
-        return fault_summary_list(r);
+        return list_of(fc::summarize(r));
       },
       py::arg("before_rad"), py::arg("paper_rad"), py::arg("batch_rad"), py::arg("crlb_rad"),
       "FaultMonteCarloResult.summary() of per-run arrays (runs, n), e.g. chunks of one study "

@@ -1,4 +1,5 @@
 // The _core extension module: one flat module, bound per concept in bind_<concept>.cpp.
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <fmcwnet/core.hpp>
@@ -16,6 +17,9 @@ void bind_detection_refinement(py::module_& m);  // bind_detection_refinement.cp
 PYBIND11_MODULE(_core, m) {
   m.doc() = "fmcwnet C++ core (Eigen, FFTW, GeographicLib). Use the fmcwnet package, not this module.";
   m.attr("__version__") = fmcwnet::version();
+  m.def("wrap_angle", py::vectorize([](double a) { return fmcwnet::wrap_angle(a); }), py::arg("a"),
+        "Angle(s) in radians wrapped to (-pi, pi] (the one wrap of docs/conventions.md): a float for a "
+        "float, else an array.");
   fmcwnet::python::bind_calibration(m);
   fmcwnet::python::bind_calibration_batch(m);
   fmcwnet::python::bind_detection(m);

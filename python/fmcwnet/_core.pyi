@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'simulate_flight', 'simulate_frame']
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'paper_sensor_sets', 'parse_faults', 'range_doppler_map', 'refine', 'run_settings', 'simulate_flight', 'simulate_frame', 'simulate_run', 'wrap_angle']
 class CalibrationOptions:
     """
     Options of the paper's per-epoch method (Nowak 2019).
@@ -1335,6 +1335,10 @@ def music_spectrum(cube: typing.Any, waveform: Waveform, options: MusicOptions =
     """
     Paper-mode pseudo-spectrum (after the options' clutter mitigation); 'direct' is the slow reference.
     """
+def paper_sensor_sets() -> dict:
+    """
+    The sets the Monte Carlo draws each radar's settings from (Nowak 2019, section 3, points 2e-2h), and the bias limit: {sigma_range_set_m, sigma_azimuth_set_rad, scan_rate_set_hz, max_bias_rad}.
+    """
 def parse_faults(faults: str) -> FaultOptions:
     """
     'clock,missed,false,height,site,range-bias' (any subset), 'realistic' (all) or 'none'. ValueError naming an unknown fault.
@@ -1351,6 +1355,10 @@ def refine(cube: typing.Any, waveform: Waveform, initial: collections.abc.Sequen
 @typing.overload
 def refine(cube: typing.Any, waveform: Waveform, initial: DetectionResult, options: RefineOptions = ...) -> RefineResult:
     ...
+def run_settings(layout: Layout | str, run: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> FlightScenario:
+    """
+    Run `run`'s sensor settings of montecarlo(layout, seed=seed): Rng(seed, run), the paper's sets (scan phases NaN: drawn by the simulator).
+    """
 def simulate_flight(scenario: FlightScenario, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> dict:
     """
     Plots in the real-data format, sorted by time, plus the truth (see _core.pyi).
@@ -1358,5 +1366,13 @@ def simulate_flight(scenario: FlightScenario, seed: typing.SupportsInt | typing.
 def simulate_frame(waveform: Waveform, options: SimulationOptions) -> SimulationResult:
     """
     One frame of beat samples, (L, P, N) complex128 (seeded).
+    """
+def simulate_run(scenario: FlightScenario, run: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> dict:
+    """
+    Run `run` of montecarlo(seed=seed) as a flight (same dict as simulate_flight): with the scenario of run_settings(layout, run, seed) exactly the plots that run solves.
+    """
+def wrap_angle(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    """
+    Angle(s) in radians wrapped to (-pi, pi] (the one wrap of docs/conventions.md): a float for a float, else an array.
     """
 __version__: str = '0.1.0'

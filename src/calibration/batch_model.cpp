@@ -124,11 +124,7 @@ PlotRows evaluate_plot(const Model& model, const State& state, const Plot& plot)
   rows.azimuth_valid = d > kMinHorizontal;
   if (rows.azimuth_valid) {
     const double az = azimuth_of(de, dn) - site.north_offset_rad + state.bias_rad(i);
-    double r = plot.azimuth_rad - az;  // wrapped to (-pi, pi]; the loop runs at most twice
-    if (std::abs(r) > 3.0 * kPi) r = wrap_angle(r);
-    while (r > kPi) r -= 2.0 * kPi;
-    while (r <= -kPi) r += 2.0 * kPi;
-    rows.r[1] = r;
+    rows.r[1] = wrap_angle(plot.azimuth_rad - az);
     const double da_de = dn / d2, da_dn = -de / d2;
     for (int j = 0; j < 4; ++j) {
       rows.jb[1][2 * j] = da_de * b.w[j];

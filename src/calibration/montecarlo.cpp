@@ -58,6 +58,32 @@ void draw_run_settings(const MonteCarloOptions& options, Eigen::Index radars, Rn
   }
 }
 
+FlightScenario run_settings(const Layout& layout, const MonteCarloOptions& options,
+                            std::uint64_t run) {
+  validate(layout);
+  validate(options, static_cast<int>(layout.sites.size()));
+  FlightScenario sc;
+  sc.layout = layout;
+  Rng rng(options.seed, run);
+  draw_run_settings(options, static_cast<Eigen::Index>(layout.sites.size()), rng, sc);
+  return sc;
+}
+
+SimulatedFlight simulate_run(const FlightScenario& scenario, const MonteCarloOptions& options,
+                             std::uint64_t run) {
+  validate(scenario);
+  const auto n = static_cast<Eigen::Index>(scenario.layout.sites.size());
+  validate(options, static_cast<int>(n));
+  Rng rng(options.seed, run);
+  FlightScenario drawn;
+  draw_run_settings(options, n, rng, drawn);  // the run's draws, in the Monte Carlo's order
+  const Route route(scenario.layout);
+  std::vector<Track> tracks;
+  std::vector<TrackTruth> truth;
+  simulate_tracks(scenario, route, rng, tracks, &truth);
+  return merge_tracks(tracks, truth);
+}
+
 MonteCarloResult montecarlo(const Layout& layout, const MonteCarloOptions& options) {
   validate(layout);
   const auto n = static_cast<Eigen::Index>(layout.sites.size());

@@ -60,6 +60,15 @@ void draw_run_settings(const MonteCarloOptions& options, Eigen::Index radars, Rn
 
 MonteCarloResult montecarlo(const Layout& layout, const MonteCarloOptions& options = {});
 
+// Run `run` of montecarlo(layout, options) as one flight. run_settings: the run's sensor settings
+// (draw_run_settings with Rng(options.seed, run)). simulate_run: the flight of `scenario` from that
+// same generator, advanced past the settings' draws, so that with the drawn settings it is exactly
+// the run the Monte Carlo solves (settings changed in `scenario` keep the noise of the run).
+FlightScenario run_settings(const Layout& layout, const MonteCarloOptions& options,
+                            std::uint64_t run);
+SimulatedFlight simulate_run(const FlightScenario& scenario, const MonteCarloOptions& options,
+                             std::uint64_t run);
+
 // Tables 1 and 2 of the paper (with its best/worst labels fixed) and the derived fractions.
 struct ErrorStats {  // NaN where undefined (no runs; std of one run)
   double mean_rad = kNaN, std_rad = kNaN;

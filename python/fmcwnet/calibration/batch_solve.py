@@ -20,7 +20,8 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from .report import TRUTH_HEAD, deg_or_none, deg_text, num, table, truth_cells, wrap
+from .._core import wrap_angle
+from .report import TRUTH_HEAD, deg_or_none, deg_text, num, table, truth_cells
 from .io import DroneTrack, Plots, Sites
 from .solve import _input_error, _name_radars, check_drone_height
 
@@ -91,6 +92,12 @@ def make_batch_options(sites: Sites, *, fit: Optional[Sequence[str]] = None,
         o.estimate_height = False
         o.assumed_elevation_rad = float(assumed_elevation_rad)
     return o
+
+
+# The fields of BatchCalibration taken from _core.BatchResult as they are bound (arrays).
+_AS_BOUND = ("site_offset_std_m", "sigma_range_m", "sigma_azimuth_rad", "sigma_estimated", "plots", "plots_used",
+             "rejected_gate", "rejected_outside_track", "residual_rms_range_m", "residual_rms_azimuth_rad",
+             "radar_chi2", "radar_chi2_dof", "drift_chi2", "drift_dof", "plot_status")
 
 
 def _height_mode(o: "_core.BatchOptions") -> str:
@@ -246,7 +253,7 @@ class BatchCalibration:
             up = self.drone_height_m + self.up_offset_m - sites.enu_m[i, 2]
             r_res = rng - np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2 + up ** 2)
         predicted = np.arctan2(d[:, 0], d[:, 1]) - sites.north_offset_rad[i] + np.nan_to_num(self.bias_rad)[i]
-        a_res = wrap(plots.azimuth_rad - predicted)
+        a_res = wrap_angle(plots.azimuth_rad - predicted)
         return r_res / self.sigma_range_m[i], a_res / self.sigma_azimuth_rad[i]
 
 
@@ -335,16 +342,10 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
         range_bias_m=per_radar(r.range_bias_m) if options.estimate_range_bias else np.full(len(sites), np.nan),
         range_bias_std_m=per_radar(r.range_bias_std_m),
         site_offset_m=np.asarray(r.site_offset_m) if options.site_sigma_m > 0 else np.full((len(sites), 2), np.nan),
-        site_offset_std_m=np.asarray(r.site_offset_std_m), sigma_range_m=np.asarray(r.sigma_range_m),
-        sigma_azimuth_rad=np.asarray(r.sigma_azimuth_rad), sigma_estimated=np.asarray(r.sigma_estimated),
-        plots=np.asarray(r.plots), plots_used=np.asarray(r.plots_used), rejected_gate=np.asarray(r.rejected_gate),
-        rejected_outside_track=np.asarray(r.rejected_outside_track),
-        residual_rms_range_m=np.asarray(r.residual_rms_range_m),
-        residual_rms_azimuth_rad=np.asarray(r.residual_rms_azimuth_rad), radar_chi2=np.asarray(r.radar_chi2),
-        radar_chi2_dof=np.asarray(r.radar_chi2_dof), drift_chi2=np.asarray(r.drift_chi2),
-        drift_dof=np.asarray(r.drift_dof), drone_height_m=height, drone_height_std_m=float(r.drone_height_std_m),
+        **{name: np.asarray(getattr(r, name)) for name in _AS_BOUND},
+        drone_height_m=height, drone_height_std_m=float(r.drone_height_std_m),
         height_mode=mode, chi2=float(r.chi2), chi2_dof=float(r.chi2_dof), fit=fitted, clock_reference=clock_reference,
-        plot_status=np.asarray(r.plot_status), warnings=warnings,
+        warnings=warnings,
         converged=bool(r.converged), core=r, up_offset_m=offset,
         assumed_elevation_rad=options.assumed_elevation_rad if mode == "assumed elevation" else math.nan)
 

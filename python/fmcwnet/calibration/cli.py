@@ -63,8 +63,8 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p = sub.add_parser("simulate-flight", help="simulate a calibration flight (plots in the real-data format)",
                        description="Simulate a friend-drone calibration flight over a radar layout (Nowak et al. "
                                    "2019, section 3); write sites.csv, plots.csv and truth.json.")
-    p.add_argument("--layout", required=True, metavar="triangle|square|FILE.json")
-    p.add_argument("--seed", type=int, default=1, metavar="N")
+    _add_study(p, "a built-in layout or a layout JSON file",
+               "Monte Carlo run N: the same settings and noise as run N of `fmcwnet montecarlo` (default 1)")
     p.add_argument("-o", "--output", required=True, metavar="DIR")
     p.set_defaults(func=_simulate_flight)
 
@@ -73,13 +73,12 @@ def register(sub: "argparse._SubParsersAction") -> None:
                                    "in Nowak et al. 2019, section 3; prints Tables 1 and 2. With --faults: the "
                                    "realistic-fault study, paper's method and batch solve side by side on the same "
                                    "runs (docs/calibration-batch.md).")
-    p.add_argument("--layout", required=True, metavar="triangle|square", help="a built-in layout (or a layout JSON file)")
+    _add_study(p, "a built-in layout (or a layout JSON file)", "the study's seed: run r draws from Rng(N, r) (default 1)")
     p.add_argument("--faults", metavar="realistic|none|LIST",
                    help="fault study: 'realistic' (all), 'none' (the paper's error model) or a comma list of "
                         "clock,missed,false,height,site,range-bias")
     p.add_argument("--runs", type=int, metavar="N",
                    help=f"default {PAPER_RUNS} as the paper; with --faults {FAULT_RUNS} (a run costs ~0.1 s of one core)")
-    p.add_argument("--seed", type=int, default=1, metavar="N")
     p.add_argument("--threads", type=int, metavar="T",
                    help="threads per chunk, 0 = all cores (default here; 1 per chunk with --dask)")
     p.add_argument("--chunk-runs", type=int, metavar="K",
@@ -123,6 +122,12 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("-o", "--output", metavar="DIR", help="write route.csv, route_plan.json and route.png here")
     _add_dask(p, "the sweep")
     p.set_defaults(func=_plan_route)
+
+
+def _add_study(p: argparse.ArgumentParser, layout_help: str, seed_help: str) -> None:
+    """``--layout`` and ``--seed`` of the simulated studies (simulate-flight, montecarlo)."""
+    p.add_argument("--layout", required=True, metavar="triangle|square|FILE.json", help=layout_help)
+    p.add_argument("--seed", type=int, default=1, metavar="N", help=seed_help)
 
 
 def _add_dask(p: argparse.ArgumentParser, what: str) -> None:

@@ -4,8 +4,9 @@ A layout is a built-in name (``triangle``, ``square``; the same as data/layouts/
 JSON file of that format: ``{"name", "radars": [{"radar", "east_m", "north_m", "up_m"}],
 "route": {"waypoints_en_m": [[e, n], ...], "speed_mps", "height_m"}, "detection_range_m"}``.
 Each radar may also fix its sensor settings (``scan_rate_hz``, ``sigma_range_m``,
-``sigma_azimuth_deg``, ``bias_deg``, ``scan_phase_s``); those not given are drawn with the seed
-from the paper's sets (as in its Monte Carlo), the bias uniformly in +-15 deg.
+``sigma_azimuth_deg``, ``bias_deg``, ``scan_phase_s``); those not given are drawn from the paper's
+sets, the bias uniformly in +-15 deg, by the C++ Monte Carlo's generator: the flight of seed ``S``
+is run ``S`` of ``fmcwnet montecarlo`` (its default ``--seed 1``), settings and noise alike.
 """
 
 from __future__ import annotations
@@ -28,11 +29,14 @@ __all__ = ["load_layout", "draw_scenario", "SimulatedFlight", "simulate_flight",
 
 PathLike = Union[str, os.PathLike]
 
-# Section 3, points 2e-2h ("RMS azimuth 0.8 ... 1.4 m" means degrees: conventions.md).
-PAPER_SCAN_RATES_HZ = (2.0, 1.0, 1.5, 0.5)
-PAPER_SIGMA_RANGE_M = (0.6, 0.8, 1.0, 1.2)
-PAPER_SIGMA_AZIMUTH_DEG = (0.8, 1.0, 1.2, 1.4)
-PAPER_MAX_BIAS_DEG = 15.0
+# Section 3, points 2e-2h, as the C++ Monte Carlo draws them (MonteCarloOptions; degrees for display).
+_PAPER_SETS = _core.paper_sensor_sets()
+PAPER_SCAN_RATES_HZ = tuple(_PAPER_SETS["scan_rate_set_hz"])
+PAPER_SIGMA_RANGE_M = tuple(_PAPER_SETS["sigma_range_set_m"])
+PAPER_SIGMA_AZIMUTH_DEG = tuple(round(math.degrees(a), 12) for a in _PAPER_SETS["sigma_azimuth_set_rad"])
+PAPER_MAX_BIAS_DEG = round(math.degrees(_PAPER_SETS["max_bias_rad"]), 12)
+# The Monte Carlo study whose runs simulate-flight writes (fmcwnet montecarlo's default --seed).
+STUDY_SEED = 1
 
 _SENSOR_KEYS = ("scan_rate_hz", "sigma_range_m", "sigma_azimuth_deg", "bias_deg", "scan_phase_s")
 
@@ -109,18 +113,25 @@ def load_layout(spec: PathLike) -> "tuple[_core.Layout, List[Dict[str, float]]]"
 
 def draw_scenario(layout: "_core.Layout", seed: int, sensors: Optional[Sequence[Dict[str, float]]] = None
                   ) -> "_core.FlightScenario":
-    """Sensor settings for one flight: those in ``sensors`` (per radar), the others drawn with
-    ``seed`` from the paper's sets; scan phases not given are drawn by the simulator."""
+    """Sensor settings for one flight: those in ``sensors`` (per radar), the others those of Monte Carlo
+    run ``seed`` (``_core.run_settings``); scan phases not given are drawn by the simulator."""
+    drawn = _core.run_settings(layout, seed, STUDY_SEED)
     n = len(layout.radar_ids)
     sensors = list(sensors) if sensors is not None else [{} for _ in range(n)]
-    rng = np.random.default_rng(seed)
-    drawn = {"scan_rate_hz": rng.choice(PAPER_SCAN_RATES_HZ, n), "sigma_range_m": rng.choice(PAPER_SIGMA_RANGE_M, n),
-             "sigma_azimuth_deg": rng.choice(PAPER_SIGMA_AZIMUTH_DEG, n),
-             "bias_deg": rng.uniform(-PAPER_MAX_BIAS_DEG, PAPER_MAX_BIAS_DEG, n), "scan_phase_s": np.full(n, np.nan)}
-    value = {k: np.array([s.get(k, drawn[k][i]) for i, s in enumerate(sensors)], dtype=float) for k in _SENSOR_KEYS}
-    return _core.FlightScenario(layout, value["scan_rate_hz"], value["sigma_range_m"],
-                                np.deg2rad(value["sigma_azimuth_deg"]), np.deg2rad(value["bias_deg"]),
-                                value["scan_phase_s"])
+    value = {"scan_rate_hz": np.array(drawn.scan_rate_hz, dtype=float),
+             "sigma_range_m": np.array(drawn.sigma_range_m, dtype=float),
+             "sigma_azimuth_rad": np.array(drawn.sigma_azimuth_rad, dtype=float),
+             "bias_rad": np.array(drawn.bias_rad, dtype=float),
+             "scan_phase_s": np.array(drawn.scan_phase_s, dtype=float)}
+    given = {"scan_rate_hz": ("scan_rate_hz", float), "sigma_range_m": ("sigma_range_m", float),
+             "sigma_azimuth_deg": ("sigma_azimuth_rad", math.radians), "bias_deg": ("bias_rad", math.radians),
+             "scan_phase_s": ("scan_phase_s", float)}
+    for i, s in enumerate(sensors):
+        for key, v in s.items():
+            name, convert = given[key]
+            value[name][i] = convert(v)
+    return _core.FlightScenario(layout, value["scan_rate_hz"], value["sigma_range_m"], value["sigma_azimuth_rad"],
+                                value["bias_rad"], value["scan_phase_s"])
 
 
 @dataclass
@@ -148,11 +159,12 @@ class SimulatedFlight:
 
 
 def simulate_flight(layout: PathLike, seed: int = 1) -> SimulatedFlight:
-    """Simulate a calibration flight over ``layout`` (a built-in name or a layout JSON file)."""
+    """Simulate a calibration flight over ``layout`` (a built-in name or a layout JSON file): Monte Carlo
+    run ``seed`` (settings the layout file fixes replace the drawn ones; the noise stays the run's)."""
     lay, sensors = load_layout(layout)
     scenario = draw_scenario(lay, seed, sensors)
     try:
-        data = _core.simulate_flight(scenario, seed)
+        data = _core.simulate_run(scenario, seed, STUDY_SEED)
     except ValueError as exc:
         builtin = os.fspath(layout) in _core.builtin_layout_names()
         raise InputError(str(exc), source=None if builtin else layout) from None

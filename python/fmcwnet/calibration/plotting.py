@@ -18,7 +18,7 @@ from typing import Any, Dict, List, Optional, Sequence, Union
 import numpy as np
 
 from ..files import ensure_output_path
-from .report import wrap
+from .._core import wrap_angle
 
 __all__ = ["report_figure", "batch_report_figure", "montecarlo_figures", "routes_figure"]
 
@@ -55,7 +55,7 @@ def _bias_panel(ax, radar: Sequence[str], bias_rad: np.ndarray, std_rad: np.ndar
     std = np.rad2deg(std_rad)
     if truth is not None:
         true = np.rad2deg(truth["bias_rad"])
-        after = np.rad2deg(wrap(bias_rad - truth["bias_rad"]))
+        after = np.rad2deg(wrap_angle(bias_rad - truth["bias_rad"]))
         ax.bar(x - 0.2, true, 0.4, color="0.7", label="before: true bias")
         ax.bar(x + 0.2, after, 0.4, yerr=2 * std, color="C3", capsize=3, label="after: bias left (±2 std)")
         ax.plot(x - 0.2, est, "k_", ms=18, mew=2, label="estimated bias")
@@ -227,7 +227,7 @@ def batch_report_figure(path: PathLike, sites, calibration, plots, truth: Option
     ax_std.bar(x - 0.2, np.rad2deg(calibration.std_rad), 0.4, color="C0", label="std (normal matrix)")
     ax_std.bar(x + 0.2, np.rad2deg(calibration.crlb_rad), 0.4, color="0.6", label="CRLB")
     if truth is not None:
-        err = np.abs(np.rad2deg(wrap(calibration.bias_rad - truth["bias_rad"])))
+        err = np.abs(np.rad2deg(wrap_angle(calibration.bias_rad - truth["bias_rad"])))
         ax_std.plot(x, err, "kD", ms=5, label="|error| (truth)")
     ax_std.set_xticks(x, sites.radar)
     ax_std.set_ylabel("bias uncertainty [deg]")

@@ -14,12 +14,9 @@ from typing import Optional
 
 import numpy as np
 
+from .._core import wrap_angle
+
 __all__ = ["ReferenceResult", "reference_calibrate", "reference_solve_epoch"]
-
-
-def _wrap(a):
-    """Wrap to (-pi, pi]."""
-    return np.pi - np.mod(np.pi - np.asarray(a, dtype=float), 2.0 * np.pi)
 
 
 @dataclass
@@ -54,12 +51,12 @@ def reference_solve_epoch(site_en: np.ndarray, distance_m: np.ndarray, azimuth_f
         a[1::2, 0] = rel[:, 1] / r2  # m_Ax: d/dx atan2(x, y), eq. (17)
         a[1::2, 1] = -rel[:, 0] / r2  # m_Ay
         d[0::2] = distance_m - r
-        d[1::2] = _wrap(azimuth_frame_rad - np.arctan2(rel[:, 0], rel[:, 1]))
+        d[1::2] = wrap_angle(azimuth_frame_rad - np.arctan2(rel[:, 0], rel[:, 1]))
         x = np.linalg.lstsq(a, d, rcond=None)[0]  # eq. (20)
         p = p + x[:2]  # eq. (22)
         if abs(x[0]) <= convergence_m and abs(x[1]) <= convergence_m:
             break
-    return p, _wrap(x[2:]), it
+    return p, wrap_angle(x[2:]), it
 
 
 def _interpolate(t: np.ndarray, values: np.ndarray, at: float, angle: bool) -> float:
@@ -69,7 +66,7 @@ def _interpolate(t: np.ndarray, values: np.ndarray, at: float, angle: bool) -> f
         return float(values[j])
     f = (at - t[j]) / (t[j + 1] - t[j])
     step = values[j + 1] - values[j]
-    return float(values[j] + f * (_wrap(step) if angle else step))
+    return float(values[j] + f * (wrap_angle(step) if angle else step))
 
 
 def reference_calibrate(site_enu_m: np.ndarray, north_offset_rad: np.ndarray, time_s: np.ndarray,

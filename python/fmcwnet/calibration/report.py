@@ -1,24 +1,18 @@
-"""Text shared by the calibration tables of both methods: angles as degrees text, right-aligned
-columns and the columns against a simulated flight's truth."""
+"""How calibration results are reported by both methods: angles as degrees text and JSON values,
+right-aligned tables, the columns against a simulated flight's truth and the 99 % Gaussian factor."""
 
 from __future__ import annotations
 
 import math
 from statistics import NormalDist
-from typing import Any, List, Optional, Sequence
+from typing import List, Optional, Sequence
 
-import numpy as np
+from .._core import wrap_angle
 
-__all__ = ["wrap", "num", "deg_or_none", "deg_text", "table", "TRUTH_HEAD", "truth_cells", "P99_SIGMAS"]
+__all__ = ["num", "deg_or_none", "deg_text", "table", "TRUTH_HEAD", "truth_cells", "P99_SIGMAS"]
 
 TRUTH_HEAD = ["true_bias_deg", "error_deg", "error/std"]
 P99_SIGMAS = NormalDist().inv_cdf(0.995)  # |N(0, s)| <= 2.576 s with probability 0.99 (Gaussian)
-
-
-def wrap(a: Any) -> Any:
-    """Angle(s) in radians wrapped to [-pi, pi): a float for a scalar, else an array."""
-    w = np.remainder(np.asarray(a, dtype=float) + np.pi, 2.0 * np.pi) - np.pi
-    return float(w) if np.ndim(w) == 0 else w
 
 
 def num(x: float) -> Optional[float]:
@@ -38,7 +32,7 @@ def deg_text(x: float, digits: int, sign: str = "") -> str:
 
 def truth_cells(bias_rad: float, std_rad: float, true_bias_rad: float) -> List[str]:
     """The cells under :data:`TRUTH_HEAD`: the true bias, the error left and error / std."""
-    err = wrap(bias_rad - true_bias_rad)
+    err = wrap_angle(bias_rad - true_bias_rad)
     ratio = f"{err / std_rad:+.2f}" if math.isfinite(err) and std_rad > 0 else "-"
     return [deg_text(true_bias_rad, 4, "+"), deg_text(err, 4, "+"), ratio]
 

@@ -32,6 +32,30 @@ TEST(MonteCarlo, SameNumbersOnOneAndTwoThreads) {
   EXPECT_TRUE(c.after_rad == a.after_rad.bottomRows(50));
 }
 
+// One run as a flight (what `fmcwnet simulate-flight --seed r` writes) is the run the Monte Carlo
+// solves: the same settings, and the paper's method on its plots gives the same error after.
+TEST(MonteCarlo, OneRunAsAFlightIsThatRun) {
+  const fc::Layout layout = fc::builtin_layout("square");
+  fc::MonteCarloOptions o;
+  o.runs = 8;
+  o.seed = 7;
+  const fc::MonteCarloResult mc = fc::montecarlo(layout, o);
+  for (std::uint64_t run : {0u, 5u}) {
+    const fc::FlightScenario sc = fc::run_settings(layout, o, run);
+    const auto r = static_cast<Eigen::Index>(run);
+    EXPECT_TRUE(sc.bias_rad.transpose() == mc.before_rad.row(r));
+    EXPECT_TRUE(sc.sigma_range_m.transpose() == mc.sigma_range_m.row(r));
+    EXPECT_TRUE(sc.sigma_azimuth_rad.transpose() == mc.sigma_azimuth_rad.row(r));
+    EXPECT_TRUE(sc.scan_rate_hz.transpose() == mc.scan_rate_hz.row(r));
+    const fc::SimulatedFlight flight = fc::simulate_run(sc, o, run);
+    const fc::CalibrationResult cal = fc::calibrate(layout.sites, flight.plots, o.calibration);
+    EXPECT_EQ(cal.epochs, mc.epochs[r]);
+    for (Eigen::Index i = 0; i < sc.bias_rad.size(); ++i)
+      EXPECT_NEAR(fmcwnet::wrap_angle(sc.bias_rad[i] + cal.correction_rad[i]), mc.after_rad(r, i),
+                  1e-12);
+  }
+}
+
 // The paper's error model draws: sets of section 3 and biases within +-15 deg.
 TEST(MonteCarlo, DrawsFollowSection3) {
   fc::MonteCarloOptions o;
