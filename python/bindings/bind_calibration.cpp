@@ -11,6 +11,7 @@
 #include <optional>
 #include <variant>
 
+#include "array_out.hpp"
 #include "calibration_args.hpp"
 #include "fmcwnet/calibration/calibrate.hpp"
 #include "fmcwnet/calibration/geodesy.hpp"
@@ -19,30 +20,12 @@
 #include "fmcwnet/calibration/simulate.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "layout_arg.hpp"
-#include "struct_dict.hpp"
+#include "calibration_fields.hpp"
 
 namespace py = pybind11;
 
 namespace fmcwnet::python {
 namespace {
-
-namespace fc = fmcwnet::calibration;
-using RowsX3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-using RowsX2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
-using Vec = Eigen::VectorXd;
-using VecI64 = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>;
-using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-template <typename T>
-py::array_t<T> to_array(const std::vector<T>& v) {
-  return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
-}
-
-py::array_t<double> to_array(const std::vector<double>& v, py::ssize_t rows, py::ssize_t cols) {
-  py::array_t<double> a({rows, cols});
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
 
 VecI64 to_i64(const Eigen::VectorXi& v) {
   return v.cast<std::int64_t>();
@@ -112,34 +95,14 @@ py::dict flight_dict(const fc::SimulatedFlight& f) {
   d["radar"] = radar;
   d["range_m"] = r;
   d["azimuth_rad"] = a;
-  d["true_range_m"] = to_array(f.true_range_m);
-  d["true_azimuth_rad"] = to_array(f.true_azimuth_rad);
+  d["true_range_m"] = array_of(f.true_range_m);
+  d["true_azimuth_rad"] = array_of(f.true_azimuth_rad);
   d["drone_enu_m"] = RowsX3(f.drone_enu_m);
   d["scan_phase_s"] = Vec(f.scan_phase_s);
   return d;
 }
 
 }  // namespace
-
-// The Monte Carlo summary (MonteCarloResult.summary(), montecarlo_summary()): one dict per radar.
-template <>
-struct Fields<fc::ErrorStats> {
-  static auto list() {
-    using S = fc::ErrorStats;
-    return std::make_tuple(field("mean_rad", &S::mean_rad), field("std_rad", &S::std_rad),
-                           field("best_rad", &S::best_rad), field("worst_rad", &S::worst_rad),
-                           field("above_6deg_fraction", &S::above_6deg_fraction));
-  }
-};
-template <>
-struct Fields<fc::RadarSummary> {
-  static auto list() {
-    using S = fc::RadarSummary;
-    return std::make_tuple(field("before", &S::before), field("after", &S::after),
-                           field("worse_fraction", &S::worse_fraction),
-                           field("failed_runs", &S::failed_runs));
-  }
-};
 
 void bind_calibration(py::module_& m) {
   py::class_<fc::CalibrationOptions>(m, "CalibrationOptions",
@@ -176,7 +139,7 @@ void bind_calibration(py::module_& m) {
       .def_readonly("rejected_diverged", &fc::CalibrationResult::rejected_diverged)
       .def_readonly("warnings", &fc::CalibrationResult::warnings)
       .def_property_readonly(
-          "epoch_time_s", [](const fc::CalibrationResult& r) { return to_array(r.epoch_time_s); })
+          "epoch_time_s", [](const fc::CalibrationResult& r) { return array_of(r.epoch_time_s); })
       .def_property_readonly("epoch_reference_radar",
                              [](const fc::CalibrationResult& r) {
                                return VecI64(Eigen::Map<const Eigen::VectorXi>(
@@ -193,9 +156,9 @@ void bind_calibration(py::module_& m) {
           })
       .def_property_readonly(
           "drone_en_m",
-          [](const fc::CalibrationResult& r) { return to_array(r.drone_en_m, r.epochs, 2); })
+          [](const fc::CalibrationResult& r) { return array_of(r.drone_en_m, {r.epochs, 2}); })
       .def_property_readonly("epoch_bias_rad", [](const fc::CalibrationResult& r) {
-        return to_array(r.epoch_bias_rad, r.epochs, r.bias_rad.size());
+        return array_of(r.epoch_bias_rad, {r.epochs, r.bias_rad.size()});
       });
 
   m.def(
@@ -283,23 +246,7 @@ void bind_calibration(py::module_& m) {
   m.def(
       "check_route",
       [](const fc::Layout& l, double step_s, double turn_window_s) {
-        const fc::RouteReport r = fc::check_route(l, step_s, turn_window_s);
-        py::dict d;
-        d["length_m"] = r.length_m;
-        d["duration_s"] = r.duration_s;
-        d["min_distance_m"] = r.min_distance_m;
-        d["max_distance_m"] = r.max_distance_m;
-        d["min_abs_radial_speed_mps"] = r.min_abs_radial_speed_mps;
-        d["min_radial_speed_mps"] = r.min_radial_speed_mps;
-        d["max_radial_speed_mps"] = r.max_radial_speed_mps;
-        py::dict samples;
-        samples["time_s"] = r.sample_time_s;
-        samples["near_turn"] = r.sample_near_turn;
-        samples["distance_m"] = r.sample_distance_m;
-        samples["radial_speed_mps"] = r.sample_radial_speed_mps;
-        samples["azimuth_rad"] = r.sample_azimuth_rad;
-        d["samples"] = samples;
-        return d;
+        return route_report_dict(fc::check_route(l, step_s, turn_window_s));
       },
       py::arg("layout"), py::arg("step_s") = 0.1, py::arg("turn_window_s") = 5.0,
       "The paper's route criteria measured on a layout's route (per-radar arrays).");

@@ -20,19 +20,13 @@
 #include "fmcwnet/calibration/layout.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "layout_arg.hpp"
-#include "struct_dict.hpp"
+#include "calibration_fields.hpp"
 
 namespace py = pybind11;
 
 namespace fmcwnet::python {
 namespace {
 
-namespace fc = fmcwnet::calibration;
-using RowsX3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-using RowsX2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
-using Vec = Eigen::VectorXd;
-using VecI64 = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>;
-using VecBool = Eigen::Matrix<bool, Eigen::Dynamic, 1>;
 
 fc::DroneTrack make_track(const std::optional<Vec>& time_s, const std::optional<RowsX3>& enu,
                           const char* what) {
@@ -63,32 +57,6 @@ auto per_radar(const fc::BatchResult& r, M fc::BatchRadarResult::*field) {
   }
 }
 
-}  // namespace
-
-// The fault Monte Carlo summary (FaultMonteCarloResult.summary(), fault_summary()): one dict per radar.
-template <>
-struct Fields<fc::MethodErrorStats> {
-  static auto list() {
-    using S = fc::MethodErrorStats;
-    return std::make_tuple(field("mean_rad", &S::mean_rad), field("std_rad", &S::std_rad),
-                           field("rmse_rad", &S::rmse_rad), field("p99_rad", &S::p99_rad),
-                           field("worst_rad", &S::worst_rad), field("worse_fraction", &S::worse_fraction),
-                           field("max_worsening_rad", &S::max_worsening_rad),
-                           field("failed_runs", &S::failed_runs));
-  }
-};
-template <>
-struct Fields<fc::FaultRadarSummary> {
-  static auto list() {
-    using S = fc::FaultRadarSummary;
-    return std::make_tuple(field("paper", &S::paper), field("batch", &S::batch),
-                           field("compared_runs", &S::compared_runs),
-                           field("crlb_rms_rad", &S::crlb_rms_rad),
-                           field("rmse_over_crlb", &S::rmse_over_crlb));
-  }
-};
-
-namespace {
 
 fc::FaultOptions faults_of(const std::variant<fc::FaultOptions, std::string>& faults) {
   return std::holds_alternative<std::string>(faults)

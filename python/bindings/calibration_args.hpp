@@ -13,10 +13,19 @@
 
 namespace fmcwnet::python {
 
+// The array types of the calibration bindings (numpy row-major where rows are records).
+namespace fc = fmcwnet::calibration;
+using RowsX3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using RowsX2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using Vec = Eigen::VectorXd;
+using VecI64 = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>;
+using VecBool = Eigen::Matrix<bool, Eigen::Dynamic, 1>;
+
 // Sites from arrays; sigma arrays optional (NaN entries = unknown), heights optional (the
 // datum of a known drone height).
 inline std::vector<calibration::RadarSite> make_sites(
-    const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& enu,
+    const Eigen::Ref<const RowsX3>& enu,
     const Eigen::Ref<const Eigen::VectorXd>& north,
     const std::optional<Eigen::VectorXd>& sigma_range,
     const std::optional<Eigen::VectorXd>& sigma_azimuth,

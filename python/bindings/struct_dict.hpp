@@ -13,7 +13,8 @@ namespace fmcwnet::python {
 namespace py = pybind11;
 
 template <typename S>
-struct Fields;  // specialized per struct: static auto list() { return std::make_tuple(field(...)...); }
+struct Fields;  // specialized per struct: static auto list() { return
+                // std::make_tuple(field(...)...); }
 
 template <typename S, typename M>
 std::pair<const char*, M S::*> field(const char* name, M S::*member) {
@@ -37,12 +38,17 @@ py::object value_of(const M& v) {
   }
 }
 
+// The fields of `table` (a tuple of field(...)) of s; dict_of(s) uses Fields<S>::list().
+template <typename S, typename Table>
+py::dict dict_of(const S& s, const Table& table) {
+  py::dict d;
+  std::apply([&](const auto&... f) { ((d[f.first] = value_of(s.*(f.second))), ...); }, table);
+  return d;
+}
+
 template <typename S>
 py::dict dict_of(const S& s) {
-  py::dict d;
-  std::apply([&](const auto&... f) { ((d[f.first] = value_of(s.*(f.second))), ...); },
-             Fields<S>::list());
-  return d;
+  return dict_of(s, Fields<S>::list());
 }
 
 template <typename S>

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'paper_sensor_sets', 'parse_faults', 'range_doppler_map', 'refine', 'run_settings', 'simulate_flight', 'simulate_frame', 'simulate_run', 'wrap_angle']
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'paper_sensor_sets', 'parse_faults', 'range_doppler_map', 'refine', 'run_settings', 'simulate_flight', 'simulate_frame', 'simulate_run', 'solve_assignment', 'wrap_angle']
 class CalibrationOptions:
     """
     Options of the paper's per-epoch method (Nowak 2019).
@@ -1237,6 +1237,153 @@ class ZoomOptions:
     @stopband_db.setter
     def stopband_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class TrackerOptions:
+    """
+    Per-radar tracker settings (tracker.hpp, docs/tracking.md); validated on construction and by validate().
+    """
+    def __init__(self, **kwargs) -> None:
+        """
+        TrackerOptions(**fields): defaults for every field not given.
+        """
+    def is_valid(self) -> bool:
+        ...
+    def validate(self) -> None:
+        """
+        Raise ValueError naming the first bad field.
+        """
+    @property
+    def azimuth_acceleration_sigma_radps2(self) -> float:
+        ...
+    @azimuth_acceleration_sigma_radps2.setter
+    def azimuth_acceleration_sigma_radps2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def azimuth_sigma_rad(self) -> float:
+        ...
+    @azimuth_sigma_rad.setter
+    def azimuth_sigma_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def confirm_hits(self) -> int:
+        ...
+    @confirm_hits.setter
+    def confirm_hits(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def confirm_window(self) -> int:
+        ...
+    @confirm_window.setter
+    def confirm_window(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gate_chi2(self) -> float:
+        ...
+    @gate_chi2.setter
+    def gate_chi2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def initial_azimuth_rate_sigma_radps(self) -> float:
+        ...
+    @initial_azimuth_rate_sigma_radps.setter
+    def initial_azimuth_rate_sigma_radps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_misses(self) -> int:
+        ...
+    @max_misses.setter
+    def max_misses(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_tracks(self) -> int:
+        ...
+    @max_tracks.setter
+    def max_tracks(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def radial_velocity_sigma_mps(self) -> float:
+        ...
+    @radial_velocity_sigma_mps.setter
+    def radial_velocity_sigma_mps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_acceleration_sigma_mps2(self) -> float:
+        ...
+    @range_acceleration_sigma_mps2.setter
+    def range_acceleration_sigma_mps2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_sigma_m(self) -> float:
+        ...
+    @range_sigma_m.setter
+    def range_sigma_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class TrackReport:
+    """
+    One live track after a frame's update (tracker.hpp).
+    """
+    @property
+    def azimuth_rad(self) -> float:
+        ...
+    @property
+    def azimuth_rate_radps(self) -> float:
+        ...
+    @property
+    def azimuth_sigma_rad(self) -> float:
+        ...
+    @property
+    def confirmed(self) -> bool:
+        ...
+    @property
+    def detection(self) -> int:
+        ...
+    @property
+    def hits(self) -> int:
+        ...
+    @property
+    def misses(self) -> int:
+        ...
+    @property
+    def power_db(self) -> float:
+        ...
+    @property
+    def radial_velocity_mps(self) -> float:
+        ...
+    @property
+    def radial_velocity_sigma_mps(self) -> float:
+        ...
+    @property
+    def range_m(self) -> float:
+        ...
+    @property
+    def range_sigma_m(self) -> float:
+        ...
+    @property
+    def track_id(self) -> int:
+        ...
+    @property
+    def updated(self) -> bool:
+        ...
+class Tracker:
+    """
+    Per-radar tracker: CV Kalman filters, gating, GNN, M-of-N (tracker.hpp). Not thread-safe: one per radar.
+    """
+    def __init__(self, options: TrackerOptions = ...) -> None:
+        ...
+    def reset(self) -> None:
+        ...
+    def update(self, time_s: typing.SupportsFloat | typing.SupportsIndex, detections: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 4]", "flags.c_contiguous"]) -> list[TrackReport]:
+        """
+        One frame: detections (n, 4) [range_m, azimuth_rad, radial_velocity_mps, power_db]; returns every live track (TrackReport list).
+        """
+    @property
+    def confirmed_count(self) -> int:
+        ...
+    @property
+    def frames(self) -> int:
+        ...
+    @property
+    def options(self) -> TrackerOptions:
+        ...
 def apply_corrections(azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], correction_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
     eq. (24): wrap(azimuth + correction[radar]).
@@ -1370,6 +1517,10 @@ def simulate_frame(waveform: Waveform, options: SimulationOptions) -> Simulation
 def simulate_run(scenario: FlightScenario, run: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> dict:
     """
     Run `run` of montecarlo(seed=seed) as a flight (same dict as simulate_flight): with the scenario of run_settings(layout, run, seed) exactly the plots that run solves.
+    """
+def solve_assignment(cost: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"]) -> list[int]:
+    """
+    Minimum-cost assignment (Hungarian): per row the column or -1.
     """
 def wrap_angle(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
     """

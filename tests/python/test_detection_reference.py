@@ -16,7 +16,7 @@ SMALL = Path(__file__).resolve().parents[2] / "data" / "radars" / "small.json"
 
 
 def beat_cube(waveform, targets, noise_std, seed):
-    """The beat model of conventions.md written out in numpy (independent of the core simulator)."""
+    """The beat model of docs/conventions.md written out in numpy (independent of the core simulator)."""
     L, P, N = waveform.rx, waveform.chirps_per_frame, waveform.samples_per_chirp
     lam = C / waveform.carrier_hz
     d = waveform.element_spacing_m or lam

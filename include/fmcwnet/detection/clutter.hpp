@@ -1,6 +1,6 @@
 #pragma once
 // Stationary clutter mitigation before the autocorrelation (section 6.1, Choi 2018, with the
-// conventions.md erratum: the mean over chirps is removed before the subspace projection).
+// docs/conventions.md erratum: the mean over chirps is removed before the subspace projection).
 //
 // kMean: y[l,p,n] -= (1/P) sum_p y[l,p,n] (removes every zero-Doppler return exactly).
 // kSubspace: kMean, then the subspace projection of eqs. (23)-(24) after Tivive et al. [30] (wall

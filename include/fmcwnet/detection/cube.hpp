@@ -1,6 +1,6 @@
 #pragma once
 // A frame of beat samples, layout [rx antenna l][chirp p][fast-time sample n], C order
-// (numpy shape (L, P, N)); see conventions.md.
+// (numpy shape (L, P, N)); see docs/conventions.md.
 
 #include <complex>
 #include <cstddef>

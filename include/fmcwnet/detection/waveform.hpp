@@ -1,5 +1,5 @@
 #pragma once
-// FMCW waveform and receive array (Choi 2018, section 2; corrected per conventions.md).
+// FMCW waveform and receive array (Choi 2018, section 2; corrected per docs/conventions.md).
 
 #include <optional>
 #include <string>

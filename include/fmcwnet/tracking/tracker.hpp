@@ -19,7 +19,7 @@
 namespace fmcwnet::tracking {
 
 // One detection of one frame, in the radar's coordinates (azimuth from boresight, positive toward
-// element 0; range rate positive receding; conventions.md).
+// element 0; range rate positive receding; docs/conventions.md).
 struct Measurement {
   double range_m = 0.0;
   double azimuth_rad = 0.0;

@@ -141,10 +141,11 @@ def draw_scenario(layout: "_core.Layout", seed: int, sensors: Optional[Sequence[
     given = {"scan_rate_hz": ("scan_rate_hz", float), "sigma_range_m": ("sigma_range_m", float),
              "sigma_azimuth_deg": ("sigma_azimuth_rad", math.radians), "bias_deg": ("bias_rad", math.radians),
              "scan_phase_s": ("scan_phase_s", float)}
-    for i, s in enumerate(sensors):
-        for key, v in s.items():
-            name, convert = given[key]
-            value[name][i] = convert(v)
+    for i, s in enumerate(sensors):  # the sector keys (heading_deg, fov_deg) are the layout's, not drawn
+        for key in _SENSOR_KEYS:
+            if key in s:
+                name, convert = given[key]
+                value[name][i] = convert(s[key])
     return _core.FlightScenario(layout, value["scan_rate_hz"], value["sigma_range_m"], value["sigma_azimuth_rad"],
                                 value["bias_rad"], value["scan_phase_s"])
 

@@ -1,7 +1,7 @@
 """Detection on one frame: input checks, the MUSIC and FFT detectors of the core, the frame simulator.
 
 Cubes are numpy arrays of shape (L, P, N) = (rx, chirps, fast-time samples), complex64 or
-complex128 (conventions.md). SI units inside; degrees only in fields named ``_deg``.
+complex128 (docs/conventions.md). SI units inside; degrees only in fields named ``_deg``.
 """
 
 from __future__ import annotations

@@ -63,7 +63,7 @@ def fft_maps(cube: np.ndarray, radar: "Radar", threads: int = 0, azimuth_bins: O
     spatial = (np.arange(bins) - bins // 2) / bins  # cycles per element
     sin_az = spatial * w.wavelength_m / w.spacing_m
     keep = np.abs(sin_az) <= 1.0
-    # matched filter across the elements: sum_l X_l exp(-j 2 pi nu l) (beat model of conventions.md)
+    # matched filter across the elements: sum_l X_l exp(-j 2 pi nu l) (beat model of docs/conventions.md)
     steer = np.exp(-2j * np.pi * np.outer(spatial[keep], np.arange(spectrum.shape[0])))  # (W', L)
     beam = np.einsum("al,lmk->amk", steer, spectrum[:, :, :valid])  # (W', P_fft, valid)
     return DetectionMaps(range_m=range_m, velocity_mps=velocity, azimuth_deg=np.degrees(np.arcsin(sin_az[keep])),

@@ -1,4 +1,4 @@
-"""A straightforward numpy implementation of Choi 2018, eqs. (16)-(22), corrected per conventions.md.
+"""A straightforward numpy implementation of Choi 2018, eqs. (16)-(22), corrected per docs/conventions.md.
 
 Independent of the C++ core: it is the check of fmcwnet's spectrum in the tests and the baseline
 of bench/python/bench_detection.py. Nothing here is fast on purpose: the autocorrelation is the

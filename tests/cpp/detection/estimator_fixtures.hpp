@@ -46,7 +46,7 @@ inline Detection truth_of(const Scatterer& s) {
   return d;
 }
 
-// The beat contract of conventions.md written out directly (independent of the simulator):
+// The beat contract of docs/conventions.md written out directly (independent of the simulator):
 // y[l,p,n] = a exp(j 2 pi (f_b n T_s + f_v p T_PRI + (d / lambda) sin(phi) l)) + noise.
 inline CubeD contract_cube(const Waveform& w, const std::vector<Scatterer>& targets,
                            double noise_power, std::uint64_t seed, bool add_noise = true) {

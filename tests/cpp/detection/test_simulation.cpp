@@ -1,4 +1,4 @@
-// De-chirp signs and the frame simulator against the beat-signal contract (conventions.md).
+// De-chirp signs and the frame simulator against the beat-signal contract (docs/conventions.md).
 #include <fmcwnet/detection.hpp>
 
 #include <gtest/gtest.h>
