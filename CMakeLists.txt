@@ -56,6 +56,7 @@ set(FMCWNET_PUBLIC_HEADERS
     include/fmcwnet/detection/clutter.hpp
     include/fmcwnet/detection/crb.hpp
     include/fmcwnet/detection/cube.hpp
+    include/fmcwnet/detection/detector.hpp
     include/fmcwnet/detection/fft_chain.hpp
     include/fmcwnet/detection/music.hpp
     include/fmcwnet/detection/music_spectrum.hpp

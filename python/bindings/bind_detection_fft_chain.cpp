@@ -115,13 +115,13 @@ void bind_detection_fft_chain(py::module_& m) {
   py::class_<FftOptions>(m, "FftOptions",
                          "The conventional chain: range-Doppler map, CFAR, phase comparison.")
       .def(py::init(
-               [](const RangeDopplerOptions& map, const CfarOptions& cfar, bool coupling,
-                  int max_detections) { return FftOptions{map, cfar, coupling, max_detections}; }),
+               [](const RangeDopplerOptions& map, const CfarOptions& cfar, int max_detections) {
+                 return FftOptions{map, cfar, max_detections};
+               }),
            py::arg("map") = RangeDopplerOptions(), py::arg("cfar") = CfarOptions(),
-           py::arg("range_doppler_coupling") = false, py::arg("max_detections") = 0)
+           py::arg("max_detections") = 0)
       .def_readwrite("map", &FftOptions::map)
       .def_readwrite("cfar", &FftOptions::cfar)
-      .def_readwrite("range_doppler_coupling", &FftOptions::range_doppler_coupling)
       .def_readwrite("max_detections", &FftOptions::max_detections);
 
   py::class_<RangeDopplerMap>(m, "RangeDopplerMap",
@@ -200,15 +200,6 @@ void bind_detection_fft_chain(py::module_& m) {
       "CFAR on a RangeDopplerMap: {'detected': bool (P_fft, N_fft), 'threshold': (P_fft, N_fft) (0 "
       "outside the "
       "valid range bins), 'peaks': [CfarPeak] one per cluster, strongest first}.");
-
-  m.def(
-      "detect_fft",
-      [](const py::object& cube, const Waveform& w, const FftOptions& o) {
-        return with_cube(cube, [&](auto v) { return detect_fft(v, w, o); });
-      },
-      py::arg("cube"), py::arg("waveform"), py::arg("options") = FftOptions(),
-      "The conventional chain: range-Doppler map, CFAR, clusters, off-grid peaks, phase-comparison "
-      "azimuth.");
 }
 
 }  // namespace fmcwnet::python

@@ -8,6 +8,7 @@
 #include <fmcwnet/core/angles.hpp>
 #include <fmcwnet/core/error.hpp>
 #include <fmcwnet/detection/crb.hpp>
+#include <fmcwnet/detection/music.hpp>
 #include <fmcwnet/detection/refine.hpp>
 #include <fmcwnet/detection/zoom.hpp>
 
@@ -31,27 +32,25 @@ void bind_detection_refinement(py::module_& m) {
       .def_property_readonly("azimuth_deg",
                              [](const CrbResult& r) { return rad_to_deg(r.azimuth_rad); });
   m.def("crb", &crb, py::arg("waveform"), py::arg("target"), py::arg("snr_db"),
-        py::arg("coupling") = false,
-        "CRB of one target's range, radial velocity and azimuth; snr_db per sample and element "
-        "(|a|^2 / noise).");
+        "CRB of one target's range, radial velocity and azimuth at the frame start under "
+        "waveform.model; snr_db per sample and element (|a|^2 / noise).");
 
   py::class_<RefineOptions>(m, "RefineOptions",
                             "Full-data likelihood refinement (Newton + cyclic RELAX).")
       .def(py::init([](int max_sweeps, int newton_iterations, double tolerance_bins,
-                       bool remove_chirp_mean, bool coupling, double merge_bins, double min_snr_db,
-                       int threads) {
-             return RefineOptions{max_sweeps, newton_iterations, tolerance_bins, remove_chirp_mean,
-                                  coupling,   merge_bins,        min_snr_db,     threads};
+                       bool remove_chirp_mean, double merge_bins, double min_snr_db, int threads) {
+             return RefineOptions{max_sweeps,        newton_iterations, tolerance_bins,
+                                  remove_chirp_mean, merge_bins,        min_snr_db,
+                                  threads};
            }),
            py::arg("max_sweeps") = 50, py::arg("newton_iterations") = 20,
            py::arg("tolerance_bins") = 1e-6, py::arg("remove_chirp_mean") = false,
-           py::arg("range_doppler_coupling") = false, py::arg("merge_bins") = 0.25,
+           py::arg("merge_bins") = 0.25,
            py::arg("min_snr_db") = 13.0, py::arg("threads") = 1)
       .def_readwrite("max_sweeps", &RefineOptions::max_sweeps)
       .def_readwrite("newton_iterations", &RefineOptions::newton_iterations)
       .def_readwrite("tolerance_bins", &RefineOptions::tolerance_bins)
       .def_readwrite("remove_chirp_mean", &RefineOptions::remove_chirp_mean)
-      .def_readwrite("range_doppler_coupling", &RefineOptions::range_doppler_coupling)
       .def_readwrite("merge_bins", &RefineOptions::merge_bins)
       .def_readwrite("min_snr_db", &RefineOptions::min_snr_db)
       .def_readwrite("threads", &RefineOptions::threads);
@@ -96,21 +95,22 @@ void bind_detection_refinement(py::module_& m) {
       py::arg("options") = RefineOptions());
 
   py::class_<ZoomOptions>(m, "ZoomOptions",
-                          "Zoom mode: coarse CFAR, zoomed MUSIC per cell, full-data refinement.")
+                          "Zoom method settings (zoom.hpp); the windows' estimator is a "
+                          "MusicOptions and the coarse stage an FftOptions (Detector).")
       .def(py::init<>())
-      .def_readwrite("coarse", &ZoomOptions::coarse)
-      .def_readwrite("music", &ZoomOptions::music)
       .def_readwrite("range_decimation", &ZoomOptions::range_decimation)
       .def_readwrite("doppler_decimation", &ZoomOptions::doppler_decimation)
       .def_readwrite("snapshot_ratio", &ZoomOptions::snapshot_ratio)
       .def_readwrite("stopband_db", &ZoomOptions::stopband_db)
-      .def_readwrite("max_cells", &ZoomOptions::max_cells)
-      .def_readwrite("max_peaks_per_cell", &ZoomOptions::max_peaks_per_cell)
+      .def_readwrite("max_windows", &ZoomOptions::max_windows)
+      .def_readwrite("max_peaks_per_window", &ZoomOptions::max_peaks_per_window)
+      .def_readwrite("max_model_order", &ZoomOptions::max_model_order)
       .def_readwrite("refine", &ZoomOptions::refine)
       .def(
           "plan",
-          [](const ZoomOptions& o, const Waveform& w) {
-            const ZoomPlan p = plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, o);
+          [](const ZoomOptions& o, const Waveform& w, const MusicOptions& estimator) {
+            const ZoomPlan p =
+                plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, estimator, o);
             py::dict d;
             d["range_decimation"] = p.fast.factor;
             d["range_taps"] = p.fast.taps;
@@ -120,21 +120,8 @@ void bind_detection_refinement(py::module_& m) {
             d["doppler_chirps"] = p.slow.outputs;
             return d;
           },
-          py::arg("waveform"), "The window decimations chosen for this waveform (plan_zoom).");
-  m.def(
-      "detect_zoom",
-      [](const py::object& cube, const Waveform& w, const ZoomOptions& o) {
-        return with_cube(cube, [&](auto v) { return detect_zoom(v, w, o); });
-      },
-      py::arg("cube"), py::arg("waveform"), py::arg("options") = ZoomOptions(),
-      "Zoom mode: CFAR cells, band-pass + decimation per cell, 3D smoothed MUSIC on each window, "
-      "refinement.");
-  m.def(
-      "detect_zoom",
-      [](const py::object& cube, const Waveform& w, const MusicOptions& o) {
-        return with_cube(cube, [&](auto v) { return detect_zoom(v, w, o); });
-      },
-      py::arg("cube"), py::arg("waveform"), py::arg("options"));
+          py::arg("waveform"), py::arg("estimator") = MusicOptions{},
+          "The window decimations chosen for this waveform (plan_zoom).");
 }
 
 }  // namespace fmcwnet::python
