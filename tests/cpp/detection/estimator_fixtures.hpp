@@ -53,7 +53,7 @@ inline Waveform separable(Waveform w) {
   return w;
 }
 
-// The separable beat contract of conventions.md written out directly (independent of the
+// The separable beat contract of docs/conventions.md written out directly (independent of the
 // simulator; the data of a radar whose model terms are all off, see separable()):
 // y[l,p,n] = a exp(j 2 pi (f_b n T_s + f_v p T_PRI + (d / lambda) sin(phi) l)) + noise.
 inline CubeD contract_cube(const Waveform& w, const std::vector<Scatterer>& targets,
