@@ -2,6 +2,7 @@
 // Network north calibration (Nowak et al. 2019).
 #include "fmcwnet/core.hpp"
 #include "fmcwnet/calibration/types.hpp"
+#include "fmcwnet/calibration/checks.hpp"
 #include "fmcwnet/calibration/geodesy.hpp"
 #include "fmcwnet/calibration/epoch_solver.hpp"
 #include "fmcwnet/calibration/calibrate.hpp"

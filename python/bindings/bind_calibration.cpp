@@ -13,6 +13,7 @@
 
 #include "calibration_args.hpp"
 #include "fmcwnet/calibration/calibrate.hpp"
+#include "fmcwnet/calibration/checks.hpp"
 #include "fmcwnet/calibration/geodesy.hpp"
 #include "fmcwnet/calibration/layout.hpp"
 #include "fmcwnet/calibration/montecarlo.hpp"
@@ -85,9 +86,9 @@ fc::CalibrationResult run_calibrate(
     const Eigen::Ref<const Vec>& time_s, const Eigen::Ref<const VecI64>& radar,
     const Eigen::Ref<const Vec>& range_m, const Eigen::Ref<const Vec>& azimuth_rad,
     const std::optional<Vec>& elevation_rad, const std::optional<fc::CalibrationOptions>& options,
-    const std::optional<Vec>& site_height) {
+    const std::optional<Vec>& site_height, const std::optional<std::vector<std::string>>& ids) {
   const std::vector<fc::RadarSite> sites =
-      make_sites(site_enu, north_offset, std::nullopt, std::nullopt, std::nullopt, site_height);
+      make_sites(site_enu, north_offset, std::nullopt, std::nullopt, ids, site_height);
   const std::vector<fc::Plot> plots =
       make_plots(site_enu.rows(), time_s, radar, Vec(range_m), Vec(azimuth_rad), elevation_rad);
   const fc::CalibrationOptions opt = options.value_or(fc::CalibrationOptions{});
@@ -148,6 +149,9 @@ void bind_calibration(py::module_& m) {
   py::class_<fc::CalibrationOptions>(m, "CalibrationOptions",
                                      "Options of the paper's per-epoch method (Nowak 2019).")
       .def(py::init<>())
+      .def("validate", [](const fc::CalibrationOptions& o, int radars) { fc::validate(o, radars); },
+           py::arg("radars"), "The options' own checks for a network of `radars`: fmcwnet.InputError "
+           "(source 'options', field).")
       .def_readwrite("assumed_elevation_rad", &fc::CalibrationOptions::assumed_elevation_rad)
       .def_readwrite("drone_height_m", &fc::CalibrationOptions::drone_height_m)
       .def_readwrite("min_radars", &fc::CalibrationOptions::min_radars)
@@ -224,9 +228,33 @@ void bind_calibration(py::module_& m) {
   m.def("calibrate", &run_calibrate, py::arg("site_enu_m"), py::arg("north_offset_rad"),
         py::arg("time_s"), py::arg("radar"), py::arg("range_m"), py::arg("azimuth_rad"),
         py::arg("elevation_rad") = py::none(), py::arg("options") = py::none(),
-        py::arg("site_height_m") = py::none(),
-        "The paper's method end to end (eqs. (5), (12)-(25), Nowak 2019). ValueError naming "
-        "the field and the 0-based plot index on bad input or when no common epoch exists.");
+        py::arg("site_height_m") = py::none(), py::arg("radar_ids") = py::none(),
+        "The paper's method end to end (eqs. (5), (12)-(25), Nowak 2019). fmcwnet.InputError "
+        "(source, 0-based index, field) on bad input or when no common epoch exists.");
+
+  m.def(
+      "check_sites",
+      [](const Eigen::Ref<const RowsX3>& site_enu, const Eigen::Ref<const Vec>& north,
+         const std::optional<Vec>& sigma_range_m, const std::optional<Vec>& sigma_azimuth_rad,
+         const std::optional<std::vector<std::string>>& radar_ids) {
+        fc::check_sites(make_sites(site_enu, north, sigma_range_m, sigma_azimuth_rad, radar_ids));
+      },
+      py::arg("site_enu_m"), py::arg("north_offset_rad"), py::arg("sigma_range_m") = py::none(),
+      py::arg("sigma_azimuth_rad") = py::none(), py::arg("radar_ids") = py::none(),
+      "The sites' checks of both calibration methods (fmcwnet/calibration/checks.hpp); "
+      "fmcwnet.InputError (source 'sites', 0-based index, field).");
+  m.def(
+      "check_plots",
+      [](Eigen::Index sites, const Eigen::Ref<const Vec>& time_s, const Eigen::Ref<const VecI64>& radar,
+         const Eigen::Ref<const Vec>& range_m, const Eigen::Ref<const Vec>& azimuth_rad,
+         const std::optional<Vec>& elevation_rad) {
+        fc::check_plots(make_plots(sites, time_s, radar, Vec(range_m), Vec(azimuth_rad), elevation_rad),
+                        static_cast<int>(sites));
+      },
+      py::arg("sites"), py::arg("time_s"), py::arg("radar"), py::arg("range_m"), py::arg("azimuth_rad"),
+      py::arg("elevation_rad") = py::none(),
+      "The plots' checks of both calibration methods (fmcwnet/calibration/checks.hpp); "
+      "fmcwnet.InputError (source 'plots', 0-based index, field).");
 
   m.def(
       "apply_corrections",

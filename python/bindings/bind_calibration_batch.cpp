@@ -102,6 +102,8 @@ void bind_options(py::module_& m) {
   py::class_<fc::BatchOptions>(m, "BatchOptions",
                                "Options of the batch maximum-likelihood calibration.")
       .def(py::init<>())
+      .def("validate", [](const fc::BatchOptions& o) { fc::validate(o); },
+           "The options' own checks: fmcwnet.InputError (source 'options', field).")
       .def_readwrite("knot_spacing_s", &fc::BatchOptions::knot_spacing_s)
       .def_readwrite("acceleration_sigma_mps2", &fc::BatchOptions::acceleration_sigma_mps2)
       .def_readwrite("acceleration_huber_k", &fc::BatchOptions::acceleration_huber_k)

@@ -24,8 +24,8 @@ inline std::vector<calibration::RadarSite> make_sites(
     const std::optional<Eigen::VectorXd>& height = std::nullopt) {
   const Eigen::Index n = enu.rows();
   auto check = [n](Eigen::Index size, const char* field) {
-    FMCWNET_REQUIRE(size == n,
-                    field << ": one value per site expected (" << n << "), got " << size);
+    FMCWNET_REQUIRE_AT(size == n, "sites", InvalidInput::kNoIndex, field,
+                       "one value per site expected (" << n << "), got " << size);
   };
   check(north.size(), "north_offset_rad");
   if (sigma_range) check(sigma_range->size(), "sigma_range_m");
@@ -53,8 +53,8 @@ inline std::vector<calibration::Plot> make_plots(
     const std::optional<Eigen::VectorXd>& elevation_rad) {
   const Eigen::Index p = time_s.size();
   auto check = [p](Eigen::Index size, const char* field) {
-    FMCWNET_REQUIRE(size == p,
-                    field << ": one value per plot expected (" << p << "), got " << size);
+    FMCWNET_REQUIRE_AT(size == p, "plots", InvalidInput::kNoIndex, field,
+                       "one value per plot expected (" << p << "), got " << size);
   };
   check(radar.size(), "radar");
   if (range_m) check(range_m->size(), "range_m");
@@ -63,9 +63,8 @@ inline std::vector<calibration::Plot> make_plots(
   std::vector<calibration::Plot> plots(static_cast<std::size_t>(p));
   for (Eigen::Index k = 0; k < p; ++k) {
     calibration::Plot& q = plots[std::size_t(k)];
-    FMCWNET_REQUIRE(radar[k] >= 0 && radar[k] < sites, "plot " << k << ": radar " << radar[k]
-                                                               << " is not a site index in [0, "
-                                                               << sites << ")");
+    FMCWNET_REQUIRE_AT(radar[k] >= 0 && radar[k] < sites, "plots", k, "radar",
+                       "radar index " << radar[k] << " is not a site in [0, " << sites << ")");
     q.time_s = time_s[k];
     q.radar = static_cast<int>(radar[k]);
     q.range_m = range_m ? (*range_m)[k] : 0.0;

@@ -2,6 +2,8 @@
 #include <pybind11/pybind11.h>
 
 #include <fmcwnet/core.hpp>
+#include <fmcwnet/core/error.hpp>
+#include <fmcwnet/core/limits.hpp>
 
 namespace py = pybind11;
 
@@ -15,6 +17,26 @@ void bind_detection_fft(py::module_& m);      // bind_detection_fft.cpp (FFT cha
 PYBIND11_MODULE(_core, m) {
   m.doc() = "fmcwnet C++ core (Eigen, FFTW, GeographicLib). Use the fmcwnet package, not this module.";
   m.attr("__version__") = fmcwnet::version();
+  m.attr("MEMORY_BUDGET_BYTES") = fmcwnet::kMemoryBudgetBytes;  // fmcwnet/core/limits.hpp
+  m.def("require_plots", &fmcwnet::require_plots, py::arg("duration_s"), py::arg("total_rate_hz"),
+        py::arg("source") = "options", py::arg("field") = "scan_rate_hz",
+        "fmcwnet.InputError unless the flight's plots fit the core's budget (MAX_PLOTS).");
+  m.attr("MAX_PLOTS") = fmcwnet::kMaxPlots;
+  // fmcwnet::InvalidInput -> fmcwnet.InputError (a ValueError) with the structured fields:
+  // .reason, .source (the core's name: "plots", "sites", "options", ...), .index (0-based) and
+  // .field; the Python layer adds file names and rows (fmcwnet.errors.InputError.located).
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const fmcwnet::InvalidInput& e) {
+      py::object cls = py::module_::import("fmcwnet.errors").attr("InputError");
+      py::object none = py::none();
+      py::object err = cls(e.reason(), py::arg("source") = e.source().empty() ? none : py::str(e.source()),
+                           py::arg("index") = e.index() < 0 ? none : py::int_(e.index()),
+                           py::arg("field") = e.field().empty() ? none : py::str(e.field()));
+      PyErr_SetObject(cls.ptr(), err.ptr());
+    }
+  });
   fmcwnet::python::bind_calibration(m);
   fmcwnet::python::bind_calibration_batch(m);
   fmcwnet::python::bind_detection(m);

@@ -1,15 +1,26 @@
-"""One error type for bad user input: a ``ValueError`` whose message names the source, row and field."""
+"""One error type for bad user input: a ``ValueError`` whose message names the source, row and field.
+
+The C++ core raises it too (its ``InvalidInput`` is translated with the same structured fields),
+naming what it can see: the source (``"plots"``, ``"sites"``, ``"options"``, ``"cube"``, ...), the
+0-based ``index`` and the field. The Python layer adds what only it knows -- the file and its row
+numbers, the file's column names -- with :meth:`InputError.located`, never by parsing the text.
+"""
 
 from __future__ import annotations
 
-from typing import Optional, Union
 import os
+from typing import Mapping, Optional, Sequence, Union
 
 __all__ = ["InputError"]
 
 
 class InputError(ValueError):
-    """Bad input. ``str(err)`` is one line: ``SOURCE: row R, field 'F': what is wrong``."""
+    """Bad input. ``str(err)`` is one line: ``SOURCE: row R, field 'F': what is wrong``.
+
+    ``source`` (a file name or the core's name of the input), ``row`` (a file row, 1 = header),
+    ``index`` (0-based position in the core's arrays, when no file row is known), ``field`` and
+    ``reason`` (what is wrong) are attributes.
+    """
 
     def __init__(
         self,
@@ -18,17 +29,47 @@ class InputError(ValueError):
         source: Optional[Union[str, os.PathLike]] = None,
         row: Optional[int] = None,
         field: Optional[str] = None,
+        index: Optional[int] = None,
     ) -> None:
         self.source = None if source is None else os.fspath(source)
-        self.row = row
+        self.row = None if row is None else int(row)
+        self.index = None if index is None else int(index)
         self.field = field
-        self.reason = message
+        self.reason = " ".join(str(message).split())
         where = []
-        if row is not None:
-            where.append(f"row {row}")
+        if self.row is not None:
+            where.append(f"row {self.row}")
+        elif self.index is not None:
+            where.append(f"index {self.index}")
         if field is not None:
             where.append(f"field '{field}'")
-        text = (", ".join(where) + ": " if where else "") + message
+        text = (", ".join(where) + ": " if where else "") + self.reason
         if self.source is not None:
             text = f"{self.source}: {text}"
-        super().__init__(" ".join(text.split()))
+        super().__init__(text)
+
+    def located(
+        self,
+        source: Optional[Union[str, os.PathLike]],
+        rows: Optional[Sequence[int]] = None,
+        fields: Optional[Mapping[str, str]] = None,
+    ) -> "InputError":
+        """The same error in the user's terms: ``source`` (a file name; ``None`` keeps the
+        current one), the file row of the core's 0-based index (``rows[index]``; the index is kept
+        when ``rows`` is ``None``) and the file's name of the core's field (``fields``)."""
+        row, index = self.row, self.index
+        if rows is not None and index is not None and 0 <= index < len(rows):
+            row, index = int(rows[index]), None
+        field = self.field
+        if fields is not None and field is not None:
+            field = fields.get(field, field)
+        return InputError(self.reason, source=self.source if source is None else source, row=row, field=field,
+                          index=index)
+
+    def __reduce__(self):  # keep the structured fields across processes (executors)
+        return (_rebuild, (self.reason, self.source, self.row, self.field, self.index))
+
+
+def _rebuild(reason: str, source: Optional[str], row: Optional[int], field: Optional[str],
+             index: Optional[int]) -> InputError:
+    return InputError(reason, source=source, row=row, field=field, index=index)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import concurrent.futures
 import contextlib
+import sys
 from typing import Any, Callable, Iterator, List, Optional, Sequence, Tuple
 
 from .errors import InputError
@@ -26,20 +27,47 @@ def chunk_ranges(total: int, chunk: int) -> List[Tuple[int, int]]:
 
 
 def map_ordered(fn: Callable[..., Any], args: Sequence[Tuple[Any, ...]],
-                executor: Optional[concurrent.futures.Executor] = None) -> List[Any]:
+                executor: Optional[concurrent.futures.Executor] = None, *,
+                progress: Optional[Callable[[int], None]] = None) -> List[Any]:
     """``[fn(*a) for a in args]``, on ``executor`` when given; results in the order of ``args``.
 
     With an executor, ``fn`` must be a module-level function and ``args`` picklable (a Dask or
     process pool sends them to other processes). The first failing chunk's exception is raised.
+    ``progress(k)`` is called after each finished call with its index.
     """
     if executor is None:
-        return [fn(*a) for a in args]
+        out = []
+        for k, a in enumerate(args):
+            out.append(fn(*a))
+            if progress is not None:
+                progress(k)
+        return out
     futures = [executor.submit(fn, *a) for a in args]
     try:
-        return [f.result() for f in futures]
+        results = []
+        for k, f in enumerate(futures):
+            results.append(f.result())
+            if progress is not None:
+                progress(k)
+        return results
     finally:
         for f in futures:
             f.cancel()
+
+
+@contextlib.contextmanager
+def progress_bar(total: int, unit: str, desc: str, enabled: Optional[bool] = None) -> Iterator[Callable[[int], None]]:
+    """A tqdm bar on stderr when ``enabled`` (default: stderr is a terminal); yields ``update(n)``
+    (a no-op when disabled, e.g. in CI logs and pipes)."""
+    if enabled is None:
+        enabled = sys.stderr.isatty()
+    if not enabled:
+        yield lambda n: None
+        return
+    from tqdm import tqdm
+
+    with tqdm(total=total, unit=unit, desc=desc, file=sys.stderr, leave=False, dynamic_ncols=True) as bar:
+        yield bar.update
 
 
 @contextlib.contextmanager

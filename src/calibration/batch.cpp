@@ -6,6 +6,7 @@
 
 #include "fmcwnet/calibration/batch_init.hpp"
 #include "fmcwnet/calibration/batch_model.hpp"
+#include "fmcwnet/calibration/checks.hpp"
 #include "fmcwnet/core/error.hpp"
 
 namespace fmcwnet::calibration {
@@ -28,69 +29,64 @@ constexpr double kStallDecrease = 1e-5;   // relative decrease of an accepted da
 constexpr double kSigmaSettled = 0.02;    // outer convergence: relative change of the noise
 constexpr std::size_t kSettledFlips = 2;  // ... and plots changing gate status (or 0.1 %)
 
-void validate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
-              const BatchOptions& o, const DroneTrack& track) {
-  FMCWNET_REQUIRE(sites.size() >= 2, "sites: at least 2 radars are needed, got " << sites.size());
-  for (std::size_t i = 0; i < sites.size(); ++i) {
-    const RadarSite& s = sites[i];
-    FMCWNET_REQUIRE(s.enu_m.allFinite(), "sites: row " << i << ": position must be finite");
-    FMCWNET_REQUIRE(std::isfinite(s.north_offset_rad),
-                    "sites: row " << i << ": north_offset must be finite");
-    FMCWNET_REQUIRE(
-        std::isnan(s.sigma_range_m) || (std::isfinite(s.sigma_range_m) && s.sigma_range_m > 0),
-        "sites: row " << i << ": sigma_range_m must be positive or unknown (NaN)");
-    FMCWNET_REQUIRE(std::isnan(s.sigma_azimuth_rad) ||
-                        (std::isfinite(s.sigma_azimuth_rad) && s.sigma_azimuth_rad > 0),
-                    "sites: row " << i << ": sigma_azimuth must be positive or unknown (NaN)");
-  }
-  FMCWNET_REQUIRE(!plots.empty(), "plots: no plots");
-  for (std::size_t k = 0; k < plots.size(); ++k) {
-    const Plot& p = plots[k];
-    FMCWNET_REQUIRE(p.radar >= 0 && p.radar < static_cast<int>(sites.size()),
-                    "plots: row " << k << ": radar index " << p.radar << " is not a site");
-    FMCWNET_REQUIRE(std::isfinite(p.time_s), "plots: row " << k << ": time_s must be finite");
-    FMCWNET_REQUIRE(std::isfinite(p.range_m) && p.range_m >= 0,
-                    "plots: row " << k << ": range_m must be finite and >= 0");
-    FMCWNET_REQUIRE(std::isfinite(p.azimuth_rad), "plots: row " << k << ": azimuth must be finite");
-    FMCWNET_REQUIRE(!std::isinf(p.elevation_rad),
-                    "plots: row " << k << ": elevation must be finite or NaN");
-  }
+}  // namespace
+
+void validate(const BatchOptions& o) {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  FMCWNET_REQUIRE(positive(o.knot_spacing_s), "options: knot_spacing_s must be positive");
-  FMCWNET_REQUIRE(positive(o.acceleration_sigma_mps2),
-                  "options: acceleration_sigma_mps2 must be positive");
-  FMCWNET_REQUIRE(positive(o.max_speed_mps), "options: max_speed_mps must be positive");
-  FMCWNET_REQUIRE(std::isfinite(o.site_sigma_m) && o.site_sigma_m >= 0,
-                  "options: site_sigma_m must be finite and >= 0");
-  FMCWNET_REQUIRE(std::isfinite(o.huber_k) && o.huber_k >= 0,
-                  "options: huber_k must be >= 0 (0 = least squares)");
-  FMCWNET_REQUIRE(std::isfinite(o.acceleration_huber_k) && o.acceleration_huber_k >= 0,
-                  "options: acceleration_huber_k must be >= 0 (0 = Gaussian)");
-  FMCWNET_REQUIRE(positive(o.gate_sigma), "options: gate_sigma must be positive");
+  FMCWNET_REQUIRE_AT(positive(o.knot_spacing_s), "options", InvalidInput::kNoIndex, "knot_spacing_s",
+                     "must be positive");
+  FMCWNET_REQUIRE_AT(positive(o.acceleration_sigma_mps2), "options", InvalidInput::kNoIndex, "acceleration_sigma_mps2",
+                     "must be positive");
+  FMCWNET_REQUIRE_AT(positive(o.max_speed_mps), "options", InvalidInput::kNoIndex, "max_speed_mps",
+                     "must be positive");
+  FMCWNET_REQUIRE_AT(std::isfinite(o.site_sigma_m) && o.site_sigma_m >= 0, "options", InvalidInput::kNoIndex, "site_sigma_m",
+                     "must be finite and >= 0");
+  FMCWNET_REQUIRE_AT(std::isfinite(o.huber_k) && o.huber_k >= 0, "options", InvalidInput::kNoIndex, "huber_k",
+                     "must be >= 0 (0 = least squares)");
+  FMCWNET_REQUIRE_AT(std::isfinite(o.acceleration_huber_k) && o.acceleration_huber_k >= 0, "options", InvalidInput::kNoIndex, "acceleration_huber_k",
+                     "must be >= 0 (0 = Gaussian)");
+  FMCWNET_REQUIRE_AT(positive(o.gate_sigma), "options", InvalidInput::kNoIndex, "gate_sigma",
+                     "must be positive");
   FMCWNET_REQUIRE(positive(o.track_sigma_m) && positive(o.track_sigma_up_m),
                   "options: track_sigma_m and track_sigma_up_m must be positive");
-  FMCWNET_REQUIRE(o.warn_probability > 0 && o.warn_probability < 1,
-                  "options: warn_probability must be in (0, 1)");
-  FMCWNET_REQUIRE(o.consistency_segments >= 2, "options: consistency_segments must be >= 2");
+  FMCWNET_REQUIRE_AT(o.warn_probability > 0 && o.warn_probability < 1, "options", InvalidInput::kNoIndex, "warn_probability",
+                     "must be in (0, 1)");
+  FMCWNET_REQUIRE_AT(o.consistency_segments >= 2, "options", InvalidInput::kNoIndex, "consistency_segments",
+                     "must be >= 2");
   FMCWNET_REQUIRE(o.max_iterations >= 1 && o.max_outer_iterations >= 1,
                   "options: max_iterations and max_outer_iterations must be >= 1");
-  FMCWNET_REQUIRE(std::isnan(o.drone_height_m) || std::isfinite(o.drone_height_m),
-                  "options: drone_height_m must be finite or NaN");
-  FMCWNET_REQUIRE(std::isfinite(o.assumed_elevation_rad) &&
-                      std::abs(o.assumed_elevation_rad) < deg_to_rad(89.0),
-                  "options: assumed_elevation must be finite and below 89 degrees");
+  FMCWNET_REQUIRE_AT(std::isnan(o.drone_height_m) || std::isfinite(o.drone_height_m), "options", InvalidInput::kNoIndex, "drone_height_m",
+                     "must be finite or NaN");
+  FMCWNET_REQUIRE_AT(std::isfinite(o.assumed_elevation_rad) &&
+                         std::abs(o.assumed_elevation_rad) < deg_to_rad(89.0),
+                     "options", InvalidInput::kNoIndex, "assumed_elevation_rad",
+                     "must be below 89 deg in magnitude, got " << rad_to_deg(o.assumed_elevation_rad)
+                                                              << " deg");
+}
+
+namespace {
+
+// measured = false: the plots are a schedule (times and radars) of a bound, not measurements.
+void validate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
+              const BatchOptions& o, const DroneTrack& track, bool measured = true) {
+  check_sites(sites);
+  FMCWNET_REQUIRE_AT(!plots.empty(), "plots", InvalidInput::kNoIndex, "", "no plots");
+  check_plots(plots, static_cast<int>(sites.size()), measured);
+  validate(o);
   const auto [lo, hi] = std::minmax_element(
       plots.begin(), plots.end(), [](const Plot& a, const Plot& b) { return a.time_s < b.time_s; });
-  FMCWNET_REQUIRE(
-      (hi->time_s - lo->time_s) / o.knot_spacing_s < 2e6,
-      "options: knot_spacing_s too small for a flight of " << hi->time_s - lo->time_s << " s");
-  FMCWNET_REQUIRE(track.enu_m.rows() == track.time_s.size(),
-                  "drone track: " << track.time_s.size() << " times but " << track.enu_m.rows()
-                                  << " positions");
-  FMCWNET_REQUIRE(track.time_s.allFinite() && track.enu_m.allFinite(),
-                  "drone track: values must be finite");
-  FMCWNET_REQUIRE(track.empty() || track.time_s.size() >= 2,
-                  "drone track: at least 2 samples are needed");
+  FMCWNET_REQUIRE_AT((hi->time_s - lo->time_s) / o.knot_spacing_s < 2e6, "plots",
+                     InvalidInput::kNoIndex, "time_s",
+                     "the plots span " << hi->time_s - lo->time_s
+                                       << " s, more than the batch solve's limit of "
+                                       << 2e6 * o.knot_spacing_s << " s (2e6 trajectory knots)");
+  FMCWNET_REQUIRE_AT(track.enu_m.rows() == track.time_s.size(), "drone track",
+                     InvalidInput::kNoIndex, "enu_m",
+                     track.time_s.size() << " times but " << track.enu_m.rows() << " positions");
+  FMCWNET_REQUIRE_AT(track.time_s.allFinite() && track.enu_m.allFinite(), "drone track",
+                     InvalidInput::kNoIndex, "", "values must be finite");
+  FMCWNET_REQUIRE_AT(track.empty() || track.time_s.size() >= 2, "drone track",
+                     InvalidInput::kNoIndex, "time_s", "at least 2 samples are needed");
   // The same plot twice would count twice (a second target at the same time differs in range or
   // azimuth and is gated instead).
   std::vector<std::size_t> order(plots.size());
@@ -103,9 +99,9 @@ void validate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plot
     return key(a) < key(b) || (key(a) == key(b) && a < b);
   });
   for (std::size_t k = 1; k < order.size(); ++k)
-    FMCWNET_REQUIRE(key(order[k]) != key(order[k - 1]),
-                    "plots: row " << order[k] << ": repeats row " << order[k - 1]
-                                  << " (same radar, time, range and azimuth)");
+    FMCWNET_REQUIRE_AT(key(order[k]) != key(order[k - 1]), "plots", order[k], "",
+                       "repeats the plot at index " << order[k - 1]
+                                                    << " (same radar, time, range and azimuth)");
 }
 
 // The part of a drone track that can matter: within kTrackMargin of the plots' time span (clock
@@ -131,8 +127,8 @@ DroneTrack within_flight(const DroneTrack& track, const std::vector<Plot>& plots
   const double covered =
       keep.size() < 2 ? 0.0
                       : std::min(out.time_s.maxCoeff(), t1) - std::max(out.time_s.minCoeff(), t0);
-  FMCWNET_REQUIRE(covered >= 0.5 * (t1 - t0),
-                  "drone track: time_s covers "
+  FMCWNET_REQUIRE_AT(covered >= 0.5 * (t1 - t0), "drone track", InvalidInput::kNoIndex, "time_s",
+                  "covers "
                       << std::max(covered, 0.0) << " s of the plots' " << t1 - t0 << " s (" << t0
                       << " to " << t1 << " s); the track spans " << track.time_s.minCoeff()
                       << " to " << track.time_s.maxCoeff()
@@ -494,7 +490,7 @@ class Solver {
     if (!res.converged) res.warnings.push_back("the solve did not converge within max_iterations");
     res.clock_reference = clock_ref_;
     if (clock_ref_ >= 0 && res.radars[clock_ref_].plots_used < kMinUsedPlots)
-      res.warnings.push_back("clock offsets are relative to radar " + std::to_string(clock_ref_) +
+      res.warnings.push_back("clock offsets are relative to " + radar_name(sites_, clock_ref_) +
                              ", which has too few plots");
   }
 
@@ -551,14 +547,14 @@ BatchResult calibrate_batch(const std::vector<RadarSite>& sites, const std::vect
 
 BatchCrlb crlb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
                const DroneTrack& truth, const BatchOptions& options, const DroneTrack& gnss) {
-  validate(sites, plots, options, gnss);
+  validate(sites, plots, options, gnss, false);
   FMCWNET_REQUIRE(truth.time_s.size() >= 2 && truth.enu_m.rows() == truth.time_s.size() &&
                       truth.time_s.allFinite() && truth.enu_m.allFinite(),
                   "crlb: the true track needs >= 2 finite samples");
   for (std::size_t i = 0; i < sites.size(); ++i)
-    FMCWNET_REQUIRE(
-        std::isfinite(sites[i].sigma_range_m) && std::isfinite(sites[i].sigma_azimuth_rad),
-        "sites: row " << i << ": crlb needs sigma_range_m and sigma_azimuth");
+    FMCWNET_REQUIRE_AT(
+        std::isfinite(sites[i].sigma_range_m) && std::isfinite(sites[i].sigma_azimuth_rad), "sites",
+        i, "sigma_range_m", "the bound needs sigma_range_m and sigma_azimuth");
   const int nr = static_cast<int>(sites.size());
   std::vector<double> times(truth.time_s.data(), truth.time_s.data() + truth.time_s.size());
   std::vector<Eigen::Vector2d> points;

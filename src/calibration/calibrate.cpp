@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
+#include "fmcwnet/calibration/checks.hpp"
 #include "fmcwnet/calibration/epoch_solver.hpp"
 #include "fmcwnet/core/error.hpp"
 
@@ -13,24 +15,6 @@ namespace {
 
 std::string radar_label(const std::vector<RadarSite>& sites, std::size_t i) {
   return sites[i].id.empty() ? std::to_string(i) : sites[i].id;
-}
-
-std::string plot_label(int plot) { return plot >= 0 ? "plot " + std::to_string(plot) : "a plot"; }
-
-void validate_sites(const std::vector<RadarSite>& sites) {
-  FMCWNET_REQUIRE(sites.size() >= 2, "sites: at least 2 radars are needed, got " << sites.size());
-  for (std::size_t i = 0; i < sites.size(); ++i) {
-    const RadarSite& s = sites[i];
-    FMCWNET_REQUIRE(s.enu_m.allFinite(), "site " << i << ": enu_m must be finite");
-    FMCWNET_REQUIRE(std::isfinite(s.north_offset_rad),
-                    "site " << i << ": north_offset_rad must be finite");
-    FMCWNET_REQUIRE(std::isnan(s.height_m) || std::isfinite(s.height_m),
-                    "site " << i << ": height_m must be finite or NaN");
-    if (s.id.empty()) continue;
-    for (std::size_t j = 0; j < i; ++j)
-      FMCWNET_REQUIRE(sites[j].id != s.id,
-                      "site " << i << ": duplicate radar id " << s.id << " (site " << j << ")");
-  }
 }
 
 // Median spacing of sorted times (NaN with fewer than 2 plots).
@@ -46,27 +30,30 @@ double median_period(const std::vector<double>& t, std::vector<double>& scratch)
 }  // namespace
 
 void validate(const CalibrationOptions& o, int radars) {
-  FMCWNET_REQUIRE(radars >= 2, "sites: at least 2 radars are needed, got " << radars);
-  FMCWNET_REQUIRE(std::isfinite(o.assumed_elevation_rad) && o.assumed_elevation_rad >= 0.0 &&
-                      o.assumed_elevation_rad < kPi / 2,
-                  "assumed_elevation_rad must be in [0, pi/2), got " << o.assumed_elevation_rad);
-  FMCWNET_REQUIRE(std::isnan(o.drone_height_m) || std::isfinite(o.drone_height_m),
-                  "drone_height_m must be finite or NaN, got " << o.drone_height_m);
-  FMCWNET_REQUIRE(o.min_radars >= 2 && o.min_radars <= radars,
-                  "min_radars must be in [2, " << radars << "] (the number of radars), got "
+  FMCWNET_REQUIRE_AT(radars >= 2, "sites", InvalidInput::kNoIndex, "radar",
+                     "at least 2 radars are needed, got " << radars);
+  FMCWNET_REQUIRE_AT(std::isfinite(o.assumed_elevation_rad) && o.assumed_elevation_rad >= 0.0 &&
+                      o.assumed_elevation_rad < kPi / 2, "options", InvalidInput::kNoIndex, "assumed_elevation_rad",
+                     "must be in [0, 90) deg, got " << rad_to_deg(o.assumed_elevation_rad) << " deg");
+  FMCWNET_REQUIRE_AT(std::isnan(o.drone_height_m) || std::isfinite(o.drone_height_m), "options", InvalidInput::kNoIndex, "drone_height_m",
+                     "must be finite or NaN, got " << o.drone_height_m);
+  FMCWNET_REQUIRE_AT(o.min_radars >= 2 && o.min_radars <= radars, "options", InvalidInput::kNoIndex, "min_radars",
+                     "must be in [2, " << radars << "] (the number of radars), got "
                                                << o.min_radars);
-  FMCWNET_REQUIRE(std::isnan(o.max_gap_s) || (std::isfinite(o.max_gap_s) && o.max_gap_s > 0.0),
-                  "max_gap_s must be positive or NaN (automatic), got " << o.max_gap_s);
-  FMCWNET_REQUIRE(std::isfinite(o.gap_periods) && o.gap_periods > 0.0,
-                  "gap_periods must be positive, got " << o.gap_periods);
-  FMCWNET_REQUIRE(std::isfinite(o.min_gap_s) && o.min_gap_s >= 0.0,
-                  "min_gap_s must be non-negative, got " << o.min_gap_s);
-  FMCWNET_REQUIRE(o.max_iterations >= 1 && o.max_iterations <= 10000,
-                  "max_iterations must be in [1, 10000], got " << o.max_iterations);
-  FMCWNET_REQUIRE(std::isfinite(o.convergence_m) && o.convergence_m > 0.0,
-                  "convergence_m must be positive, got " << o.convergence_m);
-  FMCWNET_REQUIRE(o.max_hdop > 0.0, "max_hdop must be positive, got " << o.max_hdop);
-  FMCWNET_REQUIRE(o.min_epochs >= 0, "min_epochs must be non-negative, got " << o.min_epochs);
+  FMCWNET_REQUIRE_AT(std::isnan(o.max_gap_s) || (std::isfinite(o.max_gap_s) && o.max_gap_s > 0.0), "options", InvalidInput::kNoIndex, "max_gap_s",
+                     "must be positive or NaN (automatic), got " << o.max_gap_s);
+  FMCWNET_REQUIRE_AT(std::isfinite(o.gap_periods) && o.gap_periods > 0.0, "options", InvalidInput::kNoIndex, "gap_periods",
+                     "must be positive, got " << o.gap_periods);
+  FMCWNET_REQUIRE_AT(std::isfinite(o.min_gap_s) && o.min_gap_s >= 0.0, "options", InvalidInput::kNoIndex, "min_gap_s",
+                     "must be non-negative, got " << o.min_gap_s);
+  FMCWNET_REQUIRE_AT(o.max_iterations >= 1 && o.max_iterations <= 10000, "options", InvalidInput::kNoIndex, "max_iterations",
+                     "must be in [1, 10000], got " << o.max_iterations);
+  FMCWNET_REQUIRE_AT(std::isfinite(o.convergence_m) && o.convergence_m > 0.0, "options", InvalidInput::kNoIndex, "convergence_m",
+                     "must be positive, got " << o.convergence_m);
+  FMCWNET_REQUIRE_AT(o.max_hdop > 0.0, "options", InvalidInput::kNoIndex, "max_hdop",
+                     "must be positive, got " << o.max_hdop);
+  FMCWNET_REQUIRE_AT(o.min_epochs >= 0, "options", InvalidInput::kNoIndex, "min_epochs",
+                     "must be non-negative, got " << o.min_epochs);
 }
 
 void Track::clear() {
@@ -83,8 +70,8 @@ double horizontal_distance(double range_m, double elevation_rad, const RadarSite
     // eq. (5) with the elevation given by the known height: D_2D = sqrt(D^2 - dh^2).
     const double site_height = std::isfinite(site.height_m) ? site.height_m : site.enu_m.z();
     const double dh = std::abs(options.drone_height_m - site_height);
-    FMCWNET_REQUIRE(range_m >= dh, plot_label(plot)
-                                       << ": range_m " << range_m
+    FMCWNET_REQUIRE_AT(range_m >= dh, "plots", plot >= 0 ? plot : InvalidInput::kNoIndex,
+                       "range_m", range_m
                                        << " is shorter than the height difference " << dh
                                        << " m between the drone (drone_height_m) and its radar");
     return std::sqrt((range_m - dh) * (range_m + dh));
@@ -108,24 +95,13 @@ void compute_distances(const RadarSite& site, const CalibrationOptions& options,
 
 std::vector<Track> make_tracks(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
                                const CalibrationOptions& options) {
-  validate_sites(sites);
+  check_sites(sites);
   validate(options, static_cast<int>(sites.size()));
   const int n = static_cast<int>(sites.size());
   std::vector<std::vector<int>> rows(sites.size());
+  check_plots(plots, n);
   for (std::size_t p = 0; p < plots.size(); ++p) {
     const Plot& q = plots[p];
-    FMCWNET_REQUIRE(std::isfinite(q.time_s), "plot " << p << ": time_s must be finite");
-    FMCWNET_REQUIRE(q.radar >= 0 && q.radar < n, "plot " << p << ": radar " << q.radar
-                                                         << " is not a site index in [0, " << n
-                                                         << ")");
-    FMCWNET_REQUIRE(std::isfinite(q.range_m) && q.range_m > 0.0,
-                    "plot " << p << ": range_m must be positive and finite, got " << q.range_m);
-    FMCWNET_REQUIRE(std::isfinite(q.azimuth_rad),
-                    "plot " << p << ": azimuth_rad must be finite, got " << q.azimuth_rad);
-    FMCWNET_REQUIRE(std::isnan(q.elevation_rad) ||
-                        (std::isfinite(q.elevation_rad) && std::abs(q.elevation_rad) < kPi / 2),
-                    "plot " << p << ": elevation_rad must be in (-pi/2, pi/2) or NaN, got "
-                            << q.elevation_rad);
     rows[static_cast<std::size_t>(q.radar)].push_back(static_cast<int>(p));
   }
   std::vector<Track> tracks(sites.size());
@@ -137,9 +113,9 @@ std::vector<Track> make_tracks(const std::vector<RadarSite>& sites, const std::v
     for (std::size_t k = 0; k < idx.size(); ++k) {
       const Plot& q = plots[static_cast<std::size_t>(idx[k])];
       if (k > 0)
-        FMCWNET_REQUIRE(q.time_s > t.time_s.back(),
-                        "plot " << idx[k] << ": time_s " << q.time_s << " repeats plot "
-                                << t.plot_index.back() << " of radar " << radar_label(sites, i));
+        FMCWNET_REQUIRE_AT(q.time_s > t.time_s.back(), "plots", idx[k], "time_s",
+                           q.time_s << " repeats the plot at index " << t.plot_index.back()
+                                    << " of radar " << radar_label(sites, i));
       t.time_s.push_back(q.time_s);
       t.range_m.push_back(q.range_m);
       t.distance_m.push_back(horizontal_distance(q.range_m, q.elevation_rad, sites[i], options,
@@ -373,12 +349,55 @@ void calibrate_tracks(const std::vector<RadarSite>& sites, const std::vector<Tra
                            ", non-finite, or an implausible position)");
 }
 
+namespace {
+
+// The method's assumptions (Nowak 2019, section 2): three or more radars per epoch, so that an
+// epoch's position is over-determined, and sites far enough apart for the range circles to cross
+// at a usable angle. Where they fail the biases absorb the assumed elevation's error (eq. 5)
+// unseen: said in the warnings.
+constexpr std::size_t kMinRedundantRadars = 3;
+constexpr double kMinBaselineFraction = 0.05;  // closest pair of sites vs the median range
+
+void assumption_warnings(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
+                         std::vector<std::string>& warnings) {
+  if (sites.size() < kMinRedundantRadars)
+    warnings.push_back("the paper's method with " + std::to_string(sites.size()) +
+                       " radars: each epoch's position has no redundancy, so an error of the "
+                       "assumed elevation goes into the biases unseen (use 3 or more radars, a "
+                       "known drone height, or the batch method)");
+  std::vector<double> ranges;
+  ranges.reserve(plots.size());
+  for (const Plot& p : plots) ranges.push_back(p.range_m);
+  if (ranges.empty() || sites.size() < 2) return;
+  const auto mid = ranges.begin() + static_cast<std::ptrdiff_t>(ranges.size() / 2);
+  std::nth_element(ranges.begin(), mid, ranges.end());
+  const double median_range = *mid;
+  double closest = std::numeric_limits<double>::infinity();
+  std::size_t a = 0, b = 1;
+  for (std::size_t i = 0; i < sites.size(); ++i)
+    for (std::size_t j = i + 1; j < sites.size(); ++j) {
+      const double d = (sites[i].enu_m - sites[j].enu_m).head<2>().norm();
+      if (d < closest) closest = d, a = i, b = j;
+    }
+  if (closest < kMinBaselineFraction * median_range) {
+    std::ostringstream w;
+    w << "radars " << radar_label(sites, a) << " and " << radar_label(sites, b) << " are "
+      << closest << " m apart, under " << 100 * kMinBaselineFraction << " % of the median range "
+      << median_range << " m: the paper's method needs sites spread across the network (their "
+      << "biases and the assumed elevation's error are not separable)";
+    warnings.push_back(w.str());
+  }
+}
+
+}  // namespace
+
 CalibrationResult calibrate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
                             const CalibrationOptions& options) {
   const std::vector<Track> tracks = make_tracks(sites, plots, options);
   CalibrationWorkspace ws;
   CalibrationResult out;
   calibrate_tracks(sites, tracks, options, ws, out);
+  assumption_warnings(sites, plots, out.warnings);
   const int candidates = out.epochs + out.rejected_poor_geometry + out.rejected_diverged;
   FMCWNET_REQUIRE(candidates > 0, "no common epochs: at no plot time do at least "
                                       << options.min_radars
@@ -398,10 +417,11 @@ Eigen::VectorXd apply_corrections(const Eigen::Ref<const Eigen::VectorXd>& azimu
                                                                 << azimuth_rad.size());
   Eigen::VectorXd out(azimuth_rad.size());
   for (Eigen::Index p = 0; p < azimuth_rad.size(); ++p) {
-    FMCWNET_REQUIRE(radar[p] >= 0 && radar[p] < correction_rad.size(),
-                    "plot " << p << ": radar " << radar[p] << " has no correction (" <<
-                        correction_rad.size() << " radars)");
-    FMCWNET_REQUIRE(std::isfinite(azimuth_rad[p]), "plot " << p << ": azimuth_rad must be finite");
+    FMCWNET_REQUIRE_AT(radar[p] >= 0 && radar[p] < correction_rad.size(), "plots", p, "radar",
+                       "radar " << radar[p] << " has no correction (" << correction_rad.size()
+                                << " radars)");
+    FMCWNET_REQUIRE_AT(std::isfinite(azimuth_rad[p]), "plots", p, "azimuth_rad",
+                       "must be finite");
     FMCWNET_REQUIRE(std::isfinite(correction_rad[radar[p]]),
                     "correction_rad " << radar[p] << " must be finite");
     out[p] = wrap_angle(azimuth_rad[p] + correction_rad[radar[p]]);  // eq. (24)

@@ -19,15 +19,12 @@ EnuSites geodetic_to_enu(const Eigen::Ref<const Eigen::VectorXd>& lat_deg,
   FMCWNET_REQUIRE(origin_index >= 0 && origin_index < n,
                   "origin_index must be in [0, " << n << "), got " << origin_index);
   for (Eigen::Index i = 0; i < n; ++i) {
-    FMCWNET_REQUIRE(std::isfinite(lat_deg[i]) && std::abs(lat_deg[i]) < 90.0,
-                    "site " << i << ": lat_deg must be finite and in (-90, 90), got "
-                            << lat_deg[i]);
-    FMCWNET_REQUIRE(std::isfinite(lon_deg[i]) && std::abs(lon_deg[i]) <= 540.0,
-                    "site " << i << ": lon_deg must be finite and in [-540, 540], got "
-                            << lon_deg[i]);
-    FMCWNET_REQUIRE(std::isfinite(height_m[i]) && std::abs(height_m[i]) < 1.0e5,
-                    "site " << i << ": height_m must be finite and within 100 km, got "
-                            << height_m[i]);
+    FMCWNET_REQUIRE_AT(std::isfinite(lat_deg[i]) && std::abs(lat_deg[i]) < 90.0, "sites", i,
+                       "lat_deg", "must be finite and in (-90, 90), got " << lat_deg[i]);
+    FMCWNET_REQUIRE_AT(std::isfinite(lon_deg[i]) && std::abs(lon_deg[i]) <= 180.0, "sites", i,
+                       "lon_deg", "must be finite and in [-180, 180], got " << lon_deg[i]);
+    FMCWNET_REQUIRE_AT(std::isfinite(height_m[i]) && std::abs(height_m[i]) < 1.0e5, "sites", i,
+                       "height_m", "must be finite and within 100 km, got " << height_m[i]);
   }
   const GeographicLib::LocalCartesian frame(lat_deg[origin_index], lon_deg[origin_index],
                                             height_m[origin_index]);

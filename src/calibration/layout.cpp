@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "fmcwnet/core/error.hpp"
+#include "fmcwnet/core/limits.hpp"
 
 namespace fmcwnet::calibration {
 namespace {
@@ -49,27 +50,50 @@ Layout square() {
 }  // namespace
 
 void validate(const Layout& l) {
-  FMCWNET_REQUIRE(l.sites.size() >= 2, "layout: at least 2 radars are needed, got "
-                                           << l.sites.size());
+  FMCWNET_REQUIRE_AT(l.sites.size() >= 2, "layout", InvalidInput::kNoIndex, "radars",
+                     "at least 2 radars are needed, got " << l.sites.size());
   for (std::size_t i = 0; i < l.sites.size(); ++i) {
-    FMCWNET_REQUIRE(l.sites[i].enu_m.allFinite(), "layout site " << i << ": enu_m must be finite");
-    FMCWNET_REQUIRE(std::isfinite(l.sites[i].north_offset_rad),
-                    "layout site " << i << ": north_offset_rad must be finite");
+    FMCWNET_REQUIRE_AT(l.sites[i].enu_m.allFinite() && l.sites[i].enu_m.norm() <= kMaxExtentM,
+                       "layout radars", i, "enu_m",
+                       "must be finite and within " << kMaxExtentM / 1000 << " km of the origin");
+    FMCWNET_REQUIRE_AT(std::isfinite(l.sites[i].north_offset_rad), "layout radars", i,
+                       "north_offset_rad", "must be finite");
   }
-  FMCWNET_REQUIRE(l.waypoints_en_m.cols() >= 2,
-                  "layout: the route needs at least 2 waypoints, got " << l.waypoints_en_m.cols());
+  FMCWNET_REQUIRE_AT(l.waypoints_en_m.cols() >= 2, "layout", InvalidInput::kNoIndex, "waypoints",
+                     "the route needs at least 2 waypoints, got " << l.waypoints_en_m.cols());
+  double length_m = 0.0;
   for (Eigen::Index k = 0; k < l.waypoints_en_m.cols(); ++k) {
-    FMCWNET_REQUIRE(l.waypoints_en_m.col(k).allFinite(),
-                    "layout waypoint " << k << ": east/north must be finite");
-    if (k > 0)
-      FMCWNET_REQUIRE((l.waypoints_en_m.col(k) - l.waypoints_en_m.col(k - 1)).norm() > 0.0,
-                      "layout waypoint " << k << ": repeats waypoint " << k - 1);
+    FMCWNET_REQUIRE_AT(
+        l.waypoints_en_m.col(k).allFinite() && l.waypoints_en_m.col(k).norm() <= kMaxExtentM,
+        "layout waypoints", k, "east_m",
+        "east/north must be finite and within " << kMaxExtentM / 1000 << " km of the origin");
+    if (k > 0) {
+      const double leg = (l.waypoints_en_m.col(k) - l.waypoints_en_m.col(k - 1)).norm();
+      FMCWNET_REQUIRE_AT(leg > 0.0, "layout waypoints", k, "east_m",
+                         "repeats waypoint " << k - 1);
+      length_m += leg;
+    }
   }
-  FMCWNET_REQUIRE(std::isfinite(l.speed_mps) && l.speed_mps > 0.0,
-                  "layout: speed_mps must be positive, got " << l.speed_mps);
-  FMCWNET_REQUIRE(std::isfinite(l.height_m), "layout: height_m must be finite, got " << l.height_m);
-  FMCWNET_REQUIRE(std::isfinite(l.detection_range_m) && l.detection_range_m > 0.0,
-                  "layout: detection_range_m must be positive, got " << l.detection_range_m);
+  FMCWNET_REQUIRE_AT(std::isfinite(l.speed_mps) && l.speed_mps > 0.0, "layout",
+                     InvalidInput::kNoIndex, "speed_mps", "must be positive, got " << l.speed_mps);
+  // Work bounded by construction: every loop over the flight's time is at most this long.
+  FMCWNET_REQUIRE_AT(length_m / l.speed_mps <= kMaxFlightDurationS, "layout",
+                     InvalidInput::kNoIndex, "speed_mps",
+                     "the route of " << length_m << " m at " << l.speed_mps << " m/s takes "
+                                     << length_m / l.speed_mps << " s, more than the limit of "
+                                     << kMaxFlightDurationS << " s");
+  FMCWNET_REQUIRE_AT(std::isfinite(l.height_m) && std::abs(l.height_m) <= kMaxExtentM, "layout",
+                     InvalidInput::kNoIndex, "height_m", "must be finite, got " << l.height_m);
+  FMCWNET_REQUIRE_AT(std::isfinite(l.detection_range_m) && l.detection_range_m > 0.0, "layout",
+                     InvalidInput::kNoIndex, "detection_range_m",
+                     "must be positive, got " << l.detection_range_m);
+}
+
+double route_duration_s(const Layout& l) {
+  double length_m = 0.0;
+  for (Eigen::Index k = 1; k < l.waypoints_en_m.cols(); ++k)
+    length_m += (l.waypoints_en_m.col(k) - l.waypoints_en_m.col(k - 1)).norm();
+  return length_m / l.speed_mps;
 }
 
 Layout builtin_layout(const std::string& name) {
@@ -97,10 +121,16 @@ Route::Route(const Layout& layout)
 }
 
 RouteReport check_route(const Layout& layout, double step_s, double turn_window_s) {
-  FMCWNET_REQUIRE(std::isfinite(step_s) && step_s > 0.0, "step_s must be positive, got " << step_s);
-  FMCWNET_REQUIRE(std::isfinite(turn_window_s) && turn_window_s >= 0.0,
-                  "turn_window_s must be non-negative, got " << turn_window_s);
+  FMCWNET_REQUIRE_AT(std::isfinite(step_s) && step_s > 0.0, "options", InvalidInput::kNoIndex,
+                     "step_s", "must be positive, got " << step_s);
+  FMCWNET_REQUIRE_AT(std::isfinite(turn_window_s) && turn_window_s >= 0.0, "options",
+                     InvalidInput::kNoIndex, "turn_window_s",
+                     "must be non-negative, got " << turn_window_s);
   const Route route(layout);
+  FMCWNET_REQUIRE_AT(route.duration_s() / step_s <= kMaxRouteSteps, "options",
+                     InvalidInput::kNoIndex, "step_s",
+                     step_s << " s over a flight of " << route.duration_s() << " s is more than "
+                            << kMaxRouteSteps << " steps");
   const auto n = static_cast<Eigen::Index>(layout.sites.size());
   const double inf = std::numeric_limits<double>::infinity();
   RouteReport rep;

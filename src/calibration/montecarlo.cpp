@@ -6,6 +6,7 @@
 
 #include "fmcwnet/calibration/simulate.hpp"
 #include "fmcwnet/core/error.hpp"
+#include "fmcwnet/core/limits.hpp"
 #include "fmcwnet/core/parallel.hpp"
 #include "fmcwnet/core/random.hpp"
 
@@ -31,8 +32,16 @@ void validate_set(const std::vector<double>& set, const char* field) {
 
 void validate(const MonteCarloOptions& options, int radars) {
   validate(options.calibration, radars);
-  FMCWNET_REQUIRE(options.runs >= 1, "runs must be at least 1, got " << options.runs);
-  FMCWNET_REQUIRE(options.first_run >= 0, "first_run must be >= 0, got " << options.first_run);
+  FMCWNET_REQUIRE_AT(options.runs >= 1, "options", InvalidInput::kNoIndex, "runs",
+                     "must be at least 1, got " << options.runs);
+  FMCWNET_REQUIRE_AT(options.first_run >= 0, "options", InvalidInput::kNoIndex, "first_run",
+                     "must be >= 0, got " << options.first_run);
+  FMCWNET_REQUIRE_AT(options.threads >= 0 && options.threads <= kMaxThreads, "options",
+                     InvalidInput::kNoIndex, "threads",
+                     "must be in [0, " << kMaxThreads << "] (0 = all cores), got " << options.threads);
+  // The per-run results: before, after and the fault study's paper/batch/bound arrays (runs, n).
+  require_memory(8.0 * 6.0 * options.runs * std::max(radars, 1), "options", "runs",
+                 std::to_string(options.runs) + " runs of " + std::to_string(radars) + " radars");
   validate_set(options.sigma_range_set_m, "sigma_range_set_m");
   validate_set(options.sigma_azimuth_set_rad, "sigma_azimuth_set_rad");
   validate_set(options.scan_rate_set_hz, "scan_rate_set_hz");

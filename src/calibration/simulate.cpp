@@ -6,6 +6,7 @@
 
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
+#include "fmcwnet/core/limits.hpp"
 
 namespace fmcwnet::calibration {
 
@@ -33,10 +34,20 @@ void validate(const FlightScenario& s) {
                                       << s.sigma_azimuth_rad[i]);
     FMCWNET_REQUIRE(std::isfinite(s.bias_rad[i]),
                     "scenario radar " << i << ": bias_rad must be finite, got " << s.bias_rad[i]);
-    FMCWNET_REQUIRE(std::isnan(s.scan_phase_s[i]) || std::isfinite(s.scan_phase_s[i]),
-                    "scenario radar " << i << ": scan_phase_s must be finite or NaN, got "
-                                      << s.scan_phase_s[i]);
   }
+  // The time of each radar's first scan and the plots of the flight: bounded before simulating
+  // (a loop per scan of each radar runs from the phase to the end of the flight).
+  const double duration_s = route_duration_s(s.layout);
+  for (Eigen::Index i = 0; i < n; ++i)
+    FMCWNET_REQUIRE_AT(std::isnan(s.scan_phase_s[i]) ||
+                           (std::isfinite(s.scan_phase_s[i]) &&
+                            std::abs(s.scan_phase_s[i]) <=
+                                duration_s + 1.0 / s.scan_rate_hz[i]),
+                       "scenario radars", i, "scan_phase_s",
+                       "must be NaN (drawn) or within the flight of " << duration_s
+                                                                     << " s, got "
+                                                                     << s.scan_phase_s[i]);
+  require_plots(duration_s, s.scan_rate_hz.sum(), "scenario", "scan_rate_hz");
 }
 
 void simulate_tracks(const FlightScenario& s, const Route& route, Rng& rng,

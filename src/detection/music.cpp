@@ -5,6 +5,7 @@
 
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
+#include "fmcwnet/core/limits.hpp"
 #include "fmcwnet/detection/zoom.hpp"
 
 namespace fmcwnet::detection {
@@ -27,6 +28,11 @@ void check_window(const Subarray& s, const Grid& grid, const char* where) {
                   where << ": grid.G must be 1 when subarray.L2 is 1 (no Doppler aperture)");
   FMCWNET_REQUIRE(s.L3 > 1 || grid.W == 1,
                   where << ": grid.W must be 1 when subarray.L3 is 1 (no azimuth aperture)");
+  // The EVD of the (L1 L2 L3)^2 autocorrelation matrix costs (L1 L2 L3)^3: bounded here.
+  FMCWNET_REQUIRE_AT(double(s.L1) * double(s.L2) * double(s.L3) <= kMaxSubarraySamples, "estimator",
+                     InvalidInput::kNoIndex, "subarray",
+                     "L1 * L2 * L3 = " << double(s.L1) * double(s.L2) * double(s.L3)
+                                       << " exceeds the limit of " << kMaxSubarraySamples);
   FMCWNET_REQUIRE(s.size() >= 2, where << ": the sub-array L1*L2*L3 must hold at least 2 samples");
 }
 

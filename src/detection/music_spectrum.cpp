@@ -7,6 +7,7 @@
 
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
+#include "fmcwnet/core/limits.hpp"
 #include "fmcwnet/core/parallel.hpp"
 #include "fmcwnet/detection/dft.hpp"
 
@@ -43,6 +44,9 @@ void check_grid(const Grid& grid, const char* where) {
   FMCWNET_REQUIRE(grid.Q >= 1, where << ": grid.Q (range) must be >= 1, got " << grid.Q);
   FMCWNET_REQUIRE(grid.G >= 1, where << ": grid.G (Doppler) must be >= 1, got " << grid.G);
   FMCWNET_REQUIRE(grid.W >= 1, where << ": grid.W (azimuth) must be >= 1, got " << grid.W);
+  const double points = double(grid.Q) * double(grid.G) * double(grid.W);
+  FMCWNET_REQUIRE_AT(points <= kMaxGridPoints, "estimator", InvalidInput::kNoIndex, "grid",
+                     points << " grid points (Q * G * W) exceed the limit of " << kMaxGridPoints);
 }
 
 namespace {

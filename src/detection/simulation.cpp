@@ -6,6 +6,7 @@
 
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
+#include "fmcwnet/core/limits.hpp"
 #include "fmcwnet/core/random.hpp"
 
 namespace fmcwnet::detection {
@@ -20,21 +21,33 @@ cd cis_cycles(double x) {
 
 void check_scatterer(const Waveform& w, const Scatterer& s, const char* list, std::size_t i,
                      bool stationary) {
-  const std::string at = std::string("simulation.") + list + "[" + std::to_string(i) + "]";
-  FMCWNET_REQUIRE(std::isfinite(s.range_m) && s.range_m >= 0.0 && s.range_m < w.max_range_m(),
-                  at << ".range_m must be in [0, " << w.max_range_m()
-                     << ") m (the waveform's maximum range), got " << s.range_m);
-  FMCWNET_REQUIRE(std::isfinite(s.azimuth_rad) && std::abs(s.azimuth_rad) < 0.5 * kPi,
-                  at << ".azimuth_rad must be inside (-pi/2, pi/2), got " << s.azimuth_rad);
-  FMCWNET_REQUIRE(std::isfinite(s.radial_velocity_mps),
-                  at << ".radial_velocity_mps must be finite");
-  FMCWNET_REQUIRE(
-      !stationary || s.radial_velocity_mps == 0.0,
-      at << ".radial_velocity_mps must be 0 for stationary clutter, got " << s.radial_velocity_mps);
-  FMCWNET_REQUIRE(std::isfinite(s.snr_db), at << ".snr_db must be finite, got " << s.snr_db);
-  FMCWNET_REQUIRE(!s.amplitude || (std::isfinite(*s.amplitude) && *s.amplitude >= 0.0),
-                  at << ".amplitude must be finite and >= 0");
-  FMCWNET_REQUIRE(!s.phase_rad || std::isfinite(*s.phase_rad), at << ".phase_rad must be finite");
+  // One rule for the simulator's scatterers (the Python API and CLI use it): inside the
+  // waveform's unambiguous range, field of view and velocity, with an SNR whose amplitude is
+  // finite in the cube. source = "targets" / "clutter", index i, the field.
+  const double fov = w.rx >= 2 ? w.field_of_view_rad() : 0.5 * kPi;
+  const double vmax = w.max_velocity_mps();
+  FMCWNET_REQUIRE_AT(std::isfinite(s.range_m) && s.range_m > 0.0 && s.range_m < w.max_range_m(),
+                     list, i, "range_m",
+                     "must be in (0, " << w.max_range_m() << ") m (the unambiguous range), got "
+                                       << s.range_m);
+  FMCWNET_REQUIRE_AT(std::isfinite(s.azimuth_rad) && std::abs(s.azimuth_rad) < fov, list, i,
+                     "azimuth_deg",
+                     rad_to_deg(s.azimuth_rad) << " deg is outside the field of view +-"
+                                               << rad_to_deg(fov) << " deg");
+  FMCWNET_REQUIRE_AT(std::isfinite(s.radial_velocity_mps), list, i, "radial_velocity_mps",
+                     "must be finite");
+  FMCWNET_REQUIRE_AT(!stationary || s.radial_velocity_mps == 0.0, list, i, "radial_velocity_mps",
+                     "must be 0 for stationary clutter, got " << s.radial_velocity_mps);
+  FMCWNET_REQUIRE_AT(s.radial_velocity_mps >= -vmax && s.radial_velocity_mps < vmax, list, i,
+                     "radial_velocity_mps",
+                     s.radial_velocity_mps << " m/s is outside [-" << vmax << ", " << vmax
+                                           << ") m/s, the unambiguous velocity");
+  FMCWNET_REQUIRE_AT(std::isfinite(s.snr_db) && std::abs(s.snr_db) <= kMaxSnrDb, list, i, "snr_db",
+                     "must be within +-" << kMaxSnrDb << " dB, got " << s.snr_db);
+  FMCWNET_REQUIRE_AT(!s.amplitude || (std::isfinite(*s.amplitude) && *s.amplitude >= 0.0), list, i,
+                     "amplitude", "must be finite and >= 0");
+  FMCWNET_REQUIRE_AT(!s.phase_rad || std::isfinite(*s.phase_rad), list, i, "phase_rad",
+                     "must be finite");
 }
 
 cd beat_amplitude(const Scatterer& s, double noise_power, Rng& rng) {

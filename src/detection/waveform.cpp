@@ -4,6 +4,7 @@
 
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
+#include "fmcwnet/core/limits.hpp"
 
 namespace fmcwnet::detection {
 
@@ -35,53 +36,54 @@ double Waveform::field_of_view_rad() const {
 
 void Waveform::validate() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  FMCWNET_REQUIRE(positive(carrier_hz),
-                  "waveform.carrier_hz must be positive and finite, got " << carrier_hz);
-  FMCWNET_REQUIRE(positive(bandwidth_hz),
-                  "waveform.bandwidth_hz must be positive and finite, got " << bandwidth_hz);
-  FMCWNET_REQUIRE(positive(chirp_s),
-                  "waveform.chirp_s must be positive and finite, got " << chirp_s);
-  FMCWNET_REQUIRE(
-      positive(chirp_interval_s),
-      "waveform.chirp_interval_s must be positive and finite, got " << chirp_interval_s);
-  FMCWNET_REQUIRE(chirp_interval_s >= chirp_s, "waveform.chirp_interval_s ("
-                                                   << chirp_interval_s
-                                                   << ") must be at least waveform.chirp_s ("
+  FMCWNET_REQUIRE_AT(positive(carrier_hz), "waveform", InvalidInput::kNoIndex, "carrier_hz",
+                     "must be positive and finite, got " << carrier_hz);
+  FMCWNET_REQUIRE_AT(positive(bandwidth_hz), "waveform", InvalidInput::kNoIndex, "bandwidth_hz",
+                     "must be positive and finite, got " << bandwidth_hz);
+  FMCWNET_REQUIRE_AT(positive(chirp_s), "waveform", InvalidInput::kNoIndex, "chirp_s",
+                     "must be positive and finite, got " << chirp_s);
+  FMCWNET_REQUIRE_AT(
+      positive(chirp_interval_s), "waveform", InvalidInput::kNoIndex, "chirp_interval_s",
+                     "must be positive and finite, got " << chirp_interval_s);
+  FMCWNET_REQUIRE_AT(chirp_interval_s >= chirp_s, "waveform", InvalidInput::kNoIndex, "chirp_interval_s",
+                     "value " << chirp_interval_s << " must be at least waveform.chirp_s ("
                                                    << chirp_s << ")");
-  FMCWNET_REQUIRE(positive(sample_rate_hz),
-                  "waveform.sample_rate_hz must be positive and finite, got " << sample_rate_hz);
-  FMCWNET_REQUIRE(samples_per_chirp >= 2,
-                  "waveform.samples_per_chirp must be at least 2, got " << samples_per_chirp);
-  FMCWNET_REQUIRE(chirps_per_frame >= 1,
-                  "waveform.chirps_per_frame must be at least 1, got " << chirps_per_frame);
-  FMCWNET_REQUIRE(rx >= 1, "waveform.rx must be at least 1, got " << rx);
-  FMCWNET_REQUIRE(
-      std::isfinite(element_spacing_m) && element_spacing_m >= 0.0,
-      "waveform.element_spacing_m must be >= 0 (0 = one wavelength), got " << element_spacing_m);
+  FMCWNET_REQUIRE_AT(positive(sample_rate_hz), "waveform", InvalidInput::kNoIndex, "sample_rate_hz",
+                     "must be positive and finite, got " << sample_rate_hz);
+  FMCWNET_REQUIRE_AT(samples_per_chirp >= 2, "waveform", InvalidInput::kNoIndex, "samples_per_chirp",
+                     "must be at least 2, got " << samples_per_chirp);
+  FMCWNET_REQUIRE_AT(chirps_per_frame >= 1, "waveform", InvalidInput::kNoIndex, "chirps_per_frame",
+                     "must be at least 1, got " << chirps_per_frame);
+  FMCWNET_REQUIRE_AT(rx >= 1, "waveform", InvalidInput::kNoIndex, "rx",
+                     "must be at least 1, got " << rx);
+  FMCWNET_REQUIRE_AT(
+      std::isfinite(element_spacing_m) && element_spacing_m >= 0.0, "waveform", InvalidInput::kNoIndex, "element_spacing_m",
+                     "must be >= 0 (0 = one wavelength), got " << element_spacing_m);
+  require_memory(8.0 * samples_per_chirp * chirps_per_frame * rx, "waveform", "samples_per_chirp",
+                 "a frame of rx * chirps_per_frame * samples_per_chirp complex samples");
   const double sampled_s = samples_per_chirp / sample_rate_hz;
-  FMCWNET_REQUIRE(sampled_s <= chirp_s * (1.0 + 1e-9),
-                  "waveform.samples_per_chirp / sample_rate_hz ("
-                      << sampled_s << " s) exceeds waveform.chirp_s (" << chirp_s << " s)");
-  FMCWNET_REQUIRE(carrier_hz > bandwidth_hz, "waveform.bandwidth_hz ("
-                                                 << bandwidth_hz
-                                                 << ") must be below waveform.carrier_hz ("
+  FMCWNET_REQUIRE_AT(sampled_s <= chirp_s * (1.0 + 1e-9), "waveform", InvalidInput::kNoIndex, "samples_per_chirp",
+                     "samples_per_chirp / sample_rate_hz = "
+                      << sampled_s << " s exceeds waveform.chirp_s (" << chirp_s << " s)");
+  FMCWNET_REQUIRE_AT(carrier_hz > bandwidth_hz, "waveform", InvalidInput::kNoIndex, "bandwidth_hz",
+                     "value " << bandwidth_hz << " must be below waveform.carrier_hz ("
                                                  << carrier_hz << ")");
   if (stated_field_of_view_rad) {  // |d sin(phi) / lambda| < 1/2 over the stated field of view
     const double fov = *stated_field_of_view_rad;
-    FMCWNET_REQUIRE(std::isfinite(fov) && fov > 0.0 && fov <= 0.5 * kPi,
-                    "waveform.stated_field_of_view_rad must be in (0, pi/2], got " << fov);
-    FMCWNET_REQUIRE(rx < 2 || fov <= field_of_view_rad() * (1.0 + 1e-12),
-                    "waveform.element_spacing_m ("
+    FMCWNET_REQUIRE_AT(std::isfinite(fov) && fov > 0.0 && fov <= 0.5 * kPi, "waveform", InvalidInput::kNoIndex, "stated_field_of_view_deg",
+                     "must be in (0, 90] deg, got " << rad_to_deg(fov));
+    FMCWNET_REQUIRE_AT(rx < 2 || fov <= field_of_view_rad() * (1.0 + 1e-12), "waveform", InvalidInput::kNoIndex, "element_spacing_m",
+                     "("
                         << spacing_m() << " m) makes the stated field of view +-" << rad_to_deg(fov)
                         << " deg ambiguous: the unambiguous one is +-"
                         << rad_to_deg(field_of_view_rad()) << " deg");
   }
   if (required_max_range_m) {
     const double r = *required_max_range_m;
-    FMCWNET_REQUIRE(std::isfinite(r) && r > 0.0,
-                    "waveform.required_max_range_m must be positive, got " << r);
-    FMCWNET_REQUIRE(r <= max_range_m(),
-                    "waveform.sample_rate_hz ("
+    FMCWNET_REQUIRE_AT(std::isfinite(r) && r > 0.0, "waveform", InvalidInput::kNoIndex, "required_max_range_m",
+                     "must be positive, got " << r);
+    FMCWNET_REQUIRE_AT(r <= max_range_m(), "waveform", InvalidInput::kNoIndex, "sample_rate_hz",
+                     "("
                         << sample_rate_hz
                         << " Hz) cannot hold the beat frequency of waveform.required_max_range_m ("
                         << r << " m): the maximum range is " << max_range_m() << " m");

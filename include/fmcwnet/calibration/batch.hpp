@@ -116,6 +116,10 @@ struct BatchResult {
   std::vector<std::string> warnings;
 };
 
+// The options' own checks (ceres-style Options validation): InvalidInput with source "options"
+// and the field. calibrate_batch() and crlb() call it.
+void validate(const BatchOptions& options);
+
 // The batch solve. Sites carry sigma_range_m / sigma_azimuth_rad when known (NaN: estimated from
 // the residuals, robust scale). Throws InvalidInput on bad input.
 BatchResult calibrate_batch(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,

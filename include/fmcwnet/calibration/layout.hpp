@@ -24,6 +24,9 @@ struct Layout {
 // Checks a layout (FMCWNET_REQUIRE naming the field).
 void validate(const Layout& layout);
 
+// The route's flight time (its length / speed_mps), without building a Route.
+double route_duration_s(const Layout& layout);
+
 // The built-in layouts: "triangle" (3 radars, equilateral, 2 km side, 6.7 km route) and "square"
 // (4 radars, 2 km side, 6.4 km route). Identical to data/layouts/<name>.json (a test checks it).
 Layout builtin_layout(const std::string& name);

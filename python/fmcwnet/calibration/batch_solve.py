@@ -12,7 +12,6 @@ to file rows, and keeps the per-radar results with the radar ids.
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
@@ -22,7 +21,7 @@ from .. import _core
 from ..errors import InputError
 from .formatting import TRUTH_HEAD, deg_or_none, deg_text, num, table, truth_cells, wrap
 from .io import DroneTrack, Plots, Sites
-from .solve import _input_error, _name_radars, check_drone_height
+from .solve import check_drone_height, in_files
 
 __all__ = ["BatchCalibration", "calibrate_batch", "make_batch_options", "default_fit", "parse_fit", "FIT_TERMS",
            "RANGE_BIAS_EQ5_WARNING"]
@@ -71,8 +70,6 @@ def make_batch_options(sites: Sites, *, fit: Optional[Sequence[str]] = None,
     constant height estimated. ``site_sigma_m``
     (e.g. 0.5 for SBAS-surveyed sites): the sites' east/north are uncertain by this much; their
     offsets are fitted under that prior and the standard errors and bounds include them."""
-    if not (math.isfinite(site_sigma_m) and site_sigma_m >= 0.0):
-        raise ValueError(f"site_sigma_m must be finite and >= 0, got {site_sigma_m:g}")
     if assumed_elevation_rad is not None and drone_height_m is not None:
         raise ValueError("give either assumed_elevation_rad or drone_height_m, not both")
     if fit is None:
@@ -258,28 +255,6 @@ def _pm(value: float, std: float, digits: int) -> str:
     return f"{value:+.{digits}f}" + (f"±{std:.{digits}f}" if math.isfinite(std) else "")
 
 
-_SITE_FIELDS = (("sigma_range_m", "sigma_range_m"), ("sigma_azimuth", "sigma_azimuth_deg"), ("position", None),
-                ("north_offset", None))
-
-
-def _batch_input_error(exc: ValueError, sites: Sites, plots: Plots, track: Optional[DroneTrack]) -> InputError:
-    """The batch core names rows by 0-based index ("sites: row i", "plots: row k"); name the
-    files' rows instead, as :func:`~fmcwnet.calibration.solve.calibrate` does."""
-    message = str(exc)
-    m = re.match(r"sites: row (\d+): (.*)", message)
-    if m:
-        i, what = int(m.group(1)), _name_radars(m.group(2), sites)
-        name = next((f for key, f in _SITE_FIELDS if what.startswith(key)), None)
-        row = int(sites.rows[i]) if sites.rows is not None and i < sites.rows.size else None
-        return InputError(what, source=sites.source, row=row, field=name)
-    if message.startswith("drone track: "):
-        return InputError(message[len("drone track: "):], source=None if track is None else track.source)
-    if message.startswith("options: "):
-        return InputError(message[len("options: "):])
-    message = re.sub(r"^plots: (?:row (\d+): )?", lambda g: f"plot {g.group(1)}: " if g.group(1) else "", message)
-    return _input_error(ValueError(message), sites, plots)
-
-
 def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTrack] = None,
                     options: Optional["_core.BatchOptions"] = None, fit: Optional[Sequence[str]] = None,
                     assumed_elevation_rad: Optional[float] = None, drone_height_m: Optional[float] = None,
@@ -309,9 +284,9 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
     try:
         r = _core.calibrate_batch(sites.enu_m, sites.north_offset_rad, plots.time_s, plots.radar, plots.range_m,
                                   plots.azimuth_rad, plots.elevation_rad, sites.sigma_range_m, sites.sigma_azimuth_rad,
-                                  options, **track)
-    except ValueError as exc:
-        raise _batch_input_error(exc, sites, plots, drone_track) from None
+                                  options, **track, radar_ids=list(sites.radar))
+    except InputError as exc:
+        raise in_files(exc, sites, plots, drone_track) from None
     used = np.asarray(r.plots_used) > 0
 
     def per_radar(values: Any) -> np.ndarray:  # NaN for a radar that no plot calibrates
@@ -323,7 +298,7 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
         clock_reference = "drone track" if drone_track is not None else sites.radar[int(r.clock_reference)]
     offset = _up_offset(sites)
     mode = _height_mode(options)
-    warnings = [_name_radars(w, sites) for w in r.warnings]
+    warnings = list(r.warnings)
     if mode == "assumed elevation" and options.estimate_range_bias:
         warnings.append(RANGE_BIAS_EQ5_WARNING)
     height = float(r.drone_height_m) - offset if mode != "assumed elevation" else math.nan

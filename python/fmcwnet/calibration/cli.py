@@ -20,10 +20,12 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 
 from ..errors import InputError
-from ..tables import ensure_output_dir, ensure_output_path
+from ..limits import check_seed
+from ..outputs import check_distinct, check_output, check_output_dir
 
 __all__ = ["register"]
 
@@ -136,7 +138,7 @@ def _calibrate(args: argparse.Namespace) -> int:
     from .flight import read_truth
     from .batch_solve import calibrate_batch, parse_fit
     from .io import read_drone_track, read_plots, read_sites, write_json
-    from .solve import calibrate
+    from .solve import calibrate, check_calibration_flags
 
     if args.method == "paper":
         for flag, value in (("--drone-track", args.drone_track), ("--fit", args.fit),
@@ -144,21 +146,16 @@ def _calibrate(args: argparse.Namespace) -> int:
             if value is not None:
                 raise InputError("only with --method batch (the paper's method has no such model)", field=flag)
     fit = None if args.fit is None else parse_fit(args.fit)  # None: default_fit (clock only in eq. (5) mode)
-    elevation = None
-    if args.assumed_elevation_deg is not None:
-        e = args.assumed_elevation_deg
-        if not (math.isfinite(e) and 0.0 <= e < 89.0):  # the batch model's limit (batch.cpp)
-            raise InputError(f"must be in [0, 89), got {e:g}", field="--assumed-elevation-deg")
-        elevation = math.radians(e)
-    if args.drone_height_m is not None and not math.isfinite(args.drone_height_m):
-        raise InputError(f"must be finite, got {args.drone_height_m:g}", field="--drone-height-m")
+    elevation = None if args.assumed_elevation_deg is None else math.radians(args.assumed_elevation_deg)
     site_sigma = 0.0 if args.site_sigma_m is None else args.site_sigma_m
-    if not (math.isfinite(site_sigma) and 0.0 <= site_sigma <= 100.0):
-        raise InputError(f"must be in [0, 100] m, got {site_sigma:g}", field="--site-sigma-m")
+    # The options' own checks (the core's, once) before reading anything: errors name the flag.
+    check_calibration_flags(args.method, elevation, args.drone_height_m, site_sigma)
     inputs = [args.sites, args.plots, args.truth, args.drone_track]
-    for flag, out in (("-o", args.output), ("--plot", args.plot)):  # refuse before the work, writing nothing
-        if out is not None:
-            ensure_output_path(out, inputs, field=flag, create=False)
+    check_distinct([("-o", args.output), ("--plot", args.plot)])
+    if args.output is not None:  # refuse before the work, writing nothing
+        check_output(args.output, inputs, field="-o")
+    if args.plot is not None:
+        check_output(args.plot, inputs, field="--plot", figure=True)
     sites = read_sites(args.sites)
     plots = read_plots(args.plots, sites)
     track = read_drone_track(args.drone_track, sites) if args.drone_track else None
@@ -169,6 +166,8 @@ def _calibrate(args: argparse.Namespace) -> int:
         result = calibrate_batch(sites, plots, drone_track=track, fit=fit, assumed_elevation_rad=elevation,
                                  drone_height_m=args.drone_height_m, site_sigma_m=site_sigma)
     print(result.format_table(None if truth is None else truth["bias_rad"]))
+    for w in result.warnings:  # also on stderr: a failed assumption must not pass unseen in a pipe
+        print(f"fmcwnet calibrate: warning: {w}", file=sys.stderr)
     if args.output:
         print(f"wrote {write_json(args.output, result.to_dict(), inputs)}")
     if args.plot:
@@ -179,10 +178,10 @@ def _calibrate(args: argparse.Namespace) -> int:
 
 
 def _simulate_flight(args: argparse.Namespace) -> int:
-    from .flight import simulate_flight, write_flight
+    from .flight import FLIGHT_FILES, simulate_flight, write_flight
 
-    if args.seed < 0:
-        raise InputError(f"must be >= 0, got {args.seed}", field="--seed")
+    check_seed(args.seed)
+    check_output_dir(args.output, FLIGHT_FILES, [args.layout], field="-o")  # before the work
     flight = simulate_flight(args.layout, args.seed)
     paths = write_flight(args.output, flight, [args.layout])
     layout = flight.scenario.layout
@@ -220,13 +219,13 @@ def _montecarlo(args: argparse.Namespace) -> int:
     if args.faults is not None:
         try:
             _core.parse_faults(args.faults)
-        except ValueError as exc:
-            raise InputError(str(exc), field="--faults") from None
+        except InputError as exc:
+            raise InputError(exc.reason, field="--faults") from None
     layout = layout_data(args.layout)  # checks the layout before connecting anywhere
     out = Path(args.output) if args.output else None
     if out is not None:  # refuse the outputs before the study, writing nothing
         names = ("summary.json", FAULT_FIGURE) if args.faults is not None else ("summary.json", *MONTECARLO_FIGURES)
-        ensure_output_dir(out, names, [args.layout], field="-o")
+        check_output_dir(out, names, [args.layout], field="-o")
     with executor_for(args.dask, timeout_s=args.dask_timeout_s) as executor:
         if args.faults is not None:
             from .fault_study import fault_study

@@ -20,7 +20,8 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from ..tables import read_json
+from ..tables import check_keys, read_json
+from ..outputs import check_output_dir
 from .io import write_json, write_plots, write_sites
 
 __all__ = ["load_layout", "draw_scenario", "SimulatedFlight", "simulate_flight", "write_flight", "read_truth",
@@ -64,6 +65,7 @@ def load_layout(spec: PathLike) -> "tuple[_core.Layout, List[Dict[str, float]]]"
     doc = read_json(spec)
     if not isinstance(doc, dict):
         raise InputError("expected a JSON object", source=spec)
+    check_keys(doc, _LAYOUT_KEYS, source=spec)
     radars = doc.get("radars")
     if not isinstance(radars, list) or len(radars) < 2:
         raise InputError("need a list of at least 2 radars", source=spec, field="radars")
@@ -74,6 +76,7 @@ def load_layout(spec: PathLike) -> "tuple[_core.Layout, List[Dict[str, float]]]"
         where = f"radars[{i}]."
         if not isinstance(r, dict):
             raise InputError("expected an object", source=spec, field=f"radars[{i}]")
+        check_keys(r, _RADAR_KEYS + _SENSOR_KEYS, source=spec, where=f"radars[{i}]")
         rid = r.get("radar")
         if not isinstance(rid, str) or not rid.strip():
             raise InputError("missing or empty radar id", source=spec, field=f"{where}radar")
@@ -89,22 +92,39 @@ def load_layout(spec: PathLike) -> "tuple[_core.Layout, List[Dict[str, float]]]"
     route = doc.get("route")
     if not isinstance(route, dict):
         raise InputError("missing route object", source=spec, field="route")
-    wp = route.get("waypoints_en_m")
-    try:
-        waypoints = np.asarray(wp, dtype=float)
-    except (TypeError, ValueError):
-        waypoints = np.empty((0,))
-    if waypoints.ndim != 2 or waypoints.shape[0] < 2 or waypoints.shape[1] != 2 or not np.all(np.isfinite(waypoints)):
-        raise InputError("need at least 2 [east, north] pairs of finite numbers", source=spec,
-                         field="route.waypoints_en_m")
-    if np.any(np.all(np.diff(waypoints, axis=0) == 0, axis=1)):
-        k = int(np.flatnonzero(np.all(np.diff(waypoints, axis=0) == 0, axis=1))[0]) + 1
-        raise InputError(f"waypoint {k} repeats waypoint {k - 1}", source=spec, field="route.waypoints_en_m")
-    layout = _core.Layout(str(doc.get("name", Path(text).stem)), ids, enu, waypoints,
-                          _number(route, "speed_mps", spec, "route.", 10.0, positive=True),
-                          _number(route, "height_m", spec, "route.", 20.0),
-                          _number(doc, "detection_range_m", spec, "", 2500.0, positive=True))
+    check_keys(route, _ROUTE_KEYS, source=spec, where="route")
+    waypoints = _waypoints(route.get("waypoints_en_m"), spec, "route.waypoints_en_m")
+    name = doc.get("name", Path(text).stem)
+    if not isinstance(name, str):
+        raise InputError(f"must be a string, got {name!r}"[:200], source=spec, field="name")
+    try:  # the core's checks of a layout (and of the work its route implies)
+        layout = _core.Layout(name, ids, enu, waypoints,
+                              _number(route, "speed_mps", spec, "route.", 10.0, positive=True),
+                              _number(route, "height_m", spec, "route.", 20.0),
+                              _number(doc, "detection_range_m", spec, "", 2500.0, positive=True))
+    except InputError as exc:
+        raise _layout_error(exc, spec) from None
     return layout, sensors
+
+
+_LAYOUT_KEYS = ("name", "description", "design", "radars", "route", "detection_range_m")  # design, description: text
+_RADAR_KEYS = ("radar", "east_m", "north_m", "up_m")
+_ROUTE_KEYS = ("waypoints_en_m", "speed_mps", "height_m")
+# The core's layout sources/fields -> the file's keys.
+_LAYOUT_FIELDS = {("layout", "radars"): "radars", ("layout", "speed_mps"): "route.speed_mps",
+                  ("layout", "height_m"): "route.height_m", ("layout", "waypoints"): "route.waypoints_en_m",
+                  ("layout", "detection_range_m"): "detection_range_m"}
+
+
+def _layout_error(exc: InputError, spec: PathLike) -> InputError:
+    """A core layout error named by the file's keys: ``radars[i].east_m``, ``route.waypoints_en_m[k]``."""
+    if exc.source == "layout radars" and exc.index is not None:
+        field = f"radars[{exc.index}].{'east_m,north_m,up_m' if exc.field == 'enu_m' else exc.field}"
+    elif exc.source == "layout waypoints" and exc.index is not None:
+        field = f"route.waypoints_en_m[{exc.index}]"
+    else:
+        field = _LAYOUT_FIELDS.get((exc.source or "", exc.field or ""), exc.field)
+    return InputError(exc.reason, source=spec, field=field)
 
 
 def draw_scenario(layout: "_core.Layout", seed: int, sensors: Optional[Sequence[Dict[str, float]]] = None
@@ -150,12 +170,16 @@ class SimulatedFlight:
 def simulate_flight(layout: PathLike, seed: int = 1) -> SimulatedFlight:
     """Simulate a calibration flight over ``layout`` (a built-in name or a layout JSON file)."""
     lay, sensors = load_layout(layout)
-    scenario = draw_scenario(lay, seed, sensors)
     try:
+        scenario = draw_scenario(lay, seed, sensors)
         data = _core.simulate_flight(scenario, seed)
-    except ValueError as exc:
+    except InputError as exc:
         builtin = os.fspath(layout) in _core.builtin_layout_names()
-        raise InputError(str(exc), source=None if builtin else layout) from None
+        source = "--layout " + os.fspath(layout) if builtin else layout
+        if exc.source == "scenario radars" and exc.index is not None:
+            key = "sigma_azimuth_deg" if exc.field == "sigma_azimuth_rad" else exc.field
+            raise InputError(exc.reason, source=source, field=f"radars[{exc.index}].{key}") from None
+        raise InputError(exc.reason, source=source, field=exc.field) from None
     return SimulatedFlight(scenario=scenario, seed=seed, data={k: np.asarray(v) for k, v in data.items()})
 
 
@@ -164,16 +188,16 @@ def write_flight(out_dir: PathLike, flight: SimulatedFlight, inputs: Sequence[Op
     out = Path(out_dir)
     s, d = flight.scenario, flight.data
     ids = list(s.layout.radar_ids)
-    paths = [out / "sites.csv", out / "plots.csv", out / "truth.json"]
-    for p in paths:
-        for given in inputs:
-            if given is not None and p.exists() and Path(given).exists() and p.resolve() == Path(given).resolve():
-                raise InputError("output would overwrite an input file; choose another directory", source=p)
+    paths = [out / name for name in FLIGHT_FILES]
+    check_output_dir(out, FLIGHT_FILES, inputs, field="-o")  # all three refused before writing one
     write_sites(paths[0], ids, np.asarray(s.layout.site_enu_m), np.asarray(s.sigma_range_m),
-                np.asarray(s.sigma_azimuth_rad))
-    write_plots(paths[1], ids, d["time_s"], d["radar"], d["range_m"], d["azimuth_rad"])
-    write_json(paths[2], flight.truth())
+                np.asarray(s.sigma_azimuth_rad), inputs=inputs)
+    write_plots(paths[1], ids, d["time_s"], d["radar"], d["range_m"], d["azimuth_rad"], inputs=inputs)
+    write_json(paths[2], flight.truth(), inputs)
     return paths
+
+
+FLIGHT_FILES = ("sites.csv", "plots.csv", "truth.json")  # written by write_flight
 
 
 def read_truth(path: PathLike, radar: Sequence[str]) -> Dict[str, Any]:
@@ -192,4 +216,15 @@ def read_truth(path: PathLike, radar: Sequence[str]) -> Dict[str, Any]:
         raise InputError(f"no truth for radar '{missing[0]}'", source=path, field="radars")
     route = doc.get("route", {}).get("waypoints_en_m") if isinstance(doc.get("route"), dict) else None
     return {"bias_rad": np.array([bias[r] for r in radar]),
-            "route_en_m": None if route is None else np.asarray(route, dtype=float).reshape(-1, 2)}
+            "route_en_m": None if route is None else _waypoints(route, path, "route.waypoints_en_m")}
+
+
+def _waypoints(value: Any, path: PathLike, field: str) -> np.ndarray:
+    """A JSON list of [east, north] pairs of finite numbers -> (k, 2) array (InputError otherwise)."""
+    ok = isinstance(value, list) and all(
+        isinstance(p, list) and len(p) == 2 and all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                                                    for x in p) for p in value)
+    points = np.asarray(value, dtype=float) if ok else np.empty((0, 2))
+    if not ok or points.shape[0] < 2 or not np.all(np.isfinite(points)):
+        raise InputError("need at least 2 [east, north] pairs of finite numbers", source=path, field=field)
+    return points

@@ -11,7 +11,6 @@ to SI (m, s, rad) here; degrees stay at the file edges.
 from __future__ import annotations
 
 import csv
-import json
 import math
 import os
 from dataclasses import dataclass, field
@@ -22,7 +21,8 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from ..tables import ensure_output_path, read_csv_columns
+from ..outputs import atomic_write, check_output, write_json
+from ..tables import read_csv_columns
 
 __all__ = ["Sites", "Plots", "DroneTrack", "read_sites", "read_plots", "read_drone_track", "write_sites", "write_plots",
            "write_json"]
@@ -88,37 +88,39 @@ def read_sites(path: PathLike, *, origin_index: int = 0) -> Sites:
                          alternatives=[_GEODETIC, _ENU])
     rows = t["_rows"]
     ids: List[str] = t["radar"]
-    first: Dict[str, int] = {}
-    for r, row in zip(ids, rows):
-        if r in first:
-            raise InputError(f"duplicate radar id '{r}' (first at row {first[r]})", source=path, row=int(row),
-                             field="radar")
-        first[r] = int(row)
-    if len(ids) < 2:
-        raise InputError(f"need at least 2 radars, found {len(ids)}", source=path, field="radar")
     n = len(ids)
     sigma_r = t.get("sigma_range_m", np.full(n, math.nan))
     sigma_a = t.get("sigma_azimuth_deg", np.full(n, math.nan))
-    for name, values in (("sigma_range_m", sigma_r), ("sigma_azimuth_deg", sigma_a)):
-        bad = np.flatnonzero(values <= 0)  # NaN (empty cell) = unknown; 0 would be a noise-free radar
-        if bad.size:
-            raise InputError(f"must be positive (> 0; leave empty if unknown), got {values[bad[0]]:g}", source=path,
-                             row=int(rows[bad[0]]), field=name)
     geodetic = "lat_deg" in t
     height = None
-    if geodetic:
-        lat, lon, height = t["lat_deg"], t["lon_deg"], t["height_m"]
-        _check_lat_lon(path, rows, lat, lon)
-        enu, north = _core.geodetic_to_enu(lat, lon, height, origin_index)
-        enu = np.asarray(enu, dtype=float)
-        north = np.asarray(north, dtype=float)
-    else:
-        enu = np.column_stack([t["east_m"], t["north_m"], t["up_m"]])
-        north = np.zeros(n)
+    located = _site_columns(geodetic)
+    try:
+        if geodetic:
+            lat, lon, height = t["lat_deg"], t["lon_deg"], t["height_m"]
+            enu, north = _core.geodetic_to_enu(lat, lon, height, origin_index)
+            enu = np.asarray(enu, dtype=float)
+            north = np.asarray(north, dtype=float)
+        else:
+            enu = np.column_stack([t["east_m"], t["north_m"], t["up_m"]])
+            north = np.zeros(n)
+        _core.check_sites(enu, north, sigma_r, np.deg2rad(sigma_a), list(ids))  # the rules of both methods
+    except InputError as exc:
+        raise exc.located(path, rows, located) from None
     origin = (float(lat[origin_index]), float(lon[origin_index]), float(height[origin_index])) if geodetic else None
     return Sites(radar=list(ids), enu_m=enu, north_offset_rad=north, sigma_range_m=sigma_r,
                  sigma_azimuth_rad=np.deg2rad(sigma_a), geodetic=geodetic, height_m=height,
                  origin_geodetic=origin, source=os.fspath(path), rows=rows)
+
+
+def _site_columns(geodetic: bool) -> Dict[str, str]:
+    """The core's site fields -> the file's columns."""
+    return {"enu_m": ",".join(_GEODETIC if geodetic else _ENU), "sigma_azimuth_rad": "sigma_azimuth_deg",
+            "north_offset_rad": ",".join(_GEODETIC)}
+
+
+# Columns of the plots interface besides the ones calibration reads (docs/calibration.md).
+PLOT_EXTRA_COLUMNS = ("radial_velocity_mps", "power_db", "track_id")
+_PLOT_COLUMNS = {"azimuth_rad": "azimuth_deg", "elevation_rad": "elevation_deg"}
 
 
 def read_plots(path: PathLike, sites: Sites) -> Plots:
@@ -130,7 +132,7 @@ def read_plots(path: PathLike, sites: Sites) -> Plots:
     the same time are found by :func:`~fmcwnet.calibration.calibrate`.)
     """
     t = read_csv_columns(path, ["time_s", "range_m", "azimuth_deg"], text=["radar"],
-                         optional_numeric=["elevation_deg"])
+                         optional_numeric=["elevation_deg"], known=PLOT_EXTRA_COLUMNS)
     rows = t["_rows"]
     index = sites.index()
     radar = np.empty(rows.size, dtype=np.int64)
@@ -141,19 +143,14 @@ def read_plots(path: PathLike, sites: Sites) -> Plots:
             raise InputError(f"unknown radar '{r}' (the sites{_of(sites)} are: {known})", source=path, row=int(row),
                              field="radar")
         radar[k] = i
-    rng, az = t["range_m"], t["azimuth_deg"]
-    elev = t.get("elevation_deg", np.full(rows.size, math.nan))
-    checks = (
-        ("range_m", rng, ~(rng > 0), "must be > 0"),
-        ("azimuth_deg", az, np.abs(az) > 360.0, "out of range [-360, 360]"),
-        ("elevation_deg", elev, np.abs(elev) >= 90.0, "out of range (-90, 90)"),
-    )
-    for name, values, bad_mask, what in checks:
-        bad = np.flatnonzero(bad_mask)
-        if bad.size:
-            raise InputError(f"{what}, got {values[bad[0]]:g}", source=path, row=int(rows[bad[0]]), field=name)
-    return Plots(time_s=t["time_s"], radar=radar, range_m=rng, azimuth_rad=np.deg2rad(az),
-                 elevation_rad=np.deg2rad(elev), source=os.fspath(path), rows=rows)
+    rng, az = t["range_m"], np.deg2rad(t["azimuth_deg"])
+    elev = np.deg2rad(t.get("elevation_deg", np.full(rows.size, math.nan)))
+    try:
+        _core.check_plots(len(sites), t["time_s"], radar, rng, az, elev)  # the rules of both methods
+    except InputError as exc:
+        raise exc.located(path, rows, _PLOT_COLUMNS) from None
+    return Plots(time_s=t["time_s"], radar=radar, range_m=rng, azimuth_rad=az,
+                 elevation_rad=elev, source=os.fspath(path), rows=rows)
 
 
 @dataclass
@@ -195,10 +192,13 @@ def read_drone_track(path: PathLike, sites: Sites) -> DroneTrack:
         raise InputError(f"must increase: {time_s[k]:g} after {time_s[k - 1]:g} (row {int(rows[k - 1])})", source=path,
                          row=int(rows[k]), field="time_s")
     if geodetic:
-        _check_lat_lon(path, rows, t["lat_deg"], t["lon_deg"])
         o_lat, o_lon, o_h = sites.origin_geodetic  # type: ignore[misc]  # geodetic sites have an origin
-        enu, _ = _core.geodetic_to_enu(np.concatenate([[o_lat], t["lat_deg"]]), np.concatenate([[o_lon], t["lon_deg"]]),
-                                       np.concatenate([[o_h], t["height_m"]]), 0)
+        try:  # the sites' origin first: the core's index k is the file's row rows[k - 1]
+            enu, _ = _core.geodetic_to_enu(np.concatenate([[o_lat], t["lat_deg"]]),
+                                           np.concatenate([[o_lon], t["lon_deg"]]),
+                                           np.concatenate([[o_h], t["height_m"]]), 0)
+        except InputError as exc:
+            raise exc.located(path, np.concatenate([[1], rows])) from None
         enu = np.asarray(enu, dtype=float)[1:]
     else:
         enu = np.column_stack([t["east_m"], t["north_m"], t["up_m"]])
@@ -209,16 +209,8 @@ def _of(sites: Sites) -> str:
     return f" of {sites.source}" if sites.source else ""
 
 
-def _check_lat_lon(path: PathLike, rows: np.ndarray, lat: np.ndarray, lon: np.ndarray) -> None:
-    for name, values, limit in (("lat_deg", lat, 90.0), ("lon_deg", lon, 180.0)):
-        bad = np.flatnonzero(np.abs(values) > limit)
-        if bad.size:
-            raise InputError(f"out of range [-{limit:g}, {limit:g}]: {values[bad[0]]:g}", source=path,
-                             row=int(rows[bad[0]]), field=name)
-
-
 def write_sites(path: PathLike, radar: Sequence[str], enu_m: np.ndarray, sigma_range_m: Optional[np.ndarray] = None,
-                sigma_azimuth_rad: Optional[np.ndarray] = None) -> Path:
+                sigma_azimuth_rad: Optional[np.ndarray] = None, *, inputs: Iterable[Optional[PathLike]] = ()) -> Path:
     """Write an ENU SITES.csv (``radar,east_m,north_m,up_m`` and the sigmas when given)."""
     enu = np.asarray(enu_m, dtype=float).reshape(-1, 3)
     header = ["radar", *_ENU]
@@ -226,11 +218,12 @@ def write_sites(path: PathLike, radar: Sequence[str], enu_m: np.ndarray, sigma_r
     if sigma_range_m is not None and sigma_azimuth_rad is not None:
         header += ["sigma_range_m", "sigma_azimuth_deg"]
         cols += [np.asarray(sigma_range_m, float), np.rad2deg(np.asarray(sigma_azimuth_rad, float))]
-    return _write_csv(path, header, cols)
+    return _write_csv(path, header, cols, inputs)
 
 
 def write_plots(path: PathLike, radar_names: Sequence[str], time_s: np.ndarray, radar: np.ndarray,
-                range_m: np.ndarray, azimuth_rad: np.ndarray, elevation_rad: Optional[np.ndarray] = None) -> Path:
+                range_m: np.ndarray, azimuth_rad: np.ndarray, elevation_rad: Optional[np.ndarray] = None, *,
+                inputs: Iterable[Optional[PathLike]] = ()) -> Path:
     """Write a PLOTS.csv; azimuths in degrees [0, 360). ``elevation_deg`` only if any is measured."""
     names = [radar_names[int(i)] for i in np.asarray(radar)]
     az = np.mod(np.rad2deg(np.asarray(azimuth_rad, float)), 360.0)
@@ -239,12 +232,13 @@ def write_plots(path: PathLike, radar_names: Sequence[str], time_s: np.ndarray, 
     if elevation_rad is not None and np.any(np.isfinite(elevation_rad)):
         header.append("elevation_deg")
         cols.append(np.rad2deg(np.asarray(elevation_rad, float)))
-    return _write_csv(path, header, cols)
+    return _write_csv(path, header, cols, inputs)
 
 
-def _write_csv(path: PathLike, header: List[str], cols: List[Iterable[Any]]) -> Path:
-    out = ensure_output_path(path)
-    with open(out, "w", newline="", encoding="utf-8") as fh:
+def _write_csv(path: PathLike, header: List[str], cols: List[Iterable[Any]],
+               inputs: Iterable[Optional[PathLike]] = ()) -> Path:
+    out = check_output(path, inputs)
+    with atomic_write(out, newline="") as fh:
         w = csv.writer(fh)
         w.writerow(header)
         for values in zip(*cols):
@@ -254,12 +248,3 @@ def _write_csv(path: PathLike, header: List[str], cols: List[Iterable[Any]]) -> 
 
 def _fmt(x: float) -> str:
     return repr(float(x)) if math.isfinite(float(x)) else ""
-
-
-def write_json(path: PathLike, payload: Dict[str, Any], inputs: Iterable[Optional[PathLike]] = ()) -> Path:
-    """Write ``payload`` as indented JSON, refusing to overwrite one of ``inputs``."""
-    out = ensure_output_path(path, inputs)
-    with open(out, "w", encoding="utf-8") as fh:
-        json.dump(payload, fh, indent=2, allow_nan=False)
-        fh.write("\n")
-    return out

@@ -16,6 +16,7 @@ from __future__ import annotations
 import concurrent.futures
 import math
 import os
+import sys
 import time
 from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
@@ -24,7 +25,8 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from ..executors import chunk_ranges, map_ordered
+from ..limits import INT_MAX, UINT64_MAX
+from ..executors import chunk_ranges, map_ordered, progress_bar
 from .formatting import table, num
 
 __all__ = ["ErrorStats", "MonteCarloReport", "montecarlo_report", "PaperStudy", "paper_study"]
@@ -146,17 +148,18 @@ def check_chunking(runs: Optional[int], *, seed: int, threads: Optional[int], ch
     """The one check of a chunked study's counts (``None``: the default): raises
     :class:`~fmcwnet.InputError` naming the argument and its CLI flag (:data:`CHUNK_FLAGS`). The
     CLI calls it before connecting to a cluster; :func:`run_chunked` before the work."""
-    for name, value, low in (("runs", runs, 1), ("seed", seed, 0), ("threads", threads, 0),
-                             ("chunk_runs", chunk_runs, 1)):
-        if value is not None and value < low:
-            raise InputError(f"must be >= {low}{' (0 = all cores)' if name == 'threads' else ''}, got {value}",
+    # The C++ types' ranges (the core's budgets -- runs' memory, threads -- are checked by the core).
+    for name, value, low, high in (("runs", runs, 1, INT_MAX), ("seed", seed, 0, UINT64_MAX),
+                                   ("threads", threads, 0, INT_MAX), ("chunk_runs", chunk_runs, 1, INT_MAX)):
+        if value is not None and not low <= value <= high:
+            raise InputError(f"must be in [{low}, {high}]{' (0 = all cores)' if name == 'threads' else ''}, got {value}",
                              field=f"{name} ({CHUNK_FLAGS[name]})")
 
 
 def run_chunked(worker: Callable[..., Dict[str, np.ndarray]], data: LayoutData, runs: int, *,
                 seed: int, threads: Optional[int], chunk_runs: Optional[int],
-                executor: Optional[concurrent.futures.Executor], extra: Tuple[Any, ...] = ()
-                ) -> Tuple[Dict[str, np.ndarray], float]:
+                executor: Optional[concurrent.futures.Executor], extra: Tuple[Any, ...] = (),
+                progress: Optional[bool] = None, desc: str = "runs") -> Tuple[Dict[str, np.ndarray], float]:
     """Runs 0 .. runs - 1 as ``worker(data, first_run, count, seed, threads, *extra)`` chunks
     (through :func:`~fmcwnet.executors.map_ordered`); returns the workers' arrays concatenated
     in run order and the wall time. Defaults: locally one chunk on all cores (``threads`` 0); on
@@ -164,11 +167,19 @@ def run_chunked(worker: Callable[..., Dict[str, np.ndarray]], data: LayoutData, 
     check_chunking(runs, seed=seed, threads=threads, chunk_runs=chunk_runs)
     if threads is None:
         threads = 0 if executor is None else 1
-    if chunk_runs is None:
-        chunk_runs = runs if executor is None else max(1, -(-runs // DEFAULT_CHUNKS))
+    show = sys.stderr.isatty() if progress is None else progress
+    if chunk_runs is None:  # a progress bar needs chunks; the numbers do not depend on them
+        chunk_runs = max(1, -(-runs // DEFAULT_CHUNKS)) if executor is not None or show else runs
+    ranges = list(chunk_ranges(runs, chunk_runs))
     start = time.perf_counter()
-    parts = map_ordered(worker, [(data, first, count, seed, threads, *extra)
-                                 for first, count in chunk_ranges(runs, chunk_runs)], executor)
+    try:
+        with progress_bar(runs, "run", desc, show) as update:
+            parts = map_ordered(worker, [(data, first, count, seed, threads, *extra) for first, count in ranges],
+                                executor, progress=lambda k: update(ranges[k][1]))
+    except InputError as exc:  # the core's budget of a study's options: name the flag
+        if exc.source == "options" and exc.field in CHUNK_FLAGS:
+            raise InputError(exc.reason, field=f"{exc.field} ({CHUNK_FLAGS[exc.field]})") from None
+        raise
     elapsed = time.perf_counter() - start
     return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}, elapsed
 

@@ -17,7 +17,7 @@ from typing import Any, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
-from ..tables import ensure_output_path
+from ..outputs import save_figure
 from .formatting import wrap
 
 __all__ = ["report_figure", "batch_report_figure", "montecarlo_figures", "routes_figure"]
@@ -28,16 +28,24 @@ _MONTECARLO_NAMES = ("before", "after", "improvement", "deteriorated_initial", "
 MONTECARLO_FIGURES = tuple(f"{n}.png" for n in _MONTECARLO_NAMES)  # written by montecarlo_figures
 
 
-def _figure(width: float, height: float):
+def _figure(width: float, height: float, layout: Optional[str] = "constrained"):
     from matplotlib.figure import Figure
 
-    return Figure(figsize=(width, height), layout="constrained")
+    return Figure(figsize=(width, height), layout=layout)
+
+
+def _grid_figure(width: float, height: float, rows: int, cols: int, **subplots):
+    """A figure of rows x cols panels with fixed margins: the Monte Carlo figures' many small
+    panels, where matplotlib's constrained layout costs half of the drawing time."""
+    fig = _figure(width, height, layout=None)
+    axes = fig.subplots(rows, cols, squeeze=False, **subplots)
+    fig.subplots_adjust(left=0.6 / width, right=1 - 0.15 / width, bottom=0.45 / height, top=1 - 0.45 / height,
+                        hspace=0.55 if rows > 1 else 0.2, wspace=0.3)
+    return fig, axes
 
 
 def _save(fig, path: PathLike, inputs: Sequence[Optional[PathLike]] = ()) -> Path:
-    out = ensure_output_path(path, inputs)
-    fig.savefig(out, dpi=110)
-    return out
+    return save_figure(fig, path, inputs)
 
 
 def _draw_sites(ax, radar: Sequence[str], enu_m: np.ndarray) -> None:
@@ -243,7 +251,11 @@ def _improvement_percent(before: np.ndarray, after: np.ndarray) -> np.ndarray:
 
 
 def _hist(ax, values: np.ndarray, bins, xlabel: str, title: str) -> None:
-    ax.hist(values, bins=bins, color="C0", edgecolor="white", linewidth=0.3)
+    # One filled step artist per histogram (ax.hist draws a patch per bin: 10x slower to lay out
+    # and render over the 15 panels of a figure).
+    counts, edges = np.histogram(values, bins=bins)
+    ax.stairs(counts, edges, fill=True, color="C0")
+    ax.set_xlim(edges[0], edges[-1])
     ax.set_title(f"{title} ({values.size} runs)", fontsize=8)
     ax.set_xlabel(xlabel, fontsize=8)
     ax.tick_params(labelsize=7)
@@ -266,17 +278,15 @@ def montecarlo_figures(out_dir: PathLike, result) -> List[Path]:
     limit = max(1e-6, float(np.nanmax(np.abs(after)))) if np.any(np.isfinite(after)) else 1.0
     for name, data, bins, label in (("before", before, np.linspace(-15, 15, 31), "before"),
                                     ("after", after, np.linspace(-limit, limit, 61), "after")):
-        fig = _figure(7.0, 1.9 * n)
-        axes = np.atleast_1d(fig.subplots(n, 1, sharex=True))
-        for i, ax in enumerate(axes):
+        fig, axes = _grid_figure(7.0, 1.9 * n, n, 1, sharex=True)
+        for i, ax in enumerate(axes[:, 0]):
             _hist(ax, data[np.isfinite(data[:, i]), i], bins, "constant azimuth error [deg]", f"{radar[i]} {label}")
         number = f" (paper's Figure {fig_no[0 if name == 'before' else 1]})" if fig_no else ""
         fig.suptitle(f"{result.layout}: constant azimuth error {label} calibration{number}", fontsize=10)
         paths.append(_save(fig, out / f"{name}.png"))
 
     pct = _improvement_percent(before, after)
-    fig = _figure(3.2 * n, 5.0)
-    axes = fig.subplots(2, n, squeeze=False)
+    fig, axes = _grid_figure(3.2 * n, 5.0, 2, n)
     for i in range(n):
         p = pct[np.isfinite(pct[:, i]), i]
         _hist(axes[0, i], p[p > 0], np.linspace(0, 100, 51), "improvement [% of initial]", f"{radar[i]} improved")
@@ -288,8 +298,7 @@ def montecarlo_figures(out_dir: PathLike, result) -> List[Path]:
 
     for name, sign, levels, what, number in (("deteriorated_initial", -1.0, (0, 50, 100), "grew", 13),
                                              ("improved_initial", 1.0, (0, 50, 80), "fell", 14)):
-        fig = _figure(3.2 * n, 6.0)
-        axes = fig.subplots(len(levels), n, squeeze=False)
+        fig, axes = _grid_figure(3.2 * n, 6.0, len(levels), n)
         for i in range(n):
             for row, level in enumerate(levels):
                 sel = np.isfinite(pct[:, i]) & (sign * pct[:, i] > level)

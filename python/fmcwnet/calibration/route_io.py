@@ -11,7 +11,8 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from ..tables import ensure_output_dir, read_csv_columns
+from ..outputs import check_output_dir
+from ..tables import read_csv_columns
 from .flight import load_layout
 from .io import _write_csv, write_json
 from .route_results import RoutePlan
@@ -27,7 +28,7 @@ ROUTE_FILES = ("route.csv", "route_plan.json", "route.png")
 def check_route_output(out_dir: PathLike, inputs: Iterable[Optional[PathLike]], figure: bool = True) -> None:
     """Refuse an ``out_dir`` that is a file or whose route files would be refused (a directory, or
     one of ``inputs``), before any work and writing nothing (errors name ``-o``)."""
-    ensure_output_dir(out_dir, ROUTE_FILES if figure else ROUTE_FILES[:2], inputs, field="-o")
+    check_output_dir(out_dir, ROUTE_FILES if figure else ROUTE_FILES[:2], inputs, field="-o")
 
 
 def write_route(out_dir: PathLike, plan: RoutePlan, inputs: Sequence[Optional[PathLike]] = (),
@@ -47,7 +48,7 @@ def write_route(out_dir: PathLike, plan: RoutePlan, inputs: Sequence[Optional[Pa
         header.append("height_m")  # ellipsoidal: the height to fly
         cols.append(plan.waypoints_height_m)
     check_route_output(out, inputs, figure)  # refuse before writing anything
-    paths = [_write_csv(out / "route.csv", header, cols), write_json(out / "route_plan.json", plan.to_dict(), inputs)]
+    paths = [_write_csv(out / "route.csv", header, cols, inputs), write_json(out / "route_plan.json", plan.to_dict(), inputs)]
     if figure:
         from .route_plotting import route_plan_figure
 

@@ -69,6 +69,11 @@ def _settings(sites: Sites, *, max_length_m: float = DEFAULT_LENGTH_M, speed_mps
     if length / speed > MAX_FLIGHT_S:
         raise InputError(f"a flight of {length / speed / 3600:.1f} h (max-length-m / speed-mps) is beyond "
                          f"{MAX_FLIGHT_S / 3600:g} h", field="--max-length-m")
+    rate = _check_positive("--scan-rate-hz", DEFAULT_SCAN_RATE_HZ if scan_rate_hz is None else scan_rate_hz)
+    try:  # the core's plot budget, before the search simulates any
+        _core.require_plots(length / speed, rate * len(sites))
+    except InputError as exc:
+        raise InputError(exc.reason, field="--scan-rate-hz") from None
     height = _check_positive("--height-m", height_m)  # above the mean site height: a flight, not a drive
     radial = _check_positive("--min-radial-speed-mps", min_radial_speed_mps, allow_zero=True)
     if radial >= speed:
@@ -83,8 +88,7 @@ def _settings(sites: Sites, *, max_length_m: float = DEFAULT_LENGTH_M, speed_mps
                                       else sigma_range_m),
         sigma_azimuth_rad=math.radians(_check_positive("--sigma-azimuth-deg", math.degrees(
             DEFAULT_SIGMA_AZIMUTH_RAD if sigma_azimuth_rad is None else sigma_azimuth_rad))),
-        scan_rate_hz=_check_positive("--scan-rate-hz", DEFAULT_SCAN_RATE_HZ if scan_rate_hz is None
-                                     else scan_rate_hz),
+        scan_rate_hz=rate,
         min_radial_speed_mps=radial, min_distance_m=_check_positive("--min-distance-m", min_distance_m, True),
         turn_window_s=_check_positive("--turn-window-s", turn_window_s, True), fit=fit)
     return setup, math.radians(_check_positive("--target-deg", math.degrees(target_rad)))

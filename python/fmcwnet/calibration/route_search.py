@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from ..executors import chunk_ranges, map_ordered
+from ..executors import chunk_ranges, map_ordered, progress_bar
 from .io import Sites
 
 __all__ = ["SearchSetup", "make_setup", "FAMILIES", "LOOPS", "REASONS", "dedupe", "fly_loop", "close_loop",
@@ -278,10 +278,17 @@ def search(setup: SearchSetup, executor) -> Tuple[str, np.ndarray, int, int, Dic
         if fresh:
             arr = np.array(fresh, dtype=float)
             args = [(family, arr[first:first + count], setup) for first, count in chunk_ranges(len(arr), _CHUNK)]
-            results.append(np.vstack(map_ordered(_evaluate_chunk, args, executor)))
+            results.append(np.vstack(map_ordered(_evaluate_chunk, args, executor,
+                                                 progress=lambda k: update(len(args[k][1])))))
             params.extend(arr)
             fams.extend([family] * len(fresh))
 
+    with progress_bar(None, "route", "plan-route") as update:  # on a terminal only
+        return _search_rounds(setup, run, seen, fams, params, results)
+
+
+def _search_rounds(setup, run, seen, fams, params, results):
+    """The body of :func:`search`: the coarse grids, then the refinement rounds."""
     for family, spec in FAMILIES.items():
         run(family, list(itertools.product(*spec["grid"])))
     for round_ in range(_ROUNDS):

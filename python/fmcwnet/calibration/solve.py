@@ -8,7 +8,6 @@ and keeps the per-radar results with the radar ids.
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional
 
@@ -102,24 +101,44 @@ class Calibration:
         return "\n".join(lines)
 
 
-_PLOT_REF = re.compile(r"\bplot (\d+)\b")
+# The options' fields -> the calibrate command's flags.
+CALIBRATE_FLAGS = {"assumed_elevation_rad": "--assumed-elevation-deg", "drone_height_m": "--drone-height-m",
+                   "site_sigma_m": "--site-sigma-m"}
 
 
-def _input_error(exc: ValueError, sites: Sites, plots: Plots) -> InputError:
-    """The core names plots and radars by their 0-based index; name the file rows and ids instead."""
-    message = _name_radars(str(exc), sites)
-    if plots.rows is None:  # built in memory: the core's plot indices are the caller's
-        return InputError(message, source=plots.source)
-    rows = plots.rows
-    first = _PLOT_REF.match(message)
-    row = int(rows[int(first.group(1))]) if first and int(first.group(1)) < rows.size else None
-    if row is not None:
-        message = message[first.end():].lstrip(": ")
-    message = _PLOT_REF.sub(lambda m: f"row {int(rows[int(m.group(1))])}" if int(m.group(1)) < rows.size
-                            else m.group(0), message)
-    column = re.match(r"(time_s|range_m|azimuth_rad|elevation_rad|radar)\b", message)
-    name = column.group(1).replace("_rad", "_deg") if column else None
-    return InputError(message, source=plots.source, row=row, field=name)
+def check_calibration_flags(method: str, assumed_elevation_rad: Optional[float], drone_height_m: Optional[float],
+                            site_sigma_m: float) -> None:
+    """The command line's calibration settings through the core's own option checks
+    (``CalibrationOptions.validate`` / ``BatchOptions.validate``), before any file is read; the
+    error names the flag."""
+    try:
+        if method == "paper":
+            make_options(assumed_elevation_rad=assumed_elevation_rad, drone_height_m=drone_height_m,
+                         min_radars=2).validate(2)
+        else:
+            o = _core.BatchOptions()
+            if assumed_elevation_rad is not None:
+                o.assumed_elevation_rad = float(assumed_elevation_rad)
+            if drone_height_m is not None:
+                o.drone_height_m = float(drone_height_m)
+            o.site_sigma_m = float(site_sigma_m)
+            o.validate()
+    except InputError as exc:
+        raise InputError(exc.reason, field=CALIBRATE_FLAGS.get(exc.field or "", exc.field)) from None
+
+
+# The core's field names -> the files' column names (docs/calibration.md).
+_FILE_FIELDS = {"azimuth_rad": "azimuth_deg", "elevation_rad": "elevation_deg", "sigma_azimuth_rad": "sigma_azimuth_deg"}
+
+
+def in_files(exc: InputError, sites: Sites, plots: Plots, track: Optional[Any] = None) -> InputError:
+    """A core error (source ``"plots"``, ``"sites"`` or ``"drone track"``, a 0-based index, a field)
+    named in the user's terms: the file, its row, its column."""
+    tables = {"plots": plots, "sites": sites, "drone track": track}
+    table_ = tables.get(exc.source or "")
+    if table_ is None:
+        return exc
+    return exc.located(getattr(table_, "source", None) or exc.source, getattr(table_, "rows", None), _FILE_FIELDS)
 
 
 DRONE_BELOW_SITES_M = 100.0  # check_drone_height: a drone this far below the lowest site is a datum mix-up
@@ -162,11 +181,11 @@ def calibrate(sites: Sites, plots: Plots, *, options: Optional["_core.Calibratio
     try:
         r = _core.calibrate(sites.enu_m, sites.north_offset_rad, plots.time_s, plots.radar, plots.range_m,
                             plots.azimuth_rad, plots.elevation_rad, options,
-                            sites.height_m if sites.geodetic else None)
-    except ValueError as exc:
-        raise _input_error(exc, sites, plots) from None
+                            sites.height_m if sites.geodetic else None, list(sites.radar))
+    except InputError as exc:
+        raise in_files(exc, sites, plots) from None
     n = len(sites)
-    warnings = [_name_radars(w, sites) for w in r.warnings]
+    warnings = list(r.warnings)
     return Calibration(radar=list(sites.radar), bias_rad=np.asarray(r.bias_rad),
                        correction_rad=np.asarray(r.correction_rad), std_rad=np.asarray(r.std_rad),
                        radar_epochs=np.asarray(r.radar_epochs),
@@ -178,15 +197,6 @@ def calibrate(sites: Sites, plots: Plots, *, options: Optional["_core.Calibratio
                        epoch_iterations=np.asarray(r.epoch_iterations),
                        rejected_poor_geometry=int(r.rejected_poor_geometry),
                        rejected_diverged=int(r.rejected_diverged), core=r)
-
-
-def _name_radars(warning: str, sites: Sites) -> str:
-    """The core knows radars by index; give their ids."""
-    def name(m: "re.Match[str]") -> str:
-        i = int(m.group(1))
-        return f"radar {sites.radar[i]}" if i < len(sites) else m.group(0)
-
-    return re.sub(r"\bradar (\d+)\b", name, warning)
 
 
 def apply_corrections(plots: Plots, calibration: Calibration) -> np.ndarray:

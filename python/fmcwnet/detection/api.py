@@ -79,7 +79,9 @@ def check_cube(cube: Any, radar: Optional[Radar] = None, *, source: Optional[str
 
 
 def load_cube(path: Union[str, os.PathLike]) -> np.ndarray:
-    """Load a cube from a .npy file (no pickles); checks rank, dtype and finiteness."""
+    """Load a cube from a .npy file (no pickles); checks rank, dtype and finiteness. The header is
+    read first: a shape beyond the file's size or the memory budget is refused before allocating."""
+    _check_npy_header(path)
     try:
         cube = np.load(os.fspath(path), allow_pickle=False)
     except FileNotFoundError:
@@ -91,6 +93,47 @@ def load_cube(path: Union[str, os.PathLike]) -> np.ndarray:
     if not isinstance(cube, np.ndarray):  # an .npz archive
         raise InputError("is an .npz archive, expected one .npy array", source=path)
     return check_cube(cube, source=os.fspath(path))
+
+
+def _check_npy_header(path: Union[str, os.PathLike]) -> None:
+    """The .npy header's shape and dtype, checked against the file size and the core's memory
+    budget (``_core.MEMORY_BUDGET_BYTES``) before ``np.load`` allocates the array."""
+    import tokenize
+
+    fmt = np.lib.format
+    try:
+        with open(os.fspath(path), "rb") as fh:
+            try:
+                version = fmt.read_magic(fh)
+                if version == (1, 0):
+                    shape, _, dtype = fmt.read_array_header_1_0(fh)
+                elif version == (2, 0):
+                    shape, _, dtype = fmt.read_array_header_2_0(fh)
+                else:
+                    raise InputError(f"unsupported .npy format version {version[0]}.{version[1]}", source=path)
+            except (ValueError, SyntaxError, TypeError, EOFError, OverflowError, tokenize.TokenError) as exc:
+                raise InputError(f"not a readable .npy array (bad header: {' '.join(str(exc).split())[:200]})",
+                                 source=path) from None
+            offset = fh.tell()
+            size = os.fstat(fh.fileno()).st_size
+    except FileNotFoundError:
+        raise InputError("file not found", source=path) from None
+    except IsADirectoryError:
+        raise InputError("is a directory, expected a .npy file", source=path) from None
+    except OSError as exc:
+        raise InputError(f"cannot read ({exc.strerror})", source=path) from None
+    if dtype.hasobject:
+        raise InputError("holds Python objects (a pickle), expected a complex array", source=path)
+    count = 1
+    for n in shape:
+        count *= int(n)
+    nbytes = count * dtype.itemsize
+    if nbytes > _core.MEMORY_BUDGET_BYTES:
+        raise InputError(f"its header declares {nbytes / 2**30:.3g} GiB (shape {tuple(shape)}), more than the memory "
+                         f"budget of {_core.MEMORY_BUDGET_BYTES / 2**30:g} GiB", source=path)
+    if nbytes > size - offset:
+        raise InputError(f"truncated: the header declares {nbytes} bytes of data (shape {tuple(shape)}), the file "
+                         f"holds {size - offset}", source=path)
 
 
 def detect(cube: np.ndarray, radar: Radar, method: str = "music", *, mode: Optional[str] = None,
@@ -148,32 +191,11 @@ def simulate_frame(radar: Radar, targets: Sequence[Target], clutter: Iterable[Ta
     w = radar.waveform
     targets, clutter = list(targets), list(clutter)
     checked: List[Any] = []
-    for kind, items in (("target", targets), ("clutter", clutter)):
-        for i, t in enumerate(items, start=1):
-            _check_scatterer(t, w, f"{kind} {i}", stationary=kind == "clutter")
+    for items in (targets, clutter):  # checked by the core (source "targets"/"clutter", index, field)
+        for t in items:
             checked.append(_core.Scatterer(range_m=t.range_m, azimuth_rad=t.azimuth_rad,
                                            radial_velocity_mps=t.radial_velocity_mps, snr_db=t.snr_db))
     opts = _core.SimulationOptions(targets=checked[:len(targets)], clutter=checked[len(targets):], seed=seed,
                                    **options)
     cube = _core.simulate_frame(w, opts).cube
     return np.ascontiguousarray(cube, dtype=dtype)
-
-
-def _check_scatterer(t: Target, w: "_core.Waveform", name: str, stationary: bool) -> None:
-    values = (t.range_m, t.azimuth_rad, t.radial_velocity_mps, t.snr_db)
-    if not all(isinstance(x, (int, float)) and math.isfinite(x) for x in values):
-        raise InputError(f"values must be finite numbers, got {values}", field=name)
-    max_range = w.max_range_m
-    if not 0.0 < t.range_m < max_range:
-        raise InputError(f"range {t.range_m} m is outside (0, {max_range:.6g}) m, the unambiguous range",
-                         field=name)
-    fov = w.field_of_view_rad
-    if abs(t.azimuth_rad) >= fov:
-        raise InputError(f"azimuth {math.degrees(t.azimuth_rad):.6g} deg is outside the field of view "
-                         f"+-{math.degrees(fov):.6g} deg", field=name)
-    vmax = w.max_velocity_mps
-    if stationary and t.radial_velocity_mps != 0.0:
-        raise InputError("clutter is stationary: radial velocity must be 0", field=name)
-    if not -vmax <= t.radial_velocity_mps < vmax:
-        raise InputError(f"radial velocity {t.radial_velocity_mps} m/s is outside [-{vmax:.6g}, {vmax:.6g}) m/s",
-                         field=name)

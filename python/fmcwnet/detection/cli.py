@@ -6,7 +6,6 @@ Bad input raises InputError; fmcwnet/cli.py turns it into one line on stderr and
 from __future__ import annotations
 
 import argparse
-import json
 import math
 from pathlib import Path
 from typing import List
@@ -14,7 +13,8 @@ from typing import List
 import numpy as np
 
 from ..errors import InputError
-from ..tables import ensure_output_path
+from ..outputs import atomic_write, check_distinct, check_output, write_json
+from ..limits import check_seed
 from .api import METHODS, Target, check_cube, detect, load_cube, simulate_frame
 from .radar import load_radar
 
@@ -52,40 +52,46 @@ def register(sub: "argparse._SubParsersAction") -> None:
 
 
 def _detect(args: argparse.Namespace) -> int:
+    inputs = [args.cube, args.radar]
+    check_distinct([("-o", args.output), ("--plot", args.plot)])
+    if args.output is not None:  # every output refused before the work, writing nothing
+        check_output(args.output, inputs, field="-o")
+    if args.plot is not None:
+        check_output(args.plot, inputs, field="--plot", figure=True)
     radar = load_radar(args.radar)
-    outputs = [o for o in (args.output, args.plot) if o is not None]
-    if len(outputs) == 2 and ensure_output_path(args.output).resolve() == ensure_output_path(args.plot).resolve():
-        raise InputError("-o and --plot name the same file", source=args.output)
-    for out in outputs:
-        ensure_output_path(out, inputs=[args.cube, args.radar])
     cube = check_cube(load_cube(args.cube), radar, source=args.cube)  # errors name the file
     result = detect(cube, radar, args.method, maps=args.plot is not None)
     print(format_table(result.detections, result.model_order, f"{args.method} ({result.mode})"))
     if args.output is not None:
-        with open(args.output, "w", encoding="utf-8") as fh:
-            json.dump(result.to_dict(), fh, indent=2)
-            fh.write("\n")
+        write_json(args.output, result.to_dict(), inputs, field="-o")
     if args.plot is not None:
         from .plotting import plot_detection_maps
 
-        plot_detection_maps(args.plot, result.maps, result.detections,
+        plot_detection_maps(args.plot, result.maps, result.detections, inputs=inputs,
                             title=f"{Path(args.cube).name}: {args.method} ({result.mode}), {len(result)} detection(s)")
     return 0
 
 
 def _simulate(args: argparse.Namespace) -> int:
+    # np.save appends .npy to a name without it: the guard checks the file really written.
+    out = check_output(args.output, [args.radar], field="-o", suffix=".npy")
     radar = load_radar(args.radar)
-    ensure_output_path(args.output, inputs=[args.radar])
     if not args.target and not args.clutter:
         raise InputError("give at least one --target or --clutter", field="--target")
     targets = [_parse_target(text, i) for i, text in enumerate(args.target, start=1)]
     clutter = [Target(range_m=r, snr_db=CLUTTER_SNR_DB) for text in args.clutter for r in _parse_ranges(text)]
-    if args.seed < 0:
-        raise InputError(f"must be >= 0, got {args.seed}", field="--seed")
-    cube = simulate_frame(radar, targets, clutter, seed=args.seed)
-    np.save(args.output, cube, allow_pickle=False)
+    check_seed(args.seed)
+    try:
+        cube = simulate_frame(radar, targets, clutter, seed=args.seed)
+    except InputError as exc:
+        if exc.source in ("targets", "clutter") and exc.index is not None:
+            flag = f"--target {exc.index + 1}" if exc.source == "targets" else "--clutter"
+            raise InputError(exc.reason, field=f"{flag} {exc.field}") from None
+        raise
+    with atomic_write(out, "wb") as fh:
+        np.save(fh, cube, allow_pickle=False)
     L, P, N = cube.shape
-    print(f"simulate-frame: wrote {args.output}: {L} x {P} x {N} complex64, {len(targets)} target(s), "
+    print(f"simulate-frame: wrote {out}: {L} x {P} x {N} complex64, {len(targets)} target(s), "
           f"{len(clutter)} clutter return(s), seed {args.seed}")
     return 0
 

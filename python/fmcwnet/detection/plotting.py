@@ -11,6 +11,7 @@ from typing import Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from ..outputs import save_figure
 from .maps import DetectionMaps
 
 __all__ = ["plot_detection_maps"]
@@ -19,8 +20,9 @@ __all__ = ["plot_detection_maps"]
 def plot_detection_maps(path: Union[str, os.PathLike], maps: DetectionMaps,
                         detections: Optional[np.ndarray] = None, *, title: str = "",
                         range_limits_m: Optional[Tuple[float, float]] = None,
-                        dynamic_range_db: float = 40.0) -> None:
-    """Draw ``maps`` side by side (range-Doppler left, range-azimuth right) and save to ``path``.
+                        dynamic_range_db: float = 40.0, inputs: Sequence[object] = ()) -> None:
+    """Draw ``maps`` side by side (range-Doppler left, range-azimuth right) and save to ``path``
+    (atomically, never over one of ``inputs``: :func:`fmcwnet.outputs.save_figure`).
 
     ``detections`` is a structured array with fields ``range_m``, ``azimuth_deg`` and
     ``radial_velocity_mps`` (what :func:`fmcwnet.detection.detect` returns); each is circled and
@@ -57,7 +59,7 @@ def plot_detection_maps(path: Union[str, os.PathLike], maps: DetectionMaps,
                             textcoords="offset points", color="red", fontsize=9)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.savefig(os.fspath(path), dpi=110)
+    save_figure(fig, path, inputs)
 
 
 def _edges(centres: Sequence[float]) -> np.ndarray:

@@ -24,7 +24,8 @@ from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
 from .. import _core
 from ..errors import InputError
-from ..tables import read_json
+from ..limits import INT_MAX
+from ..tables import did_you_mean, read_json
 from .fftconfig import FftConfig, fft_config_from_dict
 
 __all__ = ["Estimator", "Radar", "load_radar", "radar_from_dict"]
@@ -109,10 +110,9 @@ def radar_from_dict(doc: Any, source: Optional[str] = None) -> Radar:
                                                   "float")
     waveform = _core.Waveform(**values)
     try:
-        waveform.validate()  # the core's cross-field checks; its messages name the field
-    except ValueError as exc:
-        raise InputError(str(exc).replace("stated_field_of_view_rad", "stated_field_of_view_deg"),
-                         source=source) from None
+        waveform.validate()  # the core's checks (source "waveform", the field in the file's terms)
+    except InputError as exc:
+        raise InputError(exc.reason, source=source, field=_dotted("waveform", exc.field or "")) from None
     est = v.section(top["estimator"], "estimator", _ESTIMATOR_FIELDS)
     estimator = Estimator(
         subarray=v.triple(est["subarray"], "estimator.subarray"),
@@ -160,7 +160,8 @@ class _Validator:
         allowed = required + optional
         for key in obj:
             if key not in allowed:
-                raise self.fail(_dotted(name, key), f"unknown key (allowed in {what}: {', '.join(allowed)})")
+                raise self.fail(_dotted(name, key),
+                                f"unknown key{did_you_mean(key, allowed)} (allowed in {what}: {', '.join(allowed)})")
         for key in required:
             if key not in obj:
                 raise self.fail(_dotted(name, key), "missing")
@@ -170,8 +171,8 @@ class _Validator:
         if kind == "int":
             if isinstance(x, bool) or not isinstance(x, int):
                 raise self.fail(name, f"must be an integer, got {_json_type(x)} {x!r}")
-            if x < 1:
-                raise self.fail(name, f"must be at least 1, got {x}")
+            if not 1 <= x <= INT_MAX:
+                raise self.fail(name, f"must be in [1, {INT_MAX}], got {x}")
             return int(x)
         if isinstance(x, bool) or not isinstance(x, (int, float)):
             raise self.fail(name, f"must be a number, got {_json_type(x)} {x!r}")
@@ -195,8 +196,8 @@ class _Validator:
         for i, e in enumerate(x):
             if isinstance(e, bool) or not isinstance(e, int):
                 raise self.fail(name, f"entry {i} must be an integer, got {_json_type(e)} {e!r}")
-            if e < minimum:
-                raise self.fail(name, f"entry {i} must be at least {minimum}, got {e}")
+            if not minimum <= e <= INT_MAX:
+                raise self.fail(name, f"entry {i} must be in [{minimum}, {INT_MAX}], got {e}")
             out.append(int(e))
         return tuple(out)
 
@@ -220,8 +221,8 @@ class _Validator:
             return self.choice(x, name, _MODEL_ORDERS)
         if isinstance(x, bool) or not isinstance(x, int):
             raise self.fail(name, f"must be 'mdl', 'aic' or a positive integer K, got {x!r}")
-        if x < 1:
-            raise self.fail(name, f"must be at least 1, got {x}")
+        if not 1 <= x <= INT_MAX:
+            raise self.fail(name, f"must be in [1, {INT_MAX}], got {x}")
         return int(x)
 
     def check_estimator(self, e: Estimator, w: "_core.Waveform") -> None:

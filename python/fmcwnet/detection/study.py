@@ -112,7 +112,9 @@ def write_csv(path: str, points: Sequence[StudyPoint]) -> None:
     import csv
 
     names = list(asdict(points[0]).keys()) + ["hit_fraction"]
-    with open(path, "w", newline="", encoding="utf-8") as fh:
+    from ..outputs import atomic_write
+
+    with atomic_write(path, newline="") as fh:
         out = csv.writer(fh)
         out.writerow(names)
         for p in points:
@@ -155,5 +157,7 @@ def plot_study(path: str, points: Sequence[StudyPoint], title: str = "") -> None
     axes[0].legend(fontsize=8)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.savefig(path, dpi=110)
+    from ..outputs import save_figure
+
+    save_figure(fig, path)
 

@@ -49,21 +49,21 @@ TEST(BadInput, PlotFields) {
     return [g]() { fc::calibrate(g.sites, g.plots); };
   };
   expect_error(with(17, [](fc::Plot& p) { p.range_m = -3.0; }),
-               "plot 17: range_m must be positive");
-  expect_error(with(5, [](fc::Plot& p) { p.range_m = std::nan(""); }), "plot 5: range_m");
-  expect_error(with(3, [](fc::Plot& p) { p.time_s = INFINITY; }), "plot 3: time_s must be finite");
-  expect_error(with(8, [](fc::Plot& p) { p.azimuth_rad = std::nan(""); }), "plot 8: azimuth_rad");
-  expect_error(with(9, [](fc::Plot& p) { p.radar = 3; }), "plot 9: radar 3 is not a site index");
-  expect_error(with(9, [](fc::Plot& p) { p.radar = -1; }), "plot 9: radar -1");
-  expect_error(with(4, [](fc::Plot& p) { p.elevation_rad = 2.0; }), "plot 4: elevation_rad");
-  expect_error(with(4, [](fc::Plot& p) { p.elevation_rad = INFINITY; }), "plot 4: elevation_rad");
+               "plots: index 17, field 'range_m': must be finite and > 0");
+  expect_error(with(5, [](fc::Plot& p) { p.range_m = std::nan(""); }), "index 5, field 'range_m'");
+  expect_error(with(3, [](fc::Plot& p) { p.time_s = INFINITY; }), "index 3, field 'time_s': must be finite");
+  expect_error(with(8, [](fc::Plot& p) { p.azimuth_rad = std::nan(""); }), "index 8, field 'azimuth_rad'");
+  expect_error(with(9, [](fc::Plot& p) { p.radar = 3; }), "index 9, field 'radar': radar index 3 is not a site");
+  expect_error(with(9, [](fc::Plot& p) { p.radar = -1; }), "index 9, field 'radar': radar index -1");
+  expect_error(with(4, [](fc::Plot& p) { p.elevation_rad = 2.0; }), "index 4, field 'elevation_rad'");
+  expect_error(with(4, [](fc::Plot& p) { p.elevation_rad = INFINITY; }), "index 4, field 'elevation_rad'");
 }
 
 TEST(BadInput, DuplicateTimeOfOneRadar) {
   Flight g = flight();
   g.plots.push_back(g.plots[6]);
   expect_error([&] { fc::calibrate(g.sites, g.plots); },
-               "plot " + std::to_string(g.plots.size() - 1) + ": time_s");
+               "index " + std::to_string(g.plots.size() - 1) + ", field 'time_s'");
 }
 
 TEST(BadInput, SitesAndOptions) {
@@ -71,10 +71,10 @@ TEST(BadInput, SitesAndOptions) {
   expect_error([&] { fc::calibrate({f.sites[0]}, f.plots); }, "at least 2 radars");
   Flight g = f;
   g.sites[1].enu_m.x() = std::nan("");
-  expect_error([&] { fc::calibrate(g.sites, g.plots); }, "site 1: enu_m");
+  expect_error([&] { fc::calibrate(g.sites, g.plots); }, "sites: index 1, field 'enu_m'");
   g = f;
   g.sites[2].id = g.sites[0].id;
-  expect_error([&] { fc::calibrate(g.sites, g.plots); }, "site 2: duplicate radar id R1");
+  expect_error([&] { fc::calibrate(g.sites, g.plots); }, "sites: index 2, field 'radar': duplicate radar id 'R1'");
   fc::CalibrationOptions o;
   o.min_radars = 4;
   expect_error([&] { fc::calibrate(f.sites, f.plots, o); }, "min_radars");
@@ -101,7 +101,7 @@ TEST(BadInput, RangeShorterThanTheHeightDifference) {
   fc::CalibrationOptions o;
   o.drone_height_m = 20.0;
   expect_error([&] { fc::calibrate(g.sites, g.plots, o); },
-               "plot 12: range_m 15 is shorter than the height difference 20");
+               "plots: index 12, field 'range_m': 15 is shorter than the height difference 20");
 }
 
 TEST(BadInput, NoCommonEpochs) {
@@ -137,5 +137,43 @@ TEST(BadInput, ApplyCorrections) {
   const Eigen::Vector2d az(0.1, 0.2);
   const Eigen::Vector2i radar(0, 2);
   const Eigen::Vector2d corr(0.01, 0.02);
-  expect_error([&] { fc::apply_corrections(az, radar, corr); }, "plot 1: radar 2");
+  expect_error([&] { fc::apply_corrections(az, radar, corr); }, "plots: index 1, field 'radar': radar 2");
+}
+
+// The method's assumptions failing is said, not left to the numbers: fewer than 3 radars, or
+// sites too close for the range circles to cross at a usable angle.
+bool warned(const fc::CalibrationResult& r, const std::string& part) {
+  for (const std::string& w : r.warnings)
+    if (w.find(part) != std::string::npos) return true;
+  return false;
+}
+
+TEST(AssumptionWarnings, TwoRadarsAndSitesTooClose) {
+  const Flight f = flight();
+  EXPECT_FALSE(warned(fc::calibrate(f.sites, f.plots), "no redundancy"));
+  EXPECT_FALSE(warned(fc::calibrate(f.sites, f.plots), "apart"));
+
+  std::vector<fc::Plot> two;
+  for (const fc::Plot& p : f.plots)
+    if (p.radar != 2) two.push_back(p);
+  fc::CalibrationOptions o;
+  o.min_radars = 2;
+  const std::vector<fc::RadarSite> sites2(f.sites.begin(), f.sites.begin() + 2);
+  EXPECT_TRUE(warned(fc::calibrate(sites2, two, o), "no redundancy"));
+
+  Flight g = f;  // radar 2 on radar 1's site (0.5 m away): their plots are those of one site
+  g.sites[1].enu_m = g.sites[0].enu_m + Eigen::Vector3d(0.5, 0.0, 0.0);
+  fc::FlightScenario s;
+  s.layout = fc::builtin_layout("triangle");
+  s.layout.sites = g.sites;
+  s.scan_rate_hz.setConstant(3, 1.0);
+  s.sigma_range_m.setConstant(3, 1.0);
+  s.sigma_azimuth_rad.setConstant(3, 0.01);
+  s.bias_rad.setConstant(3, 0.1);
+  s.scan_phase_s.setZero(3);
+  try {
+    EXPECT_TRUE(warned(fc::calibrate(g.sites, fc::simulate_flight(s, 1).plots), "apart"));
+  } catch (const fmcwnet::InvalidInput& e) {
+    ADD_FAILURE() << "calibrate failed instead of warning: " << e.what();
+  }
 }

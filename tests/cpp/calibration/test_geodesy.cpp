@@ -109,7 +109,9 @@ TEST(Geodesy, BadInputNamesTheField) {
         try {
           fc::geodetic_to_enu(lat, net.lon, net.h, 0);
         } catch (const fmcwnet::InvalidInput& e) {
-          EXPECT_NE(std::string(e.what()).find("site 2: lat_deg"), std::string::npos) << e.what();
+          EXPECT_EQ(e.source(), "sites");
+          EXPECT_EQ(e.index(), 2);
+          EXPECT_EQ(e.field(), "lat_deg");
           throw;
         }
       },

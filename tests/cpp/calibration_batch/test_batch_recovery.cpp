@@ -176,7 +176,7 @@ TEST(BatchRecovery, BadInputNamesTheField) {
   expect_error([&] { fc::calibrate_batch(one, fl.plots); }, "at least 2 radars");
   auto bad = fl.plots;
   bad[7].radar = 9;
-  expect_error([&] { fc::calibrate_batch(layout.sites, bad); }, "row 7");
+  expect_error([&] { fc::calibrate_batch(layout.sites, bad); }, "plots: index 7, field 'radar'");
   bad = fl.plots;
   bad[3].range_m = std::nan("");
   expect_error([&] { fc::calibrate_batch(layout.sites, bad); }, "range_m");
@@ -199,7 +199,7 @@ TEST(BatchRecovery, BadInputNamesTheField) {
   // The same plot twice.
   bad = fl.plots;
   bad.push_back(bad[5]);
-  expect_error([&] { fc::calibrate_batch(layout.sites, bad); }, "repeats row 5");
+  expect_error([&] { fc::calibrate_batch(layout.sites, bad); }, "repeats the plot at index 5");
   // A drone track in milliseconds (or of another flight) covers none of the plots' time span.
   const fc::Route route(layout);
   fc::DroneTrack ms;

@@ -74,6 +74,26 @@ TEST(Parallel, RethrowsWorkerError) {
                InvalidInput);
 }
 
+TEST(Error, StructuredFieldsAndOneLine) {
+  try {
+    FMCWNET_REQUIRE_AT(false, "plots", 3, "range_m", "must be finite, got " << 1.5);
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(e.source(), "plots");
+    EXPECT_EQ(e.index(), 3);
+    EXPECT_EQ(e.field(), "range_m");
+    EXPECT_EQ(e.reason(), "must be finite, got 1.5");
+    EXPECT_STREQ(e.what(), "plots: index 3, field 'range_m': must be finite, got 1.5");
+  }
+  try {
+    FMCWNET_REQUIRE_AT(false, "options", InvalidInput::kNoIndex, "", "bad");
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(e.index(), InvalidInput::kNoIndex);
+    EXPECT_STREQ(e.what(), "options: bad");
+  }
+}
+
 TEST(Error, MessageNamesFieldAndRow) {
   try {
     FMCWNET_REQUIRE(false, "row " << 3 << ", field range_m: must be finite");

@@ -204,7 +204,9 @@ TEST(FrameSimulator, RejectsBadInput) {
     simulate_frame(w, o);
     FAIL();
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("targets[0].range_m"), std::string::npos);
+    EXPECT_EQ(e.source(), "targets");
+    EXPECT_EQ(e.index(), 0);
+    EXPECT_EQ(e.field(), "range_m");
   }
   o.targets[0].range_m = 10.0;
   o.noise_power = 0.0;
