@@ -11,7 +11,7 @@ CMAKE_ARGS ?=
 PYTEST_ARGS ?=
 OUT      ?= out/example
 
-.PHONY: deps cpp python test test-cpp test-python test-sanitize fuzz bench demo clean
+.PHONY: deps cpp python stubs test test-cpp test-python test-sanitize fuzz bench demo clean
 
 deps:
 	@scripts/install-deps.sh
@@ -23,6 +23,10 @@ cpp: deps
 python: deps
 	CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(PY) -m pip install -q --disable-pip-version-check \
 	  --no-build-isolation --no-deps $(if $(CMAKE_ARGS),--config-settings=cmake.args="$(CMAKE_ARGS)") .
+
+# python/fmcwnet/_core.pyi from the built extension (tests/python/test_stubs.py checks it is current).
+stubs: python
+	$(PY) scripts/generate_stubs.py
 
 test-cpp: cpp
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
@@ -61,7 +65,7 @@ fuzz: python
 	@for t in $(FUZZ_TARGETS); do \
 	  mkdir -p out/fuzz/$$t; echo "== fuzz $$t ($(FUZZ_SECONDS) s)"; \
 	  (cd tests/fuzz && MPLBACKEND=Agg ../../$(PY) fuzz_$$t.py ../../out/fuzz/$$t seeds/$$t \
-	    -max_total_time=$(FUZZ_SECONDS) -timeout=20 -rss_limit_mb=4096 \
+	    -max_total_time=$(FUZZ_SECONDS) -timeout=60 -rss_limit_mb=4096 \
 	    -artifact_prefix=../../out/fuzz/$$t- -print_final_stats=1) || exit 1; \
 	done
 

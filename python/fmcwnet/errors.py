@@ -36,16 +36,17 @@ class InputError(ValueError):
         self.index = None if index is None else int(index)
         self.field = field
         self.reason = " ".join(str(message).split())
+        shown_source = None if self.source is None else _one_line(self.source)
         where = []
         if self.row is not None:
             where.append(f"row {self.row}")
         elif self.index is not None:
             where.append(f"index {self.index}")
         if field is not None:
-            where.append(f"field '{field}'")
+            where.append(f"field '{_one_line(field)}'")
         text = (", ".join(where) + ": " if where else "") + self.reason
-        if self.source is not None:
-            text = f"{self.source}: {text}"
+        if shown_source is not None:
+            text = f"{shown_source}: {text}"
         super().__init__(text)
 
     def located(
@@ -73,3 +74,12 @@ class InputError(ValueError):
 def _rebuild(reason: str, source: Optional[str], row: Optional[int], field: Optional[str],
              index: Optional[int]) -> InputError:
     return InputError(reason, source=source, row=row, field=field, index=index)
+
+
+_MAX_NAME = 80  # characters of a field or source name shown (a fuzzed CSV header can be a whole file)
+
+
+def _one_line(name: str) -> str:
+    """``name`` as shown in the one-line message: control characters escaped, long names cut."""
+    text = name if name.isprintable() else name.encode("unicode_escape").decode("ascii")
+    return text if len(text) <= _MAX_NAME else text[:_MAX_NAME] + "..."

@@ -26,7 +26,7 @@ from typing import Any, Dict, Iterable, Iterator, List, Optional, Sequence, Tupl
 from .errors import InputError
 
 __all__ = ["check_output", "check_output_dir", "check_distinct", "atomic_write", "atomic_path", "write_json",
-           "json_safe", "figure_formats", "output_path", "save_figure"]
+           "json_safe", "figure_formats", "output_path", "save_figure", "new_file_mode"]
 
 PathLike = Union[str, os.PathLike]
 
@@ -120,6 +120,7 @@ def atomic_path(path: PathLike) -> Iterator[Path]:
     fd, tmp_name = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=f".tmp{out.suffix}")
     os.close(fd)
     tmp = Path(tmp_name)
+    os.chmod(tmp, new_file_mode(out))  # mkstemp's 0600 would otherwise become the file's mode
     try:
         yield tmp
         _fsync_file(tmp)
@@ -141,6 +142,16 @@ def atomic_write(path: PathLike, mode: str = "w", *, encoding: Optional[str] = "
         else:
             with open(tmp, mode, encoding=encoding, newline=newline) as fh:
                 yield fh
+
+
+def new_file_mode(path: Path) -> int:
+    """The mode ``open(path, "w")`` would give: the replaced file's, else 0666 less the umask."""
+    try:
+        return os.stat(path).st_mode & 0o7777
+    except OSError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
 
 
 def _fsync_file(path: Path) -> None:

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from fmcwnet import _core
 from fmcwnet.calibration.flight import draw_scenario
-from fmcwnet.calibration.formatting import wrap
+from fmcwnet.calibration.report import wrap
 from fmcwnet.calibration.io import read_plots, read_sites, write_plots, write_sites
 
 FAST = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])

@@ -25,9 +25,9 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from ..limits import INT_MAX, UINT64_MAX
 from ..executors import chunk_ranges, map_ordered, progress_bar
-from .formatting import table, num
+from ..limits import INT_MAX, UINT64_MAX
+from .report import num, table
 
 __all__ = ["ErrorStats", "MonteCarloReport", "montecarlo_report", "PaperStudy", "paper_study"]
 

@@ -18,7 +18,7 @@ from typing import Any, Dict, List, Optional, Sequence, Union
 import numpy as np
 
 from ..outputs import save_figure
-from .formatting import wrap
+from .report import wrap
 
 __all__ = ["report_figure", "batch_report_figure", "montecarlo_figures", "routes_figure"]
 

@@ -13,8 +13,8 @@ from typing import List
 import numpy as np
 
 from ..errors import InputError
-from ..outputs import atomic_write, check_distinct, check_output, write_json
 from ..limits import check_seed
+from ..outputs import atomic_write, check_distinct, check_output, write_json
 from .api import METHODS, Target, check_cube, detect, load_cube, simulate_frame
 from .radar import load_radar
 

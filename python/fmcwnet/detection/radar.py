@@ -24,8 +24,8 @@ from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
 from .. import _core
 from ..errors import InputError
+from ..files import did_you_mean, read_json
 from ..limits import INT_MAX
-from ..tables import did_you_mean, read_json
 from .fftconfig import FftConfig, fft_config_from_dict
 
 __all__ = ["Estimator", "Radar", "load_radar", "radar_from_dict"]
