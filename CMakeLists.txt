@@ -68,7 +68,10 @@ set(FMCWNET_PUBLIC_HEADERS
     include/fmcwnet/detection/tone_map.hpp
     include/fmcwnet/detection/waveform.hpp
     include/fmcwnet/detection/zoom.hpp
-    include/fmcwnet/fmcwnet.hpp)
+    include/fmcwnet/fmcwnet.hpp
+    include/fmcwnet/tracking.hpp
+    include/fmcwnet/tracking/assignment.hpp
+    include/fmcwnet/tracking/tracker.hpp)
 
 # The version header, generated from project(... VERSION ...) above (the one place it is written).
 set(FMCWNET_GENERATED_INCLUDE_DIR "${PROJECT_BINARY_DIR}/generated/include")
