@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'simulate_flight', 'simulate_frame']
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MAX_PLOTS', 'MEMORY_BUDGET_BYTES', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_plots', 'check_route', 'check_sites', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'require_plots', 'simulate_flight', 'simulate_frame', 'solve_assignment']
 class CalibrationOptions:
     """
     Options of the paper's per-epoch method (Nowak 2019).
@@ -15,6 +15,10 @@ class CalibrationOptions:
         ...
     def __repr__(self) -> str:
         ...
+    def validate(self, radars: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        The options' own checks for a network of `radars`: fmcwnet.InputError (source 'options', field).
+        """
     @property
     def assumed_elevation_rad(self) -> float:
         ...
@@ -242,6 +246,10 @@ class BatchOptions:
         ...
     def __repr__(self) -> str:
         ...
+    def validate(self) -> None:
+        """
+        The options' own checks: fmcwnet.InputError (source 'options', field).
+        """
     @property
     def acceleration_huber_k(self) -> float:
         ...
@@ -1237,6 +1245,153 @@ class ZoomOptions:
     @stopband_db.setter
     def stopband_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class TrackerOptions:
+    """
+    Per-radar tracker settings (tracker.hpp, docs/tracking.md); validated on construction and by validate().
+    """
+    def __init__(self, **kwargs) -> None:
+        """
+        TrackerOptions(**fields): defaults for every field not given.
+        """
+    def is_valid(self) -> bool:
+        ...
+    def validate(self) -> None:
+        """
+        Raise ValueError naming the first bad field.
+        """
+    @property
+    def azimuth_acceleration_sigma_radps2(self) -> float:
+        ...
+    @azimuth_acceleration_sigma_radps2.setter
+    def azimuth_acceleration_sigma_radps2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def azimuth_sigma_rad(self) -> float:
+        ...
+    @azimuth_sigma_rad.setter
+    def azimuth_sigma_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def confirm_hits(self) -> int:
+        ...
+    @confirm_hits.setter
+    def confirm_hits(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def confirm_window(self) -> int:
+        ...
+    @confirm_window.setter
+    def confirm_window(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gate_chi2(self) -> float:
+        ...
+    @gate_chi2.setter
+    def gate_chi2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def initial_azimuth_rate_sigma_radps(self) -> float:
+        ...
+    @initial_azimuth_rate_sigma_radps.setter
+    def initial_azimuth_rate_sigma_radps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_misses(self) -> int:
+        ...
+    @max_misses.setter
+    def max_misses(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_tracks(self) -> int:
+        ...
+    @max_tracks.setter
+    def max_tracks(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def radial_velocity_sigma_mps(self) -> float:
+        ...
+    @radial_velocity_sigma_mps.setter
+    def radial_velocity_sigma_mps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_acceleration_sigma_mps2(self) -> float:
+        ...
+    @range_acceleration_sigma_mps2.setter
+    def range_acceleration_sigma_mps2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_sigma_m(self) -> float:
+        ...
+    @range_sigma_m.setter
+    def range_sigma_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class TrackReport:
+    """
+    One live track after a frame's update (tracker.hpp).
+    """
+    @property
+    def azimuth_rad(self) -> float:
+        ...
+    @property
+    def azimuth_rate_radps(self) -> float:
+        ...
+    @property
+    def azimuth_sigma_rad(self) -> float:
+        ...
+    @property
+    def confirmed(self) -> bool:
+        ...
+    @property
+    def detection(self) -> int:
+        ...
+    @property
+    def hits(self) -> int:
+        ...
+    @property
+    def misses(self) -> int:
+        ...
+    @property
+    def power_db(self) -> float:
+        ...
+    @property
+    def radial_velocity_mps(self) -> float:
+        ...
+    @property
+    def radial_velocity_sigma_mps(self) -> float:
+        ...
+    @property
+    def range_m(self) -> float:
+        ...
+    @property
+    def range_sigma_m(self) -> float:
+        ...
+    @property
+    def track_id(self) -> int:
+        ...
+    @property
+    def updated(self) -> bool:
+        ...
+class Tracker:
+    """
+    Per-radar tracker: CV Kalman filters, gating, GNN, M-of-N (tracker.hpp). Not thread-safe: one per radar.
+    """
+    def __init__(self, options: TrackerOptions = ...) -> None:
+        ...
+    def reset(self) -> None:
+        ...
+    def update(self, time_s: typing.SupportsFloat | typing.SupportsIndex, detections: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 4]", "flags.c_contiguous"]) -> list[TrackReport]:
+        """
+        One frame: detections (n, 4) [range_m, azimuth_rad, radial_velocity_mps, power_db]; returns every live track (TrackReport list).
+        """
+    @property
+    def confirmed_count(self) -> int:
+        ...
+    @property
+    def frames(self) -> int:
+        ...
+    @property
+    def options(self) -> TrackerOptions:
+        ...
 def apply_corrections(azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], correction_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
     eq. (24): wrap(azimuth + correction[radar]).
@@ -1255,9 +1410,9 @@ def builtin_layout(name: str) -> Layout:
     """
 def builtin_layout_names() -> list[str]:
     ...
-def calibrate(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, options: CalibrationOptions | None = None, site_height_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> CalibrationResult:
+def calibrate(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, options: CalibrationOptions | None = None, site_height_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, radar_ids: collections.abc.Sequence[str] | None = None) -> CalibrationResult:
     """
-    The paper's method end to end (eqs. (5), (12)-(25), Nowak 2019). ValueError naming the field and the 0-based plot index on bad input or when no common epoch exists.
+    The paper's method end to end (eqs. (5), (12)-(25), Nowak 2019). fmcwnet.InputError (source, 0-based index, field) on bad input or when no common epoch exists.
     """
 def calibrate_batch(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, sigma_range_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, sigma_azimuth_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, options: BatchOptions | None = None, track_time_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, track_enu_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None, radar_ids: collections.abc.Sequence[str] | None = None) -> BatchResult:
     """
@@ -1267,9 +1422,17 @@ def cfar(map: RangeDopplerMap, options: CfarOptions = ...) -> dict:
     """
     CFAR on a RangeDopplerMap: {'detected': bool (P_fft, N_fft), 'threshold': (P_fft, N_fft) (0 outside the valid range bins), 'peaks': [CfarPeak] one per cluster, strongest first}.
     """
+def check_plots(sites: typing.SupportsInt | typing.SupportsIndex, time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> None:
+    """
+    The plots' checks of both calibration methods (fmcwnet/calibration/checks.hpp); fmcwnet.InputError (source 'plots', 0-based index, field).
+    """
 def check_route(layout: Layout, step_s: typing.SupportsFloat | typing.SupportsIndex = 0.1, turn_window_s: typing.SupportsFloat | typing.SupportsIndex = 5.0) -> dict:
     """
     The paper's route criteria measured on a layout's route (per-radar arrays).
+    """
+def check_sites(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_range_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, sigma_azimuth_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, radar_ids: collections.abc.Sequence[str] | None = None) -> None:
+    """
+    The sites' checks of both calibration methods (fmcwnet/calibration/checks.hpp); fmcwnet.InputError (source 'sites', 0-based index, field).
     """
 def choi2018_waveform() -> Waveform:
     """
@@ -1351,6 +1514,10 @@ def refine(cube: typing.Any, waveform: Waveform, initial: collections.abc.Sequen
 @typing.overload
 def refine(cube: typing.Any, waveform: Waveform, initial: DetectionResult, options: RefineOptions = ...) -> RefineResult:
     ...
+def require_plots(duration_s: typing.SupportsFloat | typing.SupportsIndex, total_rate_hz: typing.SupportsFloat | typing.SupportsIndex, source: str = 'options', field: str = 'scan_rate_hz') -> None:
+    """
+    fmcwnet.InputError unless the flight's plots fit the core's budget (MAX_PLOTS).
+    """
 def simulate_flight(scenario: FlightScenario, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> dict:
     """
     Plots in the real-data format, sorted by time, plus the truth (see _core.pyi).
@@ -1359,4 +1526,10 @@ def simulate_frame(waveform: Waveform, options: SimulationOptions) -> Simulation
     """
     One frame of beat samples, (L, P, N) complex128 (seeded).
     """
+def solve_assignment(cost: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"]) -> list[int]:
+    """
+    Minimum-cost assignment (Hungarian): per row the column or -1.
+    """
+MAX_PLOTS: float = 10000000.0
+MEMORY_BUDGET_BYTES: float = 4294967296.0
 __version__: str = '0.1.0'

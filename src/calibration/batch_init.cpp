@@ -390,8 +390,8 @@ BatchInitialization initialize_batch(const std::vector<RadarSite>& sites,
   double sigma = kPositionTol / 3.0;
   if (track.empty()) {
     init.chain_from_plots(out.height_m, times, points, out.track_epochs);
-    FMCWNET_REQUIRE(out.track_epochs >= 3,
-                    "plots: too few epochs where two or more radars see one target ("
+    FMCWNET_REQUIRE_AT(out.track_epochs >= 3, "plots", InvalidInput::kNoIndex, "",
+                       "too few epochs where two or more radars see one target ("
                         << out.track_epochs << "); cannot calibrate");
   } else {
     for (Eigen::Index k = 0; k < track.time_s.size(); ++k) {

@@ -399,10 +399,11 @@ CalibrationResult calibrate(const std::vector<RadarSite>& sites, const std::vect
   calibrate_tracks(sites, tracks, options, ws, out);
   assumption_warnings(sites, plots, out.warnings);
   const int candidates = out.epochs + out.rejected_poor_geometry + out.rejected_diverged;
-  FMCWNET_REQUIRE(candidates > 0, "no common epochs: at no plot time do at least "
+  FMCWNET_REQUIRE_AT(candidates > 0, "plots", InvalidInput::kNoIndex, "",
+                     "no common epochs: at no plot time do at least "
                                       << options.min_radars
                                       << " radars have plots within the gap limit");
-  FMCWNET_REQUIRE(out.epochs > 0, "no usable epochs: all "
+  FMCWNET_REQUIRE_AT(out.epochs > 0, "plots", InvalidInput::kNoIndex, "", "no usable epochs: all "
                                       << candidates << " common epochs were rejected ("
                                       << out.rejected_poor_geometry << " poor geometry, "
                                       << out.rejected_diverged << " diverged)");
