@@ -6,7 +6,7 @@
 
 #include "estimator_fixtures.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "fmcwnet/detection/fft_chain.hpp"
+#include "fmcwnet/detection/detector.hpp"
 #include "fmcwnet/detection/refine.hpp"
 
 namespace fmcwnet::detection {
@@ -66,7 +66,7 @@ TEST(Refine, ProjectedModelStaysUnbiasedNearZeroDopplerUnderClutter) {
   o.remove_chirp_mean = true;
   const RefineResult r = refine<double>(sim.cube, w, {truth_of(s)}, o);
   ASSERT_EQ(r.detections.size(), 1u);
-  expect_within(r.detections[0], s, numeric_crb(w, {s}, false, true)[0], 5.0);
+  expect_within(r.detections[0], s, numeric_crb(w, {s}, true)[0], 5.0);
 }
 
 TEST(Refine, SameResultOnOneAndTwoThreads) {
