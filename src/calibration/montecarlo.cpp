@@ -41,7 +41,7 @@ void validate(const MonteCarloOptions& options, int radars) {
                      "must be in [0, " << kMaxThreads << "] (0 = all cores), got " << options.threads);
   // The per-run results: before, after and the fault study's paper/batch/bound arrays (runs, n).
   require_memory(8.0 * 6.0 * options.runs * std::max(radars, 1), "options", "runs",
-                 std::to_string(options.runs) + " runs of " + std::to_string(radars) + " radars");
+                 (std::to_string(options.runs) + " runs of " + std::to_string(radars) + " radars").c_str());
   validate_set(options.sigma_range_set_m, "sigma_range_set_m");
   validate_set(options.sigma_azimuth_set_rad, "sigma_azimuth_set_rad");
   validate_set(options.scan_rate_set_hz, "scan_rate_set_hz");

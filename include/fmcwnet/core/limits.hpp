@@ -22,8 +22,8 @@ inline constexpr double kMaxExtentM = 1e6;  // positions: within 1000 km of the 
 
 // Throws InvalidInput (source, field) unless `bytes` (a double: products of input counts do not
 // overflow) is within kMemoryBudgetBytes; `what` says what would be allocated.
-inline void require_memory(double bytes, const std::string& source, const std::string& field,
-                           const std::string& what) {
+// const char* (not std::string): a check on the per-frame path must not allocate when it passes.
+inline void require_memory(double bytes, const char* source, const char* field, const char* what) {
   FMCWNET_REQUIRE_AT(bytes <= kMemoryBudgetBytes, source, InvalidInput::kNoIndex, field,
                      what << " needs " << bytes / (1024.0 * 1024 * 1024)
                           << " GiB, more than the memory budget of "
@@ -32,8 +32,8 @@ inline void require_memory(double bytes, const std::string& source, const std::s
 
 // Throws InvalidInput (source, field) unless a flight of `duration_s` seen at a summed scan rate
 // of `total_rate_hz` gives at most kMaxPlots plots.
-inline void require_plots(double duration_s, double total_rate_hz, const std::string& source,
-                          const std::string& field) {
+inline void require_plots(double duration_s, double total_rate_hz, const char* source,
+                          const char* field) {
   const double plots = duration_s * total_rate_hz;
   FMCWNET_REQUIRE_AT(plots <= kMaxPlots, source, InvalidInput::kNoIndex, field,
                      "a flight of " << duration_s << " s at these scan rates gives " << plots
