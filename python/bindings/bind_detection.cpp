@@ -259,6 +259,11 @@ void bind_detection(py::module_& m) {
                ", rx=" + std::to_string(w.rx) + ")";
       });
   m.def("choi2018_waveform", &choi2018_waveform, "The paper's radar preset (docs/detection.md).");
+  m.def("doppler_hz", &doppler_hz, py::arg("waveform"), py::arg("radial_velocity_mps"),
+        py::arg("range_m"),
+        "The motion model's Doppler frequency 2 v f_D / c (f_D: the mean instantaneous frequency of "
+        "the echo under waveform.model); a slot started dt later (TDM-MIMO) sees the phase advanced by "
+        "2 pi doppler_hz dt.");
 
   // ---- simulation ----
   py::class_<Scatterer>(m, "Scatterer", "One point scatterer of the frame simulator (SI units).")

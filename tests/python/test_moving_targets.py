@@ -168,3 +168,15 @@ def test_paper_mode_and_fft_chain_free_of_the_coupling_bias(radar_name, method, 
     assert 0.05 < 0.25 * uncorrected  # the test separates corrected from uncorrected
     assert abs(b1[0]) <= 0.05, (b0, b1, uncorrected)
     assert abs(b1[1]) <= 0.05, (b0, b1)
+
+
+def test_doppler_hz_is_the_slow_time_phase_rate_of_the_exact_dechirp(preset):
+    # The motion model other code compensates with (TDM-MIMO slots): the chirp-to-chirp phase step of the
+    # exact de-chirp, averaged over the chirp, is 2 pi doppler_hz T_PRI (to 1e-6 of it), not 2 v / lambda.
+    w = preset.waveform
+    t = Target(range_m=700.0, azimuth_rad=0.0, radial_velocity_mps=7.0, snr_db=0.0)
+    cube = dechirped_cube(w, [t], seed=1, noise=False)
+    step = np.angle(np.sum(cube[0, 1:, :] * np.conj(cube[0, :-1, :]))) / (2 * np.pi * w.chirp_interval_s)
+    f_d = _core.doppler_hz(w, t.radial_velocity_mps, t.range_m)
+    assert step == pytest.approx(f_d, rel=1e-6)
+    assert abs(step - 2 * t.radial_velocity_mps / w.wavelength_m) > 1e-3 * f_d  # the carrier would be 0.4 % off
