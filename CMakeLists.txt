@@ -56,6 +56,7 @@ set(FMCWNET_PUBLIC_HEADERS
     include/fmcwnet/detection/clutter.hpp
     include/fmcwnet/detection/crb.hpp
     include/fmcwnet/detection/cube.hpp
+    include/fmcwnet/detection/detector.hpp
     include/fmcwnet/detection/fft_chain.hpp
     include/fmcwnet/detection/music.hpp
     include/fmcwnet/detection/music_spectrum.hpp
@@ -66,7 +67,10 @@ set(FMCWNET_PUBLIC_HEADERS
     include/fmcwnet/detection/tone_map.hpp
     include/fmcwnet/detection/waveform.hpp
     include/fmcwnet/detection/zoom.hpp
-    include/fmcwnet/fmcwnet.hpp)
+    include/fmcwnet/fmcwnet.hpp
+    include/fmcwnet/tracking.hpp
+    include/fmcwnet/tracking/assignment.hpp
+    include/fmcwnet/tracking/tracker.hpp)
 
 # The version header, generated from project(... VERSION ...) above (the one place it is written).
 set(FMCWNET_GENERATED_INCLUDE_DIR "${PROJECT_BINARY_DIR}/generated/include")

@@ -200,15 +200,6 @@ void bind_detection_fft_chain(py::module_& m) {
       "CFAR on a RangeDopplerMap: {'detected': bool (P_fft, N_fft), 'threshold': (P_fft, N_fft) (0 "
       "outside the "
       "valid range bins), 'peaks': [CfarPeak] one per cluster, strongest first}.");
-
-  m.def(
-      "detect_fft",
-      [](const py::object& cube, const Waveform& w, const FftOptions& o) {
-        return with_cube(cube, [&](auto v) { return detect_fft(v, w, o); });
-      },
-      py::arg("cube"), py::arg("waveform"), py::arg("options") = FftOptions(),
-      "The conventional chain: range-Doppler map, CFAR, clusters, off-grid peaks, phase-comparison "
-      "azimuth.");
 }
 
 }  // namespace fmcwnet::python

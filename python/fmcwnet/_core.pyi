@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SignalModel', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'doppler_hz', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'simulate_flight', 'simulate_frame', 'solve_assignment']
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'simulate_flight', 'simulate_frame', 'solve_assignment']
 class CalibrationOptions:
     """
     Options of the paper's per-epoch method (Nowak 2019).
@@ -616,27 +616,12 @@ class FaultMonteCarloResult:
     @property
     def sigma_range_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
-class SignalModel:
-    """
-    Terms of the exact de-chirped phase the data hold (tone_map.hpp); all on by default, off only for data already compensated for a term.
-    """
-    __hash__: typing.ClassVar[None] = None
-    instantaneous_frequency: bool
-    range_doppler_coupling: bool
-    range_migration: bool
-    def __eq__(self, arg0: SignalModel) -> bool:
-        ...
-    def __init__(self, range_doppler_coupling: bool = True, range_migration: bool = True, instantaneous_frequency: bool = True) -> None:
-        ...
-    def __repr__(self) -> str:
-        ...
 class Waveform:
     """
     FMCW waveform and receive array (Choi 2018, section 2). SI units.
     """
-    model: SignalModel
     sampling: str
-    def __init__(self, carrier_hz: typing.SupportsFloat | typing.SupportsIndex = 24025000000.0, bandwidth_hz: typing.SupportsFloat | typing.SupportsIndex = 200000000.0, chirp_s: typing.SupportsFloat | typing.SupportsIndex = 0.0002048, chirp_interval_s: typing.SupportsFloat | typing.SupportsIndex = 0.00025, sample_rate_hz: typing.SupportsFloat | typing.SupportsIndex = 12500000.0, samples_per_chirp: typing.SupportsInt | typing.SupportsIndex = 2560, chirps_per_frame: typing.SupportsInt | typing.SupportsIndex = 64, rx: typing.SupportsInt | typing.SupportsIndex = 2, element_spacing_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, sampling: str = 'complex', stated_field_of_view_rad: typing.SupportsFloat | typing.SupportsIndex | None = None, required_max_range_m: typing.SupportsFloat | typing.SupportsIndex | None = None, model: SignalModel = ...) -> None:
+    def __init__(self, carrier_hz: typing.SupportsFloat | typing.SupportsIndex = 24025000000.0, bandwidth_hz: typing.SupportsFloat | typing.SupportsIndex = 200000000.0, chirp_s: typing.SupportsFloat | typing.SupportsIndex = 0.0002048, chirp_interval_s: typing.SupportsFloat | typing.SupportsIndex = 0.00025, sample_rate_hz: typing.SupportsFloat | typing.SupportsIndex = 12500000.0, samples_per_chirp: typing.SupportsInt | typing.SupportsIndex = 2560, chirps_per_frame: typing.SupportsInt | typing.SupportsIndex = 64, rx: typing.SupportsInt | typing.SupportsIndex = 2, element_spacing_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, sampling: str = 'complex', stated_field_of_view_rad: typing.SupportsFloat | typing.SupportsIndex | None = None, required_max_range_m: typing.SupportsFloat | typing.SupportsIndex | None = None) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -790,7 +775,9 @@ class SimulationOptions:
     Frame simulator settings (simulation.hpp).
     """
     noise: bool
-    def __init__(self, targets: collections.abc.Sequence[Scatterer] = [], clutter: collections.abc.Sequence[Scatterer] = [], leakage_snr_db: typing.SupportsFloat | typing.SupportsIndex | None = None, leakage_range_m: typing.SupportsFloat | typing.SupportsIndex = 0.3, leakage_drift_hz: typing.SupportsFloat | typing.SupportsIndex = 0.0, noise_power: typing.SupportsFloat | typing.SupportsIndex = 1.0, noise: bool = True, adc_bits: typing.SupportsInt | typing.SupportsIndex = 0, adc_full_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
+    range_doppler_coupling: bool
+    range_migration: bool
+    def __init__(self, targets: collections.abc.Sequence[Scatterer] = [], clutter: collections.abc.Sequence[Scatterer] = [], leakage_snr_db: typing.SupportsFloat | typing.SupportsIndex | None = None, leakage_range_m: typing.SupportsFloat | typing.SupportsIndex = 0.3, leakage_drift_hz: typing.SupportsFloat | typing.SupportsIndex = 0.0, noise_power: typing.SupportsFloat | typing.SupportsIndex = 1.0, noise: bool = True, range_doppler_coupling: bool = False, range_migration: bool = False, adc_bits: typing.SupportsInt | typing.SupportsIndex = 0, adc_full_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
         ...
     @property
     def adc_bits(self) -> int:
@@ -865,9 +852,8 @@ class MusicOptions:
     """
     clutter: str
     forward_backward: bool
-    mode: str
     model_order: typing.Any
-    def __init__(self, subarray: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (8, 8, 2), grid: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (512, 128, 64), model_order: typing.Any = 'mdl', clutter: str = 'none', forward_backward: bool = False, mode: str = 'paper', threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+    def __init__(self, subarray: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (8, 8, 2), grid: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (512, 128, 64), model_order: typing.Any = 'mdl', clutter: str = 'none', forward_backward: bool = False, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
     @property
     def grid(self) -> tuple[int, int, int]:
@@ -979,6 +965,18 @@ class DetectionResult:
     @model_order.setter
     def model_order(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
+    @property
+    def objects(self) -> int:
+        ...
+    @objects.setter
+    def objects(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def windows_dropped(self) -> int:
+        ...
+    @windows_dropped.setter
+    def windows_dropped(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
 class RangeDopplerOptions:
     """
     Windowed, zero-padded range and Doppler FFTs, summed over the elements.
@@ -1055,7 +1053,8 @@ class FftOptions:
     """
     cfar: CfarOptions
     map: RangeDopplerOptions
-    def __init__(self, map: RangeDopplerOptions = ..., cfar: CfarOptions = ..., max_detections: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+    range_doppler_coupling: bool
+    def __init__(self, map: RangeDopplerOptions = ..., cfar: CfarOptions = ..., range_doppler_coupling: bool = False, max_detections: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
     @property
     def max_detections(self) -> int:
@@ -1141,8 +1140,9 @@ class RefineOptions:
     """
     Full-data likelihood refinement (Newton + cyclic RELAX).
     """
+    range_doppler_coupling: bool
     remove_chirp_mean: bool
-    def __init__(self, max_sweeps: typing.SupportsInt | typing.SupportsIndex = 50, newton_iterations: typing.SupportsInt | typing.SupportsIndex = 20, tolerance_bins: typing.SupportsFloat | typing.SupportsIndex = 1e-06, remove_chirp_mean: bool = False, merge_bins: typing.SupportsFloat | typing.SupportsIndex = 0.25, min_snr_db: typing.SupportsFloat | typing.SupportsIndex = 13.0, threads: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
+    def __init__(self, max_sweeps: typing.SupportsInt | typing.SupportsIndex = 50, newton_iterations: typing.SupportsInt | typing.SupportsIndex = 20, tolerance_bins: typing.SupportsFloat | typing.SupportsIndex = 1e-06, remove_chirp_mean: bool = False, range_doppler_coupling: bool = False, merge_bins: typing.SupportsFloat | typing.SupportsIndex = 0.25, min_snr_db: typing.SupportsFloat | typing.SupportsIndex = 13.0, threads: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
         ...
     @property
     def max_sweeps(self) -> int:
@@ -1201,14 +1201,12 @@ class RefineResult:
         ...
 class ZoomOptions:
     """
-    Zoom mode: coarse CFAR, zoomed MUSIC per cell, full-data refinement.
+    Zoom method settings (zoom.hpp); the windows' estimator is a MusicOptions and the coarse stage an FftOptions (Detector).
     """
-    coarse: FftOptions
-    music: MusicOptions
     refine: RefineOptions
     def __init__(self) -> None:
         ...
-    def plan(self, waveform: Waveform) -> dict:
+    def plan(self, waveform: Waveform, estimator: MusicOptions = ...) -> dict:
         """
         The window decimations chosen for this waveform (plan_zoom).
         """
@@ -1219,16 +1217,22 @@ class ZoomOptions:
     def doppler_decimation(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
-    def max_cells(self) -> int:
+    def max_model_order(self) -> int:
         ...
-    @max_cells.setter
-    def max_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    @max_model_order.setter
+    def max_model_order(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
-    def max_peaks_per_cell(self) -> int:
+    def max_peaks_per_window(self) -> int:
         ...
-    @max_peaks_per_cell.setter
-    def max_peaks_per_cell(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    @max_peaks_per_window.setter
+    def max_peaks_per_window(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_windows(self) -> int:
+        ...
+    @max_windows.setter
+    def max_windows(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def range_decimation(self) -> int:
@@ -1395,6 +1399,25 @@ class Tracker:
     @property
     def options(self) -> TrackerOptions:
         ...
+class Detector:
+    """
+    Streaming detector (detector.hpp): validated and planned once, then process(cube) per frame. One frame at a time per Detector.
+    """
+    def __init__(self, waveform: Waveform, method: str = 'zoom', estimator: MusicOptions = ..., fft: FftOptions = ..., zoom: ZoomOptions = ..., threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    def process(self, cube: typing.Any) -> DetectionResult:
+        """
+        Detections of one frame: complex64 / complex128 (L, P, N) or int16 (L, P, N, 2).
+        """
+    @property
+    def method(self) -> str:
+        ...
+    @property
+    def threads(self) -> int:
+        ...
+    @property
+    def waveform(self) -> Waveform:
+        ...
 def apply_corrections(azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], correction_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
     eq. (24): wrap(azimuth + correction[radar]).
@@ -1433,33 +1456,13 @@ def choi2018_waveform() -> Waveform:
     """
     The paper's radar preset (docs/detection.md).
     """
-def crb(waveform: Waveform, target: Detection, snr_db: typing.SupportsFloat | typing.SupportsIndex) -> CrbResult:
+def crb(waveform: Waveform, target: Detection, snr_db: typing.SupportsFloat | typing.SupportsIndex, coupling: bool = False) -> CrbResult:
     """
-    CRB of one target's range, radial velocity and azimuth at the frame start under waveform.model; snr_db per sample and element (|a|^2 / noise).
+    CRB of one target's range, radial velocity and azimuth; snr_db per sample and element (|a|^2 / noise).
     """
 def crlb(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], truth_time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], truth_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], options: BatchOptions | None = None, track_time_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, track_enu_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None) -> dict:
     """
     Cramer-Rao lower bounds (standard deviations) of the batch model for plots at the given (true) times and radars along the true track: {'bias_rad', 'clock_offset_s', 'range_bias_m' (NaN where not estimated), 'drone_height_m'}.
-    """
-def detect_fft(cube: typing.Any, waveform: Waveform, options: FftOptions = ...) -> DetectionResult:
-    """
-    The conventional chain: range-Doppler map, CFAR, clusters, off-grid peaks, phase-comparison azimuth.
-    """
-def detect_music(cube: typing.Any, waveform: Waveform, options: MusicOptions = ...) -> DetectionResult:
-    """
-    The paper's pipeline (mode 'paper'); mode 'zoom' runs the zoomed chain (detect_zoom).
-    """
-@typing.overload
-def detect_zoom(cube: typing.Any, waveform: Waveform, options: ZoomOptions = ...) -> DetectionResult:
-    """
-    Zoom mode: CFAR cells, band-pass + decimation per cell, 3D smoothed MUSIC on each window, refinement.
-    """
-@typing.overload
-def detect_zoom(cube: typing.Any, waveform: Waveform, options: MusicOptions) -> DetectionResult:
-    ...
-def doppler_hz(waveform: Waveform, radial_velocity_mps: typing.SupportsFloat | typing.SupportsIndex, range_m: typing.SupportsFloat | typing.SupportsIndex) -> float:
-    """
-    The motion model's Doppler frequency 2 v f_D / c (f_D: the mean instantaneous frequency of the echo under waveform.model); a slot started dt later (TDM-MIMO) sees the phase advanced by 2 pi doppler_hz dt.
     """
 def enu_to_geodetic(origin_lat_deg: typing.SupportsFloat | typing.SupportsIndex, origin_lon_deg: typing.SupportsFloat | typing.SupportsIndex, origin_height_m: typing.SupportsFloat | typing.SupportsIndex, enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
     """
