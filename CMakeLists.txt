@@ -11,6 +11,9 @@ option(FMCWNET_BUILD_TESTS "Build the GoogleTest suites" ${FMCWNET_TOP_LEVEL})
 option(FMCWNET_BUILD_BENCHMARKS "Build the Google Benchmark suites" ${FMCWNET_TOP_LEVEL})
 option(FMCWNET_BUILD_PYTHON "Build the _core Python extension" ${FMCWNET_TOP_LEVEL})
 option(FMCWNET_WERROR "Treat compiler warnings as errors (CI switch)" OFF)
+# -march=native for the library: ON in the README's `make` builds (Makefile), OFF for wheels and
+# installs that run on other machines.
+option(FMCWNET_NATIVE "Compile the library for this machine's CPU (-march=native)" OFF)
 
 # compile_commands.json in the build folder, for clangd / clang-tidy (top-level builds).
 if(FMCWNET_TOP_LEVEL)
@@ -85,6 +88,9 @@ target_include_directories(fmcwnet PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR
 target_link_libraries(fmcwnet PUBLIC Eigen3::Eigen Threads::Threads
                               PRIVATE PkgConfig::FFTW3 fmcwnet_deps::GeographicLib
                                       $<BUILD_INTERFACE:fmcwnet_warnings>)
+if(FMCWNET_NATIVE)
+  target_compile_options(fmcwnet PRIVATE -march=native)
+endif()
 set_target_properties(fmcwnet PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME fmcwnet)
 
 # The internal headers for the test and benchmark executables (never installed or exported).

@@ -17,7 +17,7 @@ deps:
 	@scripts/install-deps.sh
 
 cpp: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DFMCWNET_BUILD_PYTHON=OFF $(CMAKE_ARGS)
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DFMCWNET_BUILD_PYTHON=OFF -DFMCWNET_NATIVE=ON $(CMAKE_ARGS)
 	cmake --build $(BUILD) -j $(JOBS)
 
 python: deps

@@ -4,7 +4,7 @@
 // The pre-change free functions are timed by bench_detection_fft (BM_DetectZoom, BM_DetectFft) of
 // the same build or of an older build, run in the same session (docs/detection.md, "Streaming").
 //
-// Scenes (complex64 frames, a ring of 8 seeded frames cycled over the 1,000 calls):
+// Scenes (complex64 frames, a ring of 4 seeded frames cycled over the 1,000 calls):
 //  - preset: choi2018_waveform (N = 2560, P = 64, L = 2), experiment 3's two drones (339 m /
 //    8.8 deg / +3.1 m/s, 247 m / -11.5 deg / -3.0 m/s) at -20 dB per sample, three stationary
 //    clutter returns at +10 dB and Tx->Rx leakage at 30 dB;
@@ -73,18 +73,25 @@ Scene make_scene(const char* name) {
     o.targets.insert(o.targets.end(), o.clutter.begin(), o.clutter.end());
     o.clutter.clear();
   }
-  for (int f = 0; f < 8; ++f) {
+  for (int f = 0; f < 4; ++f) {
     o.seed = 2024 + f;
     s.frames.push_back(cube_cast<float>(simulate_frame(s.waveform, o).cube));
   }
   return s;
 }
 
-const Scene& scene(const char* name) {
-  static const Scene preset = make_scene("preset"), small = make_scene("small"),
-                     dense = make_scene("dense");
+const Scene& scene(const char* name) {  // each simulated on first use only
   const std::string n = name;
-  return n == "preset" ? preset : n == "small" ? small : dense;
+  if (n == "preset") {
+    static const Scene preset = make_scene("preset");
+    return preset;
+  }
+  if (n == "small") {
+    static const Scene small = make_scene("small");
+    return small;
+  }
+  static const Scene dense = make_scene("dense");
+  return dense;
 }
 
 enum class Estimator { kPresetJson, kSmallJson, kGrid128 };
