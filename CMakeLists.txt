@@ -40,6 +40,7 @@ set(FMCWNET_PUBLIC_HEADERS
     include/fmcwnet/calibration/batch.hpp
     include/fmcwnet/calibration/batch_spline.hpp
     include/fmcwnet/calibration/calibrate.hpp
+    include/fmcwnet/calibration/checks.hpp
     include/fmcwnet/calibration/epoch_solver.hpp
     include/fmcwnet/calibration/faults.hpp
     include/fmcwnet/calibration/faults_montecarlo.hpp
@@ -51,6 +52,7 @@ set(FMCWNET_PUBLIC_HEADERS
     include/fmcwnet/core.hpp
     include/fmcwnet/core/angles.hpp
     include/fmcwnet/core/error.hpp
+    include/fmcwnet/core/limits.hpp
     include/fmcwnet/core/random.hpp
     include/fmcwnet/core/version.hpp
     include/fmcwnet/detection.hpp
@@ -70,7 +72,10 @@ set(FMCWNET_PUBLIC_HEADERS
     include/fmcwnet/detection/tone_map.hpp
     include/fmcwnet/detection/waveform.hpp
     include/fmcwnet/detection/zoom.hpp
-    include/fmcwnet/fmcwnet.hpp)
+    include/fmcwnet/fmcwnet.hpp
+    include/fmcwnet/tracking.hpp
+    include/fmcwnet/tracking/assignment.hpp
+    include/fmcwnet/tracking/tracker.hpp)
 
 # The version header, generated from project(... VERSION ...) above (the one place it is written).
 set(FMCWNET_GENERATED_INCLUDE_DIR "${PROJECT_BINARY_DIR}/generated/include")

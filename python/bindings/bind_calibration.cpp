@@ -11,37 +11,22 @@
 #include <optional>
 #include <variant>
 
+#include "array_out.hpp"
 #include "calibration_args.hpp"
 #include "fmcwnet/calibration/calibrate.hpp"
+#include "fmcwnet/calibration/checks.hpp"
 #include "fmcwnet/calibration/geodesy.hpp"
 #include "fmcwnet/calibration/layout.hpp"
 #include "fmcwnet/calibration/montecarlo.hpp"
 #include "fmcwnet/calibration/simulate.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "layout_arg.hpp"
+#include "calibration_fields.hpp"
 
 namespace py = pybind11;
 
 namespace fmcwnet::python {
 namespace {
-
-namespace fc = fmcwnet::calibration;
-using RowsX3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-using RowsX2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
-using Vec = Eigen::VectorXd;
-using VecI64 = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>;
-using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-template <typename T>
-py::array_t<T> to_array(const std::vector<T>& v) {
-  return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
-}
-
-py::array_t<double> to_array(const std::vector<double>& v, py::ssize_t rows, py::ssize_t cols) {
-  py::array_t<double> a({rows, cols});
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
 
 VecI64 to_i64(const Eigen::VectorXi& v) {
   return v.cast<std::int64_t>();
@@ -85,9 +70,9 @@ fc::CalibrationResult run_calibrate(
     const Eigen::Ref<const Vec>& time_s, const Eigen::Ref<const VecI64>& radar,
     const Eigen::Ref<const Vec>& range_m, const Eigen::Ref<const Vec>& azimuth_rad,
     const std::optional<Vec>& elevation_rad, const std::optional<fc::CalibrationOptions>& options,
-    const std::optional<Vec>& site_height) {
+    const std::optional<Vec>& site_height, const std::optional<std::vector<std::string>>& ids) {
   const std::vector<fc::RadarSite> sites =
-      make_sites(site_enu, north_offset, std::nullopt, std::nullopt, std::nullopt, site_height);
+      make_sites(site_enu, north_offset, std::nullopt, std::nullopt, ids, site_height);
   const std::vector<fc::Plot> plots =
       make_plots(site_enu.rows(), time_s, radar, Vec(range_m), Vec(azimuth_rad), elevation_rad);
   const fc::CalibrationOptions opt = options.value_or(fc::CalibrationOptions{});
@@ -111,35 +96,11 @@ py::dict flight_dict(const fc::SimulatedFlight& f) {
   d["radar"] = radar;
   d["range_m"] = r;
   d["azimuth_rad"] = a;
-  d["true_range_m"] = to_array(f.true_range_m);
-  d["true_azimuth_rad"] = to_array(f.true_azimuth_rad);
+  d["true_range_m"] = array_of(f.true_range_m);
+  d["true_azimuth_rad"] = array_of(f.true_azimuth_rad);
   d["drone_enu_m"] = RowsX3(f.drone_enu_m);
   d["scan_phase_s"] = Vec(f.scan_phase_s);
   return d;
-}
-
-py::dict stats_dict(const fc::ErrorStats& s) {
-  py::dict d;
-  d["mean_rad"] = s.mean_rad;
-  d["std_rad"] = s.std_rad;
-  d["best_rad"] = s.best_rad;
-  d["worst_rad"] = s.worst_rad;
-  d["above_6deg_fraction"] = s.above_6deg_fraction;
-  return d;
-}
-
-// MonteCarloResult.summary() and montecarlo_summary(): one dict per radar.
-py::list montecarlo_summary_list(const fc::MonteCarloResult& r) {
-  py::list out;
-  for (const fc::RadarSummary& s : fc::summarize(r)) {
-    py::dict d;
-    d["before"] = stats_dict(s.before);
-    d["after"] = stats_dict(s.after);
-    d["worse_fraction"] = s.worse_fraction;
-    d["failed_runs"] = s.failed_runs;
-    out.append(d);
-  }
-  return out;
 }
 
 }  // namespace
@@ -148,6 +109,9 @@ void bind_calibration(py::module_& m) {
   py::class_<fc::CalibrationOptions>(m, "CalibrationOptions",
                                      "Options of the paper's per-epoch method (Nowak 2019).")
       .def(py::init<>())
+      .def("validate", [](const fc::CalibrationOptions& o, int radars) { fc::validate(o, radars); },
+           py::arg("radars"), "The options' own checks for a network of `radars`: fmcwnet.InputError "
+           "(source 'options', field).")
       .def_readwrite("assumed_elevation_rad", &fc::CalibrationOptions::assumed_elevation_rad)
       .def_readwrite("drone_height_m", &fc::CalibrationOptions::drone_height_m)
       .def_readwrite("min_radars", &fc::CalibrationOptions::min_radars)
@@ -179,7 +143,7 @@ void bind_calibration(py::module_& m) {
       .def_readonly("rejected_diverged", &fc::CalibrationResult::rejected_diverged)
       .def_readonly("warnings", &fc::CalibrationResult::warnings)
       .def_property_readonly(
-          "epoch_time_s", [](const fc::CalibrationResult& r) { return to_array(r.epoch_time_s); })
+          "epoch_time_s", [](const fc::CalibrationResult& r) { return array_of(r.epoch_time_s); })
       .def_property_readonly("epoch_reference_radar",
                              [](const fc::CalibrationResult& r) {
                                return VecI64(Eigen::Map<const Eigen::VectorXi>(
@@ -196,9 +160,9 @@ void bind_calibration(py::module_& m) {
           })
       .def_property_readonly(
           "drone_en_m",
-          [](const fc::CalibrationResult& r) { return to_array(r.drone_en_m, r.epochs, 2); })
+          [](const fc::CalibrationResult& r) { return array_of(r.drone_en_m, {r.epochs, 2}); })
       .def_property_readonly("epoch_bias_rad", [](const fc::CalibrationResult& r) {
-        return to_array(r.epoch_bias_rad, r.epochs, r.bias_rad.size());
+        return array_of(r.epoch_bias_rad, {r.epochs, r.bias_rad.size()});
       });
 
   m.def(
@@ -224,9 +188,33 @@ void bind_calibration(py::module_& m) {
   m.def("calibrate", &run_calibrate, py::arg("site_enu_m"), py::arg("north_offset_rad"),
         py::arg("time_s"), py::arg("radar"), py::arg("range_m"), py::arg("azimuth_rad"),
         py::arg("elevation_rad") = py::none(), py::arg("options") = py::none(),
-        py::arg("site_height_m") = py::none(),
-        "The paper's method end to end (eqs. (5), (12)-(25), Nowak 2019). ValueError naming "
-        "the field and the 0-based plot index on bad input or when no common epoch exists.");
+        py::arg("site_height_m") = py::none(), py::arg("radar_ids") = py::none(),
+        "The paper's method end to end (eqs. (5), (12)-(25), Nowak 2019). fmcwnet.InputError "
+        "(source, 0-based index, field) on bad input or when no common epoch exists.");
+
+  m.def(
+      "check_sites",
+      [](const Eigen::Ref<const RowsX3>& site_enu, const Eigen::Ref<const Vec>& north,
+         const std::optional<Vec>& sigma_range_m, const std::optional<Vec>& sigma_azimuth_rad,
+         const std::optional<std::vector<std::string>>& radar_ids) {
+        fc::check_sites(make_sites(site_enu, north, sigma_range_m, sigma_azimuth_rad, radar_ids));
+      },
+      py::arg("site_enu_m"), py::arg("north_offset_rad"), py::arg("sigma_range_m") = py::none(),
+      py::arg("sigma_azimuth_rad") = py::none(), py::arg("radar_ids") = py::none(),
+      "The sites' checks of both calibration methods (fmcwnet/calibration/checks.hpp); "
+      "fmcwnet.InputError (source 'sites', 0-based index, field).");
+  m.def(
+      "check_plots",
+      [](Eigen::Index sites, const Eigen::Ref<const Vec>& time_s, const Eigen::Ref<const VecI64>& radar,
+         const Eigen::Ref<const Vec>& range_m, const Eigen::Ref<const Vec>& azimuth_rad,
+         const std::optional<Vec>& elevation_rad) {
+        fc::check_plots(make_plots(sites, time_s, radar, Vec(range_m), Vec(azimuth_rad), elevation_rad),
+                        static_cast<int>(sites));
+      },
+      py::arg("sites"), py::arg("time_s"), py::arg("radar"), py::arg("range_m"), py::arg("azimuth_rad"),
+      py::arg("elevation_rad") = py::none(),
+      "The plots' checks of both calibration methods (fmcwnet/calibration/checks.hpp); "
+      "fmcwnet.InputError (source 'plots', 0-based index, field).");
 
   m.def(
       "apply_corrections",
@@ -286,23 +274,7 @@ void bind_calibration(py::module_& m) {
   m.def(
       "check_route",
       [](const fc::Layout& l, double step_s, double turn_window_s) {
-        const fc::RouteReport r = fc::check_route(l, step_s, turn_window_s);
-        py::dict d;
-        d["length_m"] = r.length_m;
-        d["duration_s"] = r.duration_s;
-        d["min_distance_m"] = r.min_distance_m;
-        d["max_distance_m"] = r.max_distance_m;
-        d["min_abs_radial_speed_mps"] = r.min_abs_radial_speed_mps;
-        d["min_radial_speed_mps"] = r.min_radial_speed_mps;
-        d["max_radial_speed_mps"] = r.max_radial_speed_mps;
-        py::dict samples;
-        samples["time_s"] = r.sample_time_s;
-        samples["near_turn"] = r.sample_near_turn;
-        samples["distance_m"] = r.sample_distance_m;
-        samples["radial_speed_mps"] = r.sample_radial_speed_mps;
-        samples["azimuth_rad"] = r.sample_azimuth_rad;
-        d["samples"] = samples;
-        return d;
+        return route_report_dict(fc::check_route(l, step_s, turn_window_s));
       },
       py::arg("layout"), py::arg("step_s") = 0.1, py::arg("turn_window_s") = 5.0,
       "The paper's route criteria measured on a layout's route (per-radar arrays).");
@@ -345,6 +317,48 @@ void bind_calibration(py::module_& m) {
       py::arg("scenario"), py::arg("seed") = 1,
       "Plots in the real-data format, sorted by time, plus the truth (see _core.pyi).");
 
+  m.def(
+      "paper_sensor_sets",
+      []() {
+        const fc::MonteCarloOptions o;
+        py::dict d;
+        d["sigma_range_set_m"] = o.sigma_range_set_m;
+        d["sigma_azimuth_set_rad"] = o.sigma_azimuth_set_rad;
+        d["scan_rate_set_hz"] = o.scan_rate_set_hz;
+        d["max_bias_rad"] = o.max_bias_rad;
+        return d;
+      },
+      "The sets the Monte Carlo draws each radar's settings from (Nowak 2019, section 3, points "
+      "2e-2h), and the bias limit: {sigma_range_set_m, sigma_azimuth_set_rad, scan_rate_set_hz, "
+      "max_bias_rad}.");
+  m.def(
+      "run_settings",
+      [](const LayoutArg& layout, std::uint64_t run, std::uint64_t seed) {
+        fc::MonteCarloOptions o;
+        o.seed = seed;
+        return fc::run_settings(layout_of(layout), o, run);
+      },
+      py::arg("layout"), py::arg("run"), py::arg("seed") = 1,
+      "Run `run`'s sensor settings of montecarlo(layout, seed=seed): Rng(seed, run), the paper's "
+      "sets (scan phases NaN: drawn by the simulator).");
+  m.def(
+      "simulate_run",
+      [](const fc::FlightScenario& s, std::uint64_t run, std::uint64_t seed) {
+        fc::MonteCarloOptions o;
+        o.seed = seed;
+        fc::SimulatedFlight f;
+        {
+          py::gil_scoped_release release;
+          f = fc::simulate_run(s, o, run);
+        }
+        py::dict d = flight_dict(f);
+        d["bias_rad"] = s.bias_rad;
+        return d;
+      },
+      py::arg("scenario"), py::arg("run"), py::arg("seed") = 1,
+      "Run `run` of montecarlo(seed=seed) as a flight (same dict as simulate_flight): with the "
+      "scenario of run_settings(layout, run, seed) exactly the plots that run solves.");
+
   py::class_<fc::MonteCarloResult>(m, "MonteCarloResult", "Per-run errors of the Monte Carlo.")
       .def_readonly("layout", &fc::MonteCarloResult::layout)
       .def_readonly("radar_ids", &fc::MonteCarloResult::radar_ids)
@@ -359,7 +373,7 @@ void bind_calibration(py::module_& m) {
       .def_readonly("scan_rate_hz", &fc::MonteCarloResult::scan_rate_hz)
       .def_property_readonly("epochs",
                              [](const fc::MonteCarloResult& r) { return to_i64(r.epochs); })
-      .def("summary", &montecarlo_summary_list,
+      .def("summary", [](const fc::MonteCarloResult& r) { return list_of(fc::summarize(r)); },
            "Per radar: before/after mean, std, best (min |e|), worst (max |e|), fraction above "
            "6 deg; the fraction of runs where the radar got worse.");
 
@@ -373,7 +387,7 @@ void bind_calibration(py::module_& m) {
         fc::MonteCarloResult r;
         r.before_rad = before;
         r.after_rad = after;
-        return montecarlo_summary_list(r);
+        return list_of(fc::summarize(r));
       },
       py::arg("before_rad"), py::arg("after_rad"),
       "MonteCarloResult.summary() of per-run arrays (runs, n), e.g. chunks of one study "

@@ -9,7 +9,6 @@
 #include <fmcwnet/core/error.hpp>
 #include <fmcwnet/detection/cfar.hpp>
 #include <fmcwnet/detection/fft_chain.hpp>
-#include <fmcwnet/detection/music.hpp>
 #include <fmcwnet/detection/range_doppler.hpp>
 
 #include "array_out.hpp"

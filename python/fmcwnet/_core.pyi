@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'simulate_flight', 'simulate_frame']
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'simulate_flight', 'simulate_frame', 'solve_assignment']
 class CalibrationOptions:
     """
     Options of the paper's per-epoch method (Nowak 2019).
@@ -852,9 +852,8 @@ class MusicOptions:
     """
     clutter: str
     forward_backward: bool
-    mode: str
     model_order: typing.Any
-    def __init__(self, subarray: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (8, 8, 2), grid: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (512, 128, 64), model_order: typing.Any = 'mdl', clutter: str = 'none', forward_backward: bool = False, mode: str = 'paper', threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+    def __init__(self, subarray: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (8, 8, 2), grid: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (512, 128, 64), model_order: typing.Any = 'mdl', clutter: str = 'none', forward_backward: bool = False, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
     @property
     def grid(self) -> tuple[int, int, int]:
@@ -965,6 +964,18 @@ class DetectionResult:
         ...
     @model_order.setter
     def model_order(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def objects(self) -> int:
+        ...
+    @objects.setter
+    def objects(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def windows_dropped(self) -> int:
+        ...
+    @windows_dropped.setter
+    def windows_dropped(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
 class RangeDopplerOptions:
     """
@@ -1190,14 +1201,12 @@ class RefineResult:
         ...
 class ZoomOptions:
     """
-    Zoom mode: coarse CFAR, zoomed MUSIC per cell, full-data refinement.
+    Zoom method settings (zoom.hpp); the windows' estimator is a MusicOptions and the coarse stage an FftOptions (Detector).
     """
-    coarse: FftOptions
-    music: MusicOptions
     refine: RefineOptions
     def __init__(self) -> None:
         ...
-    def plan(self, waveform: Waveform) -> dict:
+    def plan(self, waveform: Waveform, estimator: MusicOptions = ...) -> dict:
         """
         The window decimations chosen for this waveform (plan_zoom).
         """
@@ -1208,16 +1217,22 @@ class ZoomOptions:
     def doppler_decimation(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
-    def max_cells(self) -> int:
+    def max_model_order(self) -> int:
         ...
-    @max_cells.setter
-    def max_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    @max_model_order.setter
+    def max_model_order(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
-    def max_peaks_per_cell(self) -> int:
+    def max_peaks_per_window(self) -> int:
         ...
-    @max_peaks_per_cell.setter
-    def max_peaks_per_cell(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    @max_peaks_per_window.setter
+    def max_peaks_per_window(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_windows(self) -> int:
+        ...
+    @max_windows.setter
+    def max_windows(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def range_decimation(self) -> int:
@@ -1236,6 +1251,172 @@ class ZoomOptions:
         ...
     @stopband_db.setter
     def stopband_db(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class TrackerOptions:
+    """
+    Per-radar tracker settings (tracker.hpp, docs/tracking.md); validated on construction and by validate().
+    """
+    def __init__(self, **kwargs) -> None:
+        """
+        TrackerOptions(**fields): defaults for every field not given.
+        """
+    def is_valid(self) -> bool:
+        ...
+    def validate(self) -> None:
+        """
+        Raise ValueError naming the first bad field.
+        """
+    @property
+    def azimuth_acceleration_sigma_radps2(self) -> float:
+        ...
+    @azimuth_acceleration_sigma_radps2.setter
+    def azimuth_acceleration_sigma_radps2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def azimuth_sigma_rad(self) -> float:
+        ...
+    @azimuth_sigma_rad.setter
+    def azimuth_sigma_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def confirm_hits(self) -> int:
+        ...
+    @confirm_hits.setter
+    def confirm_hits(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def confirm_window(self) -> int:
+        ...
+    @confirm_window.setter
+    def confirm_window(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gate_chi2(self) -> float:
+        ...
+    @gate_chi2.setter
+    def gate_chi2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def initial_azimuth_rate_sigma_radps(self) -> float:
+        ...
+    @initial_azimuth_rate_sigma_radps.setter
+    def initial_azimuth_rate_sigma_radps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_misses(self) -> int:
+        ...
+    @max_misses.setter
+    def max_misses(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_tracks(self) -> int:
+        ...
+    @max_tracks.setter
+    def max_tracks(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def radial_velocity_sigma_mps(self) -> float:
+        ...
+    @radial_velocity_sigma_mps.setter
+    def radial_velocity_sigma_mps(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_acceleration_sigma_mps2(self) -> float:
+        ...
+    @range_acceleration_sigma_mps2.setter
+    def range_acceleration_sigma_mps2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range_sigma_m(self) -> float:
+        ...
+    @range_sigma_m.setter
+    def range_sigma_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class TrackReport:
+    """
+    One live track after a frame's update (tracker.hpp).
+    """
+    @property
+    def azimuth_rad(self) -> float:
+        ...
+    @property
+    def azimuth_rate_radps(self) -> float:
+        ...
+    @property
+    def azimuth_sigma_rad(self) -> float:
+        ...
+    @property
+    def confirmed(self) -> bool:
+        ...
+    @property
+    def detection(self) -> int:
+        ...
+    @property
+    def hits(self) -> int:
+        ...
+    @property
+    def misses(self) -> int:
+        ...
+    @property
+    def power_db(self) -> float:
+        ...
+    @property
+    def radial_velocity_mps(self) -> float:
+        ...
+    @property
+    def radial_velocity_sigma_mps(self) -> float:
+        ...
+    @property
+    def range_m(self) -> float:
+        ...
+    @property
+    def range_sigma_m(self) -> float:
+        ...
+    @property
+    def track_id(self) -> int:
+        ...
+    @property
+    def updated(self) -> bool:
+        ...
+class Tracker:
+    """
+    Per-radar tracker: CV Kalman filters, gating, GNN, M-of-N (tracker.hpp). Not thread-safe: one per radar.
+    """
+    def __init__(self, options: TrackerOptions = ...) -> None:
+        ...
+    def reset(self) -> None:
+        ...
+    def update(self, time_s: typing.SupportsFloat | typing.SupportsIndex, detections: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 4]", "flags.c_contiguous"]) -> list[TrackReport]:
+        """
+        One frame: detections (n, 4) [range_m, azimuth_rad, radial_velocity_mps, power_db]; returns every live track (TrackReport list).
+        """
+    @property
+    def confirmed_count(self) -> int:
+        ...
+    @property
+    def frames(self) -> int:
+        ...
+    @property
+    def options(self) -> TrackerOptions:
+        ...
+class Detector:
+    """
+    Streaming detector (detector.hpp): validated and planned once, then process(cube) per frame. One frame at a time per Detector.
+    """
+    def __init__(self, waveform: Waveform, method: str = 'zoom', estimator: MusicOptions = ..., fft: FftOptions = ..., zoom: ZoomOptions = ..., threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    def process(self, cube: typing.Any) -> DetectionResult:
+        """
+        Detections of one frame: complex64 / complex128 (L, P, N) or int16 (L, P, N, 2).
+        """
+    @property
+    def method(self) -> str:
+        ...
+    @property
+    def threads(self) -> int:
+        ...
+    @property
+    def waveform(self) -> Waveform:
         ...
 def apply_corrections(azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], correction_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
@@ -1283,22 +1464,6 @@ def crlb(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 
     """
     Cramer-Rao lower bounds (standard deviations) of the batch model for plots at the given (true) times and radars along the true track: {'bias_rad', 'clock_offset_s', 'range_bias_m' (NaN where not estimated), 'drone_height_m'}.
     """
-def detect_fft(cube: typing.Any, waveform: Waveform, options: FftOptions = ...) -> DetectionResult:
-    """
-    The conventional chain: range-Doppler map, CFAR, clusters, off-grid peaks, phase-comparison azimuth.
-    """
-def detect_music(cube: typing.Any, waveform: Waveform, options: MusicOptions = ...) -> DetectionResult:
-    """
-    The paper's pipeline (mode 'paper'); mode 'zoom' runs the zoomed chain (detect_zoom).
-    """
-@typing.overload
-def detect_zoom(cube: typing.Any, waveform: Waveform, options: ZoomOptions = ...) -> DetectionResult:
-    """
-    Zoom mode: CFAR cells, band-pass + decimation per cell, 3D smoothed MUSIC on each window, refinement.
-    """
-@typing.overload
-def detect_zoom(cube: typing.Any, waveform: Waveform, options: MusicOptions) -> DetectionResult:
-    ...
 def enu_to_geodetic(origin_lat_deg: typing.SupportsFloat | typing.SupportsIndex, origin_lon_deg: typing.SupportsFloat | typing.SupportsIndex, origin_height_m: typing.SupportsFloat | typing.SupportsIndex, enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
     """
     The inverse of geodetic_to_enu: (p, 3) ENU points of the frame centred on the origin -> (p, 3) rows lat_deg, lon_deg, height_m (GeographicLib LocalCartesian::Reverse).
@@ -1358,5 +1523,9 @@ def simulate_flight(scenario: FlightScenario, seed: typing.SupportsInt | typing.
 def simulate_frame(waveform: Waveform, options: SimulationOptions) -> SimulationResult:
     """
     One frame of beat samples, (L, P, N) complex128 (seeded).
+    """
+def solve_assignment(cost: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"]) -> list[int]:
+    """
+    Minimum-cost assignment (Hungarian): per row the column or -1.
     """
 __version__: str = '0.1.0'

@@ -12,7 +12,6 @@ to file rows, and keeps the per-radar results with the radar ids.
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
@@ -20,9 +19,10 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from .report import TRUTH_HEAD, deg_or_none, deg_text, num, table, truth_cells, wrap
+from .._core import wrap_angle
+from .report import TRUTH_HEAD, deg_or_none, deg_text, num, table, truth_cells
 from .io import DroneTrack, Plots, Sites
-from .solve import _input_error, _name_radars, check_drone_height
+from .solve import check_drone_height, in_files
 
 __all__ = ["BatchCalibration", "calibrate_batch", "make_batch_options", "default_fit", "parse_fit", "FIT_TERMS",
            "RANGE_BIAS_EQ5_WARNING"]
@@ -71,8 +71,6 @@ def make_batch_options(sites: Sites, *, fit: Optional[Sequence[str]] = None,
     constant height estimated. ``site_sigma_m``
     (e.g. 0.5 for SBAS-surveyed sites): the sites' east/north are uncertain by this much; their
     offsets are fitted under that prior and the standard errors and bounds include them."""
-    if not (math.isfinite(site_sigma_m) and site_sigma_m >= 0.0):
-        raise ValueError(f"site_sigma_m must be finite and >= 0, got {site_sigma_m:g}")
     if assumed_elevation_rad is not None and drone_height_m is not None:
         raise ValueError("give either assumed_elevation_rad or drone_height_m, not both")
     if fit is None:
@@ -91,6 +89,12 @@ def make_batch_options(sites: Sites, *, fit: Optional[Sequence[str]] = None,
         o.estimate_height = False
         o.assumed_elevation_rad = float(assumed_elevation_rad)
     return o
+
+
+# The fields of BatchCalibration taken from _core.BatchResult as they are bound (arrays).
+_AS_BOUND = ("site_offset_std_m", "sigma_range_m", "sigma_azimuth_rad", "sigma_estimated", "plots", "plots_used",
+             "rejected_gate", "rejected_outside_track", "residual_rms_range_m", "residual_rms_azimuth_rad",
+             "radar_chi2", "radar_chi2_dof", "drift_chi2", "drift_dof", "plot_status")
 
 
 def _height_mode(o: "_core.BatchOptions") -> str:
@@ -246,7 +250,7 @@ class BatchCalibration:
             up = self.drone_height_m + self.up_offset_m - sites.enu_m[i, 2]
             r_res = rng - np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2 + up ** 2)
         predicted = np.arctan2(d[:, 0], d[:, 1]) - sites.north_offset_rad[i] + np.nan_to_num(self.bias_rad)[i]
-        a_res = wrap(plots.azimuth_rad - predicted)
+        a_res = wrap_angle(plots.azimuth_rad - predicted)
         return r_res / self.sigma_range_m[i], a_res / self.sigma_azimuth_rad[i]
 
 
@@ -256,28 +260,6 @@ def _pm(value: float, std: float, digits: int) -> str:
     if std == 0.0:  # the reference radar of relative clock offsets
         return f"{value:+.{digits}f} (ref)"
     return f"{value:+.{digits}f}" + (f"±{std:.{digits}f}" if math.isfinite(std) else "")
-
-
-_SITE_FIELDS = (("sigma_range_m", "sigma_range_m"), ("sigma_azimuth", "sigma_azimuth_deg"), ("position", None),
-                ("north_offset", None))
-
-
-def _batch_input_error(exc: ValueError, sites: Sites, plots: Plots, track: Optional[DroneTrack]) -> InputError:
-    """The batch core names rows by 0-based index ("sites: row i", "plots: row k"); name the
-    files' rows instead, as :func:`~fmcwnet.calibration.solve.calibrate` does."""
-    message = str(exc)
-    m = re.match(r"sites: row (\d+): (.*)", message)
-    if m:
-        i, what = int(m.group(1)), _name_radars(m.group(2), sites)
-        name = next((f for key, f in _SITE_FIELDS if what.startswith(key)), None)
-        row = int(sites.rows[i]) if sites.rows is not None and i < sites.rows.size else None
-        return InputError(what, source=sites.source, row=row, field=name)
-    if message.startswith("drone track: "):
-        return InputError(message[len("drone track: "):], source=None if track is None else track.source)
-    if message.startswith("options: "):
-        return InputError(message[len("options: "):])
-    message = re.sub(r"^plots: (?:row (\d+): )?", lambda g: f"plot {g.group(1)}: " if g.group(1) else "", message)
-    return _input_error(ValueError(message), sites, plots)
 
 
 def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTrack] = None,
@@ -309,9 +291,9 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
     try:
         r = _core.calibrate_batch(sites.enu_m, sites.north_offset_rad, plots.time_s, plots.radar, plots.range_m,
                                   plots.azimuth_rad, plots.elevation_rad, sites.sigma_range_m, sites.sigma_azimuth_rad,
-                                  options, **track)
-    except ValueError as exc:
-        raise _batch_input_error(exc, sites, plots, drone_track) from None
+                                  options, **track, radar_ids=list(sites.radar))
+    except InputError as exc:
+        raise in_files(exc, sites, plots, drone_track) from None
     used = np.asarray(r.plots_used) > 0
 
     def per_radar(values: Any) -> np.ndarray:  # NaN for a radar that no plot calibrates
@@ -323,7 +305,7 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
         clock_reference = "drone track" if drone_track is not None else sites.radar[int(r.clock_reference)]
     offset = _up_offset(sites)
     mode = _height_mode(options)
-    warnings = [_name_radars(w, sites) for w in r.warnings]
+    warnings = list(r.warnings)
     if mode == "assumed elevation" and options.estimate_range_bias:
         warnings.append(RANGE_BIAS_EQ5_WARNING)
     height = float(r.drone_height_m) - offset if mode != "assumed elevation" else math.nan
@@ -335,16 +317,10 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
         range_bias_m=per_radar(r.range_bias_m) if options.estimate_range_bias else np.full(len(sites), np.nan),
         range_bias_std_m=per_radar(r.range_bias_std_m),
         site_offset_m=np.asarray(r.site_offset_m) if options.site_sigma_m > 0 else np.full((len(sites), 2), np.nan),
-        site_offset_std_m=np.asarray(r.site_offset_std_m), sigma_range_m=np.asarray(r.sigma_range_m),
-        sigma_azimuth_rad=np.asarray(r.sigma_azimuth_rad), sigma_estimated=np.asarray(r.sigma_estimated),
-        plots=np.asarray(r.plots), plots_used=np.asarray(r.plots_used), rejected_gate=np.asarray(r.rejected_gate),
-        rejected_outside_track=np.asarray(r.rejected_outside_track),
-        residual_rms_range_m=np.asarray(r.residual_rms_range_m),
-        residual_rms_azimuth_rad=np.asarray(r.residual_rms_azimuth_rad), radar_chi2=np.asarray(r.radar_chi2),
-        radar_chi2_dof=np.asarray(r.radar_chi2_dof), drift_chi2=np.asarray(r.drift_chi2),
-        drift_dof=np.asarray(r.drift_dof), drone_height_m=height, drone_height_std_m=float(r.drone_height_std_m),
+        **{name: np.asarray(getattr(r, name)) for name in _AS_BOUND},
+        drone_height_m=height, drone_height_std_m=float(r.drone_height_std_m),
         height_mode=mode, chi2=float(r.chi2), chi2_dof=float(r.chi2_dof), fit=fitted, clock_reference=clock_reference,
-        plot_status=np.asarray(r.plot_status), warnings=warnings,
+        warnings=warnings,
         converged=bool(r.converged), core=r, up_offset_m=offset,
         assumed_elevation_rad=options.assumed_elevation_rad if mode == "assumed elevation" else math.nan)
 
