@@ -61,7 +61,7 @@ def main() -> int:
     for method in ("zoom", "music"):
         detector = Detector(radar, args.threads, method=method)
         found = detector.process(cube)
-        t = best_of(lambda: detector.process(cube), args.repeats)
+        t = best_of(lambda: detector.process(cube), args.repeats)  # noqa: B023 (called here)
         ranges = sorted(float(r) for r in found.detections["range_m"])
         hits = sum(any(abs(r - tg.range_m) < 3.0 for r in ranges) for tg in TARGETS)
         ratio = t_numpy / t

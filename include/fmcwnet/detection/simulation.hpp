@@ -1,6 +1,6 @@
 #pragma once
 // De-chirp at complex baseband and the frame simulator (Choi 2018, eqs. (1)-(5); corrected beat
-// model of conventions.md: y = tx * conj(rx), elements at x_l = -l*d, positive azimuth toward
+// model of docs/conventions.md: y = tx * conj(rx), elements at x_l = -l*d, positive azimuth toward
 // element 0, receding = positive slow-time frequency).
 
 #include <complex>
@@ -13,7 +13,7 @@
 
 namespace fmcwnet::detection {
 
-// One point scatterer. Its beat amplitude a (y = a * exp(j*2*pi*(...)), conventions.md) has
+// One point scatterer. Its beat amplitude a (y = a * exp(j*2*pi*(...)), docs/conventions.md) has
 // magnitude `amplitude` when given, else sqrt(noise_power * 10^(snr_db/10)) (SNR per sample per
 // element), and phase `phase_rad` when given, else a seeded uniform draw.
 struct Scatterer {

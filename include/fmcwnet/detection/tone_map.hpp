@@ -1,5 +1,5 @@
 #pragma once
-// The beat-signal model of one moving point target (conventions.md "Beat signal"; Choi 2018
+// The beat-signal model of one moving point target (docs/conventions.md "Beat signal"; Choi 2018
 // eqs. (3)-(5) without the paper's approximations; docs/detection.md "Signal model"), in ONE place:
 // the simulator evaluates beat_cycles(), every estimator maps the 3D sinusoid it fits to a target
 // with target_of_tone(), and the CRB uses the Jacobian of tone_of_target().

@@ -8,7 +8,7 @@ namespace fmcwnet::detection {
 
 enum class Sampling { kComplex, kReal };
 
-// Which terms of the exact de-chirped phase of a moving target the data hold (conventions.md,
+// Which terms of the exact de-chirped phase of a moving target the data hold (docs/conventions.md,
 // "Beat signal"; docs/detection.md, "Signal model"). All on is the physics of raw data; switch a
 // term off only for data already compensated for it. One model for the simulator, every
 // estimator and the CRB: beat_cycles() in tone_map.hpp.

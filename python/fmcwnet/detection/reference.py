@@ -202,7 +202,7 @@ def music_reference(cube: np.ndarray, waveform: Any, subarray: Tuple[int, int, i
 
 
 def dechirped_cube(waveform: Any, targets: Iterable[Any], seed: int = 1, noise: bool = True) -> np.ndarray:
-    """The exact de-chirp of moving point targets (conventions.md, "Beat signal"), written from the
+    """The exact de-chirp of moving point targets (docs/conventions.md, "Beat signal"), written from the
     physics alone, independent of the core's simulator and model: the check of every estimator.
 
     Sample n of chirp p on element l is taken at ``t = p T_PRI + n T_s`` from the frame start
