@@ -37,6 +37,7 @@ set(FMCWNET_PUBLIC_HEADERS
     include/fmcwnet/calibration/batch.hpp
     include/fmcwnet/calibration/batch_spline.hpp
     include/fmcwnet/calibration/calibrate.hpp
+    include/fmcwnet/calibration/checks.hpp
     include/fmcwnet/calibration/epoch_solver.hpp
     include/fmcwnet/calibration/faults.hpp
     include/fmcwnet/calibration/faults_montecarlo.hpp
@@ -48,6 +49,7 @@ set(FMCWNET_PUBLIC_HEADERS
     include/fmcwnet/core.hpp
     include/fmcwnet/core/angles.hpp
     include/fmcwnet/core/error.hpp
+    include/fmcwnet/core/limits.hpp
     include/fmcwnet/core/random.hpp
     include/fmcwnet/core/version.hpp
     include/fmcwnet/detection.hpp

@@ -7,6 +7,7 @@ per frame) or ``frame_period_s`` (frame ``k`` starts at ``k * frame_period_s``).
 from __future__ import annotations
 
 import os
+from tokenize import TokenError
 from typing import Any, Optional, Sequence, Union
 
 import numpy as np
@@ -62,8 +63,8 @@ class NpyStack(_Headless):
             data = np.load(self.source, mmap_mode="r", allow_pickle=False)
         except FileNotFoundError:
             raise InputError("file not found", source=self.source) from None
-        except (ValueError, OSError, EOFError) as exc:
-            raise InputError(f"not a readable .npy array (truncated? {' '.join(str(exc).split())})",
+        except (ValueError, OSError, EOFError, SyntaxError, TokenError) as exc:  # a malformed header too
+            raise InputError(f"not a readable .npy array (truncated? {' '.join(str(exc).split())[:200]})",
                              source=self.source) from None
         self.dtype = check_frame_shape(data.shape, data.dtype, self.radar, self.source, "frames")
         self._data = data

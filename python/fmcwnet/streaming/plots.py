@@ -13,7 +13,7 @@ import tempfile
 from pathlib import Path
 from typing import Any, Iterable, NamedTuple, Optional, Union
 
-from ..files import ensure_output_path
+from ..outputs import check_output, new_file_mode
 
 __all__ = ["PlotRow", "PLOT_COLUMNS", "PlotWriter", "write_plot_rows"]
 
@@ -42,8 +42,10 @@ class PlotWriter:
     committed after an interruption is a valid, shorter plots file."""
 
     def __init__(self, path: PathLike, inputs: Iterable[Optional[PathLike]] = ()) -> None:
-        self.path = ensure_output_path(path, inputs)
+        self.path = check_output(path, inputs)  # the one output guard (fmcwnet/outputs.py)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=self.path.parent)
+        os.chmod(tmp, new_file_mode(self.path))  # not mkstemp's 0600
         self._tmp = Path(tmp)
         self._fh: Any = os.fdopen(fd, "w", newline="", encoding="utf-8")
         self._csv = csv.writer(self._fh)
@@ -57,6 +59,9 @@ class PlotWriter:
     def close(self, *, commit: bool = True) -> None:
         if self._fh is None:
             return
+        if commit:
+            self._fh.flush()
+            os.fsync(self._fh.fileno())
         self._fh.close()
         self._fh = None
         if commit:
