@@ -8,7 +8,6 @@ import difflib
 import json
 import math
 import os
-from pathlib import Path
 from typing import Any, Dict, Iterable, List, Optional, Sequence, Union
 
 import numpy as np

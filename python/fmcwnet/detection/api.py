@@ -6,7 +6,6 @@ complex128 (docs/conventions.md). SI units inside; degrees only in fields named 
 
 from __future__ import annotations
 
-import math
 import os
 from dataclasses import dataclass
 from typing import Any, Iterable, List, Optional, Sequence, Union
