@@ -165,7 +165,7 @@ def test_non_positive_sigma_is_refused(run_cli, assert_one_line_error, tmp_path,
 # ---- the chunked studies' counts: one check, naming the CLI flag -----------------------------
 
 def test_study_counts_are_checked_in_one_place():
-    with pytest.raises(InputError, match=r"runs \(--runs\).*>= 1"):
+    with pytest.raises(InputError, match=r"runs \(--runs\).*must be in \[1, "):
         paper_study("triangle", 0)
     with pytest.raises(InputError, match=r"threads \(--threads\).*0 = all cores"):
         paper_study("triangle", 2, threads=-1)
