@@ -12,6 +12,7 @@ from typing import List, Optional
 from . import __version__
 from .calibration import cli as calibration_cli
 from .detection import cli as detection_cli
+from .network import cli as network_cli
 from .recording import cli as recording_cli
 from .streaming import cli as streaming_cli
 
@@ -33,6 +34,7 @@ def build_parser() -> argparse.ArgumentParser:
     detection_cli.register(sub)
     recording_cli.register(sub)
     streaming_cli.register(sub)
+    network_cli.register(sub)
     return parser
 
 

@@ -1,0 +1,98 @@
+"""Command line of the network: ``simulate-network`` and ``network`` (docs/network.md)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import time
+from pathlib import Path
+
+from ..errors import InputError
+
+__all__ = ["register"]
+
+DEFAULT_RADAR = os.path.join("data", "radars", "network.json")
+
+
+def register(sub: "argparse._SubParsersAction") -> None:
+    p = sub.add_parser("simulate-network", help="simulate every radar's recording of a network (HDF5, int16)",
+                       description="Per radar DIR/<radar>.h5 (12-bit ADC as int16) with the friend drone on the "
+                                   "layout's route, intruders, clutter and noise; DIR/sites.csv, DIR/truth.json, "
+                                   "DIR/friend_gnss.csv (docs/network.md).")
+    p.add_argument("--layout", required=True, metavar="L", help="triangle|square|LAYOUT.json")
+    p.add_argument("--duration-s", type=float, metavar="T", help="recording length (default: the friend's route)")
+    p.add_argument("--frame-period-s", type=float, default=0.5, metavar="P", help="frame period (default 0.5)")
+    p.add_argument("--intruders", type=int, default=2, metavar="N", help="intruder drones (default 2)")
+    p.add_argument("--seed", type=int, default=1, metavar="S", help="random seed (default 1)")
+    p.add_argument("--radar", default=DEFAULT_RADAR, metavar="RADAR.json",
+                   help=f"every radar's preset (default {DEFAULT_RADAR}, relative to the repository)")
+    p.add_argument("-o", "--output", required=True, metavar="DIR")
+    p.set_defaults(func=_simulate_network)
+
+    p = sub.add_parser("network", help="recordings -> plots -> calibration -> one fused air picture",
+                       description="Detect-stream every radar of DIR (in parallel), identify the friend drone's "
+                                   "plots, batch-calibrate, apply the corrections and fuse every plot with Stone "
+                                   "Soup. Writes OUT/plots.csv, corrections.json, tracks.csv, tracks.geojson, "
+                                   "map.png (docs/network.md).")
+    p.add_argument("directory", metavar="DIR", help="sites.csv (with heading_deg) and <radar>.h5 per radar")
+    p.add_argument("-o", "--output", required=True, metavar="OUT")
+    p.add_argument("--drone-track", metavar="GNSS.csv", help="the friend drone's own GNSS log (time_s + the sites' "
+                                                             "coordinates): identifies its plots, absolute clocks")
+    p.add_argument("--method", choices=("music", "fft"), default="music", help="detector (default music)")
+    p.add_argument("--dask", metavar="ADDRESS", help="run the radars on the Dask scheduler at ADDRESS (fmcwnet[dask])")
+    p.add_argument("--no-progress", action="store_true", help="no progress bars")
+    p.set_defaults(func=_network)
+
+
+def _simulate_network(args: argparse.Namespace) -> int:
+    from concurrent.futures import ProcessPoolExecutor
+
+    from ..detection.radar import load_radar
+    from .simulate import simulate_network
+
+    if args.seed < 0:
+        raise InputError(f"must be >= 0, got {args.seed}", field="--seed")
+    if not Path(args.radar).is_file():
+        raise InputError("radar preset not found: give --radar RADAR.json (data/radars/network.json in the "
+                         "repository)", source=args.radar, field="--radar")
+    radar = load_radar(args.radar)
+    start = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        summary = simulate_network(args.layout, args.output, radar, duration_s=args.duration_s,
+                                   frame_period_s=args.frame_period_s, intruders=args.intruders, seed=args.seed,
+                                   executor=pool)
+    s = summary["scenario"]
+    print(f"simulated {s.layout_name}: {len(s.radar)} radars x {summary['frames']} frames "
+          f"({summary['duration_s']:.0f} s at {args.frame_period_s:g} s), {args.intruders} intruders, seed {args.seed} "
+          f"in {time.perf_counter() - start:.1f} s")
+    for r, i in zip(summary["radars"], range(len(s.radar))):
+        print(f"  {r['radar']}: heading {math.degrees(s.heading_rad[i]) % 360:.1f} deg, bias "
+              f"{math.degrees(s.bias_rad[i]):+.2f} deg, clock {s.clock_offset_s[i]:+.3f} s, "
+              f"{r['frames_with_targets']}/{r['frames']} frames with a target")
+    for p in summary["paths"]:
+        print(f"wrote {p}")
+    return 0
+
+
+def _network(args: argparse.Namespace) -> int:
+    from concurrent.futures import ProcessPoolExecutor
+
+    from ..executors import executor_for
+    from .pipeline import run_network
+
+    with executor_for(args.dask) as dask:
+        if dask is not None:
+            run = run_network(args.directory, args.output, drone_track=args.drone_track, executor=dask,
+                              method=args.method, progress=not args.no_progress)
+        else:
+            with ProcessPoolExecutor(max_workers=2) as pool:
+                run = run_network(args.directory, args.output, drone_track=args.drone_track, executor=pool,
+                                  method=args.method, progress=not args.no_progress)
+    print(run.calibration.format_table())
+    print(f"fused tracks: {run.before.tracks} before calibration, {run.after.tracks} after; "
+          f"{int(run.friend.sum())} of {len(run.plots)} plots are the friend drone's")
+    print(run.stage_table())
+    for name in ("plots.csv", "corrections.json", "tracks.csv", "tracks.geojson", "map.png"):
+        print(f"wrote {Path(args.output) / name}")
+    return 0

@@ -1,0 +1,76 @@
+"""Stone Soup fusion of plots from a simulated network: intruders on known straight tracks seen by
+sector radars with known heading errors and clock offsets. Plots here are the true geometry plus
+Gaussian noise (not the detector), so the test isolates the fusion: with the true corrections each
+intruder is one track close to its truth; with the raw headings the picture falls apart."""
+
+import math
+
+import numpy as np
+import pytest
+
+from fmcwnet.calibration.io import Sites
+from fmcwnet.detection.radar import load_radar
+from fmcwnet.network import Corrections, FusionOptions, TruthTrack, fuse, score_tracks
+from fmcwnet.network.scenario import draw_network, seen_by
+
+from conftest import DATA
+
+SIGMA_RANGE_M, SIGMA_AZIMUTH_DEG, SIGMA_RATE_MPS = 1.0, 1.0, 0.3
+PERIOD_S = 0.5
+DURATION_S = 90.0
+
+
+@pytest.fixture(scope="module")
+def network():
+    radar = load_radar(DATA / "radars" / "network.json")
+    w = radar.waveform
+    s = draw_network("triangle", intruders=2, seed=4, duration_s=DURATION_S, waveform=w,
+                     fov_rad=2 * w.field_of_view_rad)
+    rng = np.random.default_rng(9)
+    rows = []
+    for i in range(len(s.radar)):
+        for t_radar in np.arange(0.0, DURATION_S, PERIOD_S):
+            for seen in seen_by(s, i, t_radar + s.clock_offset_s[i], w):
+                az = s.heading_rad[i] + seen.phi_rad + math.radians(SIGMA_AZIMUTH_DEG) * rng.standard_normal()
+                rows.append((t_radar, i, seen.range_m + SIGMA_RANGE_M * rng.standard_normal(), az,
+                             seen.radial_velocity_mps + SIGMA_RATE_MPS * rng.standard_normal(), seen.id))
+    plots = {k: np.array([r[j] for r in rows]) for j, k in enumerate(("time_s", "radar", "range_m", "azimuth_rad",
+                                                                      "rate", "id"))}
+    sites = Sites(radar=s.radar, enu_m=s.site_enu_m, north_offset_rad=np.zeros(3), sigma_range_m=np.full(3, np.nan),
+                  sigma_azimuth_rad=np.full(3, np.nan))
+    truths = [TruthTrack(m.id, t, np.array([m.state(x)[0] for x in t]))
+              for m in s.movers() for t in [np.arange(0.0, min(DURATION_S, m.end_s), 0.25)]]
+    options = FusionOptions(sigma_range_m=SIGMA_RANGE_M, sigma_azimuth_rad=math.radians(SIGMA_AZIMUTH_DEG),
+                            sigma_range_rate_mps=SIGMA_RATE_MPS, target_up_m=50.0)
+    return s, sites, plots, truths, options
+
+
+def _fuse(network, corrections):
+    s, sites, p, truths, options = network
+    tracks = fuse(sites, p["time_s"], p["radar"].astype(int), p["range_m"], p["azimuth_rad"], p["rate"],
+                  corrections, options)
+    return tracks, score_tracks(tracks, truths)
+
+
+def test_true_corrections_give_one_accurate_track_per_target(network):
+    s = network[0]
+    true = Corrections(-s.bias_rad, s.clock_offset_s, np.zeros(3))
+    tracks, score = _fuse(network, true)
+    assert score.false_tracks == 0
+    for m in s.intruders:  # straight tracks (the friend's route reverses at once: its track may break there)
+        if score.covered[m.id] == 0:
+            continue  # never in a radar's sector during the test
+        # Cross-range error of one plot at ~1 km: 1 deg -> 17 m; the filter averages several radars
+        # and frames; the assumed height (50 m vs 30-80 m) adds < 1 m.
+        assert score.rmse_m[m.id] < 17.0, score
+        assert score.tracks[m.id] == 1, score
+    assert sum(score.covered[m.id] > 0.5 for m in s.intruders) >= 1, score
+
+
+def test_raw_headings_break_the_picture(network):
+    s = network[0]
+    _, good = _fuse(network, Corrections(-s.bias_rad, s.clock_offset_s, np.zeros(3)))
+    raw_tracks, raw = _fuse(network, Corrections.none(3))
+    assert raw_tracks.tracks > sum(good.tracks.values()) + good.false_tracks
+    assert raw.false_tracks > 0 or any(raw.rmse_m[k] > 2 * good.rmse_m[k] for k in good.rmse_m
+                                       if np.isfinite(good.rmse_m[k]))
