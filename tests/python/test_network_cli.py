@@ -1,0 +1,90 @@
+"""The network end to end on the command line: simulate-network writes the recordings, sites and
+truth in the agreed formats; network recovers every radar's heading error within 3 standard
+errors of the simulated truth and its fused intruder tracks are closer to the truth after
+calibration than before. Frames come from the core simulator (12-bit ADC, clutter, noise) and
+pass through the real detector and per-radar tracker."""
+
+import csv
+import json
+
+import h5py
+import numpy as np
+import pytest
+
+from fmcwnet.network import TruthTrack, score_tracks
+from fmcwnet.network.fusion import TRACKS_COLUMNS
+
+from conftest import DATA
+
+DURATION_S = 40.0
+
+
+@pytest.fixture(scope="module")
+def simulated(tmp_path_factory):
+    import subprocess
+    import sys
+    out = tmp_path_factory.mktemp("network")
+    sim, res = out / "sim", out / "out"
+    cli = [sys.executable, "-m", "fmcwnet"]
+    for args in (["simulate-network", "--layout", "triangle", "--duration-s", DURATION_S, "--intruders", 2,
+                  "--seed", 3, "--radar", DATA / "radars" / "network.json", "-o", sim],
+                 ["network", sim, "-o", res, "--drone-track", sim / "friend_gnss.csv", "--no-progress"]):
+        proc = subprocess.run(cli + [str(a) for a in args], capture_output=True, text=True, timeout=900,
+                              env={**__import__("os").environ, "MPLBACKEND": "Agg"})
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+    return sim, res, proc.stdout
+
+
+def test_simulate_network_writes_the_agreed_formats(simulated):
+    sim, _, _ = simulated
+    truth = json.loads((sim / "truth.json").read_text())
+    assert set(truth) == {"radars", "friend", "intruders"}
+    assert [set(r) for r in truth["radars"]] == [{"radar", "bias_deg", "heading_deg", "clock_offset_s"}] * 3
+    assert set(truth["friend"]) == {"time_s", "east_m", "north_m", "up_m"}
+    assert len(truth["intruders"]) == 2 and all(set(m) == {"id", "time_s", "east_m", "north_m", "up_m"}
+                                                for m in truth["intruders"])
+    with open(sim / "sites.csv", newline="") as fh:
+        sites = list(csv.DictReader(fh))
+    assert [s["radar"] for s in sites] == ["R1", "R2", "R3"]
+    assert [round(float(s["heading_deg"])) for s in sites] == [60, 300, 180]  # toward the flight area
+    with h5py.File(sim / "R1.h5", "r") as f:
+        frames = f["frames"]
+        assert frames.dtype == np.int16 and frames.shape[-1] == 2 and frames.shape[0] == 81
+        assert int(np.abs(frames[0]).max()) <= 2047  # 12-bit ADC
+        assert f["time_s"][1] - f["time_s"][0] == pytest.approx(0.5)
+
+
+def test_network_recovers_the_heading_errors_and_fuses_better_after(simulated):
+    sim, res, stdout = simulated
+    truth = json.loads((sim / "truth.json").read_text())
+    corrections = json.loads((res / "corrections.json").read_text())
+    for r, t in zip(corrections["radars"], truth["radars"]):
+        assert abs(r["bias_deg"] - t["bias_deg"]) < 3 * r["std_deg"], (r, t)
+        assert abs(r["clock_offset_s"] - t["clock_offset_s"]) < 3 * r["clock_offset_std_s"] + 0.02, (r, t)
+    with open(res / "tracks.csv", newline="") as fh:
+        reader = csv.reader(fh)
+        assert tuple(next(reader)) == TRACKS_COLUMNS
+        assert sum(1 for _ in reader) > 0
+    geo = json.loads((res / "tracks.geojson").read_text())
+    assert geo["type"] == "FeatureCollection" and geo["features"]
+    assert (res / "map.png").stat().st_size > 10000 and (res / "plots.csv").is_file()
+    assert "x real time" in stdout
+
+
+def test_calibration_improves_the_fused_intruders(simulated):
+    from fmcwnet.calibration import read_sites
+    from fmcwnet.network.pipeline import run_network
+
+    sim, _, _ = simulated
+    run = run_network(sim, sim.parent / "again", drone_track=sim / "friend_gnss.csv", figure=False)
+    truth = json.loads((sim / "truth.json").read_text())
+    truths = [TruthTrack(m["id"], np.asarray(m["time_s"]), np.column_stack([m["east_m"], m["north_m"], m["up_m"]]))
+              for m in truth["intruders"]]
+    before, after = score_tracks(run.before, truths), score_tracks(run.after, truths)
+    seen = [k for k in after.rmse_m if np.isfinite(after.rmse_m[k])]
+    assert seen, after
+    for k in seen:
+        assert after.rmse_m[k] < 15.0, after  # ~1 deg azimuth noise at up to 1 km, fused
+        assert not np.isfinite(before.rmse_m[k]) or before.rmse_m[k] > after.rmse_m[k], (before, after)
+    assert after.false_tracks <= before.false_tracks
+    assert isinstance(read_sites(sim / "sites.csv").heading_rad, np.ndarray)
