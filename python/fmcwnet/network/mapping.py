@@ -53,7 +53,7 @@ def network_map(path: Union[str, os.PathLike], run: Any, truth: Optional[Dict[st
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..tables import ensure_output_path
+    from ..files import ensure_output_path
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 6), sharex=True, sharey=True)
     for ax, tracks, title in ((axes[0], run.before, "before calibration (raw headings)"),

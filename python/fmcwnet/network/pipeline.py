@@ -17,7 +17,7 @@ import numpy as np
 from ..calibration.io import DroneTrack, Plots, Sites, read_drone_track, read_sites, write_json
 from ..errors import InputError
 from ..executors import map_ordered
-from ..tables import ensure_output_dir, read_json
+from ..files import ensure_output_dir, read_json
 from .fusion import TRACKS_COLUMNS, Corrections, FusedTracks, FusionOptions, fuse, tracks_geojson, tracks_rows
 
 __all__ = ["NetworkRun", "run_network", "read_plots_rows", "friend_plots", "OUTPUTS"]
@@ -64,6 +64,7 @@ class NetworkRun:
     before: FusedTracks
     after: FusedTracks
     recording_s: float
+    options: FusionOptions = field(default_factory=FusionOptions)
     stages: Dict[str, float] = field(default_factory=dict)
 
     def stage_table(self) -> str:
@@ -191,7 +192,7 @@ def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional
     stages["fuse raw (map)"] = time.perf_counter() - start
     _write_tracks(out, after, sites)
     run = NetworkRun(sites=sites, plots=plots, friend=friend, calibration=calibration, before=before, after=after,
-                     recording_s=recording_s, stages=stages)
+                     recording_s=recording_s, options=options, stages=stages)
     if figure:
         from .mapping import network_map
         truth_path = src / "truth.json"
@@ -207,7 +208,7 @@ def _plot_row(r: Sequence[Any]):
 def _write_tracks(out: Path, tracks: FusedTracks, sites: Sites) -> None:
     import csv
 
-    from ..tables import ensure_output_path
+    from ..files import ensure_output_path
 
     path = ensure_output_path(out / "tracks.csv")
     with open(path, "w", newline="", encoding="utf-8") as fh:

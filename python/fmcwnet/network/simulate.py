@@ -74,7 +74,7 @@ def _write_gnss_log(path: Path, scenario: NetworkScenario, span_s: float, seed: 
     """The friend drone's GNSS log (true time, ENU with GNSS noise): ``--drone-track`` of ``network``."""
     import csv
 
-    from ..tables import ensure_output_path
+    from ..files import ensure_output_path
 
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), 0x6E55]))
     times = np.arange(0.0, min(span_s, scenario.friend.end_s) + 1e-9, GNSS_PERIOD_S)

@@ -11,7 +11,7 @@ from ..detection.api import Target
 from ..detection.cli import CLUTTER_SNR_DB, DEFAULT_TARGET_SNR_DB, _parse_ranges, _parse_target
 from ..detection.radar import load_radar
 from ..errors import InputError
-from ..tables import ensure_output_path
+from ..files import ensure_output_path
 
 __all__ = ["register"]
 

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..detection.radar import Radar, radar_from_dict
 from ..errors import InputError
-from ..tables import ensure_output_path
+from ..files import ensure_output_path
 from .source import (FrameSource, Reader, check_frame_shape, check_heading, check_site, check_times, read_magic,
                      register_reader)
 

@@ -13,7 +13,7 @@ from typing import Optional
 
 from ..detection.api import METHODS
 from ..errors import InputError
-from ..tables import ensure_output_path, read_csv_columns
+from ..files import ensure_output_path, read_csv_columns
 
 __all__ = ["register", "heading_from_sites"]
 

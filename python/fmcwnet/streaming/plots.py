@@ -13,7 +13,7 @@ import tempfile
 from pathlib import Path
 from typing import Any, Iterable, NamedTuple, Optional, Union
 
-from ..tables import ensure_output_path
+from ..files import ensure_output_path
 
 __all__ = ["PlotRow", "PLOT_COLUMNS", "PlotWriter", "write_plot_rows"]
 

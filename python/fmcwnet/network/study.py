@@ -1,0 +1,144 @@
+"""The network study of docs/network.md: per layout and seed, simulate the network's recordings,
+run the whole chain, and score the fused picture against the truth three ways: the raw headings
+(before calibration), the chain's corrections (after), and the true corrections (= a tracker fed
+bias-free plots: measured = true + bias + noise, minus the true bias, with the true clocks).
+
+    python -m fmcwnet.network.study --layouts triangle,square --seeds 1-3 --duration-s 120 -o out/study
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import shutil
+import sys
+import time
+from pathlib import Path
+from typing import Any, Dict, List, Sequence
+
+import numpy as np
+
+__all__ = ["run_case", "main"]
+
+VARIANTS = ("before", "after", "bias-free")
+
+
+def _truths(truth: Dict[str, Any]):
+    from .scoring import TruthTrack
+
+    friend = TruthTrack("friend", np.asarray(truth["friend"]["time_s"]),
+                        np.column_stack([truth["friend"][k] for k in ("east_m", "north_m", "up_m")]))
+    intruders = [TruthTrack(m["id"], np.asarray(m["time_s"]), np.column_stack([m[k] for k in
+                                                                                ("east_m", "north_m", "up_m")]))
+                 for m in truth["intruders"]]
+    return friend, intruders
+
+
+def run_case(layout: str, seed: int, duration_s: float, frame_period_s: float, radar_path: str, work: Path,
+             executor=None) -> Dict[str, Any]:
+    """One layout and seed: the chain's corrections against the truth and the three fused pictures' scores."""
+    from ..detection.radar import load_radar
+    from .fusion import Corrections
+    from .pipeline import _fuse, run_network
+    from .scoring import score_tracks
+    from .simulate import simulate_network
+
+    sim, out = work / "sim", work / "out"
+    start = time.perf_counter()
+    simulate_network(layout, sim, load_radar(radar_path), duration_s=duration_s, frame_period_s=frame_period_s,
+                     intruders=2, seed=seed, executor=executor)
+    simulate_s = time.perf_counter() - start
+    run = run_network(sim, out, drone_track=sim / "friend_gnss.csv", executor=executor, figure=False)
+    truth = json.loads((sim / "truth.json").read_text())
+    bias = np.radians([r["bias_deg"] for r in truth["radars"]])
+    clock = np.asarray([r["clock_offset_s"] for r in truth["radars"]])
+    exact = _fuse(run.sites, run.plots, Corrections(-bias, clock, np.zeros(len(bias))), run.options, False)
+    friend, intruders = _truths(truth)
+    case: Dict[str, Any] = {"layout": layout, "seed": seed, "duration_s": duration_s, "simulate_s": simulate_s,
+                            "stages_s": dict(run.stages), "recording_s": run.recording_s}
+    cal = run.calibration
+    case["radars"] = [{"radar": r, "bias_deg": math.degrees(cal.bias_rad[i]), "std_deg": math.degrees(cal.std_rad[i]),
+                       "true_bias_deg": math.degrees(bias[i]),
+                       "z": float((cal.bias_rad[i] - bias[i]) / cal.std_rad[i])} for i, r in enumerate(cal.radar)]
+    for name, tracks in zip(VARIANTS, (run.before, run.after, exact)):
+        s = score_tracks(tracks, [friend] + intruders)
+        case[name] = {"intruder_rmse_m": {m.id: s.rmse_m[m.id] for m in intruders},
+                      "intruder_covered": {m.id: s.covered[m.id] for m in intruders},
+                      "breaks": sum(s.breaks[m.id] for m in intruders), "false_tracks": s.false_tracks,
+                      "hours": s.hours, "tracks": tracks.tracks}
+    return case
+
+
+def _seeds(text: str) -> List[int]:
+    if "-" in text:
+        a, b = text.split("-")
+        return list(range(int(a), int(b) + 1))
+    return [int(x) for x in text.split(",")]
+
+
+def summarize(cases: Sequence[Dict[str, Any]]) -> str:
+    """The markdown tables of docs/network.md."""
+    lines = ["| layout | seeds | radars within 3 std | max abs z | intruder RMSE before / after / bias-free (m) | "
+             "breaks per hour before / after / bias-free | false tracks per hour before / after / bias-free |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    for layout in sorted({c["layout"] for c in cases}):
+        mine = [c for c in cases if c["layout"] == layout]
+        z = np.array([r["z"] for c in mine for r in c["radars"]])
+        cells = []
+        for metric in ("rmse", "breaks", "false"):
+            vals = []
+            for v in VARIANTS:
+                if metric == "rmse":
+                    e = np.array([x for c in mine for x in c[v]["intruder_rmse_m"].values() if np.isfinite(x)])
+                    vals.append(f"{np.sqrt(np.mean(e ** 2)):.1f}" if e.size else "-")
+                else:
+                    key = "breaks" if metric == "breaks" else "false_tracks"
+                    hours = sum(c[v]["hours"] for c in mine)
+                    vals.append(f"{sum(c[v][key] for c in mine) / hours:.0f}" if hours else "-")
+            cells.append(" / ".join(vals))
+        lines.append(f"| {layout} | {len(mine)} | {int(np.sum(np.abs(z) < 3))}/{z.size} | {np.max(np.abs(z)):.2f} | "
+                     + " | ".join(cells) + " |")
+    lines += ["", "| layout | seed | recording s | detect+track s | calibrate s | fuse s | chain x real time |",
+              "| --- | --- | --- | --- | --- | --- | --- |"]
+    for c in cases:
+        st = c["stages_s"]
+        chain = st["detect+track"] + st["calibrate"] + st["fuse"]
+        lines.append(f"| {c['layout']} | {c['seed']} | {c['recording_s']:.0f} | {st['detect+track']:.1f} | "
+                     f"{st['calibrate']:.2f} | {st['fuse']:.1f} | {c['recording_s'] / chain:.2f} |")
+    return "\n".join(lines)
+
+
+def main(argv: Sequence[str] = None) -> int:
+    from concurrent.futures import ProcessPoolExecutor
+
+    p = argparse.ArgumentParser(prog="python -m fmcwnet.network.study", description=__doc__.splitlines()[0])
+    p.add_argument("--layouts", default="triangle,square")
+    p.add_argument("--seeds", default="1-3", help="e.g. 1-10 or 1,4,7")
+    p.add_argument("--duration-s", type=float, default=120.0)
+    p.add_argument("--frame-period-s", type=float, default=0.5)
+    p.add_argument("--radar", default=os.path.join("data", "radars", "network.json"))
+    p.add_argument("-o", "--output", required=True)
+    args = p.parse_args(argv)
+    out = Path(args.output)
+    out.mkdir(parents=True, exist_ok=True)
+    cases = []
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        for seed in _seeds(args.seeds):  # seed-major: an interrupted study still has every layout
+            for layout in args.layouts.split(","):
+                work = out / f"{layout}-{seed}"
+                case = run_case(layout, seed, args.duration_s, args.frame_period_s, args.radar, work, pool)
+                shutil.rmtree(work / "sim", ignore_errors=True)  # the recordings are large
+                cases.append(case)
+                print(json.dumps({k: case[k] for k in ("layout", "seed", "after", "bias-free", "before")}),
+                      file=sys.stderr, flush=True)
+                (out / "cases.json").write_text(json.dumps(cases, indent=1))
+    table = summarize(cases)
+    (out / "summary.md").write_text(table + "\n")
+    print(table)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
