@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from datetime import datetime, timedelta
-from typing import Any, Dict, List, Optional, Sequence
+from typing import Any, Dict, List, Optional
 
 import numpy as np
 
@@ -266,7 +266,3 @@ def tracks_geojson(tracks: FusedTracks, sites: Any) -> Dict[str, Any]:
         doc["crs_note"] = "local ENU frame of the sites (east_m, north_m, up_m), not WGS84"
     return doc
 
-
-def tracks_of(rows_or_tracks: FusedTracks, ids: Sequence[int]) -> np.ndarray:
-    """Row indices of the given track ids."""
-    return np.flatnonzero(np.isin(rows_or_tracks.track_id, np.asarray(ids)))
