@@ -72,19 +72,36 @@ def test_network_recovers_the_heading_errors_and_fuses_better_after(simulated):
 
 
 def test_calibration_improves_the_fused_intruders(simulated):
-    from fmcwnet.calibration import read_sites
-    from fmcwnet.network.pipeline import run_network
+    """The chain's plots fused with the raw headings and with the chain's corrections, scored
+    against the simulated intruders."""
+    import math
 
-    sim, _, _ = simulated
-    run = run_network(sim, sim.parent / "again", drone_track=sim / "friend_gnss.csv", figure=False)
+    from fmcwnet.calibration import read_sites
+    from fmcwnet.network import Corrections, fuse
+    from fmcwnet.network.pipeline import read_plots_rows
+
+    sim, res, _ = simulated
+    sites = read_sites(sim / "sites.csv")
+    with open(res / "plots.csv", newline="") as fh:
+        rows = [(float(r["time_s"]), r["radar"], float(r["range_m"]), float(r["azimuth_deg"]),
+                 float(r["radial_velocity_mps"]), float(r["power_db"]), int(r["track_id"])) for r in csv.DictReader(fh)]
+    p = read_plots_rows(rows, sites)
+    cal = json.loads((res / "corrections.json").read_text())["radars"]
+    after_c = Corrections(np.radians([r["correction_deg"] for r in cal]), np.array([r["clock_offset_s"] for r in cal]),
+                          np.array([r["range_bias_m"] for r in cal]))
     truth = json.loads((sim / "truth.json").read_text())
     truths = [TruthTrack(m["id"], np.asarray(m["time_s"]), np.column_stack([m["east_m"], m["north_m"], m["up_m"]]))
               for m in truth["intruders"]]
-    before, after = score_tracks(run.before, truths), score_tracks(run.after, truths)
-    seen = [k for k in after.rmse_m if np.isfinite(after.rmse_m[k])]
+    truths.append(TruthTrack("friend", np.asarray(truth["friend"]["time_s"]),
+                             np.column_stack([truth["friend"][k] for k in ("east_m", "north_m", "up_m")])))
+    scores = {}
+    for name, c in (("before", Corrections.none(3)), ("after", after_c)):
+        tracks = fuse(sites, p.time_s, p.radar, p.range_m, p.azimuth_rad, p.radial_velocity_mps, c)
+        scores[name] = score_tracks(tracks, truths)
+    before, after = scores["before"], scores["after"]
+    seen = [t.id for t in truths[:-1] if math.isfinite(after.rmse_m[t.id])]
     assert seen, after
     for k in seen:
-        assert after.rmse_m[k] < 15.0, after  # ~1 deg azimuth noise at up to 1 km, fused
-        assert not np.isfinite(before.rmse_m[k]) or before.rmse_m[k] > after.rmse_m[k], (before, after)
-    assert after.false_tracks <= before.false_tracks
-    assert isinstance(read_sites(sim / "sites.csv").heading_rad, np.ndarray)
+        assert after.rmse_m[k] < 15.0, after  # ~0.7 deg azimuth noise at up to 1 km, fused over radars
+        assert not math.isfinite(before.rmse_m[k]) or before.rmse_m[k] > after.rmse_m[k], (before, after)
+    assert after.false_tracks < before.false_tracks, (before, after)  # the ghosts of the raw headings
