@@ -25,7 +25,9 @@ __all__ = ["NetworkRun", "run_network", "read_plots_rows", "friend_plots", "OUTP
 PathLike = Union[str, os.PathLike]
 OUTPUTS = ("plots.csv", "corrections.json", "tracks.csv", "tracks.geojson", "map.png")
 CHAIN_STAGES = ("detect+track", "calibrate", "fuse")  # the real-time chain; the raw fusion only feeds the map
-FRIEND_RANGE_GATE_M = 20.0  # |plot range - range to the GNSS position| (clock offsets up to 0.5 s at 10 m/s, noise)
+# |plot range - range to the GNSS position|: clock offsets up to 0.5 s at 10 m/s (5 m) plus GNSS noise. Wider
+# lets an intruder flying near the friend in range win a radar's vote (seen at 20 m in the study).
+FRIEND_RANGE_GATE_M = 8.0
 FRIEND_AZIMUTH_GATE_DEG = 20.0  # heading errors up to 15 deg (the paper's), plus noise
 
 
