@@ -6,6 +6,7 @@
 
 #include "fmcwnet/calibration/simulate.hpp"
 #include "fmcwnet/core/error.hpp"
+#include "fmcwnet/core/limits.hpp"
 #include "core/parallel.hpp"
 #include "fmcwnet/core/random.hpp"
 
@@ -31,8 +32,16 @@ void validate_set(const std::vector<double>& set, const char* field) {
 
 void validate(const MonteCarloOptions& options, int radars) {
   validate(options.calibration, radars);
-  FMCWNET_REQUIRE(options.runs >= 1, "runs must be at least 1, got " << options.runs);
-  FMCWNET_REQUIRE(options.first_run >= 0, "first_run must be >= 0, got " << options.first_run);
+  FMCWNET_REQUIRE_AT(options.runs >= 1, "options", InvalidInput::kNoIndex, "runs",
+                     "must be at least 1, got " << options.runs);
+  FMCWNET_REQUIRE_AT(options.first_run >= 0, "options", InvalidInput::kNoIndex, "first_run",
+                     "must be >= 0, got " << options.first_run);
+  FMCWNET_REQUIRE_AT(options.threads >= 0 && options.threads <= kMaxThreads, "options",
+                     InvalidInput::kNoIndex, "threads",
+                     "must be in [0, " << kMaxThreads << "] (0 = all cores), got " << options.threads);
+  // The per-run results: before, after and the fault study's paper/batch/bound arrays (runs, n).
+  require_memory(8.0 * 6.0 * options.runs * std::max(radars, 1), "options", "runs",
+                 std::to_string(options.runs) + " runs of " + std::to_string(radars) + " radars");
   validate_set(options.sigma_range_set_m, "sigma_range_set_m");
   validate_set(options.sigma_azimuth_set_rad, "sigma_azimuth_set_rad");
   validate_set(options.scan_rate_set_hz, "scan_rate_set_hz");
@@ -56,6 +65,32 @@ void draw_run_settings(const MonteCarloOptions& options, Eigen::Index radars, Rn
     sc.scan_rate_hz[i] = pick(rng, options.scan_rate_set_hz);
     sc.bias_rad[i] = rng.uniform(-options.max_bias_rad, options.max_bias_rad);
   }
+}
+
+FlightScenario run_settings(const Layout& layout, const MonteCarloOptions& options,
+                            std::uint64_t run) {
+  validate(layout);
+  validate(options, static_cast<int>(layout.sites.size()));
+  FlightScenario sc;
+  sc.layout = layout;
+  Rng rng(options.seed, run);
+  draw_run_settings(options, static_cast<Eigen::Index>(layout.sites.size()), rng, sc);
+  return sc;
+}
+
+SimulatedFlight simulate_run(const FlightScenario& scenario, const MonteCarloOptions& options,
+                             std::uint64_t run) {
+  validate(scenario);
+  const auto n = static_cast<Eigen::Index>(scenario.layout.sites.size());
+  validate(options, static_cast<int>(n));
+  Rng rng(options.seed, run);
+  FlightScenario drawn;
+  draw_run_settings(options, n, rng, drawn);  // the run's draws, in the Monte Carlo's order
+  const Route route(scenario.layout);
+  std::vector<Track> tracks;
+  std::vector<TrackTruth> truth;
+  simulate_tracks(scenario, route, rng, tracks, &truth);
+  return merge_tracks(tracks, truth);
 }
 
 MonteCarloResult montecarlo(const Layout& layout, const MonteCarloOptions& options) {

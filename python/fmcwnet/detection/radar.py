@@ -9,7 +9,13 @@ Layout (SI units, degrees only in names saying so)::
      "estimator": {"subarray": [L1, L2, L3], "grid": [Q, G, W], "model_order": "mdl" | "aic" | K,
                    "clutter": "none" | "mean" | "subspace", "forward_backward": bool,
                    "mode": "paper" | "zoom"},
-     "fft":       optional, the FFT + CFAR chain (see fmcwnet.detection.fftconfig)}
+     "fft":       optional, the FFT + CFAR chain (see fmcwnet.detection.fftconfig),
+     "model":     optional, the beat-signal model of the data: {"range_doppler_coupling",
+                  "range_migration", "instantaneous_frequency"}, each true or false, all true by
+                  default (the physics of raw data; false only for data compensated for that term)}
+
+``carrier_hz`` is the frequency at the start of the sweep. Reported ranges and velocities refer to
+the frame start (docs/detection.md, "Signal model").
 
 (L1, Q along fast time; L2, G along chirps; L3, W along antennas.) Unknown keys are rejected with
 a message naming the key. The format is documented in docs/detection-cli.md.
@@ -24,7 +30,8 @@ from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
 from .. import _core
 from ..errors import InputError
-from ..files import read_json
+from ..files import did_you_mean, read_json
+from ..limits import INT_MAX
 from .fftconfig import FftConfig, fft_config_from_dict
 
 __all__ = ["Estimator", "Radar", "load_radar", "radar_from_dict"]
@@ -36,6 +43,8 @@ _MODEL_ORDERS = ("mdl", "aic")
 _CLUTTER = ("none", "mean", "subspace")
 _MODES = ("paper", "zoom")
 _SAMPLING = ("complex", "real")
+# The terms of the exact de-chirped phase (the core's SignalModel, tone_map.hpp), all on by default.
+_MODEL_FIELDS = ("range_doppler_coupling", "range_migration", "instantaneous_frequency")
 
 
 @dataclass(frozen=True)
@@ -83,12 +92,15 @@ class Radar:
         if w.required_max_range_m is not None:
             wf["required_max_range_m"] = w.required_max_range_m
         e = self.estimator
-        doc = {"waveform": wf,
+        doc: Dict[str, Any] = {"waveform": wf,
                "estimator": {"subarray": list(e.subarray), "grid": list(e.grid), "model_order": e.model_order,
                              "clutter": e.clutter, "forward_backward": e.forward_backward, "mode": e.mode}}
         fft = self.fft.to_dict()
         if fft:
             doc["fft"] = fft
+        model = {k: getattr(w.model, k) for k in _MODEL_FIELDS if not getattr(w.model, k)}
+        if model:
+            doc["model"] = model
         return doc
 
 
@@ -100,7 +112,7 @@ def load_radar(path: Union[str, os.PathLike]) -> Radar:
 def radar_from_dict(doc: Any, source: Optional[str] = None) -> Radar:
     """Validate a RADAR.json document (already parsed) and return a :class:`Radar`."""
     v = _Validator(source)
-    top = v.section(doc, "", ("waveform", "estimator"), ("fft",))
+    top = v.section(doc, "", ("waveform", "estimator"), ("fft", "model"))
     wf = v.section(top["waveform"], "waveform", tuple(_WAVEFORM_FIELDS), _WAVEFORM_OPTIONAL)
     values: Dict[str, Any] = {k: v.number(wf[k], f"waveform.{k}", kind) for k, kind in _WAVEFORM_FIELDS.items()}
     if "sampling" in wf:
@@ -111,12 +123,14 @@ def radar_from_dict(doc: Any, source: Optional[str] = None) -> Radar:
     if "required_max_range_m" in wf:
         values["required_max_range_m"] = v.number(wf["required_max_range_m"], "waveform.required_max_range_m",
                                                   "float")
+    if "model" in top:
+        section = v.section(top["model"], "model", (), _MODEL_FIELDS)
+        values["model"] = _core.SignalModel(**{k: v.boolean(section[k], f"model.{k}") for k in section})
     waveform = _core.Waveform(**values)
     try:
-        waveform.validate()  # the core's cross-field checks; its messages name the field
-    except ValueError as exc:
-        raise InputError(str(exc).replace("stated_field_of_view_rad", "stated_field_of_view_deg"),
-                         source=source) from None
+        waveform.validate()  # the core's checks (source "waveform", the field in the file's terms)
+    except InputError as exc:
+        raise InputError(exc.reason, source=source, field=_dotted("waveform", exc.field or "")) from None
     est = v.section(top["estimator"], "estimator", _ESTIMATOR_FIELDS)
     estimator = Estimator(
         subarray=v.triple(est["subarray"], "estimator.subarray"),
@@ -164,7 +178,8 @@ class _Validator:
         allowed = required + optional
         for key in obj:
             if key not in allowed:
-                raise self.fail(_dotted(name, key), f"unknown key (allowed in {what}: {', '.join(allowed)})")
+                raise self.fail(_dotted(name, key),
+                                f"unknown key{did_you_mean(key, allowed)} (allowed in {what}: {', '.join(allowed)})")
         for key in required:
             if key not in obj:
                 raise self.fail(_dotted(name, key), "missing")
@@ -174,8 +189,8 @@ class _Validator:
         if kind == "int":
             if isinstance(x, bool) or not isinstance(x, int):
                 raise self.fail(name, f"must be an integer, got {_json_type(x)} {x!r}")
-            if x < 1:
-                raise self.fail(name, f"must be at least 1, got {x}")
+            if not 1 <= x <= INT_MAX:
+                raise self.fail(name, f"must be in [1, {INT_MAX}], got {x}")
             return int(x)
         if isinstance(x, bool) or not isinstance(x, (int, float)):
             raise self.fail(name, f"must be a number, got {_json_type(x)} {x!r}")
@@ -199,8 +214,8 @@ class _Validator:
         for i, e in enumerate(x):
             if isinstance(e, bool) or not isinstance(e, int):
                 raise self.fail(name, f"entry {i} must be an integer, got {_json_type(e)} {e!r}")
-            if e < minimum:
-                raise self.fail(name, f"entry {i} must be at least {minimum}, got {e}")
+            if not minimum <= e <= INT_MAX:
+                raise self.fail(name, f"entry {i} must be in [{minimum}, {INT_MAX}], got {e}")
             out.append(int(e))
         return tuple(out)
 
@@ -224,8 +239,8 @@ class _Validator:
             return self.choice(x, name, _MODEL_ORDERS)
         if isinstance(x, bool) or not isinstance(x, int):
             raise self.fail(name, f"must be 'mdl', 'aic' or a positive integer K, got {x!r}")
-        if x < 1:
-            raise self.fail(name, f"must be at least 1, got {x}")
+        if not 1 <= x <= INT_MAX:
+            raise self.fail(name, f"must be in [1, {INT_MAX}], got {x}")
         return int(x)
 
     def check_estimator(self, e: Estimator, w: "_core.Waveform") -> None:

@@ -11,7 +11,7 @@ from ..detection.api import Target
 from ..detection.cli import CLUTTER_SNR_DB, DEFAULT_TARGET_SNR_DB, _parse_ranges, _parse_target
 from ..detection.radar import load_radar
 from ..errors import InputError
-from ..files import ensure_output_path
+from ..outputs import check_output
 
 __all__ = ["register"]
 
@@ -42,7 +42,7 @@ def _simulate_recording(args: argparse.Namespace) -> int:
     from .simulate import simulate_recording
 
     radar = load_radar(args.radar)
-    ensure_output_path(args.output, inputs=[args.radar], field="-o")
+    check_output(args.output, [args.radar], field="-o")
     targets = [_parse_target(text, i) for i, text in enumerate(args.target, start=1)]
     clutter = [Target(range_m=r, snr_db=CLUTTER_SNR_DB) for text in args.clutter for r in _parse_ranges(text)]
     if args.seed < 0:

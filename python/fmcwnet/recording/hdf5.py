@@ -17,7 +17,7 @@ import numpy as np
 
 from ..detection.radar import Radar, radar_from_dict
 from ..errors import InputError
-from ..files import ensure_output_path
+from ..outputs import check_output, new_file_mode
 from .source import (FrameSource, Reader, check_frame_shape, check_heading, check_site, check_times, read_magic,
                      register_reader)
 
@@ -122,7 +122,8 @@ class Writer:
             raise InputError(f"must be 'complex64' or 'int16', got {dtype!r}", field="dtype")
         if not isinstance(radar_id, str) or not radar_id.strip():
             raise InputError(f"must be a non-empty string, got {radar_id!r}", field="radar_id")
-        self.path = ensure_output_path(path, inputs)
+        self.path = check_output(path, inputs)  # the one output guard (fmcwnet/outputs.py)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
         self.radar = radar
         self.dtype = dtype
         self.keep_partial = keep_partial
@@ -133,6 +134,7 @@ class Writer:
         w = radar.waveform
         self._shape = (w.rx, w.chirps_per_frame, w.samples_per_chirp) + ((2,) if dtype == "int16" else ())
         fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=self.path.parent)
+        os.chmod(tmp, new_file_mode(self.path))  # not mkstemp's 0600
         os.close(fd)
         self._tmp = Path(tmp)
         try:

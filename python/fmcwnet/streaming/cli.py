@@ -13,7 +13,8 @@ from typing import Optional
 
 from ..detection.api import METHODS
 from ..errors import InputError
-from ..files import ensure_output_path, read_csv_columns
+from ..files import read_csv_columns
+from ..outputs import check_output
 
 __all__ = ["register", "heading_from_sites"]
 
@@ -58,7 +59,7 @@ def _detect_stream(args: argparse.Namespace) -> int:
     from .stream import StreamStats, iter_plots
 
     inputs = [args.recording, args.radar, args.sites]
-    ensure_output_path(args.output, inputs, field="-o", create=False)
+    check_output(args.output, inputs, field="-o")
     radar = load_radar(args.radar) if args.radar else None
     progress = sys.stderr.isatty() if args.progress is None else args.progress
     stats = StreamStats()
