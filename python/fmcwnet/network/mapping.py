@@ -53,7 +53,7 @@ def network_map(path: Union[str, os.PathLike], run: Any, truth: Optional[Dict[st
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..files import ensure_output_path
+    from ..outputs import save_figure
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 6), sharex=True, sharey=True)
     for ax, tracks, title in ((axes[0], run.before, "before calibration (raw headings)"),
@@ -68,9 +68,6 @@ def network_map(path: Union[str, os.PathLike], run: Any, truth: Optional[Dict[st
         ax.legend(fontsize=7, loc="upper right")
     axes[0].set_ylabel("north (m)")
     fig.tight_layout()
-    out = ensure_output_path(path)
-    tmp = out.with_name(out.name + ".tmp.png")
-    fig.savefig(tmp, dpi=110)
+    out = save_figure(fig, path)
     plt.close(fig)
-    os.replace(tmp, out)
     return out

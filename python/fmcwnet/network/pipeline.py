@@ -17,7 +17,8 @@ import numpy as np
 from ..calibration.io import DroneTrack, Plots, Sites, read_drone_track, read_sites, write_json
 from ..errors import InputError
 from ..executors import map_ordered
-from ..files import ensure_output_dir, read_json
+from ..files import read_json
+from ..outputs import atomic_write, check_output_dir
 from .fusion import TRACKS_COLUMNS, Corrections, FusedTracks, FusionOptions, fuse, tracks_geojson, tracks_rows
 
 __all__ = ["NetworkRun", "run_network", "read_plots_rows", "friend_plots", "OUTPUTS"]
@@ -158,7 +159,7 @@ def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional
         if not p.is_file():
             raise InputError("recording not found (one <radar>.h5 per radar of sites.csv)", source=p)
     inputs = [sites_path, *recordings] + ([Path(drone_track)] if drone_track is not None else [])
-    out = ensure_output_dir(out_dir, OUTPUTS, inputs, field="-o")  # checked before any work
+    out = check_output_dir(out_dir, OUTPUTS, inputs, field="-o")  # checked before any work
     out.mkdir(parents=True, exist_ok=True)
     track = read_drone_track(drone_track, sites) if drone_track is not None else None
     stages: Dict[str, float] = {}
@@ -210,10 +211,7 @@ def _plot_row(r: Sequence[Any]):
 def _write_tracks(out: Path, tracks: FusedTracks, sites: Sites) -> None:
     import csv
 
-    from ..files import ensure_output_path
-
-    path = ensure_output_path(out / "tracks.csv")
-    with open(path, "w", newline="", encoding="utf-8") as fh:
+    with atomic_write(out / "tracks.csv", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(TRACKS_COLUMNS)
         for row in tracks_rows(tracks, sites):

@@ -74,11 +74,11 @@ def _write_gnss_log(path: Path, scenario: NetworkScenario, span_s: float, seed: 
     """The friend drone's GNSS log (true time, ENU with GNSS noise): ``--drone-track`` of ``network``."""
     import csv
 
-    from ..files import ensure_output_path
+    from ..outputs import atomic_write
 
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), 0x6E55]))
     times = np.arange(0.0, min(span_s, scenario.friend.end_s) + 1e-9, GNSS_PERIOD_S)
-    with open(ensure_output_path(path), "w", newline="", encoding="utf-8") as fh:
+    with atomic_write(path, newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["time_s", "east_m", "north_m", "up_m"])
         for t in times:
