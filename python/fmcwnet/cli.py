@@ -17,6 +17,7 @@ from . import __version__
 from .errors import InputError
 from .calibration import cli as calibration_cli
 from .detection import cli as detection_cli
+from .network import cli as network_cli
 from .recording import cli as recording_cli
 from .streaming import cli as streaming_cli
 
@@ -39,6 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
     detection_cli.register(sub)
     recording_cli.register(sub)
     streaming_cli.register(sub)
+    network_cli.register(sub)
     return parser
 
 
