@@ -173,7 +173,7 @@ void bind_detection(py::module_& m) {
                        "FMCW waveform and receive array (Choi 2018, section 2). SI units.")
       .def(py::init([](double carrier, double bandwidth, double chirp, double interval, double fs,
                        int n, int p, int l, double spacing, const std::string& sampling,
-                       std::optional<double> fov, std::optional<double> max_range) {
+                       std::optional<double> fov, std::optional<double> max_range, int tx) {
              Waveform w;
              w.carrier_hz = carrier;
              w.bandwidth_hz = bandwidth;
@@ -187,6 +187,7 @@ void bind_detection(py::module_& m) {
              w.sampling = sampling_of(sampling);
              w.stated_field_of_view_rad = fov;
              w.required_max_range_m = max_range;
+             w.tx = tx;
              return w;
            }),
            py::arg("carrier_hz") = 24.025e9, py::arg("bandwidth_hz") = 200e6,
@@ -194,7 +195,7 @@ void bind_detection(py::module_& m) {
            py::arg("sample_rate_hz") = 12.5e6, py::arg("samples_per_chirp") = 2560,
            py::arg("chirps_per_frame") = 64, py::arg("rx") = 2, py::arg("element_spacing_m") = 0.0,
            py::arg("sampling") = "complex", py::arg("stated_field_of_view_rad") = py::none(),
-           py::arg("required_max_range_m") = py::none())
+           py::arg("required_max_range_m") = py::none(), py::arg("tx") = 1)
       .def_readwrite("carrier_hz", &Waveform::carrier_hz)
       .def_readwrite("bandwidth_hz", &Waveform::bandwidth_hz)
       .def_readwrite("chirp_s", &Waveform::chirp_s)
@@ -203,6 +204,9 @@ void bind_detection(py::module_& m) {
       .def_readwrite("samples_per_chirp", &Waveform::samples_per_chirp)
       .def_readwrite("chirps_per_frame", &Waveform::chirps_per_frame)
       .def_readwrite("rx", &Waveform::rx)
+      .def_readwrite("tx", &Waveform::tx)
+      .def_property_readonly("elements", &Waveform::elements)
+      .def_property_readonly("slot_s", &Waveform::slot_s)
       .def_readwrite("element_spacing_m", &Waveform::element_spacing_m)
       .def_property(
           "sampling", [](const Waveform& w) { return sampling_name(w.sampling); },

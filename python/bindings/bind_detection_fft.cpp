@@ -306,7 +306,7 @@ void bind_detection_fft(py::module_& m) {
       .def(
           "plan",
           [](const ZoomOptions& o, const Waveform& w) {
-            const ZoomPlan p = plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, o);
+            const ZoomPlan p = plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.elements(), o);
             py::dict d;
             d["range_decimation"] = p.fast.factor;
             d["range_taps"] = p.fast.taps;

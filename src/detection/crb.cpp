@@ -29,7 +29,7 @@ CrbResult crb(const Waveform& w, const Detection& target, double snr_db, bool co
       std::isfinite(target.azimuth_rad) && std::abs(target.azimuth_rad) < 0.5 * kPi,
       "crb: target azimuth_rad must be inside (-pi/2, pi/2), got " << target.azimuth_rad);
   const auto var =
-      frequency_crb(w.samples_per_chirp, w.chirps_per_frame, w.rx, std::pow(10.0, snr_db / 10.0));
+      frequency_crb(w.samples_per_chirp, w.chirps_per_frame, w.elements(), std::pow(10.0, snr_db / 10.0));
   const double lambda = w.wavelength_m();
   // Jacobian d(w_r, w_d, w_s) / d(R, v, phi): upper triangular.
   const double j_rr = 2.0 * kPi * w.sample_period_s() * 2.0 * w.slope_hz_per_s() / kSpeedOfLight;

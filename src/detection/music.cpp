@@ -131,10 +131,10 @@ template <typename T>
 void check_music_input(CubeView<T> cube, const Waveform& w, const MusicOptions& o) {
   w.validate();
   FMCWNET_REQUIRE(cube.data != nullptr, "cube is empty");
-  FMCWNET_REQUIRE(cube.L == w.rx && cube.P == w.chirps_per_frame && cube.N == w.samples_per_chirp,
+  FMCWNET_REQUIRE(cube.L == w.elements() && cube.P == w.chirps_per_frame && cube.N == w.samples_per_chirp,
                   "cube shape (" << cube.L << ", " << cube.P << ", " << cube.N
                                  << ") does not match the waveform (rx, "
-                                 << "chirps_per_frame, samples_per_chirp) = (" << w.rx << ", "
+                                 << "chirps_per_frame, samples_per_chirp) = (" << w.elements() << ", "
                                  << w.chirps_per_frame << ", " << w.samples_per_chirp << ")");
   for (std::size_t i = 0; i < cube.size(); ++i)
     FMCWNET_REQUIRE(std::isfinite(cube.data[i].real()) && std::isfinite(cube.data[i].imag()),

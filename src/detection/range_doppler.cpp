@@ -73,9 +73,9 @@ void check_cube(CubeView<T> cube, const Waveform& w, const char* where) {
   w.validate();
   FMCWNET_REQUIRE(cube.data != nullptr || cube.size() == 0, where << ": cube has no data");
   FMCWNET_REQUIRE(
-      cube.L == w.rx && cube.P == w.chirps_per_frame && cube.N == w.samples_per_chirp,
+      cube.L == w.elements() && cube.P == w.chirps_per_frame && cube.N == w.samples_per_chirp,
       where << ": cube shape (" << cube.L << ", " << cube.P << ", " << cube.N
-            << ") does not match the waveform (rx, chirps_per_frame, samples_per_chirp) = (" << w.rx
+            << ") does not match the waveform (rx, chirps_per_frame, samples_per_chirp) = (" << w.elements()
             << ", " << w.chirps_per_frame << ", " << w.samples_per_chirp << ")");
   for (std::size_t i = 0; i < cube.size(); ++i) {
     const std::complex<T> y = cube.data[i];

@@ -135,6 +135,7 @@ std::vector<cd> dechirp(const std::vector<cd>& tx, const std::vector<cd>& rx) {
 
 SimulationResult simulate_frame(const Waveform& w, const SimulationOptions& o) {
   w.validate();
+  if (w.tx > 1) return simulate_tdm_frame(w, o);
   for (std::size_t i = 0; i < o.targets.size(); ++i)
     check_scatterer(w, o.targets[i], "targets", i, false);
   for (std::size_t i = 0; i < o.clutter.size(); ++i)

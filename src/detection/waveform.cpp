@@ -55,6 +55,11 @@ void Waveform::validate() const {
   FMCWNET_REQUIRE(chirps_per_frame >= 1,
                   "waveform.chirps_per_frame must be at least 1, got " << chirps_per_frame);
   FMCWNET_REQUIRE(rx >= 1, "waveform.rx must be at least 1, got " << rx);
+  FMCWNET_REQUIRE(tx >= 1, "waveform.tx must be at least 1, got " << tx);
+  FMCWNET_REQUIRE(slot_s() >= chirp_s * (1.0 - 1e-12),
+                  "waveform.chirp_interval_s (" << chirp_interval_s << " s, the chirp loop) must hold "
+                                                << "waveform.tx (" << tx << ") chirps of waveform.chirp_s ("
+                                                << chirp_s << " s)");
   FMCWNET_REQUIRE(
       std::isfinite(element_spacing_m) && element_spacing_m >= 0.0,
       "waveform.element_spacing_m must be >= 0 (0 = one wavelength), got " << element_spacing_m);
@@ -70,7 +75,7 @@ void Waveform::validate() const {
     const double fov = *stated_field_of_view_rad;
     FMCWNET_REQUIRE(std::isfinite(fov) && fov > 0.0 && fov <= 0.5 * kPi,
                     "waveform.stated_field_of_view_rad must be in (0, pi/2], got " << fov);
-    FMCWNET_REQUIRE(rx < 2 || fov <= field_of_view_rad() * (1.0 + 1e-12),
+    FMCWNET_REQUIRE(elements() < 2 || fov <= field_of_view_rad() * (1.0 + 1e-12),
                     "waveform.element_spacing_m ("
                         << spacing_m() << " m) makes the stated field of view +-" << rad_to_deg(fov)
                         << " deg ambiguous: the unambiguous one is +-"

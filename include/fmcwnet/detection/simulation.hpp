@@ -86,9 +86,15 @@ struct SimulationResult {
   double noise_power = 0.0;  // per complex sample (kReal: per I sample / 2)
 };
 
-// Simulates one frame of beat samples (L = waveform.rx, P = chirps_per_frame, N =
+// Simulates one frame of beat samples (L = waveform.elements(), P = chirps_per_frame, N =
 // samples_per_chirp). waveform.sampling == kReal keeps only I = Re(y) (imaginary part zero).
 SimulationResult simulate_frame(const Waveform& waveform, const SimulationOptions& options);
+
+// A TDM-MIMO frame (waveform.tx > 1): the virtual array of tx * rx elements simulated as one
+// receive array whose chirps come every slot_s(); virtual channel v = t * rx + r keeps only the
+// chirps of transmitter t (slot t of every loop). The slot delay's Doppler phase is therefore in
+// the data, as in a real TDM radar. simulate_frame calls this when tx > 1.
+SimulationResult simulate_tdm_frame(const Waveform& waveform, const SimulationOptions& options);
 
 // Element-wise cast, e.g. to the complex64 cube a 12-bit front end delivers.
 template <typename To, typename From>

@@ -16,7 +16,11 @@ struct Waveform {
   double sample_rate_hz = 12.5e6;    // f_s = 1/T_s
   int samples_per_chirp = 2560;      // N
   int chirps_per_frame = 64;         // P
-  int rx = 2;                        // L
+  int rx = 2;                        // receivers
+  // TDM-MIMO transmitters taking turns (conventions.md): the cube holds L = tx * rx virtual
+  // channels v = t * rx + r at element_spacing_m; chirp_interval_s is the chirp loop (one chirp of
+  // each transmitter), transmitter t's chirps start t * slot_s() into it.
+  int tx = 1;
   double element_spacing_m = 0.0;    // d; 0 = one wavelength
   Sampling sampling = Sampling::kComplex;
   // Requirements the radar states; validate() rejects the waveform when it cannot meet them.
@@ -40,6 +44,8 @@ struct Waveform {
   double max_velocity_mps() const;         // +- lambda / (4 T_PRI)
   double field_of_view_rad() const;        // +- asin(lambda / (2 d))
   double frame_duration_s() const { return chirps_per_frame * chirp_interval_s; }
+  int elements() const { return tx * rx; }                // L, virtual channels of the cube
+  double slot_s() const { return chirp_interval_s / tx; }  // one transmitter's TDM slot
 
   // Throws InvalidInput naming the field when the combination is not a valid radar.
   void validate() const;

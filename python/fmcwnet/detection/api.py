@@ -66,9 +66,9 @@ def check_cube(cube: Any, radar: Optional[Radar] = None, *, source: Optional[str
                          field="cube")
     if radar is not None:
         w = radar.waveform
-        want = (w.rx, w.chirps_per_frame, w.samples_per_chirp)
+        want = (w.elements, w.chirps_per_frame, w.samples_per_chirp)
         if cube.shape != want:
-            raise InputError(f"shape {cube.shape} does not match the waveform (rx, chirps_per_frame, "
+            raise InputError(f"shape {cube.shape} does not match the waveform (tx x rx, chirps_per_frame, "
                              f"samples_per_chirp) = {want}", source=source, field="cube")
     finite = np.isfinite(cube)
     if not finite.all():

@@ -5,7 +5,7 @@ Layout (SI units, degrees only in names saying so)::
     {"waveform":  {"carrier_hz", "bandwidth_hz", "chirp_s", "chirp_interval_s", "sample_rate_hz",
                    "samples_per_chirp", "chirps_per_frame", "rx", "element_spacing_m",
                    optional: "sampling" ("complex" | "real"), "stated_field_of_view_deg",
-                   "required_max_range_m"},
+                   "required_max_range_m", "tx" (TDM-MIMO transmitters, default 1)},
      "estimator": {"subarray": [L1, L2, L3], "grid": [Q, G, W], "model_order": "mdl" | "aic" | K,
                    "clutter": "none" | "mean" | "subspace", "forward_backward": bool,
                    "mode": "paper" | "zoom"},
@@ -78,6 +78,8 @@ class Radar:
             wf["stated_field_of_view_deg"] = math.degrees(w.stated_field_of_view_rad)
         if w.required_max_range_m is not None:
             wf["required_max_range_m"] = w.required_max_range_m
+        if w.tx != 1:
+            wf["tx"] = w.tx
         e = self.estimator
         doc = {"waveform": wf,
                "estimator": {"subarray": list(e.subarray), "grid": list(e.grid), "model_order": e.model_order,
@@ -107,6 +109,8 @@ def radar_from_dict(doc: Any, source: Optional[str] = None) -> Radar:
     if "required_max_range_m" in wf:
         values["required_max_range_m"] = v.number(wf["required_max_range_m"], "waveform.required_max_range_m",
                                                   "float")
+    if "tx" in wf:
+        values["tx"] = v.number(wf["tx"], "waveform.tx", "int")
     waveform = _core.Waveform(**values)
     try:
         waveform.validate()  # the core's cross-field checks; its messages name the field
@@ -139,7 +143,7 @@ _WAVEFORM_FIELDS = {
     "rx": "int",
     "element_spacing_m": "spacing",
 }
-_WAVEFORM_OPTIONAL = ("sampling", "stated_field_of_view_deg", "required_max_range_m")
+_WAVEFORM_OPTIONAL = ("sampling", "stated_field_of_view_deg", "required_max_range_m", "tx")
 _ESTIMATOR_FIELDS = ("subarray", "grid", "model_order", "clutter", "forward_backward", "mode")
 
 
@@ -227,7 +231,7 @@ class _Validator:
     def check_estimator(self, e: Estimator, w: "_core.Waveform") -> None:
         names = ("L1 (fast time)", "L2 (chirps)", "L3 (antennas)")
         dims = (("waveform.samples_per_chirp", w.samples_per_chirp), ("waveform.chirps_per_frame", w.chirps_per_frame),
-                ("waveform.rx", w.rx))
+                ("waveform.tx x waveform.rx", w.elements))
         for size, name, (dim_name, dim) in zip(e.subarray, names, dims):
             if size > dim:
                 raise self.fail("estimator.subarray", f"{name} = {size} is larger than the cube ({dim_name} = {dim})")

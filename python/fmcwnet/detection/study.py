@@ -63,7 +63,7 @@ def accuracy_study(radar: Radar, snrs_db: Sequence[float], trials: int, *, seed:
     l1, l2, _ = radar.estimator.subarray
     gate_r = 0.5 * res_r * w.samples_per_chirp / l1
     gate_v = 0.5 * res_v * w.chirps_per_frame / l2
-    sin_step = w.wavelength_m / (w.rx * w.spacing_m)  # one DFT cell across the array, in sin(phi)
+    sin_step = w.wavelength_m / (w.elements * w.spacing_m)  # one DFT cell across the array, in sin(phi)
     points: List[StudyPoint] = []
     for s, snr in enumerate(snrs_db):
         errors: Dict[str, List[Tuple[float, float, float]]] = {m[0]: [] for m in methods}

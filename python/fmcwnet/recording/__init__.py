@@ -14,6 +14,7 @@ import os
 from typing import Any, Optional, Union
 
 from . import arrays as _arrays  # noqa: F401  (registers the npy and raw-int16 readers)
+from . import ti as _ti  # noqa: F401  (registers the ti-dca1000 reader)
 from .hdf5 import FORMAT_VERSION, Hdf5Recording, Writer, write
 from .simulate import MovingTarget, simulate_recording
 from .source import FrameSource, Reader, reader_for, readers, register_reader, to_complex

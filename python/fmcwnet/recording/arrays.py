@@ -13,7 +13,7 @@ import numpy as np
 
 from ..detection.radar import Radar
 from ..errors import InputError
-from .source import (FrameSource, Reader, check_frame_shape, check_heading, check_site, check_times, read_magic,
+from .source import (FrameSource, Reader, check_frame_shape, check_heading, check_site, frame_clock, read_magic,
                      register_reader)
 
 __all__ = ["NpyStack", "RawInt16", "RAW_AXES"]
@@ -22,18 +22,6 @@ PathLike = Union[str, os.PathLike]
 NPY_MAGIC = b"\x93NUMPY"
 # Raw layout letters: F frame, L receiver, P chirp, N fast-time sample, C component (I then Q).
 RAW_AXES = "FLPNC"
-
-
-def _clock(frames: int, time_s: Optional[Sequence[float]], frame_period_s: Optional[float], source: str) -> np.ndarray:
-    if (time_s is None) == (frame_period_s is None):
-        raise InputError("give exactly one of time_s or frame_period_s (the format carries no clock)",
-                         source=source, field="time_s")
-    if time_s is not None:
-        return check_times(time_s, frames, source)
-    period = float(frame_period_s)  # type: ignore[arg-type]
-    if not np.isfinite(period) or period <= 0:
-        raise InputError(f"must be positive, got {frame_period_s!r}", source=source, field="frame_period_s")
-    return np.arange(frames, dtype=np.float64) * period
 
 
 class _Headless(FrameSource):
@@ -67,7 +55,7 @@ class NpyStack(_Headless):
                              source=self.source) from None
         self.dtype = check_frame_shape(data.shape, data.dtype, self.radar, self.source, "frames")
         self._data = data
-        self.time_s = _clock(data.shape[0], time_s, frame_period_s, self.source)
+        self.time_s = frame_clock(data.shape[0], time_s, frame_period_s, self.source)
 
     def _read(self, index: int) -> np.ndarray:
         return np.array(self._data[index])
@@ -88,8 +76,8 @@ class RawInt16(_Headless):
             raise InputError(f"must be a permutation of {RAW_AXES!r} starting with F, got {layout!r}",
                              source=self.source, field="layout")
         w = self.radar.waveform
-        sizes = {"L": w.rx, "P": w.chirps_per_frame, "N": w.samples_per_chirp, "C": 2}
-        per_frame = 2 * w.rx * w.chirps_per_frame * w.samples_per_chirp
+        sizes = {"L": w.elements, "P": w.chirps_per_frame, "N": w.samples_per_chirp, "C": 2}
+        per_frame = 2 * w.elements * w.chirps_per_frame * w.samples_per_chirp
         try:
             nbytes = os.path.getsize(self.source)
         except FileNotFoundError:
@@ -103,7 +91,7 @@ class RawInt16(_Headless):
         self._data = np.memmap(self.source, dtype="<i2", mode="r", shape=shape)
         self._order = tuple(layout[1:].index(a) for a in "LPNC")
         self.dtype = "int16"
-        self.time_s = _clock(frames, time_s, frame_period_s, self.source)
+        self.time_s = frame_clock(frames, time_s, frame_period_s, self.source)
 
     def _read(self, index: int) -> np.ndarray:
         return np.ascontiguousarray(np.transpose(self._data[index], self._order), dtype=np.int16)

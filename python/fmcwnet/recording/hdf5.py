@@ -131,7 +131,7 @@ class Writer:
         site = check_site(dict(site) if site is not None else None, os.fspath(path))
         heading = check_heading(heading_deg, os.fspath(path))
         w = radar.waveform
-        self._shape = (w.rx, w.chirps_per_frame, w.samples_per_chirp) + ((2,) if dtype == "int16" else ())
+        self._shape = (w.elements, w.chirps_per_frame, w.samples_per_chirp) + ((2,) if dtype == "int16" else ())
         fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=self.path.parent)
         os.close(fd)
         self._tmp = Path(tmp)

@@ -12,7 +12,7 @@ import json
 import math
 import os
 from dataclasses import dataclass
-from typing import Any, Callable, Dict, Iterator, List, Mapping, Optional, Tuple, Union
+from typing import Any, Callable, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -21,7 +21,7 @@ from ..detection.radar import Radar
 from ..errors import InputError
 
 __all__ = ["FrameSource", "Reader", "register_reader", "readers", "reader_for", "check_site", "check_heading",
-           "check_times", "check_frame_shape"]
+           "check_times", "check_frame_shape", "frame_clock"]
 
 PathLike = Union[str, os.PathLike]
 
@@ -176,12 +176,26 @@ def check_times(time_s: Any, frames: int, source: str, field: str = "time_s") ->
     return t
 
 
+def frame_clock(frames: int, time_s: Optional[Sequence[float]], frame_period_s: Optional[float],
+                source: str) -> np.ndarray:
+    """Frame start times: ``time_s`` (checked) or ``k * frame_period_s``; exactly one must be given."""
+    if (time_s is None) == (frame_period_s is None):
+        raise InputError("give exactly one of time_s or frame_period_s (the format carries no clock)",
+                         source=source, field="time_s")
+    if time_s is not None:
+        return check_times(time_s, frames, source)
+    period = float(frame_period_s)  # type: ignore[arg-type]
+    if not np.isfinite(period) or period <= 0:
+        raise InputError(f"must be positive, got {frame_period_s!r}", source=source, field="frame_period_s")
+    return np.arange(frames, dtype=np.float64) * period
+
+
 def check_frame_shape(shape: Tuple[int, ...], dtype: np.dtype, radar: Radar, source: str,
                       field: str = "frames") -> str:
     """Check a frame stack's shape (F, L, P, N) complex64 or (F, L, P, N, 2) int16 against the radar;
     return "complex64" or "int16"."""
     w = radar.waveform
-    want = (w.rx, w.chirps_per_frame, w.samples_per_chirp)
+    want = (w.elements, w.chirps_per_frame, w.samples_per_chirp)
     if dtype == np.complex64:
         kind, rank, tail = "complex64", 4, ()
     elif dtype == np.int16:
@@ -191,7 +205,7 @@ def check_frame_shape(shape: Tuple[int, ...], dtype: np.dtype, radar: Radar, sou
                          source=source, field=field)
     if len(shape) != rank or tuple(shape[1:4]) != want or tuple(shape[4:]) != tail:
         expect = "(F, " + ", ".join(str(x) for x in want + tail) + ")"
-        raise InputError(f"{kind} frames must have shape {expect} (F, rx, chirps_per_frame, samples_per_chirp"
+        raise InputError(f"{kind} frames must have shape {expect} (F, tx x rx, chirps_per_frame, samples_per_chirp"
                          f"{', I/Q' if tail else ''}), got {tuple(shape)}", source=source, field=field)
     return kind
 

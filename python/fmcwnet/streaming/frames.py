@@ -10,21 +10,23 @@ import numpy as np
 
 from ..detection import api as detection_api
 from ..detection.radar import Radar
+from ..detection.tdm import detect_tdm
 
 __all__ = ["frame_detector"]
 
 
 def frame_detector(radar: Radar, method: str = "music", threads: int = 0) -> Callable[[np.ndarray], np.ndarray]:
-    """A callable cube -> (n, 4) float array [range_m, azimuth_rad, radial_velocity_mps, power_db]."""
+    """A callable cube -> (n, 4) float array [range_m, azimuth_rad, radial_velocity_mps, power_db].
+    TDM-MIMO radars (tx > 1) get the motion-compensated azimuths of :func:`detect_tdm`."""
     detector_class = getattr(detection_api, "Detector", None)
-    if detector_class is not None and method == "music":
+    if detector_class is not None and method == "music" and radar.waveform.tx == 1:
         detector = detector_class(radar, threads=threads)
 
         def run(cube: np.ndarray) -> np.ndarray:
             return _rows(detector.process(cube))
     else:
         def run(cube: np.ndarray) -> np.ndarray:
-            return _rows(detection_api.detect(cube, radar, method, threads=threads))
+            return _rows(detect_tdm(cube, radar, method, threads=threads))
     return run
 
 
