@@ -22,7 +22,7 @@ import numpy as np
 
 from ..detection.radar import Estimator, Radar, radar_from_dict
 from ..errors import InputError
-from ..tables import ensure_output_path
+from ..files import ensure_output_path
 from .source import FrameSource, Reader, check_heading, check_site, frame_clock, register_reader
 
 __all__ = ["MmwaveConfig", "read_mmwave_cfg", "radar_from_mmwave", "Dca1000Capture", "dca1000_bytes",

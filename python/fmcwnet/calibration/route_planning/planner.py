@@ -14,9 +14,9 @@ centre, the family of the built-in routes) and ``lawnmower`` (serpentine lanes, 
 racetrack, at any orientation). Each candidate is checked against the paper's criteria
 (section 3, points 1-5) with ``_core.check_route`` and scored by ``_core.crlb`` (the batch
 model's bound at the true trajectory, plots at every radar's scan times); the grid is searched
-coarse to fine (:mod:`.route_search`). Chunks of candidates run on any
+coarse to fine (:mod:`.search`). Chunks of candidates run on any
 ``concurrent.futures.Executor`` (:func:`fmcwnet.executors.map_ordered`): the result does not
-depend on it. Results: :mod:`.route_results`; files: :mod:`.route_io`.
+depend on it. Results: :mod:`.results`; files: :mod:`.files`.
 """
 
 from __future__ import annotations
@@ -28,14 +28,14 @@ from typing import Any, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from .. import _core
-from ..errors import InputError
-from .batch_solve import FIT_TERMS
-from .flight import PAPER_SCAN_RATES_HZ, PAPER_SIGMA_AZIMUTH_DEG, PAPER_SIGMA_RANGE_M
-from .io import Sites, read_sites
-from .route_io import load_route, write_route
-from .route_results import P99_SIGMAS, PAPER_FLIGHT_S, RouteEvaluation, RoutePlan
-from .route_search import FAMILIES, LOOPS, REASONS, SearchSetup, close_loop, evaluate_loop, fly_loop, make_setup, \
+from ... import _core
+from ...errors import InputError
+from ..batch_solve import FIT_TERMS
+from ..flight import PAPER_SCAN_RATES_HZ, PAPER_SIGMA_AZIMUTH_DEG, PAPER_SIGMA_RANGE_M
+from ..io import Sites, read_sites
+from .files import load_route, write_route
+from .results import P99_SIGMAS, PAPER_FLIGHT_S, RouteEvaluation, RoutePlan
+from .search import FAMILIES, LOOPS, REASONS, SearchSetup, close_loop, evaluate_loop, fly_loop, make_setup, \
     search
 
 __all__ = ["RouteEvaluation", "RoutePlan", "plan_route", "shortest_plan", "evaluate_route", "check_settings",
@@ -99,12 +99,13 @@ def check_settings(sites: Union[Sites, PathLike], **settings: Any) -> None:
 def _assess(setup: SearchSetup, name: str, loop: np.ndarray, target_rad: float) -> RouteEvaluation:
     """Full evaluation of one loop at the setup's length, with the time to the target (1/sqrt(T)
     law) and the bound evaluated directly at those flight times."""
-    status, bound, criteria, plots = evaluate_loop(setup, loop, setup.length_m, bound_always=True)
+    status, bound, criteria, plots, _, broken = evaluate_loop(setup, loop, setup.length_m, bound_always=True)
     violations = [n for b, (n, _) in enumerate(REASONS) if status & (1 << b)]
     e = RouteEvaluation(name=name, loop_en_m=loop, waypoints_en_m=fly_loop(loop, setup.length_m),
                         length_m=setup.length_m, duration_s=setup.length_m / setup.speed_mps, crlb_rad=bound,
                         plots=plots, criteria={k: (np.asarray(v) if np.ndim(v) else float(v))
-                                               for k, v in (criteria or {}).items()}, violations=violations)
+                                               for k, v in (criteria or {}).items()}, violations=violations,
+                        stretches=broken)
     worst = e.worst_crlb_rad
     if math.isfinite(worst):
         e.time_to_target_s = e.duration_s * (worst / target_rad) ** 2
