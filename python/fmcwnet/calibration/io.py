@@ -137,13 +137,20 @@ def read_sites(path: PathLike, *, origin_index: int = 0) -> Sites:
 
 
 def read_plots(path: PathLike, sites: Sites) -> Plots:
-    """Read PLOTS.csv against ``sites``; rows may be unsorted and interleaved.
+    """Read PLOTS.csv (or an ASTERIX CAT010/CAT048 file, found by content) against ``sites``;
+    rows may be unsorted and interleaved.
 
     Raises :class:`~fmcwnet.InputError` naming the file, row and field for a missing column,
     a non-numeric or non-finite value, an unknown radar id, a non-positive range, an azimuth
     outside [-360, 360] deg or an elevation outside (-90, 90) deg. (Two plots of one radar at
     the same time are found by :func:`~fmcwnet.calibration.calibrate`.)
     """
+    from ..asterix import is_asterix
+
+    if is_asterix(path):  # by content: ASTERIX CAT010/CAT048 (docs/formats.md)
+        from ..asterix.plots import read_asterix_plots
+
+        return read_asterix_plots(path, sites)
     t = read_csv_columns(path, ["time_s", "range_m", "azimuth_deg"], text=["radar"],
                          optional_numeric=["elevation_deg"])
     rows = t["_rows"]

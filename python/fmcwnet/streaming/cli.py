@@ -9,13 +9,13 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from typing import Optional
+from typing import Dict, Optional, Tuple
 
 from ..detection.api import METHODS
 from ..errors import InputError
 from ..files import ensure_output_path, read_csv_columns
 
-__all__ = ["register", "heading_from_sites"]
+__all__ = ["register", "heading_from_sites", "site_row"]
 
 
 def register(sub: "argparse._SubParsersAction") -> None:
@@ -35,20 +35,48 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="progress bar with frames/s and real-time factor (default: when stderr is a terminal)")
     p.add_argument("-o", "--output", required=True, metavar="plots.csv", help="the plots (CSV)")
+    p.add_argument("--asterix", metavar="plots.ast", help="also write the plots as ASTERIX CAT048 + CAT010, with "
+                                                          "CAT034 north markers (SAC/SIC: --sac/--sic or SITES.csv)")
+    p.add_argument("--sac", type=int, help="ASTERIX system area code (default: sac column of SITES.csv)")
+    p.add_argument("--sic", type=int, help="ASTERIX system identification code (default: sic column of SITES.csv)")
     p.set_defaults(func=_detect_stream)
+
+
+def site_row(path: str, radar_id: str) -> Dict[str, float]:
+    """The numeric columns heading_deg, sac, sic, lat_deg, lon_deg, height_m of radar ``radar_id``
+    in SITES.csv (those present; NaN where empty)."""
+    t = read_csv_columns(path, [], text=["radar"],
+                         optional_numeric=["heading_deg", "sac", "sic", "lat_deg", "lon_deg", "height_m"])
+    for k, name in enumerate(t["radar"]):
+        if name == radar_id:
+            out = {c: float(t[c][k]) for c in t if c not in ("radar", "_rows")}
+            out["_row"] = int(t["_rows"][k])
+            return out
+    raise InputError(f"no row for radar '{radar_id}' (the recording's radar_id)", source=path, field="radar")
 
 
 def heading_from_sites(path: str, radar_id: str) -> float:
     """The ``heading_deg`` of radar ``radar_id`` in SITES.csv."""
-    t = read_csv_columns(path, [], text=["radar"], optional_numeric=["heading_deg"])
-    if "heading_deg" not in t:
+    row = site_row(path, radar_id)
+    if "heading_deg" not in row:
         raise InputError("no heading_deg column (needed to refer azimuths to north)", source=path, row=1)
-    for name, row, heading in zip(t["radar"], t["_rows"], t["heading_deg"]):
-        if name == radar_id:
-            if not math.isfinite(heading):
-                raise InputError("empty value", source=path, row=int(row), field="heading_deg")
-            return float(heading)
-    raise InputError(f"no row for radar '{radar_id}' (the recording's radar_id)", source=path, field="radar")
+    if not math.isfinite(row["heading_deg"]):
+        raise InputError("empty value", source=path, row=row["_row"], field="heading_deg")
+    return row["heading_deg"]
+
+
+def _asterix_codes(args: argparse.Namespace, radar_id: str) -> Tuple[int, int]:
+    row = site_row(args.sites, radar_id) if args.sites else {}
+    codes = []
+    for name in ("sac", "sic"):
+        value = getattr(args, name)
+        if value is None:
+            x = row.get(name, math.nan)
+            if not math.isfinite(x):
+                raise InputError(f"--asterix needs --{name} or a {name} column in --sites", field=f"--{name}")
+            value = int(x)
+        codes.append(value)
+    return codes[0], codes[1]
 
 
 def _detect_stream(args: argparse.Namespace) -> int:
@@ -59,6 +87,11 @@ def _detect_stream(args: argparse.Namespace) -> int:
 
     inputs = [args.recording, args.radar, args.sites]
     ensure_output_path(args.output, inputs, field="-o", create=False)
+    if args.asterix is not None:
+        ensure_output_path(args.asterix, inputs + [args.output], field="--asterix", create=False)
+        if ensure_output_path(args.asterix, create=False).resolve() == ensure_output_path(args.output,
+                                                                                          create=False).resolve():
+            raise InputError("-o and --asterix name the same file", source=args.asterix)
     radar = load_radar(args.radar) if args.radar else None
     progress = sys.stderr.isatty() if args.progress is None else args.progress
     stats = StreamStats()
@@ -66,16 +99,32 @@ def _detect_stream(args: argparse.Namespace) -> int:
         heading: Optional[float] = args.heading_deg
         if heading is None and args.sites is not None:
             heading = heading_from_sites(args.sites, src.radar_id)
+        asterix = None
+        if args.asterix is not None:
+            from ..asterix import AsterixPlotWriter
+
+            sac, sic = _asterix_codes(args, src.radar_id)
+            asterix = AsterixPlotWriter(args.asterix, sac=sac, sic=sic, site=src.site, inputs=inputs)
         try:
             with PlotWriter(args.output, inputs) as out:
                 for row in iter_plots(src, heading_deg=heading, update_period_s=args.update_period_s,
                                       method=args.method, threads=args.threads, progress=progress, stats=stats):
                     out.write(row)
+                    if asterix is not None:
+                        asterix.write(row)
         except KeyboardInterrupt:
+            if asterix is not None:
+                asterix.close()
             print(f"detect-stream: interrupted after {stats.frames} of {len(src)} frames; wrote {stats.plots} plots "
                   f"to {args.output}", file=sys.stderr)
             return 130
-    also = ""
+        except BaseException:
+            if asterix is not None:
+                asterix.close(commit=False)
+            raise
+        if asterix is not None:
+            asterix.close()
+    also = f" and {args.asterix}" if args.asterix else ""
     print(f"detect-stream: {stats.frames} frames, {stats.confirmed_tracks} confirmed track(s), {stats.plots} plots "
           f"-> {args.output}{also}; {stats.frames / max(stats.wall_s, 1e-9):.1f} frames/s, "
           f"{stats.real_time_factor:.2f}x real time")
