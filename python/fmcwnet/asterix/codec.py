@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Union
@@ -19,7 +18,7 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Union
 import numpy as np
 
 from ..errors import InputError
-from ..files import ensure_output_path
+from ..atomic_output import AtomicOutput
 
 __all__ = ["AsterixPlotWriter", "TargetReport", "is_asterix", "read_asterix_reports", "unwrap_time_of_day",
            "CAT048_RANGE_LSB_M", "CAT010_RANGE_LSB_M", "THETA_LSB_DEG", "TIME_LSB_S"]
@@ -46,7 +45,7 @@ def _time_of_day(time_s: float) -> float:
     return math.fmod(float(time_s), DAY_S) % DAY_S
 
 
-class AsterixPlotWriter:
+class AsterixPlotWriter(AtomicOutput):
     """Write plots as ASTERIX; the file appears at ``path`` on :meth:`close` (atomic, like the CSV)."""
 
     def __init__(self, path: PathLike, *, sac: int, sic: int, site: Optional[Mapping[str, float]] = None,
@@ -57,14 +56,12 @@ class AsterixPlotWriter:
         if not (math.isfinite(north_marker_period_s) and north_marker_period_s > 0):
             raise InputError(f"must be positive, got {north_marker_period_s!r}", field="north_marker_period_s")
         self._c48, self._c10, self._c34 = _specs()
-        self.path = ensure_output_path(path, inputs)
+        super().__init__(path, inputs)
         self.sac, self.sic = int(sac), int(sic)
         self.site = dict(site) if site is not None else None
         self.period_s = float(north_marker_period_s)
         self._next_marker: Optional[float] = None
-        fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=self.path.parent)
-        self._tmp = Path(tmp)
-        self._fh: Any = os.fdopen(fd, "wb")
+        self._fh: Any = open(self.tmp_path, "wb")
         self.count = 0
 
     def _source(self):
@@ -102,21 +99,8 @@ class AsterixPlotWriter:
         self._fh.write(self._c10.create([rec10]).unparse().to_bytes())
         self.count += 1
 
-    def close(self, *, commit: bool = True) -> None:
-        if self._fh is None:
-            return
+    def _release(self) -> None:
         self._fh.close()
-        self._fh = None
-        if commit:
-            os.replace(self._tmp, self.path)
-        else:
-            self._tmp.unlink(missing_ok=True)
-
-    def __enter__(self) -> "AsterixPlotWriter":
-        return self
-
-    def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> None:
-        self.close(commit=exc_type is None or exc_type is KeyboardInterrupt)
 
 
 def is_asterix(path: PathLike) -> bool:

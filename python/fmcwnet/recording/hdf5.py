@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
 from typing import Any, Iterable, Mapping, Optional, Union
 
@@ -17,7 +16,7 @@ import numpy as np
 
 from ..detection.radar import Radar, radar_from_dict
 from ..errors import InputError
-from ..files import ensure_output_path
+from ..atomic_output import AtomicOutput
 from .source import (FrameSource, Reader, check_frame_shape, check_heading, check_site, check_times, read_magic,
                      register_reader)
 
@@ -104,14 +103,14 @@ def _text_attr(value: Any, source: str, field: str) -> str:
     raise InputError(f"must be text, got {type(value).__name__}", source=source, field=field)
 
 
-class Writer:
+class Writer(AtomicOutput):
     """Write a recording frame by frame; the file appears at ``path`` only when the writer closes
     without an error (a temporary file in the same folder, renamed). Nothing is overwritten on
-    failure; ``KeyboardInterrupt`` also discards the partial file unless ``keep_partial``.
+    failure.
 
     ``dtype`` "complex64" stores (L, P, N) complex cubes; "int16" stores (L, P, N, 2) int16 I/Q
     (give int16 (L, P, N, 2) frames, or complex ones already in ADC counts: they are rounded and
-    must fit int16).
+    must fit int16). ``keep_partial`` commits the frames written so far on ``KeyboardInterrupt``.
     """
 
     def __init__(self, path: PathLike, radar: Radar, *, radar_id: str, site: Optional[Mapping[str, float]] = None,
@@ -122,21 +121,19 @@ class Writer:
             raise InputError(f"must be 'complex64' or 'int16', got {dtype!r}", field="dtype")
         if not isinstance(radar_id, str) or not radar_id.strip():
             raise InputError(f"must be a non-empty string, got {radar_id!r}", field="radar_id")
-        self.path = ensure_output_path(path, inputs)
         self.radar = radar
         self.dtype = dtype
-        self.keep_partial = keep_partial
+        self.keep_on_interrupt = keep_partial
         self.count = 0
         self._last_time: Optional[float] = None
         site = check_site(dict(site) if site is not None else None, os.fspath(path))
         heading = check_heading(heading_deg, os.fspath(path))
         w = radar.waveform
         self._shape = (w.elements, w.chirps_per_frame, w.samples_per_chirp) + ((2,) if dtype == "int16" else ())
-        fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=self.path.parent)
-        os.close(fd)
-        self._tmp = Path(tmp)
+        super().__init__(path, inputs)
+        self._file = None
         try:
-            self._file = h5py.File(tmp, "w")
+            self._file = h5py.File(self.tmp_path, "w")
             f = self._file
             f.attrs["radar_json"] = json.dumps(radar.to_dict(), indent=2)
             f.attrs["radar_id"] = radar_id
@@ -151,7 +148,7 @@ class Writer:
             self._times = f.create_dataset("time_s", shape=(0,), maxshape=(None,), dtype=np.float64,
                                            chunks=(_TIME_CHUNK,))
         except BaseException:
-            self._discard()
+            self.close(commit=False)
             raise
 
     def append(self, time_s: float, cube: np.ndarray) -> None:
@@ -190,30 +187,10 @@ class Writer:
         raise InputError(f"{where}: expected int16 {self._shape} or complex {self._shape[:-1]}, got {cube.dtype} "
                          f"{cube.shape}", field="cube")
 
-    def close(self, *, commit: bool = True) -> None:
-        """Close; ``commit`` renames the temporary file onto ``path``, otherwise it is removed."""
-        if self._file is None:
-            return
-        self._file.close()
-        self._file = None
-        if commit:
-            os.replace(self._tmp, self.path)
-        else:
-            self._tmp.unlink(missing_ok=True)
-
-    def _discard(self) -> None:
-        f = getattr(self, "_file", None)
-        if f is not None:
-            f.close()
-        self._file = None
-        self._tmp.unlink(missing_ok=True)
-
-    def __enter__(self) -> "Writer":
-        return self
-
-    def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> None:
-        ok = exc_type is None or (self.keep_partial and exc_type is KeyboardInterrupt)
-        self.close(commit=ok)
+    def _release(self) -> None:
+        if self._file is not None:
+            self._file.close()
+            self._file = None
 
 
 def write(path: PathLike, radar: Radar, frames: Iterable[np.ndarray], time_s: Iterable[float], *, radar_id: str,

@@ -9,11 +9,10 @@ from __future__ import annotations
 
 import csv
 import os
-import tempfile
 from pathlib import Path
 from typing import Any, Iterable, NamedTuple, Optional, Union
 
-from ..files import ensure_output_path
+from ..atomic_output import AtomicOutput
 
 __all__ = ["PlotRow", "PLOT_COLUMNS", "PlotWriter", "write_plot_rows"]
 
@@ -36,16 +35,14 @@ def _cells(row: PlotRow) -> list:
             repr(float(row.radial_velocity_mps)), repr(float(row.power_db)), str(int(row.track_id))]
 
 
-class PlotWriter:
+class PlotWriter(AtomicOutput):
     """Write plots row by row to a temporary file beside ``path``; :meth:`close` renames it onto
-    ``path``. ``close(commit=False)`` discards it. Rows are flushed as whole lines, so a file
+    ``path``. ``close(commit=False)`` discards it. Rows are written as whole lines, so a file
     committed after an interruption is a valid, shorter plots file."""
 
     def __init__(self, path: PathLike, inputs: Iterable[Optional[PathLike]] = ()) -> None:
-        self.path = ensure_output_path(path, inputs)
-        fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=self.path.parent)
-        self._tmp = Path(tmp)
-        self._fh: Any = os.fdopen(fd, "w", newline="", encoding="utf-8")
+        super().__init__(path, inputs)
+        self._fh: Any = open(self.tmp_path, "w", newline="", encoding="utf-8")
         self._csv = csv.writer(self._fh)
         self._csv.writerow(PLOT_COLUMNS)
         self.count = 0
@@ -54,21 +51,8 @@ class PlotWriter:
         self._csv.writerow(_cells(row))
         self.count += 1
 
-    def close(self, *, commit: bool = True) -> None:
-        if self._fh is None:
-            return
+    def _release(self) -> None:
         self._fh.close()
-        self._fh = None
-        if commit:
-            os.replace(self._tmp, self.path)
-        else:
-            self._tmp.unlink(missing_ok=True)
-
-    def __enter__(self) -> "PlotWriter":
-        return self
-
-    def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> None:
-        self.close(commit=exc_type is None or exc_type is KeyboardInterrupt)
 
 
 def write_plot_rows(path: PathLike, rows: Iterable[PlotRow], inputs: Iterable[Optional[PathLike]] = ()) -> Path:
