@@ -18,9 +18,10 @@ __all__ = ["frame_detector"]
 def frame_detector(radar: Radar, method: str = "music", threads: int = 0) -> Callable[[np.ndarray], np.ndarray]:
     """A callable cube -> (n, 4) float array [range_m, azimuth_rad, radial_velocity_mps, power_db].
     TDM-MIMO radars (tx > 1) get the motion-compensated azimuths of :func:`detect_tdm`."""
-    detector_class = getattr(detection_api, "Detector", None)
-    if detector_class is not None and method == "music" and radar.waveform.tx == 1:
-        detector = detector_class(radar, threads=threads)
+    detector_class = getattr(detection_api, "Detector", None)  # the streaming detector, once on main
+    if detector_class is not None and radar.waveform.tx == 1:
+        detector = detector_class(radar, threads=threads) if method == "music" else \
+            detector_class(radar, threads=threads, method=method)
 
         def run(cube: np.ndarray) -> np.ndarray:
             return _rows(detector.process(cube))
