@@ -150,3 +150,13 @@ def test_interrupt_keeps_a_valid_shorter_plots_file(crossing, tmp_path, monkeypa
         table = list(csv.DictReader(fh))
     assert table and max(float(t["time_s"]) for t in table) == pytest.approx(19 * PERIOD_S)
     assert [p.name for p in tmp_path.iterdir()] == ["plots.csv"]
+
+
+def test_tracker_options_are_validated_by_name():
+    from fmcwnet.streaming import as_tracker_options
+
+    assert as_tracker_options({"confirm_hits": 2}).confirm_hits == 2
+    with pytest.raises(ValueError, match="tracker.confirm_hit: unknown option"):
+        as_tracker_options({"confirm_hit": 2})
+    with pytest.raises(ValueError, match="tracker.max_misses"):
+        as_tracker_options({"max_misses": 0})
