@@ -12,6 +12,7 @@ void bind_detection(py::module_& m);          // bind_detection.cpp (MUSIC, simu
 void bind_detection_fft_chain(py::module_& m);  // bind_detection_fft_chain.cpp (range-Doppler, CFAR)
 void bind_detection_refinement(py::module_& m);  // bind_detection_refinement.cpp (CRB, refine, zoom)
 void bind_tracking(py::module_& m);              // bind_tracking.cpp (per-radar tracker)
+void bind_detector(py::module_& m);              // bind_detector.cpp (the streaming Detector)
 }  // namespace fmcwnet::python
 
 PYBIND11_MODULE(_core, m) {
@@ -23,4 +24,5 @@ PYBIND11_MODULE(_core, m) {
   fmcwnet::python::bind_detection_fft_chain(m);
   fmcwnet::python::bind_detection_refinement(m);
   fmcwnet::python::bind_tracking(m);
+  fmcwnet::python::bind_detector(m);
 }

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'simulate_flight', 'simulate_frame', 'solve_assignment']
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'simulate_flight', 'simulate_frame', 'solve_assignment']
 class CalibrationOptions:
     """
     Options of the paper's per-epoch method (Nowak 2019).
@@ -864,9 +864,8 @@ class MusicOptions:
     """
     clutter: str
     forward_backward: bool
-    mode: str
     model_order: typing.Any
-    def __init__(self, subarray: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (8, 8, 2), grid: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (512, 128, 64), model_order: typing.Any = 'mdl', clutter: str = 'none', forward_backward: bool = False, mode: str = 'paper', threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+    def __init__(self, subarray: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (8, 8, 2), grid: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (512, 128, 64), model_order: typing.Any = 'mdl', clutter: str = 'none', forward_backward: bool = False, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
     @property
     def grid(self) -> tuple[int, int, int]:
@@ -977,6 +976,18 @@ class DetectionResult:
         ...
     @model_order.setter
     def model_order(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def objects(self) -> int:
+        ...
+    @objects.setter
+    def objects(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def windows_dropped(self) -> int:
+        ...
+    @windows_dropped.setter
+    def windows_dropped(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
 class RangeDopplerOptions:
     """
@@ -1202,14 +1213,12 @@ class RefineResult:
         ...
 class ZoomOptions:
     """
-    Zoom mode: coarse CFAR, zoomed MUSIC per cell, full-data refinement.
+    Zoom method settings (zoom.hpp); the windows' estimator is a MusicOptions and the coarse stage an FftOptions (Detector).
     """
-    coarse: FftOptions
-    music: MusicOptions
     refine: RefineOptions
     def __init__(self) -> None:
         ...
-    def plan(self, waveform: Waveform) -> dict:
+    def plan(self, waveform: Waveform, estimator: MusicOptions = ...) -> dict:
         """
         The window decimations chosen for this waveform (plan_zoom).
         """
@@ -1220,16 +1229,22 @@ class ZoomOptions:
     def doppler_decimation(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
-    def max_cells(self) -> int:
+    def max_model_order(self) -> int:
         ...
-    @max_cells.setter
-    def max_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    @max_model_order.setter
+    def max_model_order(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
-    def max_peaks_per_cell(self) -> int:
+    def max_peaks_per_window(self) -> int:
         ...
-    @max_peaks_per_cell.setter
-    def max_peaks_per_cell(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    @max_peaks_per_window.setter
+    def max_peaks_per_window(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_windows(self) -> int:
+        ...
+    @max_windows.setter
+    def max_windows(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def range_decimation(self) -> int:
@@ -1396,6 +1411,25 @@ class Tracker:
     @property
     def options(self) -> TrackerOptions:
         ...
+class Detector:
+    """
+    Streaming detector (detector.hpp): validated and planned once, then process(cube) per frame. One frame at a time per Detector.
+    """
+    def __init__(self, waveform: Waveform, method: str = 'zoom', estimator: MusicOptions = ..., fft: FftOptions = ..., zoom: ZoomOptions = ..., threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    def process(self, cube: typing.Any) -> DetectionResult:
+        """
+        Detections of one frame: complex64 / complex128 (L, P, N) or int16 (L, P, N, 2).
+        """
+    @property
+    def method(self) -> str:
+        ...
+    @property
+    def threads(self) -> int:
+        ...
+    @property
+    def waveform(self) -> Waveform:
+        ...
 def apply_corrections(azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], correction_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
     eq. (24): wrap(azimuth + correction[radar]).
@@ -1442,22 +1476,6 @@ def crlb(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 
     """
     Cramer-Rao lower bounds (standard deviations) of the batch model for plots at the given (true) times and radars along the true track: {'bias_rad', 'clock_offset_s', 'range_bias_m' (NaN where not estimated), 'drone_height_m'}.
     """
-def detect_fft(cube: typing.Any, waveform: Waveform, options: FftOptions = ...) -> DetectionResult:
-    """
-    The conventional chain: range-Doppler map, CFAR, clusters, off-grid peaks, phase-comparison azimuth.
-    """
-def detect_music(cube: typing.Any, waveform: Waveform, options: MusicOptions = ...) -> DetectionResult:
-    """
-    The paper's pipeline (mode 'paper'); mode 'zoom' runs the zoomed chain (detect_zoom).
-    """
-@typing.overload
-def detect_zoom(cube: typing.Any, waveform: Waveform, options: ZoomOptions = ...) -> DetectionResult:
-    """
-    Zoom mode: CFAR cells, band-pass + decimation per cell, 3D smoothed MUSIC on each window, refinement.
-    """
-@typing.overload
-def detect_zoom(cube: typing.Any, waveform: Waveform, options: MusicOptions) -> DetectionResult:
-    ...
 def enu_to_geodetic(origin_lat_deg: typing.SupportsFloat | typing.SupportsIndex, origin_lon_deg: typing.SupportsFloat | typing.SupportsIndex, origin_height_m: typing.SupportsFloat | typing.SupportsIndex, enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
     """
     The inverse of geodetic_to_enu: (p, 3) ENU points of the frame centred on the origin -> (p, 3) rows lat_deg, lon_deg, height_m (GeographicLib LocalCartesian::Reverse).

@@ -160,3 +160,20 @@ def test_tracker_options_are_validated_by_name():
         as_tracker_options({"confirm_hit": 2})
     with pytest.raises(ValueError, match="tracker.max_misses"):
         as_tracker_options({"max_misses": 0})
+
+
+def test_cli_asterix_output_matches_the_csv(crossing, tmp_path, run_cli):
+    from fmcwnet.asterix import CAT010_RANGE_LSB_M, THETA_LSB_DEG, read_asterix_reports
+
+    _, path = crossing
+    out, ast = tmp_path / "plots.csv", tmp_path / "plots.ast"
+    r = run_cli("detect-stream", path, "--method", "fft", "-o", out, "--asterix", ast, "--sac", "3", "--sic", "4")
+    assert r.returncode == 0, r.stderr
+    with open(out, newline="") as fh:
+        table = list(csv.DictReader(fh))
+    reports = read_asterix_reports(ast)
+    assert len(reports) == len(table)
+    for row, rep in zip(table, reports):
+        assert (rep.sac, rep.sic, rep.track_id) == (3, 4, int(row["track_id"]))
+        assert abs(rep.range_m - float(row["range_m"])) <= CAT010_RANGE_LSB_M
+        assert abs((rep.azimuth_deg - float(row["azimuth_deg"]) + 180) % 360 - 180) <= THETA_LSB_DEG
