@@ -12,7 +12,7 @@ import tempfile
 from pathlib import Path
 from typing import Any, Iterable, Optional, Union
 
-from .files import ensure_output_path
+from .outputs import check_output, new_file_mode
 
 __all__ = ["AtomicOutput"]
 
@@ -23,8 +23,10 @@ class AtomicOutput:
     keep_on_interrupt = True
 
     def __init__(self, path: PathLike, inputs: Iterable[Optional[PathLike]] = ()) -> None:
-        self.path = ensure_output_path(path, inputs)
+        self.path = check_output(path, inputs)  # the one output guard (fmcwnet/outputs.py)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=self.path.parent)
+        os.chmod(tmp, new_file_mode(self.path))  # not mkstemp's 0600
         os.close(fd)
         self.tmp_path = Path(tmp)
         self._open = True

@@ -64,12 +64,17 @@ void DetectorOptions::validate(const Waveform& w) const {
   }
 }
 
+constexpr std::size_t kReservedDetections = 256;
+
 struct Detector::Impl {
   Waveform waveform;
   DetectorOptions options;
   std::optional<WorkerPool> pool;  // threads - 1 workers; none for one thread
   ZoomPlan plan;                   // kZoom
   CubeF converted;                 // int16 frames as float
+  RangeDopplerMap map;             // kFft, kZoom: reused frame after frame
+  CfarWorkspace cfar_workspace;
+  CfarResult coarse;
   DetectionResult result;
 
   Impl(const Waveform& w, const DetectorOptions& o) : waveform(w), options(o) {
@@ -78,6 +83,10 @@ struct Detector::Impl {
     options.threads = options.estimator.threads = options.fft.cfar.threads =
         options.zoom.refine.threads = threads;
     if (threads > 1) pool.emplace(threads);
+    // Room for the detections and CFAR clusters of a busy frame: no reallocation per frame below
+    // this many.
+    result.detections.reserve(kReservedDetections);
+    coarse.peaks.reserve(kReservedDetections);
     if (options.method == DetectionMethod::kZoom)
       plan = plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.elements(), options.estimator,
                        options.zoom);
@@ -146,7 +155,7 @@ struct Detector::Impl {
     }
     result.model_order = peaks.model_order;
     for (const MusicPeak& p : peaks.peaks) {
-      Detection d = target_of_tone(waveform, p.tone, false);  // eq. (22) corrected
+      Detection d = target_of_tone(waveform, p.tone);  // eq. (22) corrected, the model of w.model
       d.power_db = 10.0 * std::log10(std::max(std::norm(p.amplitude), 1e-300));
       result.detections.push_back(d);
     }
@@ -158,12 +167,12 @@ struct Detector::Impl {
   template <typename T>
   void fft(CubeView<T> cube) {
     const FftOptions& o = options.fft;
-    const RangeDopplerMap map = range_doppler_map(cube, waveform, o.map);
-    const CfarResult c = cfar(map, o.cfar);
-    for (const CfarPeak& p : c.peaks) {
+    range_doppler_map(cube, waveform, o.map, map);
+    cfar(map, o.cfar, cfar_workspace, coarse);
+    for (const CfarPeak& p : coarse.peaks) {
       if (o.max_detections > 0 && static_cast<int>(result.detections.size()) >= o.max_detections)
         break;
-      result.detections.push_back(detection_of_peak(map, p, waveform, o.range_doppler_coupling));
+      result.detections.push_back(detection_of_peak(map, p, waveform));
     }
     result.model_order = static_cast<int>(result.detections.size());
   }
@@ -172,15 +181,14 @@ struct Detector::Impl {
   void zoom(CubeView<T> cube) {
     const MusicOptions& e = options.estimator;
     const ZoomOptions& o = options.zoom;
-    const bool coupling = options.fft.range_doppler_coupling;
 
     // Clutter mitigation of the whole frame (section 6.1), then the coarse range-Doppler CFAR.
     Cube<T> mitigated;
     if (e.clutter != ClutterMitigation::kNone)
       mitigated = mitigate_clutter(cube, ClutterOptions{e.clutter, 0.0}).cube;
     const CubeView<T> data = e.clutter != ClutterMitigation::kNone ? mitigated.view() : cube;
-    const RangeDopplerMap map = range_doppler_map(data, waveform, options.fft.map);
-    const CfarResult coarse = cfar(map, options.fft.cfar);
+    range_doppler_map(data, waveform, options.fft.map, map);
+    cfar(map, options.fft.cfar, cfar_workspace, coarse);
 
     // Objects: CFAR clusters (strongest first) within the passband of a stronger cluster's window
     // belong to that window (its MUSIC resolves them); one window per object.
@@ -226,8 +234,8 @@ struct Detector::Impl {
             std::abs(p.window_tone.slow) <= win.slow_passband)
           found[i].push_back(p.tone);
       if (found[i].empty()) {
-        const Detection d = detection_of_peak(map, peak, waveform, coupling);
-        found[i].push_back(tone_of_target(waveform, d, coupling));
+        const Detection d = detection_of_peak(map, peak, waveform);
+        found[i].push_back(tone_of_target(waveform, d));
       }
     });
 
@@ -235,7 +243,6 @@ struct Detector::Impl {
     RefineOptions ro = o.refine;
     ro.remove_chirp_mean = ro.remove_chirp_mean || e.clutter != ClutterMitigation::kNone ||
                            options.fft.map.remove_chirp_mean;
-    ro.range_doppler_coupling = coupling;
     std::vector<NormalizedTone> tones;
     for (const auto& window : found)
       for (const NormalizedTone& t : window) {
@@ -245,7 +252,7 @@ struct Detector::Impl {
         if (!duplicate) tones.push_back(t);
       }
     std::vector<Detection> initial;
-    for (const NormalizedTone& t : tones) initial.push_back(target_of_tone(waveform, t, coupling));
+    for (const NormalizedTone& t : tones) initial.push_back(target_of_tone(waveform, t));
     result.detections = refine(data, waveform, initial, ro).detections;
     result.model_order = static_cast<int>(result.detections.size());
   }

@@ -16,13 +16,14 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Dict, List, Optional, Tuple, Union
 
 import numpy as np
 
 from ..detection.radar import Estimator, Radar, radar_from_dict
 from ..errors import InputError
-from ..files import ensure_output_path
+from ..outputs import atomic_write
 from .source import FrameSource, Reader, check_heading, check_site, frame_clock, register_reader
 
 __all__ = ["MmwaveConfig", "read_mmwave_cfg", "radar_from_mmwave", "Dca1000Capture", "dca1000_bytes",
@@ -286,19 +287,12 @@ def dca1000_bytes(frame: np.ndarray, radar: Radar) -> bytes:
     return np.ascontiguousarray(chirp[..., 0], dtype="<i2").tobytes()
 
 
-def write_dca1000(path: PathLike, frames: Any, radar: Radar) -> os.PathLike:
+def write_dca1000(path: PathLike, frames: Any, radar: Radar) -> Path:
     """Write int16 frames (F, tx * rx, loops, N, 2) as a DCA1000 capture (atomically)."""
-    out = ensure_output_path(path)
-    tmp = out.with_name(f".{out.name}.tmp")
-    try:
-        with open(tmp, "wb") as fh:
-            for frame in frames:
-                fh.write(dca1000_bytes(frame, radar))
-        os.replace(tmp, out)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return out
+    with atomic_write(path, "wb", encoding=None) as fh:
+        for frame in frames:
+            fh.write(dca1000_bytes(frame, radar))
+    return Path(path)
 
 
 register_reader(Reader(name="ti-dca1000", description="TI mmWave DCA1000 adc_data.bin (xWR16xx/xWR18xx)",

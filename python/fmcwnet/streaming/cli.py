@@ -13,7 +13,8 @@ from typing import Dict, Optional, Tuple
 
 from ..detection.api import METHODS
 from ..errors import InputError
-from ..files import ensure_output_path, read_csv_columns
+from ..files import read_csv_columns
+from ..outputs import check_distinct, check_output
 
 __all__ = ["register", "heading_from_sites", "site_row"]
 
@@ -86,12 +87,10 @@ def _detect_stream(args: argparse.Namespace) -> int:
     from .stream import StreamStats, iter_plots
 
     inputs = [args.recording, args.radar, args.sites]
-    ensure_output_path(args.output, inputs, field="-o", create=False)
+    check_output(args.output, inputs, field="-o")
     if args.asterix is not None:
-        ensure_output_path(args.asterix, inputs + [args.output], field="--asterix", create=False)
-        if ensure_output_path(args.asterix, create=False).resolve() == ensure_output_path(args.output,
-                                                                                          create=False).resolve():
-            raise InputError("-o and --asterix name the same file", source=args.asterix)
+        check_output(args.asterix, inputs, field="--asterix")
+        check_distinct([("-o", args.output), ("--asterix", args.asterix)])
     radar = load_radar(args.radar) if args.radar else None
     progress = sys.stderr.isatty() if args.progress is None else args.progress
     stats = StreamStats()

@@ -52,6 +52,8 @@ class PlotWriter(AtomicOutput):
         self.count += 1
 
     def _release(self) -> None:
+        self._fh.flush()
+        os.fsync(self._fh.fileno())
         self._fh.close()
 
 
