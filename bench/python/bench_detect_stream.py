@@ -67,8 +67,7 @@ def accuracy(out: Path, radar):
                             float(r["radial_velocity_mps"]) - d.radial_velocity_mps))
         e = np.asarray(err)
         b = _core.crb(radar.waveform, _core.Detection(range_m=d.range_m, azimuth_rad=d.azimuth_rad,
-                                                      radial_velocity_mps=d.radial_velocity_mps), d.snr_db,
-                      coupling=True)
+                                                      radial_velocity_mps=d.radial_velocity_mps), d.snr_db)
         rmse = np.sqrt(np.mean(e ** 2, axis=0)) if len(e) else np.full(3, math.nan)
         result.append((len(ids), len(e), rmse, (b.range_m, math.degrees(b.azimuth_rad), b.velocity_mps)))
     return result, len({r["track_id"] for r in rows})

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'simulate_flight', 'simulate_frame', 'solve_assignment']
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MAX_PLOTS', 'MEMORY_BUDGET_BYTES', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SignalModel', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_plots', 'check_route', 'check_sites', 'choi2018_waveform', 'crb', 'crlb', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'paper_sensor_sets', 'parse_faults', 'range_doppler_map', 'refine', 'require_plots', 'run_settings', 'simulate_flight', 'simulate_frame', 'simulate_run', 'solve_assignment', 'wrap_angle']
 class CalibrationOptions:
     """
     Options of the paper's per-epoch method (Nowak 2019).
@@ -15,6 +15,10 @@ class CalibrationOptions:
         ...
     def __repr__(self) -> str:
         ...
+    def validate(self, radars: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        The options' own checks for a network of `radars`: fmcwnet.InputError (source 'options', field).
+        """
     @property
     def assumed_elevation_rad(self) -> float:
         ...
@@ -242,6 +246,10 @@ class BatchOptions:
         ...
     def __repr__(self) -> str:
         ...
+    def validate(self) -> None:
+        """
+        The options' own checks: fmcwnet.InputError (source 'options', field).
+        """
     @property
     def acceleration_huber_k(self) -> float:
         ...
@@ -616,12 +624,27 @@ class FaultMonteCarloResult:
     @property
     def sigma_range_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
+class SignalModel:
+    """
+    Terms of the exact de-chirped phase the data hold (tone_map.hpp); all on by default, off only for data already compensated for a term.
+    """
+    __hash__: typing.ClassVar[None] = None
+    instantaneous_frequency: bool
+    range_doppler_coupling: bool
+    range_migration: bool
+    def __eq__(self, arg0: SignalModel) -> bool:
+        ...
+    def __init__(self, range_doppler_coupling: bool = True, range_migration: bool = True, instantaneous_frequency: bool = True) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
 class Waveform:
     """
     FMCW waveform and receive array (Choi 2018, section 2). SI units.
     """
+    model: SignalModel
     sampling: str
-    def __init__(self, carrier_hz: typing.SupportsFloat | typing.SupportsIndex = 24025000000.0, bandwidth_hz: typing.SupportsFloat | typing.SupportsIndex = 200000000.0, chirp_s: typing.SupportsFloat | typing.SupportsIndex = 0.0002048, chirp_interval_s: typing.SupportsFloat | typing.SupportsIndex = 0.00025, sample_rate_hz: typing.SupportsFloat | typing.SupportsIndex = 12500000.0, samples_per_chirp: typing.SupportsInt | typing.SupportsIndex = 2560, chirps_per_frame: typing.SupportsInt | typing.SupportsIndex = 64, rx: typing.SupportsInt | typing.SupportsIndex = 2, element_spacing_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, sampling: str = 'complex', stated_field_of_view_rad: typing.SupportsFloat | typing.SupportsIndex | None = None, required_max_range_m: typing.SupportsFloat | typing.SupportsIndex | None = None, tx: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
+    def __init__(self, carrier_hz: typing.SupportsFloat | typing.SupportsIndex = 24025000000.0, bandwidth_hz: typing.SupportsFloat | typing.SupportsIndex = 200000000.0, chirp_s: typing.SupportsFloat | typing.SupportsIndex = 0.0002048, chirp_interval_s: typing.SupportsFloat | typing.SupportsIndex = 0.00025, sample_rate_hz: typing.SupportsFloat | typing.SupportsIndex = 12500000.0, samples_per_chirp: typing.SupportsInt | typing.SupportsIndex = 2560, chirps_per_frame: typing.SupportsInt | typing.SupportsIndex = 64, rx: typing.SupportsInt | typing.SupportsIndex = 2, element_spacing_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, sampling: str = 'complex', stated_field_of_view_rad: typing.SupportsFloat | typing.SupportsIndex | None = None, required_max_range_m: typing.SupportsFloat | typing.SupportsIndex | None = None, model: SignalModel = ..., tx: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -787,9 +810,7 @@ class SimulationOptions:
     Frame simulator settings (simulation.hpp).
     """
     noise: bool
-    range_doppler_coupling: bool
-    range_migration: bool
-    def __init__(self, targets: collections.abc.Sequence[Scatterer] = [], clutter: collections.abc.Sequence[Scatterer] = [], leakage_snr_db: typing.SupportsFloat | typing.SupportsIndex | None = None, leakage_range_m: typing.SupportsFloat | typing.SupportsIndex = 0.3, leakage_drift_hz: typing.SupportsFloat | typing.SupportsIndex = 0.0, noise_power: typing.SupportsFloat | typing.SupportsIndex = 1.0, noise: bool = True, range_doppler_coupling: bool = False, range_migration: bool = False, adc_bits: typing.SupportsInt | typing.SupportsIndex = 0, adc_full_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
+    def __init__(self, targets: collections.abc.Sequence[Scatterer] = [], clutter: collections.abc.Sequence[Scatterer] = [], leakage_snr_db: typing.SupportsFloat | typing.SupportsIndex | None = None, leakage_range_m: typing.SupportsFloat | typing.SupportsIndex = 0.3, leakage_drift_hz: typing.SupportsFloat | typing.SupportsIndex = 0.0, noise_power: typing.SupportsFloat | typing.SupportsIndex = 1.0, noise: bool = True, adc_bits: typing.SupportsInt | typing.SupportsIndex = 0, adc_full_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
         ...
     @property
     def adc_bits(self) -> int:
@@ -1065,8 +1086,7 @@ class FftOptions:
     """
     cfar: CfarOptions
     map: RangeDopplerOptions
-    range_doppler_coupling: bool
-    def __init__(self, map: RangeDopplerOptions = ..., cfar: CfarOptions = ..., range_doppler_coupling: bool = False, max_detections: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+    def __init__(self, map: RangeDopplerOptions = ..., cfar: CfarOptions = ..., max_detections: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
     @property
     def max_detections(self) -> int:
@@ -1152,9 +1172,8 @@ class RefineOptions:
     """
     Full-data likelihood refinement (Newton + cyclic RELAX).
     """
-    range_doppler_coupling: bool
     remove_chirp_mean: bool
-    def __init__(self, max_sweeps: typing.SupportsInt | typing.SupportsIndex = 50, newton_iterations: typing.SupportsInt | typing.SupportsIndex = 20, tolerance_bins: typing.SupportsFloat | typing.SupportsIndex = 1e-06, remove_chirp_mean: bool = False, range_doppler_coupling: bool = False, merge_bins: typing.SupportsFloat | typing.SupportsIndex = 0.25, min_snr_db: typing.SupportsFloat | typing.SupportsIndex = 13.0, threads: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
+    def __init__(self, max_sweeps: typing.SupportsInt | typing.SupportsIndex = 50, newton_iterations: typing.SupportsInt | typing.SupportsIndex = 20, tolerance_bins: typing.SupportsFloat | typing.SupportsIndex = 1e-06, remove_chirp_mean: bool = False, merge_bins: typing.SupportsFloat | typing.SupportsIndex = 0.25, min_snr_db: typing.SupportsFloat | typing.SupportsIndex = 13.0, threads: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
         ...
     @property
     def max_sweeps(self) -> int:
@@ -1448,9 +1467,9 @@ def builtin_layout(name: str) -> Layout:
     """
 def builtin_layout_names() -> list[str]:
     ...
-def calibrate(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, options: CalibrationOptions | None = None, site_height_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> CalibrationResult:
+def calibrate(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, options: CalibrationOptions | None = None, site_height_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, radar_ids: collections.abc.Sequence[str] | None = None) -> CalibrationResult:
     """
-    The paper's method end to end (eqs. (5), (12)-(25), Nowak 2019). ValueError naming the field and the 0-based plot index on bad input or when no common epoch exists.
+    The paper's method end to end (eqs. (5), (12)-(25), Nowak 2019). fmcwnet.InputError (source, 0-based index, field) on bad input or when no common epoch exists.
     """
 def calibrate_batch(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, sigma_range_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, sigma_azimuth_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, options: BatchOptions | None = None, track_time_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, track_enu_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None, radar_ids: collections.abc.Sequence[str] | None = None) -> BatchResult:
     """
@@ -1460,17 +1479,25 @@ def cfar(map: RangeDopplerMap, options: CfarOptions = ...) -> dict:
     """
     CFAR on a RangeDopplerMap: {'detected': bool (P_fft, N_fft), 'threshold': (P_fft, N_fft) (0 outside the valid range bins), 'peaks': [CfarPeak] one per cluster, strongest first}.
     """
+def check_plots(sites: typing.SupportsInt | typing.SupportsIndex, time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> None:
+    """
+    The plots' checks of both calibration methods (fmcwnet/calibration/checks.hpp); fmcwnet.InputError (source 'plots', 0-based index, field).
+    """
 def check_route(layout: Layout, step_s: typing.SupportsFloat | typing.SupportsIndex = 0.1, turn_window_s: typing.SupportsFloat | typing.SupportsIndex = 5.0) -> dict:
     """
     The paper's route criteria measured on a layout's route (per-radar arrays).
+    """
+def check_sites(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_range_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, sigma_azimuth_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, radar_ids: collections.abc.Sequence[str] | None = None) -> None:
+    """
+    The sites' checks of both calibration methods (fmcwnet/calibration/checks.hpp); fmcwnet.InputError (source 'sites', 0-based index, field).
     """
 def choi2018_waveform() -> Waveform:
     """
     The paper's radar preset (docs/detection.md).
     """
-def crb(waveform: Waveform, target: Detection, snr_db: typing.SupportsFloat | typing.SupportsIndex, coupling: bool = False) -> CrbResult:
+def crb(waveform: Waveform, target: Detection, snr_db: typing.SupportsFloat | typing.SupportsIndex) -> CrbResult:
     """
-    CRB of one target's range, radial velocity and azimuth; snr_db per sample and element (|a|^2 / noise).
+    CRB of one target's range, radial velocity and azimuth at the frame start under waveform.model; snr_db per sample and element (|a|^2 / noise).
     """
 def crlb(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], truth_time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], truth_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], options: BatchOptions | None = None, track_time_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, track_enu_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None) -> dict:
     """
@@ -1512,6 +1539,10 @@ def music_spectrum(cube: typing.Any, waveform: Waveform, options: MusicOptions =
     """
     Paper-mode pseudo-spectrum (after the options' clutter mitigation); 'direct' is the slow reference.
     """
+def paper_sensor_sets() -> dict:
+    """
+    The sets the Monte Carlo draws each radar's settings from (Nowak 2019, section 3, points 2e-2h), and the bias limit: {sigma_range_set_m, sigma_azimuth_set_rad, scan_rate_set_hz, max_bias_rad}.
+    """
 def parse_faults(faults: str) -> FaultOptions:
     """
     'clock,missed,false,height,site,range-bias' (any subset), 'realistic' (all) or 'none'. ValueError naming an unknown fault.
@@ -1528,6 +1559,14 @@ def refine(cube: typing.Any, waveform: Waveform, initial: collections.abc.Sequen
 @typing.overload
 def refine(cube: typing.Any, waveform: Waveform, initial: DetectionResult, options: RefineOptions = ...) -> RefineResult:
     ...
+def require_plots(duration_s: typing.SupportsFloat | typing.SupportsIndex, total_rate_hz: typing.SupportsFloat | typing.SupportsIndex, source: str = 'options', field: str = 'scan_rate_hz') -> None:
+    """
+    fmcwnet.InputError unless the flight's plots fit the core's budget (MAX_PLOTS).
+    """
+def run_settings(layout: Layout | str, run: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> FlightScenario:
+    """
+    Run `run`'s sensor settings of montecarlo(layout, seed=seed): Rng(seed, run), the paper's sets (scan phases NaN: drawn by the simulator).
+    """
 def simulate_flight(scenario: FlightScenario, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> dict:
     """
     Plots in the real-data format, sorted by time, plus the truth (see _core.pyi).
@@ -1536,8 +1575,18 @@ def simulate_frame(waveform: Waveform, options: SimulationOptions) -> Simulation
     """
     One frame of beat samples, (L, P, N) complex128 (seeded).
     """
+def simulate_run(scenario: FlightScenario, run: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> dict:
+    """
+    Run `run` of montecarlo(seed=seed) as a flight (same dict as simulate_flight): with the scenario of run_settings(layout, run, seed) exactly the plots that run solves.
+    """
 def solve_assignment(cost: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"]) -> list[int]:
     """
     Minimum-cost assignment (Hungarian): per row the column or -1.
     """
+def wrap_angle(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    """
+    Angle(s) in radians wrapped to (-pi, pi] (the one wrap of docs/conventions.md): a float for a float, else an array.
+    """
+MAX_PLOTS: float = 10000000.0
+MEMORY_BUDGET_BYTES: float = 4294967296.0
 __version__: str = '0.1.0'

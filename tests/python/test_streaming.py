@@ -70,7 +70,7 @@ def test_each_object_is_one_unbroken_track(plots):
 def _crb(radar, drone):
     return _core.crb(radar.waveform, _core.Detection(range_m=drone.range_m, azimuth_rad=drone.azimuth_rad,
                                                      radial_velocity_mps=drone.radial_velocity_mps),
-                     drone.snr_db, coupling=True)
+                     drone.snr_db)
 
 
 # The plots are the detector's measurements; the target is an RMSE within 2 x CRB. Azimuth meets it

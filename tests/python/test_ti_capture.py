@@ -126,8 +126,11 @@ def test_tdm_frame_carries_the_slot_doppler_phase(ti):
     def close(a, b):
         return abs((a - b + math.pi) % (2 * math.pi) - math.pi) < 0.01
 
-    array_phase = 2 * math.pi * w.rx * w.spacing_m / w.wavelength_m * math.sin(az)
-    slot_phase = 2 * math.pi * 2 * v / w.wavelength_m * w.slot_s
+    # Array phase and the Doppler over one slot at the sweep's mean frequency (both phases follow
+    # the instantaneous frequency f_0 + S t_n, conventions.md).
+    centre_hz = w.carrier_hz + w.slope_hz_per_s * (w.samples_per_chirp - 1) / 2 * w.sample_period_s
+    array_phase = 2 * math.pi * w.rx * w.spacing_m * centre_hz / 299_792_458.0 * math.sin(az)
+    slot_phase = 2 * math.pi * 2 * v * centre_hz / 299_792_458.0 * w.slot_s
     assert close(phase_step(cube), array_phase + slot_phase)
     assert close(phase_step(compensate_tdm_motion(cube, ti, v)), array_phase)
 
@@ -139,8 +142,7 @@ def test_tdm_motion_compensation_removes_the_azimuth_bias(ti, method):
     # or splits it (MUSIC); with it the error is that of the same estimator on an 8-element array
     # sampled all at once (no TDM, same target, same noise draws). Table: docs/formats.md.
     truth = math.radians(20.0)
-    bound = _core.crb(ti.waveform, _core.Detection(range_m=12.0, azimuth_rad=truth, radial_velocity_mps=10.0), 10.0,
-                      coupling=True).azimuth_rad
+    bound = _core.crb(ti.waveform, _core.Detection(range_m=12.0, azimuth_rad=truth, radial_velocity_mps=10.0), 10.0).azimuth_rad
     doc = ti.to_dict()
     doc["waveform"]["rx"] = ti.waveform.elements
     del doc["waveform"]["tx"]

@@ -22,7 +22,9 @@ def site_codes(sites: Sites) -> Dict[Tuple[int, int], int]:
     """(SAC, SIC) -> index into ``sites``, from the ``sac``,``sic`` columns of the sites' file."""
     if sites.source is None:
         raise InputError("the sites carry no file to read sac,sic from", field="sac")
-    t = read_csv_columns(sites.source, [], text=["radar"], optional_numeric=["sac", "sic"])
+    t = read_csv_columns(sites.source, [], text=["radar"], optional_numeric=["sac", "sic"],
+                         known=("east_m", "north_m", "up_m", "lat_deg", "lon_deg", "height_m", "sigma_range_m",
+                                "sigma_azimuth_deg", "heading_deg", "fov_deg", "clock_offset_s"))
     if "sac" not in t or "sic" not in t:
         raise InputError("needs sac,sic columns to map ASTERIX data sources to radars", source=sites.source, row=1)
     index = sites.index()

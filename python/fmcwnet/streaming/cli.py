@@ -43,11 +43,16 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.set_defaults(func=_detect_stream)
 
 
+# Other SITES.csv columns (docs/calibration.md, docs/network.md): allowed, not used here.
+_SITE_COLUMNS = ("east_m", "north_m", "up_m", "sigma_range_m", "sigma_azimuth_deg", "fov_deg", "clock_offset_s")
+
+
 def site_row(path: str, radar_id: str) -> Dict[str, float]:
     """The numeric columns heading_deg, sac, sic, lat_deg, lon_deg, height_m of radar ``radar_id``
     in SITES.csv (those present; NaN where empty)."""
     t = read_csv_columns(path, [], text=["radar"],
-                         optional_numeric=["heading_deg", "sac", "sic", "lat_deg", "lon_deg", "height_m"])
+                         optional_numeric=["heading_deg", "sac", "sic", "lat_deg", "lon_deg", "height_m"],
+                         known=_SITE_COLUMNS)
     for k, name in enumerate(t["radar"]):
         if name == radar_id:
             out = {c: float(t[c][k]) for c in t if c not in ("radar", "_rows")}
