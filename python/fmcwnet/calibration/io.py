@@ -89,7 +89,7 @@ def read_sites(path: PathLike, *, origin_index: int = 0) -> Sites:
     """
     t = read_csv_columns(path, [], text=["radar"],
                          optional_numeric=["sigma_range_m", "sigma_azimuth_deg", "heading_deg", "fov_deg"],
-                         alternatives=[_GEODETIC, _ENU])
+                         alternatives=[_GEODETIC, _ENU], known=("sac", "sic"))  # sac,sic: ASTERIX plots
     rows = t["_rows"]
     ids: List[str] = t["radar"]
     n = len(ids)
