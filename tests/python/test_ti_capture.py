@@ -137,8 +137,8 @@ def test_tdm_frame_carries_the_slot_doppler_phase(ti):
 
 @pytest.mark.parametrize("method", ["fft", "music"])
 def test_tdm_motion_compensation_removes_the_azimuth_bias(ti, method):
-    # A 10 m/s target at 20 deg, simulated with the exact moving-target terms (coupling, migration,
-    # conventions.md). Without compensation the slot phase biases the azimuth by degrees (FFT chain)
+    # A 10 m/s target at 20 deg, simulated with the exact moving-target model (the simulator's
+    # default: coupling, migration, instantaneous frequency; conventions.md). Without compensation the slot phase biases the azimuth by degrees (FFT chain)
     # or splits it (MUSIC); with it the error is that of the same estimator on an 8-element array
     # sampled all at once (no TDM, same target, same noise draws). Table: docs/formats.md.
     truth = math.radians(20.0)
@@ -147,13 +147,12 @@ def test_tdm_motion_compensation_removes_the_azimuth_bias(ti, method):
     doc["waveform"]["rx"] = ti.waveform.elements
     del doc["waveform"]["tx"]
     at_once = radar_from_dict(doc)
-    exact = {"range_doppler_coupling": True, "range_migration": True}
     plain, compensated, reference = [], [], []
     for seed in range(1, 17):
-        cube = simulate_frame(ti, [Target(12.0, truth, 10.0, 10.0)], seed=seed, **exact)
+        cube = simulate_frame(ti, [Target(12.0, truth, 10.0, 10.0)], seed=seed)
         plain.append(math.radians(detect(cube, ti, method).detections["azimuth_deg"][0]) - truth)
         compensated.append(math.radians(detect_tdm(cube, ti, method).detections["azimuth_deg"][0]) - truth)
-        same = simulate_frame(at_once, [Target(12.0, truth, 10.0, 10.0)], seed=seed, **exact)
+        same = simulate_frame(at_once, [Target(12.0, truth, 10.0, 10.0)], seed=seed)
         reference.append(math.radians(detect(same, at_once, method).detections["azimuth_deg"][0]) - truth)
 
     def rmse(e):
