@@ -110,7 +110,7 @@ void bind_detection_refinement(py::module_& m) {
           "plan",
           [](const ZoomOptions& o, const Waveform& w, const MusicOptions& estimator) {
             const ZoomPlan p =
-                plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, estimator, o);
+                plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.elements(), estimator, o);
             py::dict d;
             d["range_decimation"] = p.fast.factor;
             d["range_taps"] = p.fast.taps;

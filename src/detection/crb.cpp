@@ -30,7 +30,7 @@ CrbResult crb(const Waveform& w, const Detection& target, double snr_db) {
       std::isfinite(target.azimuth_rad) && std::abs(target.azimuth_rad) < 0.5 * kPi,
       "crb: target azimuth_rad must be inside (-pi/2, pi/2), got " << target.azimuth_rad);
   const auto var =
-      frequency_crb(w.samples_per_chirp, w.chirps_per_frame, w.rx, std::pow(10.0, snr_db / 10.0));
+      frequency_crb(w.samples_per_chirp, w.chirps_per_frame, w.elements(), std::pow(10.0, snr_db / 10.0));
   const auto J = tone_jacobian(w, target);  // cycles per (m, m/s, rad)
   // Fisher information of (R, v, phi): sum over the axes with two or more samples of
   // (2 pi J_i)^T (2 pi J_i) / var_i, normalised to a unit diagonal before the eigen-decomposition.

@@ -29,7 +29,7 @@ void check_zoom_options(const Waveform& w, const MusicOptions& e, const ZoomOpti
   FMCWNET_REQUIRE(o.max_model_order >= 1,
                   "zoom.max_model_order must be >= 1, got " << o.max_model_order);
   lowpass_length(1, o.stopband_db);  // zoom.stopband_db range
-  plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, e, o);  // decimations, snapshot_ratio
+  plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.elements(), e, o);  // decimations, snapshot_ratio
   check_refine_options(o.refine);
 }
 
@@ -88,7 +88,7 @@ struct Detector::Impl {
     result.detections.reserve(kReservedDetections);
     coarse.peaks.reserve(kReservedDetections);
     if (options.method == DetectionMethod::kZoom)
-      plan = plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.rx, options.estimator,
+      plan = plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.elements(), options.estimator,
                        options.zoom);
   }
 
@@ -96,11 +96,11 @@ struct Detector::Impl {
   void check_frame(CubeView<T> c) const {
     const Waveform& w = waveform;
     FMCWNET_REQUIRE(c.data != nullptr, "frame has no data");
-    FMCWNET_REQUIRE(c.L == w.rx && c.P == w.chirps_per_frame && c.N == w.samples_per_chirp,
+    FMCWNET_REQUIRE(c.L == w.elements() && c.P == w.chirps_per_frame && c.N == w.samples_per_chirp,
                     "frame shape (" << c.L << ", " << c.P << ", " << c.N
                                     << ") does not match the waveform (rx, chirps_per_frame, "
                                        "samples_per_chirp) = ("
-                                    << w.rx << ", " << w.chirps_per_frame << ", "
+                                    << w.elements() << ", " << w.chirps_per_frame << ", "
                                     << w.samples_per_chirp << ")");
     const T* x = reinterpret_cast<const T*>(c.data);
     bool finite = true;
@@ -271,11 +271,11 @@ const DetectionResult& Detector::process(Int16CubeView frame) {
   const Waveform& w = impl_->waveform;
   FMCWNET_REQUIRE(frame.data != nullptr, "frame has no data");
   FMCWNET_REQUIRE(
-      frame.L == w.rx && frame.P == w.chirps_per_frame && frame.N == w.samples_per_chirp,
+      frame.L == w.elements() && frame.P == w.chirps_per_frame && frame.N == w.samples_per_chirp,
       "frame shape (" << frame.L << ", " << frame.P << ", " << frame.N
                       << ", 2) does not match the waveform (rx, chirps_per_frame, "
                          "samples_per_chirp, 2) = ("
-                      << w.rx << ", " << w.chirps_per_frame << ", " << w.samples_per_chirp
+                      << w.elements() << ", " << w.chirps_per_frame << ", " << w.samples_per_chirp
                       << ", 2)");
   CubeF& c = impl_->converted;
   if (c.data.size() != frame.size()) c = CubeF(frame.L, frame.P, frame.N);

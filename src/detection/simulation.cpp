@@ -25,7 +25,7 @@ void check_scatterer(const Waveform& w, const Scatterer& s, const char* list, st
   // One rule for the simulator's scatterers (the Python API and CLI use it): inside the
   // waveform's unambiguous range, field of view and velocity, with an SNR whose amplitude is
   // finite in the cube. source = "targets" / "clutter", index i, the field.
-  const double fov = w.rx >= 2 ? w.field_of_view_rad() : 0.5 * kPi;
+  const double fov = w.elements() >= 2 ? w.field_of_view_rad() : 0.5 * kPi;
   const double vmax = w.max_velocity_mps();
   FMCWNET_REQUIRE_AT(std::isfinite(s.range_m) && s.range_m > 0.0 && s.range_m < w.max_range_m(),
                      list, i, "range_m",
@@ -118,6 +118,7 @@ std::vector<cd> dechirp(const std::vector<cd>& tx, const std::vector<cd>& rx) {
 
 SimulationResult simulate_frame(const Waveform& w, const SimulationOptions& o) {
   w.validate();
+  if (w.tx > 1) return simulate_tdm_frame(w, o);
   for (std::size_t i = 0; i < o.targets.size(); ++i)
     check_scatterer(w, o.targets[i], "targets", i, false);
   for (std::size_t i = 0; i < o.clutter.size(); ++i)

@@ -33,7 +33,7 @@ double phase_cycles(const Waveform& w, const Params& x, double l, double p, doub
 
 // The gradient at the cube's centre: central differences, exact for the quadratic phase.
 NormalizedTone tone_of(const Waveform& w, const Params& x) {
-  const double lc = 0.5 * (w.rx - 1), pc = 0.5 * (w.chirps_per_frame - 1),
+  const double lc = 0.5 * (w.elements() - 1), pc = 0.5 * (w.chirps_per_frame - 1),
                nc = 0.5 * (w.samples_per_chirp - 1);
   auto at = [&](double l, double p, double n) { return phase_cycles(w, x, l, p, n); };
   NormalizedTone t;
@@ -71,7 +71,7 @@ double beat_cycles(const Waveform& w, const Detection& t, double l, double p, do
 
 double migration_cycles(const Waveform& w, const Detection& t) {
   const Params x = params_of(t);
-  const double lc = 0.5 * (w.rx - 1), pc = 0.5 * (w.chirps_per_frame - 1),
+  const double lc = 0.5 * (w.elements() - 1), pc = 0.5 * (w.chirps_per_frame - 1),
                nc = 0.5 * (w.samples_per_chirp - 1);
   auto at = [&](double dp, double dn) { return phase_cycles(w, x, lc, pc + dp, nc + dn); };
   return 0.25 * (at(1.0, 1.0) - at(1.0, -1.0) - at(-1.0, 1.0) + at(-1.0, -1.0));

@@ -56,11 +56,17 @@ void Waveform::validate() const {
                      "must be at least 1, got " << chirps_per_frame);
   FMCWNET_REQUIRE_AT(rx >= 1, "waveform", InvalidInput::kNoIndex, "rx",
                      "must be at least 1, got " << rx);
+  FMCWNET_REQUIRE_AT(tx >= 1, "waveform", InvalidInput::kNoIndex, "tx",
+                     "must be at least 1, got " << tx);
+  FMCWNET_REQUIRE_AT(slot_s() >= chirp_s * (1.0 - 1e-12), "waveform", InvalidInput::kNoIndex,
+                     "chirp_interval_s",
+                     "(" << chirp_interval_s << " s, the chirp loop) must hold tx (" << tx
+                         << ") chirps of chirp_s (" << chirp_s << " s)");
   FMCWNET_REQUIRE_AT(
       std::isfinite(element_spacing_m) && element_spacing_m >= 0.0, "waveform", InvalidInput::kNoIndex, "element_spacing_m",
                      "must be >= 0 (0 = one wavelength), got " << element_spacing_m);
-  require_memory(8.0 * samples_per_chirp * chirps_per_frame * rx, "waveform", "samples_per_chirp",
-                 "a frame of rx * chirps_per_frame * samples_per_chirp complex samples");
+  require_memory(8.0 * samples_per_chirp * chirps_per_frame * elements(), "waveform", "samples_per_chirp",
+                 "a frame of tx * rx * chirps_per_frame * samples_per_chirp complex samples");
   const double sampled_s = samples_per_chirp / sample_rate_hz;
   FMCWNET_REQUIRE_AT(sampled_s <= chirp_s * (1.0 + 1e-9), "waveform", InvalidInput::kNoIndex, "samples_per_chirp",
                      "samples_per_chirp / sample_rate_hz = "
@@ -72,7 +78,7 @@ void Waveform::validate() const {
     const double fov = *stated_field_of_view_rad;
     FMCWNET_REQUIRE_AT(std::isfinite(fov) && fov > 0.0 && fov <= 0.5 * kPi, "waveform", InvalidInput::kNoIndex, "stated_field_of_view_deg",
                      "must be in (0, 90] deg, got " << rad_to_deg(fov));
-    FMCWNET_REQUIRE_AT(rx < 2 || fov <= field_of_view_rad() * (1.0 + 1e-12), "waveform", InvalidInput::kNoIndex, "element_spacing_m",
+    FMCWNET_REQUIRE_AT(elements() < 2 || fov <= field_of_view_rad() * (1.0 + 1e-12), "waveform", InvalidInput::kNoIndex, "element_spacing_m",
                      "("
                         << spacing_m() << " m) makes the stated field of view +-" << rad_to_deg(fov)
                         << " deg ambiguous: the unambiguous one is +-"

@@ -150,3 +150,30 @@ def test_interrupt_keeps_a_valid_shorter_plots_file(crossing, tmp_path, monkeypa
         table = list(csv.DictReader(fh))
     assert table and max(float(t["time_s"]) for t in table) == pytest.approx(19 * PERIOD_S)
     assert [p.name for p in tmp_path.iterdir()] == ["plots.csv"]
+
+
+def test_tracker_options_are_validated_by_name():
+    from fmcwnet.streaming import as_tracker_options
+
+    assert as_tracker_options({"confirm_hits": 2}).confirm_hits == 2
+    with pytest.raises(ValueError, match="tracker.confirm_hit: unknown option"):
+        as_tracker_options({"confirm_hit": 2})
+    with pytest.raises(ValueError, match="tracker.max_misses"):
+        as_tracker_options({"max_misses": 0})
+
+
+def test_cli_asterix_output_matches_the_csv(crossing, tmp_path, run_cli):
+    from fmcwnet.asterix import CAT010_RANGE_LSB_M, THETA_LSB_DEG, read_asterix_reports
+
+    _, path = crossing
+    out, ast = tmp_path / "plots.csv", tmp_path / "plots.ast"
+    r = run_cli("detect-stream", path, "--method", "fft", "-o", out, "--asterix", ast, "--sac", "3", "--sic", "4")
+    assert r.returncode == 0, r.stderr
+    with open(out, newline="") as fh:
+        table = list(csv.DictReader(fh))
+    reports = read_asterix_reports(ast)
+    assert len(reports) == len(table)
+    for row, rep in zip(table, reports):
+        assert (rep.sac, rep.sic, rep.track_id) == (3, 4, int(row["track_id"]))
+        assert abs(rep.range_m - float(row["range_m"])) <= CAT010_RANGE_LSB_M
+        assert abs((rep.azimuth_deg - float(row["azimuth_deg"]) + 180) % 360 - 180) <= THETA_LSB_DEG

@@ -10,21 +10,24 @@ import numpy as np
 
 from ..detection import api as detection_api
 from ..detection.radar import Radar
+from ..detection.tdm import detect_tdm
 
 __all__ = ["frame_detector"]
 
 
 def frame_detector(radar: Radar, method: str = "music", threads: int = 0) -> Callable[[np.ndarray], np.ndarray]:
-    """A callable cube -> (n, 4) float array [range_m, azimuth_rad, radial_velocity_mps, power_db]."""
-    detector_class = getattr(detection_api, "Detector", None)
-    if detector_class is not None and method == "music":
-        detector = detector_class(radar, threads=threads)
+    """A callable cube -> (n, 4) float array [range_m, azimuth_rad, radial_velocity_mps, power_db].
+    TDM-MIMO radars (tx > 1) get the motion-compensated azimuths of :func:`detect_tdm`."""
+    detector_class = getattr(detection_api, "Detector", None)  # the streaming detector, once on main
+    if detector_class is not None and radar.waveform.tx == 1:
+        detector = detector_class(radar, threads=threads) if method == "music" else \
+            detector_class(radar, threads=threads, method=method)
 
         def run(cube: np.ndarray) -> np.ndarray:
             return _rows(detector.process(cube))
     else:
         def run(cube: np.ndarray) -> np.ndarray:
-            return _rows(detection_api.detect(cube, radar, method, threads=threads))
+            return _rows(detect_tdm(cube, radar, method, threads=threads))
     return run
 
 
