@@ -172,14 +172,16 @@ def test_check_cube_keeps_good_cubes(radar, frame):
     assert check_cube(strided, radar).flags.c_contiguous
 
 
-@pytest.mark.parametrize("target,text", [
-    (Target(0.0), r"outside \(0"), (Target(500.0), "unambiguous range"),
-    (Target(50.0, math.radians(31.0)), "field of view"), (Target(50.0, 0.0, 40.0), "radial velocity"),
-    (Target(50.0, 0.0, float("nan")), "finite"),
+@pytest.mark.parametrize("target,field,text", [
+    (Target(0.0), "range_m", "unambiguous range"), (Target(500.0), "range_m", "unambiguous range"),
+    (Target(50.0, math.radians(31.0)), "azimuth_deg", "field of view"),
+    (Target(50.0, 0.0, 40.0), "radial_velocity_mps", "unambiguous velocity"),
+    (Target(50.0, 0.0, float("nan")), "radial_velocity_mps", "finite"),
 ])
-def test_simulate_rejects_aliased_targets(radar, target, text):
-    with pytest.raises(InputError, match=text):
+def test_simulate_rejects_aliased_targets(radar, target, field, text):
+    with pytest.raises(InputError, match=text) as err:  # the core's one rule (check_scatterer)
         simulate_frame(radar, [target])
+    assert (err.value.source, err.value.index, err.value.field) == ("targets", 0, field)
 
 
 def test_simulate_rejects_moving_clutter(radar):
