@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_route', 'choi2018_waveform', 'crb', 'crlb', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'simulate_flight', 'simulate_frame', 'solve_assignment']
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MAX_PLOTS', 'MEMORY_BUDGET_BYTES', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_plots', 'check_route', 'check_sites', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'require_plots', 'simulate_flight', 'simulate_frame', 'solve_assignment']
 class CalibrationOptions:
     """
     Options of the paper's per-epoch method (Nowak 2019).
@@ -15,6 +15,10 @@ class CalibrationOptions:
         ...
     def __repr__(self) -> str:
         ...
+    def validate(self, radars: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        The options' own checks for a network of `radars`: fmcwnet.InputError (source 'options', field).
+        """
     @property
     def assumed_elevation_rad(self) -> float:
         ...
@@ -242,6 +246,10 @@ class BatchOptions:
         ...
     def __repr__(self) -> str:
         ...
+    def validate(self) -> None:
+        """
+        The options' own checks: fmcwnet.InputError (source 'options', field).
+        """
     @property
     def acceleration_huber_k(self) -> float:
         ...
@@ -1436,9 +1444,9 @@ def builtin_layout(name: str) -> Layout:
     """
 def builtin_layout_names() -> list[str]:
     ...
-def calibrate(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, options: CalibrationOptions | None = None, site_height_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> CalibrationResult:
+def calibrate(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, options: CalibrationOptions | None = None, site_height_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, radar_ids: collections.abc.Sequence[str] | None = None) -> CalibrationResult:
     """
-    The paper's method end to end (eqs. (5), (12)-(25), Nowak 2019). ValueError naming the field and the 0-based plot index on bad input or when no common epoch exists.
+    The paper's method end to end (eqs. (5), (12)-(25), Nowak 2019). fmcwnet.InputError (source, 0-based index, field) on bad input or when no common epoch exists.
     """
 def calibrate_batch(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, sigma_range_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, sigma_azimuth_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, options: BatchOptions | None = None, track_time_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, track_enu_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None, radar_ids: collections.abc.Sequence[str] | None = None) -> BatchResult:
     """
@@ -1448,9 +1456,17 @@ def cfar(map: RangeDopplerMap, options: CfarOptions = ...) -> dict:
     """
     CFAR on a RangeDopplerMap: {'detected': bool (P_fft, N_fft), 'threshold': (P_fft, N_fft) (0 outside the valid range bins), 'peaks': [CfarPeak] one per cluster, strongest first}.
     """
+def check_plots(sites: typing.SupportsInt | typing.SupportsIndex, time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> None:
+    """
+    The plots' checks of both calibration methods (fmcwnet/calibration/checks.hpp); fmcwnet.InputError (source 'plots', 0-based index, field).
+    """
 def check_route(layout: Layout, step_s: typing.SupportsFloat | typing.SupportsIndex = 0.1, turn_window_s: typing.SupportsFloat | typing.SupportsIndex = 5.0) -> dict:
     """
     The paper's route criteria measured on a layout's route (per-radar arrays).
+    """
+def check_sites(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_range_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, sigma_azimuth_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, radar_ids: collections.abc.Sequence[str] | None = None) -> None:
+    """
+    The sites' checks of both calibration methods (fmcwnet/calibration/checks.hpp); fmcwnet.InputError (source 'sites', 0-based index, field).
     """
 def choi2018_waveform() -> Waveform:
     """
@@ -1516,6 +1532,10 @@ def refine(cube: typing.Any, waveform: Waveform, initial: collections.abc.Sequen
 @typing.overload
 def refine(cube: typing.Any, waveform: Waveform, initial: DetectionResult, options: RefineOptions = ...) -> RefineResult:
     ...
+def require_plots(duration_s: typing.SupportsFloat | typing.SupportsIndex, total_rate_hz: typing.SupportsFloat | typing.SupportsIndex, source: str = 'options', field: str = 'scan_rate_hz') -> None:
+    """
+    fmcwnet.InputError unless the flight's plots fit the core's budget (MAX_PLOTS).
+    """
 def simulate_flight(scenario: FlightScenario, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> dict:
     """
     Plots in the real-data format, sorted by time, plus the truth (see _core.pyi).
@@ -1528,4 +1548,6 @@ def solve_assignment(cost: typing.Annotated[numpy.typing.NDArray[numpy.float64],
     """
     Minimum-cost assignment (Hungarian): per row the column or -1.
     """
+MAX_PLOTS: float = 10000000.0
+MEMORY_BUDGET_BYTES: float = 4294967296.0
 __version__: str = '0.1.0'
