@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MAX_PLOTS', 'MEMORY_BUDGET_BYTES', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_plots', 'check_route', 'check_sites', 'choi2018_waveform', 'crb', 'crlb', 'detect_fft', 'detect_music', 'detect_zoom', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'require_plots', 'simulate_flight', 'simulate_frame', 'solve_assignment']
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MAX_PLOTS', 'MEMORY_BUDGET_BYTES', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SignalModel', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_plots', 'check_route', 'check_sites', 'choi2018_waveform', 'crb', 'crlb', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'parse_faults', 'range_doppler_map', 'refine', 'require_plots', 'simulate_flight', 'simulate_frame', 'solve_assignment']
 class CalibrationOptions:
     """
     Options of the paper's per-epoch method (Nowak 2019).
@@ -624,12 +624,27 @@ class FaultMonteCarloResult:
     @property
     def sigma_range_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
+class SignalModel:
+    """
+    Terms of the exact de-chirped phase the data hold (tone_map.hpp); all on by default, off only for data already compensated for a term.
+    """
+    __hash__: typing.ClassVar[None] = None
+    instantaneous_frequency: bool
+    range_doppler_coupling: bool
+    range_migration: bool
+    def __eq__(self, arg0: SignalModel) -> bool:
+        ...
+    def __init__(self, range_doppler_coupling: bool = True, range_migration: bool = True, instantaneous_frequency: bool = True) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
 class Waveform:
     """
     FMCW waveform and receive array (Choi 2018, section 2). SI units.
     """
+    model: SignalModel
     sampling: str
-    def __init__(self, carrier_hz: typing.SupportsFloat | typing.SupportsIndex = 24025000000.0, bandwidth_hz: typing.SupportsFloat | typing.SupportsIndex = 200000000.0, chirp_s: typing.SupportsFloat | typing.SupportsIndex = 0.0002048, chirp_interval_s: typing.SupportsFloat | typing.SupportsIndex = 0.00025, sample_rate_hz: typing.SupportsFloat | typing.SupportsIndex = 12500000.0, samples_per_chirp: typing.SupportsInt | typing.SupportsIndex = 2560, chirps_per_frame: typing.SupportsInt | typing.SupportsIndex = 64, rx: typing.SupportsInt | typing.SupportsIndex = 2, element_spacing_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, sampling: str = 'complex', stated_field_of_view_rad: typing.SupportsFloat | typing.SupportsIndex | None = None, required_max_range_m: typing.SupportsFloat | typing.SupportsIndex | None = None) -> None:
+    def __init__(self, carrier_hz: typing.SupportsFloat | typing.SupportsIndex = 24025000000.0, bandwidth_hz: typing.SupportsFloat | typing.SupportsIndex = 200000000.0, chirp_s: typing.SupportsFloat | typing.SupportsIndex = 0.0002048, chirp_interval_s: typing.SupportsFloat | typing.SupportsIndex = 0.00025, sample_rate_hz: typing.SupportsFloat | typing.SupportsIndex = 12500000.0, samples_per_chirp: typing.SupportsInt | typing.SupportsIndex = 2560, chirps_per_frame: typing.SupportsInt | typing.SupportsIndex = 64, rx: typing.SupportsInt | typing.SupportsIndex = 2, element_spacing_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, sampling: str = 'complex', stated_field_of_view_rad: typing.SupportsFloat | typing.SupportsIndex | None = None, required_max_range_m: typing.SupportsFloat | typing.SupportsIndex | None = None, model: SignalModel = ...) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -783,9 +798,7 @@ class SimulationOptions:
     Frame simulator settings (simulation.hpp).
     """
     noise: bool
-    range_doppler_coupling: bool
-    range_migration: bool
-    def __init__(self, targets: collections.abc.Sequence[Scatterer] = [], clutter: collections.abc.Sequence[Scatterer] = [], leakage_snr_db: typing.SupportsFloat | typing.SupportsIndex | None = None, leakage_range_m: typing.SupportsFloat | typing.SupportsIndex = 0.3, leakage_drift_hz: typing.SupportsFloat | typing.SupportsIndex = 0.0, noise_power: typing.SupportsFloat | typing.SupportsIndex = 1.0, noise: bool = True, range_doppler_coupling: bool = False, range_migration: bool = False, adc_bits: typing.SupportsInt | typing.SupportsIndex = 0, adc_full_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
+    def __init__(self, targets: collections.abc.Sequence[Scatterer] = [], clutter: collections.abc.Sequence[Scatterer] = [], leakage_snr_db: typing.SupportsFloat | typing.SupportsIndex | None = None, leakage_range_m: typing.SupportsFloat | typing.SupportsIndex = 0.3, leakage_drift_hz: typing.SupportsFloat | typing.SupportsIndex = 0.0, noise_power: typing.SupportsFloat | typing.SupportsIndex = 1.0, noise: bool = True, adc_bits: typing.SupportsInt | typing.SupportsIndex = 0, adc_full_scale: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
         ...
     @property
     def adc_bits(self) -> int:
@@ -1061,8 +1074,7 @@ class FftOptions:
     """
     cfar: CfarOptions
     map: RangeDopplerOptions
-    range_doppler_coupling: bool
-    def __init__(self, map: RangeDopplerOptions = ..., cfar: CfarOptions = ..., range_doppler_coupling: bool = False, max_detections: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+    def __init__(self, map: RangeDopplerOptions = ..., cfar: CfarOptions = ..., max_detections: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
     @property
     def max_detections(self) -> int:
@@ -1148,9 +1160,8 @@ class RefineOptions:
     """
     Full-data likelihood refinement (Newton + cyclic RELAX).
     """
-    range_doppler_coupling: bool
     remove_chirp_mean: bool
-    def __init__(self, max_sweeps: typing.SupportsInt | typing.SupportsIndex = 50, newton_iterations: typing.SupportsInt | typing.SupportsIndex = 20, tolerance_bins: typing.SupportsFloat | typing.SupportsIndex = 1e-06, remove_chirp_mean: bool = False, range_doppler_coupling: bool = False, merge_bins: typing.SupportsFloat | typing.SupportsIndex = 0.25, min_snr_db: typing.SupportsFloat | typing.SupportsIndex = 13.0, threads: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
+    def __init__(self, max_sweeps: typing.SupportsInt | typing.SupportsIndex = 50, newton_iterations: typing.SupportsInt | typing.SupportsIndex = 20, tolerance_bins: typing.SupportsFloat | typing.SupportsIndex = 1e-06, remove_chirp_mean: bool = False, merge_bins: typing.SupportsFloat | typing.SupportsIndex = 0.25, min_snr_db: typing.SupportsFloat | typing.SupportsIndex = 13.0, threads: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
         ...
     @property
     def max_sweeps(self) -> int:
@@ -1472,9 +1483,9 @@ def choi2018_waveform() -> Waveform:
     """
     The paper's radar preset (docs/detection.md).
     """
-def crb(waveform: Waveform, target: Detection, snr_db: typing.SupportsFloat | typing.SupportsIndex, coupling: bool = False) -> CrbResult:
+def crb(waveform: Waveform, target: Detection, snr_db: typing.SupportsFloat | typing.SupportsIndex) -> CrbResult:
     """
-    CRB of one target's range, radial velocity and azimuth; snr_db per sample and element (|a|^2 / noise).
+    CRB of one target's range, radial velocity and azimuth at the frame start under waveform.model; snr_db per sample and element (|a|^2 / noise).
     """
 def crlb(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], truth_time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], truth_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], options: BatchOptions | None = None, track_time_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, track_enu_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None) -> dict:
     """
