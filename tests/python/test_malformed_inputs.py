@@ -210,13 +210,11 @@ def test_scan_rate_that_would_hang_plan_route(flight, run_cli, assert_one_line_e
 
 def test_music_work_is_bounded_in_the_core():
     w = _core.Waveform()
-    with pytest.raises(InputError) as err:
-        _core.detect_music(np.zeros((w.rx, w.chirps_per_frame, w.samples_per_chirp), np.complex64), w,
-                           _core.MusicOptions(grid=(2**20,) * 3))
+    with pytest.raises(InputError) as err:  # refused where the options are made or used, never run
+        _core.Detector(w, method="music", estimator=_core.MusicOptions(grid=(2**20,) * 3))
     assert err.value.field == "grid" and "limit" in err.value.reason
     with pytest.raises(InputError) as err:
-        _core.detect_music(np.zeros((w.rx, w.chirps_per_frame, w.samples_per_chirp), np.complex64), w,
-                           _core.MusicOptions(subarray=(128, 16, 2)))
+        _core.Detector(w, method="music", estimator=_core.MusicOptions(subarray=(128, 16, 2)))
     assert err.value.field == "subarray"
 
 
