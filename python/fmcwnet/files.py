@@ -42,7 +42,7 @@ def read_csv_columns(
     text: Sequence[str] = (),
     optional_numeric: Sequence[str] = (),
     alternatives: Sequence[Sequence[str]] = (),
-    known: Sequence[str] = (),
+    known: Optional[Sequence[str]] = None,
 ) -> Dict[str, Any]:
     """Read a CSV file with a header row into columns.
 
@@ -73,8 +73,8 @@ def _read_csv(fh, path, numeric, text, optional_numeric, alternatives, known) ->
     if any(_is_number(h) for h in header if h):  # column names are never numbers: data in row 1
         raise InputError("no header row: the first row holds numbers; add the column names "
                          f"({', '.join(list(text) + list(numeric))}, ...)", source=path, row=1)
-    allowed = list(numeric) + list(text) + list(optional_numeric) + [c for g in alternatives for c in g] + list(known)
-    for h in header:
+    allowed = list(numeric) + list(text) + list(optional_numeric) + [c for g in alternatives for c in g] + list(known or ())
+    for h in header if known is not None else ():  # known=None: other columns are ignored
         if h not in allowed:
             raise InputError(f"unknown column{did_you_mean(h, allowed)}; known: {', '.join(allowed)}",
                              source=path, row=1, field=h)

@@ -69,9 +69,9 @@ def check_output(path: PathLike, inputs: Iterable[Optional[PathLike]] = (), *, f
         raise InputError(f"cannot write in '{folder}': permission denied", source=shown, field=field)
     if out.exists() and not os.access(out, os.W_OK) and not os.access(out.parent, os.W_OK):
         raise InputError("cannot replace this file: permission denied", source=shown, field=field)
-    for given in inputs:
-        if given is not None and _same_file(out, given):
-            raise InputError(f"is the input {os.fspath(given)!r} (the same file); choose another path", source=shown,
+    for given in inputs:  # the path written and the path named (a writer's suffix aside)
+        if given is not None and (_same_file(out, given) or _same_file(Path(path), given)):
+            raise InputError(f"would overwrite an input file ({os.fspath(given)!r}, the same file); choose another path", source=shown,
                              field=field)
     if figure:
         ext = out.suffix.lower().lstrip(".")

@@ -249,7 +249,7 @@ def test_two_plots_of_one_radar_at_one_time(run_cli, assert_one_line_error, flig
     bad = _write(tmp_path / "plots.csv", lines + [lines[4]])
     err = assert_one_line_error(_calibrate(run_cli, flight_dir / "sites.csv", bad, "--method", "paper"), "plots.csv",
                                 "time_s",
-                                "row 5", f"row {len(lines) + 1}")
+                                "repeats", f"row {len(lines) + 1}")
     assert "plot " not in err  # file rows, not the core's 0-based indices
 
 

@@ -122,7 +122,7 @@ def test_outputs_never_overwrite_inputs(run_cli, assert_one_line_error, frame, t
     (["--target", "50,0,0", "--target", "50,0,nan"], "--target 2"),
     (["--target", "900,0,0"], "unambiguous range"),
     (["--target", "50,45,0"], "field of view"),
-    (["--target", "50,0,100"], "radial velocity"),
+    (["--target", "50,0,100"], "radial_velocity_mps"),
     (["--clutter", "30,x"], "--clutter"),
     (["--clutter", "-5"], "clutter 1"),
     ([], "at least one --target"),

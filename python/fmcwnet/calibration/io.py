@@ -89,7 +89,7 @@ def read_sites(path: PathLike, *, origin_index: int = 0) -> Sites:
     """
     t = read_csv_columns(path, [], text=["radar"],
                          optional_numeric=["sigma_range_m", "sigma_azimuth_deg", "heading_deg", "fov_deg"],
-                         alternatives=[_GEODETIC, _ENU])
+                         alternatives=[_GEODETIC, _ENU], known=())
     rows = t["_rows"]
     ids: List[str] = t["radar"]
     n = len(ids)
@@ -191,7 +191,7 @@ def read_drone_track(path: PathLike, sites: Sites) -> DroneTrack:
     the other format than the sites'), a non-numeric or non-finite value, a latitude/longitude out
     of range, a time not after the previous row's, or fewer than 2 rows.
     """
-    t = read_csv_columns(path, ["time_s"], alternatives=[_GEODETIC, _ENU])
+    t = read_csv_columns(path, ["time_s"], alternatives=[_GEODETIC, _ENU], known=())
     rows = t["_rows"]
     geodetic = "lat_deg" in t
     if geodetic != sites.geodetic:

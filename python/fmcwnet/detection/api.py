@@ -95,7 +95,8 @@ def _check_npy_header(path: Union[str, os.PathLike]) -> None:
     except OSError as exc:
         raise InputError(f"cannot read ({exc.strerror})", source=path) from None
     if dtype.hasobject:
-        raise InputError("holds Python objects (a pickle), expected a complex array", source=path)
+        raise InputError("not a readable .npy array: it holds Python objects (a pickle), expected a complex array",
+                         source=path)
     if any(int(n) > _core.MEMORY_BUDGET_BYTES for n in shape):  # even beside a 0: numpy's int64 would overflow
         raise InputError(f"its header declares a dimension beyond the memory budget (shape {tuple(shape)})"[:300],
                          source=path)

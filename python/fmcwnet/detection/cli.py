@@ -85,7 +85,7 @@ def _simulate(args: argparse.Namespace) -> int:
         cube = simulate_frame(radar, targets, clutter, seed=args.seed)
     except InputError as exc:
         if exc.source in ("targets", "clutter") and exc.index is not None:
-            flag = f"--target {exc.index + 1}" if exc.source == "targets" else "--clutter"
+            flag = f"--target {exc.index + 1}" if exc.source == "targets" else f"--clutter {exc.index + 1}"
             raise InputError(exc.reason, field=f"{flag} {exc.field}") from None
         raise
     with atomic_write(out, "wb") as fh:
