@@ -114,7 +114,7 @@ std::vector<Track> make_tracks(const std::vector<RadarSite>& sites, const std::v
       const Plot& q = plots[static_cast<std::size_t>(idx[k])];
       if (k > 0)
         FMCWNET_REQUIRE_AT(q.time_s > t.time_s.back(), "plots", idx[k], "time_s",
-                           q.time_s << " s repeats the time of an earlier plot of radar "
+                           q.time_s << " s repeats the time of an earlier measurement of radar "
                                     << radar_label(sites, i));
       t.time_s.push_back(q.time_s);
       t.range_m.push_back(q.range_m);
