@@ -94,7 +94,9 @@ target_link_libraries(fmcwnet PUBLIC Eigen3::Eigen Threads::Threads
                               PRIVATE PkgConfig::FFTW3 fmcwnet_deps::GeographicLib
                                       $<BUILD_INTERFACE:fmcwnet_warnings>)
 if(FMCWNET_NATIVE)
-  target_compile_options(fmcwnet PRIVATE -march=native)
+  # GCC 12 reports Eigen's AVX intrinsics (avxintrin.h: __m256d __Y = __Y) as maybe-uninitialized.
+  target_compile_options(fmcwnet PRIVATE -march=native
+                         $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 endif()
 set_target_properties(fmcwnet PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME fmcwnet)
 
