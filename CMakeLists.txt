@@ -94,9 +94,14 @@ target_link_libraries(fmcwnet PUBLIC Eigen3::Eigen Threads::Threads
                               PRIVATE PkgConfig::FFTW3 fmcwnet_deps::GeographicLib
                                       $<BUILD_INTERFACE:fmcwnet_warnings>)
 if(FMCWNET_NATIVE)
-  # GCC 12 reports Eigen's AVX intrinsics (avxintrin.h: __m256d __Y = __Y) as maybe-uninitialized.
-  target_compile_options(fmcwnet PRIVATE -march=native
-                         $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+  # PUBLIC, so exported too: the public headers hold Eigen types whose alignment
+  # (EIGEN_MAX_ALIGN_BYTES) follows the SIMD flags, so every translation unit that includes them
+  # must be compiled with the same -march (mixing them aborts on Eigen's alignment asserts).
+  target_compile_options(fmcwnet PUBLIC -march=native)
+  # GCC 12 reports Eigen's AVX/AVX-512 intrinsics as maybe-uninitialized (avxintrin.h: __m256d
+  # __Y = __Y) and out of bounds (avx512fintrin.h loads of an Eigen::Vector3d): false positives.
+  target_compile_options(fmcwnet_warnings INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>
+                                                   $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
 endif()
 set_target_properties(fmcwnet PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME fmcwnet)
 

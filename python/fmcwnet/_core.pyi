@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MAX_PLOTS', 'MEMORY_BUDGET_BYTES', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SignalModel', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_plots', 'check_route', 'check_sites', 'choi2018_waveform', 'crb', 'crlb', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'paper_sensor_sets', 'parse_faults', 'range_doppler_map', 'refine', 'require_plots', 'run_settings', 'simulate_flight', 'simulate_frame', 'simulate_run', 'solve_assignment', 'wrap_angle']
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MAX_PLOTS', 'MEMORY_BUDGET_BYTES', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SignalModel', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_plots', 'check_route', 'check_sites', 'choi2018_waveform', 'crb', 'crlb', 'doppler_hz', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'paper_sensor_sets', 'parse_faults', 'range_doppler_map', 'refine', 'require_plots', 'run_settings', 'simulate_flight', 'simulate_frame', 'simulate_run', 'solve_assignment', 'wrap_angle']
 class CalibrationOptions:
     """
     Options of the paper's per-epoch method (Nowak 2019).
@@ -644,7 +644,7 @@ class Waveform:
     """
     model: SignalModel
     sampling: str
-    def __init__(self, carrier_hz: typing.SupportsFloat | typing.SupportsIndex = 24025000000.0, bandwidth_hz: typing.SupportsFloat | typing.SupportsIndex = 200000000.0, chirp_s: typing.SupportsFloat | typing.SupportsIndex = 0.0002048, chirp_interval_s: typing.SupportsFloat | typing.SupportsIndex = 0.00025, sample_rate_hz: typing.SupportsFloat | typing.SupportsIndex = 12500000.0, samples_per_chirp: typing.SupportsInt | typing.SupportsIndex = 2560, chirps_per_frame: typing.SupportsInt | typing.SupportsIndex = 64, rx: typing.SupportsInt | typing.SupportsIndex = 2, element_spacing_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, sampling: str = 'complex', stated_field_of_view_rad: typing.SupportsFloat | typing.SupportsIndex | None = None, required_max_range_m: typing.SupportsFloat | typing.SupportsIndex | None = None, model: SignalModel = ...) -> None:
+    def __init__(self, carrier_hz: typing.SupportsFloat | typing.SupportsIndex = 24025000000.0, bandwidth_hz: typing.SupportsFloat | typing.SupportsIndex = 200000000.0, chirp_s: typing.SupportsFloat | typing.SupportsIndex = 0.0002048, chirp_interval_s: typing.SupportsFloat | typing.SupportsIndex = 0.00025, sample_rate_hz: typing.SupportsFloat | typing.SupportsIndex = 12500000.0, samples_per_chirp: typing.SupportsInt | typing.SupportsIndex = 2560, chirps_per_frame: typing.SupportsInt | typing.SupportsIndex = 64, rx: typing.SupportsInt | typing.SupportsIndex = 2, element_spacing_m: typing.SupportsFloat | typing.SupportsIndex = 0.0, sampling: str = 'complex', stated_field_of_view_rad: typing.SupportsFloat | typing.SupportsIndex | None = None, required_max_range_m: typing.SupportsFloat | typing.SupportsIndex | None = None, model: SignalModel = ..., tx: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -687,6 +687,9 @@ class Waveform:
         ...
     @element_spacing_m.setter
     def element_spacing_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def elements(self) -> int:
         ...
     @property
     def field_of_view_rad(self) -> float:
@@ -737,6 +740,9 @@ class Waveform:
     def slope_hz_per_s(self) -> float:
         ...
     @property
+    def slot_s(self) -> float:
+        ...
+    @property
     def spacing_m(self) -> float:
         ...
     @property
@@ -744,6 +750,12 @@ class Waveform:
         ...
     @stated_field_of_view_rad.setter
     def stated_field_of_view_rad(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def tx(self) -> int:
+        ...
+    @tx.setter
+    def tx(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def velocity_resolution_mps(self) -> float:
@@ -1490,6 +1502,10 @@ def crb(waveform: Waveform, target: Detection, snr_db: typing.SupportsFloat | ty
 def crlb(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], truth_time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], truth_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], options: BatchOptions | None = None, track_time_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, track_enu_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None) -> dict:
     """
     Cramer-Rao lower bounds (standard deviations) of the batch model for plots at the given (true) times and radars along the true track: {'bias_rad', 'clock_offset_s', 'range_bias_m' (NaN where not estimated), 'drone_height_m'}.
+    """
+def doppler_hz(waveform: Waveform, radial_velocity_mps: typing.SupportsFloat | typing.SupportsIndex, range_m: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    The motion model's Doppler frequency 2 v f_D / c (f_D: the mean instantaneous frequency of the echo under waveform.model); a slot started dt later (TDM-MIMO) sees the phase advanced by 2 pi doppler_hz dt.
     """
 def enu_to_geodetic(origin_lat_deg: typing.SupportsFloat | typing.SupportsIndex, origin_lon_deg: typing.SupportsFloat | typing.SupportsIndex, origin_height_m: typing.SupportsFloat | typing.SupportsIndex, enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
     """

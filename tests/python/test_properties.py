@@ -13,7 +13,6 @@ from hypothesis import strategies as st
 
 from fmcwnet import _core
 from fmcwnet.calibration.flight import draw_scenario
-from fmcwnet.calibration.report import wrap
 from fmcwnet.calibration.io import read_plots, read_sites, write_plots, write_sites
 
 FAST = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -37,13 +36,15 @@ def test_geodetic_enu_round_trip(lat, lon, h, offsets):
     assert abs(np.asarray(north)[0]) < 1e-12  # the origin's north is the frame's north
 
 
+wrap = _core.wrap_angle  # the one angle wrap
+
 # ---- angle wrapping ------------------------------------------------------------------------------
 
 @FAST
 @given(a=st.floats(-1e6, 1e6), k=st.integers(-1000, 1000))
 def test_wrap_is_periodic_and_in_range(a, k):
-    w = wrap(a)
-    assert -math.pi <= w < math.pi
+    w = float(wrap(a))
+    assert -math.pi < w <= math.pi  # the one wrap, onto (-pi, pi] (docs/conventions.md)
     assert abs(wrap(w - wrap(a + 2 * math.pi * k))) < 1e-6  # the same angle (float rounding of 2 pi k)
     assert math.isclose(math.cos(w), math.cos(a), abs_tol=1e-9) and math.isclose(math.sin(w), math.sin(a),
                                                                                    abs_tol=1e-9)
@@ -51,7 +52,7 @@ def test_wrap_is_periodic_and_in_range(a, k):
 
 @FAST
 @given(a=st.lists(st.floats(-50, 50), min_size=1, max_size=20))
-def test_core_and_python_wraps_agree(a):
+def test_corrections_use_the_one_wrap(a):
     a = np.asarray(a)
     core = np.asarray(_core.apply_corrections(a, np.zeros(a.size, dtype=np.int64), np.zeros(1)))
     np.testing.assert_allclose(np.cos(core - wrap(a)), 1.0, atol=1e-12)
