@@ -58,7 +58,9 @@ class ArrowNormalEquations {
   Eigen::Matrix<double, kBlock, Eigen::Dynamic> pending_c_;  // its rows of C
   Eigen::MatrixXd l_;  // band Cholesky factor of damped A, same layout as a_
   Eigen::MatrixXd w_;  // L^-1 C
-  Eigen::LLT<Eigen::MatrixXd> schur_;
+  // Factorized once on 0 x 0 so that info() is defined before the first factorization (Eigen leaves
+  // it uninitialized, and moving the equations copies it: UBSan's invalid-enum load).
+  Eigen::LLT<Eigen::MatrixXd> schur_{Eigen::MatrixXd()};
   Eigen::MatrixXd zb_, zc_, zd_;   // selected inverse: band, border, corner
   mutable int zblock_first_ = -1;  // dense copy of the last band block used
   mutable Eigen::Matrix<double, kBlock, kBlock> zblock_;
