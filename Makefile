@@ -52,7 +52,9 @@ test-sanitize: deps
 	cmake --build $(SAN_BUILD) -j $(JOBS)
 	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
 	  ctest --test-dir $(SAN_BUILD) --output-on-failure -j $(JOBS) -E '$(SAN_CTEST_EXCLUDE)'
-	LD_PRELOAD=$$(gcc -print-file-name=libasan.so) ASAN_OPTIONS=detect_leaks=0 \
+	# libstdc++ preloaded after the ASan runtime: otherwise ASan finds no real __cxa_throw to intercept
+	# when the interpreter loads the extension, and the first C++ exception aborts.
+	LD_PRELOAD="$$(gcc -print-file-name=libasan.so) $$(gcc -print-file-name=libstdc++.so)" ASAN_OPTIONS=detect_leaks=0 \
 	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 PYTHONPATH=$(SAN_BUILD)/python MPLBACKEND=Agg \
 	  $(PY) -m pytest -q -p no:cacheprovider $(SAN_PYTEST)
 
