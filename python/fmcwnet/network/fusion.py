@@ -2,7 +2,8 @@
 
 Each plot (range, azimuth from north with the radar's heading applied, radial velocity) is a
 Stone Soup :class:`~stonesoup.types.detection.Detection` with its own measurement model: a 2D
-bearing / range / range-rate model at its radar's site (:class:`SiteBearingRangeRate`), after the
+bearing / range / range-rate model at its radar's site
+(:class:`~fmcwnet.network.measurement_model.SiteBearingRangeRate`, analytic Jacobian), after the
 calibration's corrections (azimuth correction, clock offset, range bias). A global-nearest-
 neighbour tracker (extended Kalman filter, nearly-constant-velocity motion) with a multi-
 measurement initiator and a time-since-update deleter fuses them. The radars are 2D (no
@@ -95,34 +96,6 @@ class FusedTracks:
         return np.flatnonzero(self.track_id == track_id)
 
 
-def _model_class():
-    """The reversible bearing / range / range-rate model (a class built on first use, so that
-    Stone Soup is imported only when fusing)."""
-    global _MODEL
-    if _MODEL is None:
-        from stonesoup.models.base import ReversibleModel
-        from stonesoup.models.measurement.nonlinear import CartesianToBearingRangeRate2D
-        from stonesoup.types.array import StateVector
-
-        class SiteBearingRangeRate(CartesianToBearingRangeRate2D, ReversibleModel):
-            """Stone Soup's 2D bearing / range / range-rate model at a radar site, reversible so
-            that one plot starts a tentative track (position, and the radial part of the velocity)."""
-
-            def inverse_function(self, detection, **kwargs):
-                phi, rho, rr = (float(x) for x in detection.state_vector[:, 0])
-                u = np.array([math.cos(phi), math.sin(phi)])
-                res = np.zeros((self.ndim_state, 1)).view(StateVector)
-                res[list(self.mapping), 0] = rho * u + np.asarray(self.translation_offset, float)[:, 0]
-                res[list(self.velocity_mapping), 0] = rr * u
-                return res
-
-        _MODEL = SiteBearingRangeRate
-    return _MODEL
-
-
-_MODEL = None
-
-
 def _horizontal(range_m: np.ndarray, rate_mps: np.ndarray, dz_m: np.ndarray):
     """Slant range and range rate -> horizontal (target dz above the site, constant height)."""
     h = np.sqrt(np.maximum(range_m ** 2 - dz_m ** 2, (0.1 * range_m) ** 2))
@@ -150,6 +123,8 @@ def fuse(sites: Any, time_s: np.ndarray, radar: np.ndarray, range_m: np.ndarray,
     from stonesoup.types.update import Update
     from stonesoup.updater.kalman import ExtendedKalmanUpdater
 
+    from .measurement_model import SiteBearingRangeRate
+
     start = _time.perf_counter()
     o = options or FusionOptions()
     o.validate()
@@ -164,12 +139,11 @@ def fuse(sites: Any, time_s: np.ndarray, radar: np.ndarray, range_m: np.ndarray,
     sigma_h = np.sqrt(o.sigma_range_m ** 2 + (dz / horizontal * o.target_up_sigma_m) ** 2)
     bearing = np.pi / 2 - az  # Stone Soup: atan2(north, east); the plots: from north, clockwise
 
-    model_cls = _model_class()
     offsets = [np.asarray(sites.enu_m, float)[i, :2].reshape(2, 1) for i in range(n)]
 
     def model(k: int):  # per plot: its horizontal-range noise depends on its range
         covar = np.diag([o.sigma_azimuth_rad ** 2, sigma_h[k] ** 2, o.sigma_range_rate_mps ** 2])
-        return model_cls(ndim_state=4, mapping=(0, 2), velocity_mapping=(1, 3), noise_covar=covar,
+        return SiteBearingRangeRate(ndim_state=4, mapping=(0, 2), velocity_mapping=(1, 3), noise_covar=covar,
                          translation_offset=offsets[radar[k]])
     transition = CombinedLinearGaussianTransitionModel([ConstantVelocity(o.acceleration_psd),
                                                         ConstantVelocity(o.acceleration_psd)])
