@@ -40,9 +40,11 @@ def test_plot_bytes_follow_the_specifications(tmp_path):
     cat034 = ("22" "0013" "e110"        # CAT034, length 19, FSPEC: I034/010, 000, 030, FX; 120
               "0102" "01" "01f440"      # SAC/SIC; north marker; ToD 1000.5 s * 128
               "0064" "250c84" "0eeeef")  # I034/120: 100 m; 52.1 deg, 21 deg in 180 / 2^23
-    cat048 = ("30" "000e" "f0"          # CAT048, length 14, FSPEC: I048/010, 140, 020, 040
+    cat048 = ("30" "0012" "f112"        # CAT048, length 18, FSPEC: I048/010, 140, 020, 040, FX; 161, 170
               "0102" "01f440" "20"      # SAC/SIC; ToD; TYP 1 = single PSR detection
-              "0a00" "2000")            # RHO 10 NM * 256; THETA 45 deg * 2^16 / 360
+              "0a00" "2000"             # RHO 10 NM * 256; THETA 45 deg * 2^16 / 360
+              "0005"                    # I048/161: 4 spare bits, TRN 5
+              "20")                     # I048/170: CNF 0 confirmed, RAD 01 PSR track, DOU, MAH, CDM 0, FX 0
     cat010 = ("0a" "0012" "f520"        # CAT010, length 18, FSPEC: 010, 000, 020, 140, 040, FX; 161
               "0102" "01" "60"          # SAC/SIC; target report; TYP 3 = PSR
               "01f440" "4858" "2000"    # ToD; RHO 18520 m in 1 m; THETA
@@ -78,6 +80,29 @@ def test_csv_asterix_csv_round_trip_within_one_lsb(tmp_path):
     only48.write_bytes(b"".join(blocks))
     for r, b in zip(rows, read_asterix_reports(only48)):
         assert b.category == 48 and abs(b.range_m - r.range_m) <= CAT048_RANGE_LSB_M
+        assert b.track_id == r.track_id
+
+
+def test_cat048_carries_the_track_number_and_status(tmp_path):
+    # Decoded by libasterix itself (not our reader): I048/161 TRN and I048/170 CNF/RAD per record.
+    import asterix.generated as gen
+    from asterix.base import Bits, RawDatablock
+
+    path = tmp_path / "p.ast"
+    with AsterixPlotWriter(path, sac=1, sic=2) as w:
+        for k, track in enumerate((1, 17, 4095)):
+            w.write(PlotRow(10.0 + k, "r", 500.0, 30.0, 0.0, 0.0, track))
+    data, pos, seen = path.read_bytes(), 0, []
+    while pos < len(data):
+        n = int.from_bytes(data[pos + 1:pos + 3], "big")
+        if data[pos] == 48:
+            (block,) = RawDatablock.parse(Bits.from_bytes(data[pos:pos + n]))[:1]
+            for rec in gen.Cat_048_1_32.cv_uap.parse(block.get_raw_records()):
+                status = rec.get_item("170").variation
+                seen.append((rec.get_item("161").variation.get_item("TRN").as_uint(),
+                             status.get_item("CNF").variation.as_uint(), status.get_item("RAD").variation.as_uint()))
+        pos += n
+    assert seen == [(1, 0, 1), (17, 0, 1), (4095, 0, 1)]  # confirmed (CNF 0), PSR track (RAD 1)
 
 
 def test_time_of_day_wraps_at_midnight(tmp_path):

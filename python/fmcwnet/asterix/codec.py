@@ -1,7 +1,8 @@
 """ASTERIX encoding and decoding of plots with libasterix (editions: CAT048 1.32, CAT010 1.1, CAT034 1.29).
 
 Each plot becomes one CAT048 record (I048/010 SAC/SIC, I048/140 time of day, I048/020 "single PSR
-detection", I048/040 rho/theta) and one CAT010 record (I010/010, I010/000 target report, I010/020
+detection", I048/040 rho/theta, and for a plot of a track I048/161 track number and I048/170
+"confirmed PSR track") and one CAT010 record (I010/010, I010/000 target report, I010/020
 PSR, I010/140, I010/040 rho in 1 m, I010/161 track number). A CAT034 north marker (I034/000 = 1,
 I034/010, I034/030, and I034/120 for a geodetic site) precedes the plots of every
 ``north_marker_period_s``. Time of day = radar time modulo 86,400 s (seconds since midnight).
@@ -21,7 +22,7 @@ from ..errors import InputError
 from ..atomic_output import AtomicOutput
 
 __all__ = ["AsterixPlotWriter", "TargetReport", "is_asterix", "read_asterix_reports", "unwrap_time_of_day",
-           "CAT048_RANGE_LSB_M", "CAT010_RANGE_LSB_M", "THETA_LSB_DEG", "TIME_LSB_S"]
+           "CAT048_RANGE_LSB_M", "CAT010_RANGE_LSB_M", "THETA_LSB_DEG", "TIME_LSB_S", "TRACK_NUMBER_MAX"]
 
 PathLike = Union[str, os.PathLike]
 NAUTICAL_MILE_M = 1852.0
@@ -32,6 +33,10 @@ TIME_LSB_S = 1.0 / 128.0  # I048/140, I010/140, I034/030
 DAY_S = 86400.0
 _CATEGORIES = {10, 34, 48}
 _CAT048_MAX_RANGE_M = (65535 + 0.5) * CAT048_RANGE_LSB_M
+TRACK_NUMBER_MAX = 4095  # I048/161 TRN, I010/161 TRK: 12 bits
+# I048/170 first part (7 bits, libasterix adds FX): CNF 0 (confirmed track), RAD 01 (PSR track), DOU 0,
+# MAH 0, CDM 00 (maintaining)
+_CAT048_CONFIRMED_PSR_TRACK = 0b0_01_0_0_00
 _CAT010_MAX_RANGE_M = 65535.5
 
 
@@ -86,14 +91,17 @@ class AsterixPlotWriter(AtomicOutput):
         tod = (_time_of_day(t), "s")
         theta = (float(row.azimuth_deg) % 360.0, "°")
         theta = (0.0, "°") if theta[0] >= 360.0 - THETA_LSB_DEG / 2 else theta  # 359.999... wraps to 0
-        rec48 = self._c48.cv_record.create({"010": self._source(), "140": tod, "020": (16,),  # TYP 1: single PSR
-                                            "040": (("RHO", (rng / NAUTICAL_MILE_M, "NM")), ("THETA", theta))})
+        items48: Dict[str, Any] = {"010": self._source(), "140": tod, "020": (16,),  # TYP 1: single PSR
+                                   "040": (("RHO", (rng / NAUTICAL_MILE_M, "NM")), ("THETA", theta))}
         items10: Dict[str, Any] = {"010": self._source(), "000": 1, "020": (48,),  # TYP 3: PSR
                                    "140": tod, "040": (("RHO", (min(rng, _CAT010_MAX_RANGE_M - 0.5), "m")),
                                                        ("TH", theta))}
         track = int(row.track_id)
-        if 0 <= track <= 4095:
+        if 0 <= track <= TRACK_NUMBER_MAX:  # every plot of detect-stream is a confirmed track's
+            items48["161"] = (0, ("TRN", track))
+            items48["170"] = (_CAT048_CONFIRMED_PSR_TRACK,)
             items10["161"] = (0, ("TRK", track))
+        rec48 = self._c48.cv_record.create(items48)
         rec10 = self._c10.cv_record.create(items10)
         self._fh.write(self._c48.create([rec48]).unparse().to_bytes())
         self._fh.write(self._c10.create([rec10]).unparse().to_bytes())
@@ -193,7 +201,8 @@ def _report(rec: Any, cat: int, index: int, src: str) -> TargetReport:
     if cat == 48:
         rng = pos.get_item("RHO").variation.content.as_quantity("NM") * NAUTICAL_MILE_M
         az = pos.get_item("THETA").variation.content.as_quantity("°")
-        track = None
+        t161 = rec.get_item("161")
+        track = t161.variation.get_item("TRN").as_uint() if t161 is not None else None
     else:
         rng = pos.get_item("RHO").variation.content.as_quantity("m")
         az = pos.get_item("TH").variation.content.as_quantity("°")

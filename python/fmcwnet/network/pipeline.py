@@ -141,10 +141,11 @@ def _fuse(sites: Sites, plots: PlotTable, corrections: Corrections, options: Fus
 
 
 def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional[PathLike] = None,
-                executor=None, method: str = "music", progress: bool = False,
+                executor=None, method: str = "music", progress: bool = False, threads: Optional[int] = None,
                 fusion_options: Optional[FusionOptions] = None, figure: bool = True) -> NetworkRun:
     """The chain on ``directory`` (``sites.csv`` with ``heading_deg``, ``<radar>.h5`` per radar;
-    ``truth.json`` drawn on the map when present); writes :data:`OUTPUTS` into ``out_dir``."""
+    ``truth.json`` drawn on the map when present); writes :data:`OUTPUTS` into ``out_dir``.
+    ``threads``: the detector's per radar (default: 1 on an executor, else every core)."""
     from ..calibration.batch_solve import calibrate_batch
     from ..streaming import write_plot_rows
 
@@ -165,7 +166,8 @@ def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional
     stages: Dict[str, float] = {}
 
     start = time.perf_counter()
-    threads = 1 if executor is not None else 0
+    if threads is None:
+        threads = 1 if executor is not None else 0
     args = [(os.fspath(p), math.degrees(sites.heading_rad[i]), method, threads, progress)
             for i, p in enumerate(recordings)]
     results = map_ordered(_detect_one, args, executor)

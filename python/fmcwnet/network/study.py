@@ -16,7 +16,7 @@ import shutil
 import sys
 import time
 from pathlib import Path
-from typing import Any, Dict, List, Sequence
+from typing import Any, Dict, List, Sequence, Tuple
 
 import numpy as np
 
@@ -37,8 +37,9 @@ def _truths(truth: Dict[str, Any]):
 
 
 def run_case(layout: str, seed: int, duration_s: float, frame_period_s: float, radar_path: str, work: Path,
-             executor=None) -> Dict[str, Any]:
-    """One layout and seed: the chain's corrections against the truth and the three fused pictures' scores."""
+             executor=None, threads: int = 0) -> Tuple[Dict[str, Any], Any]:
+    """One layout and seed: the chain's corrections against the truth and the three fused pictures'
+    scores (a JSON-able dict), and the chain's :class:`~fmcwnet.network.pipeline.NetworkRun`."""
     from ..detection.radar import load_radar
     from .fusion import Corrections
     from .pipeline import _fuse, run_network
@@ -50,7 +51,7 @@ def run_case(layout: str, seed: int, duration_s: float, frame_period_s: float, r
     simulate_network(layout, sim, load_radar(radar_path), duration_s=duration_s, frame_period_s=frame_period_s,
                      intruders=2, seed=seed, executor=executor)
     simulate_s = time.perf_counter() - start
-    run = run_network(sim, out, drone_track=sim / "friend_gnss.csv", executor=executor, figure=False)
+    run = run_network(sim, out, drone_track=sim / "friend_gnss.csv", executor=executor, threads=threads, figure=False)
     truth = json.loads((sim / "truth.json").read_text())
     bias = np.radians([r["bias_deg"] for r in truth["radars"]])
     clock = np.asarray([r["clock_offset_s"] for r in truth["radars"]])
@@ -68,7 +69,7 @@ def run_case(layout: str, seed: int, duration_s: float, frame_period_s: float, r
                       "intruder_covered": {m.id: s.covered[m.id] for m in intruders},
                       "breaks": sum(s.breaks[m.id] for m in intruders), "false_tracks": s.false_tracks,
                       "hours": s.hours, "tracks": tracks.tracks}
-    return case
+    return case, run
 
 
 def _seeds(text: str) -> List[int]:
@@ -80,12 +81,17 @@ def _seeds(text: str) -> List[int]:
 
 def summarize(cases: Sequence[Dict[str, Any]]) -> str:
     """The markdown tables of docs/network.md."""
-    lines = ["| layout | seeds | radars within 3 std | max abs z | intruder RMSE before / after / bias-free (m) | "
+    lines = ["| layout | seeds | radars within 3 std | max abs z | heading error RMS / max (deg) | "
+             "intruder RMSE before / after / bias-free (m) | intruder tracks after within 1.5x bias-free | "
              "breaks per hour before / after / bias-free | false tracks per hour before / after / bias-free |",
-             "| --- | --- | --- | --- | --- | --- | --- |"]
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for layout in sorted({c["layout"] for c in cases}):
         mine = [c for c in cases if c["layout"] == layout]
         z = np.array([r["z"] for c in mine for r in c["radars"]])
+        err = np.array([r["bias_deg"] - r["true_bias_deg"] for c in mine for r in c["radars"]])
+        ratios = [c["after"]["intruder_rmse_m"][k] / c["bias-free"]["intruder_rmse_m"][k] for c in mine
+                  for k in c["after"]["intruder_rmse_m"]
+                  if np.isfinite(c["after"]["intruder_rmse_m"][k]) and np.isfinite(c["bias-free"]["intruder_rmse_m"][k])]
         cells = []
         for metric in ("rmse", "breaks", "false"):
             vals = []
@@ -98,8 +104,10 @@ def summarize(cases: Sequence[Dict[str, Any]]) -> str:
                     hours = sum(c[v]["hours"] for c in mine)
                     vals.append(f"{sum(c[v][key] for c in mine) / hours:.0f}" if hours else "-")
             cells.append(" / ".join(vals))
+        within = f"{sum(r <= 1.5 for r in ratios)}/{len(ratios)}"
         lines.append(f"| {layout} | {len(mine)} | {int(np.sum(np.abs(z) < 3))}/{z.size} | {np.max(np.abs(z)):.2f} | "
-                     + " | ".join(cells) + " |")
+                     f"{np.sqrt(np.mean(err ** 2)):.3f} / {np.max(np.abs(err)):.3f} | {cells[0]} | {within} | "
+                     + " | ".join(cells[1:]) + " |")
     lines += ["", "| layout | seed | recording s | detect+track s | calibrate s | fuse s | chain x real time |",
               "| --- | --- | --- | --- | --- | --- | --- |"]
     for c in cases:
@@ -110,30 +118,42 @@ def summarize(cases: Sequence[Dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def _study_case(layout: str, seed: int, duration_s: float, frame_period_s: float, radar_path: str,
+                work: str) -> Dict[str, Any]:
+    """One case on one core (a worker of the study's pool): the scores; the recordings removed."""
+    case, _ = run_case(layout, seed, duration_s, frame_period_s, radar_path, Path(work), threads=1)
+    shutil.rmtree(Path(work) / "sim", ignore_errors=True)  # the recordings are large
+    return case
+
+
 def main(argv: Sequence[str] = None) -> int:
-    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures import ProcessPoolExecutor, as_completed
 
     p = argparse.ArgumentParser(prog="python -m fmcwnet.network.study", description=__doc__.splitlines()[0])
     p.add_argument("--layouts", default="triangle,square")
-    p.add_argument("--seeds", default="1-3", help="e.g. 1-10 or 1,4,7")
+    p.add_argument("--seeds", default="1-10", help="e.g. 1-10 (default) or 1,4,7")
     p.add_argument("--duration-s", type=float, default=120.0)
     p.add_argument("--frame-period-s", type=float, default=0.5)
     p.add_argument("--radar", default=os.path.join("data", "radars", "network.json"))
+    p.add_argument("--workers", type=int, default=2, help="cases run at once, one core each (default 2)")
     p.add_argument("-o", "--output", required=True)
     args = p.parse_args(argv)
     out = Path(args.output)
     out.mkdir(parents=True, exist_ok=True)
-    cases = []
-    with ProcessPoolExecutor(max_workers=2) as pool:
-        for seed in _seeds(args.seeds):  # seed-major: an interrupted study still has every layout
-            for layout in args.layouts.split(","):
-                work = out / f"{layout}-{seed}"
-                case = run_case(layout, seed, args.duration_s, args.frame_period_s, args.radar, work, pool)
-                shutil.rmtree(work / "sim", ignore_errors=True)  # the recordings are large
-                cases.append(case)
-                print(json.dumps({k: case[k] for k in ("layout", "seed", "after", "bias-free", "before")}),
-                      file=sys.stderr, flush=True)
-                (out / "cases.json").write_text(json.dumps(cases, indent=1))
+    todo = [(layout, seed) for seed in _seeds(args.seeds) for layout in args.layouts.split(",")]
+    cases: List[Dict[str, Any]] = []
+    start = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        futures = {pool.submit(_study_case, layout, seed, args.duration_s, args.frame_period_s, args.radar,
+                               os.fspath(out / f"{layout}-{seed}")): (layout, seed) for layout, seed in todo}
+        for future in as_completed(futures):  # each finished case saved at once: an interrupted study keeps them
+            case = future.result()
+            cases.append(case)
+            cases.sort(key=lambda c: (c["seed"], c["layout"]))
+            print(json.dumps({k: case[k] for k in ("layout", "seed", "after", "bias-free", "before")}),
+                  file=sys.stderr, flush=True)
+            (out / "cases.json").write_text(json.dumps(cases, indent=1))
+            print(f"{len(cases)}/{len(todo)} cases, {time.perf_counter() - start:.0f} s", file=sys.stderr, flush=True)
     table = summarize(cases)
     (out / "summary.md").write_text(table + "\n")
     print(table)
