@@ -6,7 +6,8 @@ than real time on 2 cores. The case is the study's (``fmcwnet.network.study.run_
 ``fmcwnet network``'s pipeline, score against the truth), so accuracy is printed beside the time:
 each radar's heading error against the truth (z = error / std) and the intruders' fused-track
 RMSE after calibration and bias-free. Baseline in the same run: the fusion with Stone Soup's own
-measurement model (finite-difference Jacobian) on the same plots. Usage:
+models (finite-difference Jacobian, block_diag motion matrices) on the same plots, interleaved
+with ours, wall and CPU time. Usage:
 
     nice -n 10 .venv/bin/python bench/python/bench_network.py [--layout triangle] [--duration-s 120] [--seed 1]
 """
@@ -26,23 +27,43 @@ import machine
 REPO = Path(__file__).resolve().parents[2]
 
 
-def _stone_soup_model():
-    """The fusion's measurement model with Stone Soup's own function and numerical Jacobian."""
+def _stone_soup_models():
+    """The fusion's models as Stone Soup has them: its own function and finite-difference Jacobian
+    for the measurement model, its block_diag combination of ConstantVelocity for the motion."""
     from stonesoup.models.base import Model
     from stonesoup.models.measurement.nonlinear import CartesianToBearingRangeRate2D
+    from stonesoup.models.transition.linear import CombinedLinearGaussianTransitionModel
 
-    from fmcwnet.network.measurement_model import SiteBearingRangeRate
+    from fmcwnet.network.stonesoup_models import SiteBearingRangeRate
 
     class StoneSoupJacobian(SiteBearingRangeRate):
         _function = CartesianToBearingRangeRate2D._function
         jacobian = Model.jacobian  # stonesoup.functions.jacobian: finite differences
 
-    return StoneSoupJacobian
+    return {"SiteBearingRangeRate": StoneSoupJacobian,
+            "NearlyConstantVelocity2D": CombinedLinearGaussianTransitionModel}
+
+
+def timed_fuse(run, models=None):
+    """The chain's fusion (after calibration) of ``run``'s plots, with ``models`` patched into
+    :mod:`fmcwnet.network.stonesoup_models` (None: ours); (wall s, CPU s, tracks)."""
+    from fmcwnet.network import stonesoup_models
+    from fmcwnet.network.fusion import Corrections
+    from fmcwnet.network.pipeline import _fuse
+
+    saved = {k: getattr(stonesoup_models, k) for k in (models or {})}
+    for k, v in (models or {}).items():
+        setattr(stonesoup_models, k, v)
+    try:
+        wall, cpu = time.perf_counter(), time.process_time()
+        tracks = _fuse(run.sites, run.plots, Corrections.from_calibration(run.calibration), run.options, False)
+        return time.perf_counter() - wall, time.process_time() - cpu, tracks.tracks
+    finally:
+        for k, v in saved.items():
+            setattr(stonesoup_models, k, v)
 
 
 def main() -> int:
-    from fmcwnet.network import measurement_model
-    from fmcwnet.network.fusion import Corrections
     from fmcwnet.network.pipeline import CHAIN_STAGES
     from fmcwnet.network.study import run_case
 
@@ -65,18 +86,12 @@ def main() -> int:
         chain = sum(stages[s] for s in CHAIN_STAGES)
         print(f"  chain ({' + '.join(CHAIN_STAGES)}): {chain:.1f} s, {rec / chain:.2f}x real time; {machine.load()}")
 
-        model = measurement_model.SiteBearingRangeRate
-        measurement_model.SiteBearingRangeRate = _stone_soup_model()
-        try:
-            from fmcwnet.network.pipeline import _fuse
-            start = time.perf_counter()
-            baseline = _fuse(run.sites, run.plots, Corrections.from_calibration(run.calibration), run.options, False)
-            baseline_s = time.perf_counter() - start
-        finally:
-            measurement_model.SiteBearingRangeRate = model
-        print(f"  fuse with Stone Soup's numerical Jacobian (same plots): {baseline_s:.2f} s "
-              f"({baseline.tracks} tracks) against {stages['fuse']:.2f} s analytic ({run.after.tracks} tracks): "
-              f"{baseline_s / stages['fuse']:.1f}x; {machine.load()}")
+        theirs = _stone_soup_models()
+        for label, models in (("ours (closed forms)", None), ("Stone Soup's own models", theirs),
+                              ("ours (closed forms)", None), ("Stone Soup's own models", theirs)):
+            wall, cpu, tracks = timed_fuse(run, models)
+            print(f"  fuse again with {label:<24}: {wall:6.2f} s wall, {cpu:6.2f} s CPU, {tracks} tracks; "
+                  f"{machine.load()}")
     z = ", ".join(f"{r['z']:+.2f}" for r in case["radars"])
     print(f"accuracy: heading error / std per radar {z}")
     for variant in ("before", "after", "bias-free"):

@@ -3,7 +3,7 @@
 Each plot (range, azimuth from north with the radar's heading applied, radial velocity) is a
 Stone Soup :class:`~stonesoup.types.detection.Detection` with its own measurement model: a 2D
 bearing / range / range-rate model at its radar's site
-(:class:`~fmcwnet.network.measurement_model.SiteBearingRangeRate`, analytic Jacobian), after the
+(:class:`~fmcwnet.network.stonesoup_models.SiteBearingRangeRate`, analytic Jacobian), after the
 calibration's corrections (azimuth correction, clock offset, range bias). A global-nearest-
 neighbour tracker (extended Kalman filter, nearly-constant-velocity motion) with a multi-
 measurement initiator and a time-since-update deleter fuses them. The radars are 2D (no
@@ -115,7 +115,7 @@ def fuse(sites: Any, time_s: np.ndarray, radar: np.ndarray, range_m: np.ndarray,
     from stonesoup.hypothesiser.distance import DistanceHypothesiser
     from stonesoup.initiator.simple import MultiMeasurementInitiator
     from stonesoup.measures import Mahalanobis
-    from stonesoup.models.transition.linear import CombinedLinearGaussianTransitionModel, ConstantVelocity
+    from stonesoup.models.transition.linear import ConstantVelocity
     from stonesoup.predictor.kalman import ExtendedKalmanPredictor
     from stonesoup.types.angle import Bearing
     from stonesoup.types.detection import Detection
@@ -123,7 +123,7 @@ def fuse(sites: Any, time_s: np.ndarray, radar: np.ndarray, range_m: np.ndarray,
     from stonesoup.types.update import Update
     from stonesoup.updater.kalman import ExtendedKalmanUpdater
 
-    from .measurement_model import SiteBearingRangeRate
+    from .stonesoup_models import NearlyConstantVelocity2D, SiteBearingRangeRate
 
     start = _time.perf_counter()
     o = options or FusionOptions()
@@ -145,8 +145,7 @@ def fuse(sites: Any, time_s: np.ndarray, radar: np.ndarray, range_m: np.ndarray,
         covar = np.diag([o.sigma_azimuth_rad ** 2, sigma_h[k] ** 2, o.sigma_range_rate_mps ** 2])
         return SiteBearingRangeRate(ndim_state=4, mapping=(0, 2), velocity_mapping=(1, 3), noise_covar=covar,
                          translation_offset=offsets[radar[k]])
-    transition = CombinedLinearGaussianTransitionModel([ConstantVelocity(o.acceleration_psd),
-                                                        ConstantVelocity(o.acceleration_psd)])
+    transition = NearlyConstantVelocity2D([ConstantVelocity(o.acceleration_psd), ConstantVelocity(o.acceleration_psd)])
     predictor = ExtendedKalmanPredictor(transition)
     updater = ExtendedKalmanUpdater(measurement_model=None)
     hypothesiser = DistanceHypothesiser(predictor, updater, measure=Mahalanobis(), missed_distance=o.gate)

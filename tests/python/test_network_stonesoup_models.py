@@ -1,6 +1,8 @@
-"""The fusion's per-radar measurement model against Stone Soup's own: the same function as
-``CartesianToBearingRangeRate2D``, an analytic Jacobian equal to Stone Soup's finite-difference
-``compute_jac`` (the independent reference) and an inverse that maps a measurement back onto it."""
+"""The fusion's Stone Soup models against Stone Soup's own: the measurement model has the same
+function as ``CartesianToBearingRangeRate2D``, an analytic Jacobian equal to Stone Soup's
+finite-difference ``compute_jac`` (the independent reference) and an inverse that maps a
+measurement back onto it; the motion model has the matrices of Stone Soup's combined
+``ConstantVelocity`` models."""
 
 import math
 
@@ -15,7 +17,9 @@ from stonesoup.types.array import StateVector, StateVectors  # noqa: E402
 from stonesoup.types.detection import Detection  # noqa: E402
 from stonesoup.types.state import State  # noqa: E402
 
-from fmcwnet.network.measurement_model import SiteBearingRangeRate  # noqa: E402
+from stonesoup.models.transition.linear import CombinedLinearGaussianTransitionModel, ConstantVelocity  # noqa: E402
+
+from fmcwnet.network.stonesoup_models import NearlyConstantVelocity2D, SiteBearingRangeRate  # noqa: E402
 
 
 def _models(site, rotation_rad=0.0, sensor_velocity=(0.0, 0.0)):
@@ -106,3 +110,21 @@ def test_inverse_maps_the_measurement_back(rotation_rad):
         np.testing.assert_allclose(np.asarray(back, float)[[0, 2], 0], np.asarray(true.state_vector, float)[[0, 2], 0],
                                    rtol=1e-10)
         np.testing.assert_allclose(float(ours.function(State(back))[2, 0]), float(z[2, 0]), rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("dt_s", [0.5, 0.013, 3.0, -0.2])
+def test_motion_model_matrices_are_stone_soups(dt_s):
+    from datetime import timedelta
+
+    models = [ConstantVelocity(2.0), ConstantVelocity(0.7)]
+    ours, theirs = NearlyConstantVelocity2D(models), CombinedLinearGaussianTransitionModel(models)
+    dt = timedelta(seconds=dt_s)
+    np.testing.assert_array_equal(ours.matrix(time_interval=dt), theirs.matrix(time_interval=dt))
+    np.testing.assert_allclose(ours.covar(time_interval=dt), theirs.covar(time_interval=dt), rtol=1e-15, atol=0)
+    x = State(StateVector([10.0, 1.0, -4.0, 2.0]))
+    np.testing.assert_allclose(ours.function(x, time_interval=dt), theirs.function(x, time_interval=dt), rtol=1e-15)
+
+
+def test_motion_model_needs_two_constant_velocity_models():
+    with pytest.raises(ValueError, match="two ConstantVelocity"):
+        NearlyConstantVelocity2D([ConstantVelocity(1.0)])

@@ -1,5 +1,10 @@
-"""The per-radar measurement model of the fusion (docs/network.md): Stone Soup's 2D bearing /
-range / range-rate model at a radar's site, reversible, with its Jacobian in closed form.
+"""The fusion's Stone Soup models with their matrices in closed form (docs/network.md):
+
+- :class:`SiteBearingRangeRate`, the per-radar measurement model: Stone Soup's 2D bearing / range /
+  range-rate model at a radar's site, reversible, with an analytic Jacobian;
+- :class:`NearlyConstantVelocity2D`, the motion model: Stone Soup's ``ConstantVelocity`` on east
+  and north, its 4 x 4 transition and noise matrices written directly (Stone Soup assembles them
+  with ``scipy.linalg.block_diag`` at every prediction, the next largest cost after the Jacobian).
 
 Stone Soup linearises a nonlinear model by finite differences (``stonesoup.functions.jacobian``:
 five evaluations of the model through its array subclasses per update and per hypothesis), which
@@ -23,9 +28,10 @@ import math
 import numpy as np
 from stonesoup.models.base import ReversibleModel
 from stonesoup.models.measurement.nonlinear import CartesianToBearingRangeRate2D
-from stonesoup.types.array import StateVector, StateVectors
+from stonesoup.models.transition.linear import CombinedLinearGaussianTransitionModel, ConstantVelocity
+from stonesoup.types.array import CovarianceMatrix, StateVector, StateVectors
 
-__all__ = ["SiteBearingRangeRate"]
+__all__ = ["SiteBearingRangeRate", "NearlyConstantVelocity2D"]
 
 
 class SiteBearingRangeRate(CartesianToBearingRangeRate2D, ReversibleModel):
@@ -73,3 +79,28 @@ class SiteBearingRangeRate(CartesianToBearingRangeRate2D, ReversibleModel):
         res[list(self.mapping), 0] = rho * u + np.asarray(self.translation_offset, float)[:, 0]
         res[list(self.velocity_mapping), 0] = rr * u + np.asarray(self.velocity, float)[:, 0]
         return res
+
+
+class NearlyConstantVelocity2D(CombinedLinearGaussianTransitionModel):
+    """Two Stone Soup ``ConstantVelocity`` models (state x, vx, y, vy) with the combined matrices
+    computed directly: ``F = [[1, dt], [0, 1]]`` and ``Q = q [[dt^3/3, dt^2/2], [dt^2/2, dt]]``
+    per axis (Stone Soup's ``ConstantNthDerivative`` with N = 1)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        if len(self.model_list) != 2 or not all(type(m) is ConstantVelocity for m in self.model_list):
+            raise ValueError("NearlyConstantVelocity2D combines exactly two ConstantVelocity models")
+
+    def matrix(self, time_interval, **kwargs) -> np.ndarray:
+        dt = time_interval.total_seconds()
+        f = np.eye(4)
+        f[0, 1] = f[2, 3] = dt
+        return f
+
+    def covar(self, time_interval, **kwargs) -> CovarianceMatrix:
+        dt = abs(time_interval.total_seconds())
+        block = np.array([[dt ** 3 / 3, dt ** 2 / 2], [dt ** 2 / 2, dt]])
+        q = np.zeros((4, 4))
+        for k, model in zip((0, 2), self.model_list):
+            q[k:k + 2, k:k + 2] = block * model.noise_diff_coeff
+        return CovarianceMatrix(q)
