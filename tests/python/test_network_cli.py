@@ -19,20 +19,26 @@ from conftest import DATA
 DURATION_S = 40.0
 
 
-@pytest.fixture(scope="module")
-def simulated(tmp_path_factory):
+def _fmcwnet(*args):
+    """``fmcwnet ARGS`` in a fresh process; its stdout (the test fails on a non-zero exit)."""
+    import os
     import subprocess
     import sys
+
+    proc = subprocess.run([sys.executable, "-m", "fmcwnet", *(str(a) for a in args)], capture_output=True, text=True,
+                          timeout=900, env={**os.environ, "MPLBACKEND": "Agg"})
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return proc.stdout
+
+
+@pytest.fixture(scope="module")
+def simulated(tmp_path_factory):
     out = tmp_path_factory.mktemp("network")
     sim, res = out / "sim", out / "out"
-    cli = [sys.executable, "-m", "fmcwnet"]
-    for args in (["simulate-network", "--layout", "triangle", "--duration-s", DURATION_S, "--intruders", 2,
-                  "--seed", 3, "--radar", DATA / "radars" / "network.json", "-o", sim],
-                 ["network", sim, "-o", res, "--drone-track", sim / "friend_gnss.csv", "--no-progress"]):
-        proc = subprocess.run(cli + [str(a) for a in args], capture_output=True, text=True, timeout=900,
-                              env={**__import__("os").environ, "MPLBACKEND": "Agg"})
-        assert proc.returncode == 0, proc.stdout + proc.stderr
-    return sim, res, proc.stdout
+    _fmcwnet("simulate-network", "--layout", "triangle", "--duration-s", DURATION_S, "--intruders", 2, "--seed", 3,
+             "--radar", DATA / "radars" / "network.json", "-o", sim)
+    stdout = _fmcwnet("network", sim, "-o", res, "--drone-track", sim / "friend_gnss.csv", "--no-progress")
+    return sim, res, stdout
 
 
 def test_simulate_network_writes_the_agreed_formats(simulated):
@@ -105,3 +111,21 @@ def test_calibration_improves_the_fused_intruders(simulated):
         assert after.rmse_m[k] < 15.0, after  # ~0.7 deg azimuth noise at up to 1 km, fused over radars
         assert not math.isfinite(before.rmse_m[k]) or before.rmse_m[k] > after.rmse_m[k], (before, after)
     assert after.false_tracks < before.false_tracks, (before, after)  # the ghosts of the raw headings
+
+
+def test_network_on_dask_writes_the_same_outputs(simulated, tmp_path):
+    """``--dask ADDRESS``: the radars run on the workers of a Dask scheduler (here an in-process
+    LocalCluster, the CLI a separate process reaching it over TCP); every output but the map is
+    byte for byte the local run's (each radar's detector on one thread either way)."""
+    import logging
+
+    distributed = pytest.importorskip("distributed")
+    sim, res, _ = simulated
+    out = tmp_path / "dask"
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, protocol="tcp",
+                                  host="127.0.0.1", dashboard_address=":0", silence_logs=logging.ERROR) as cluster:
+        _fmcwnet("network", sim, "-o", out, "--drone-track", sim / "friend_gnss.csv", "--no-progress",
+                 "--dask", cluster.scheduler_address)
+    for name in ("plots.csv", "corrections.json", "tracks.csv", "tracks.geojson"):
+        assert (out / name).read_bytes() == (res / name).read_bytes(), name
+    assert (out / "map.png").stat().st_size > 10000
