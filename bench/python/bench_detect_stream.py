@@ -8,7 +8,10 @@ deg, 10 dB) beside two stationary clutter returns (50 m, 80 m, 40 dB). Each run 
 time) and its peak resident memory (ru_maxrss), for F and 10 F frames (memory must stay flat).
 Accuracy from the plots against the simulated truth: tracks per drone (1 = unbroken), plot RMSE
 against the CRB at the drone's SNR. Usage:
-  python bench/python/bench_detect_stream.py [--frames 2000] [--method music|fft] [--threads 2] [--no-10x]
+  nice -n 10 .venv/bin/python bench/python/bench_detect_stream.py [--frames 2000] [--method music|zoom|fft]
+      [--threads 2] [--no-10x]
+Target: >= 4x real time on 2 cores; memory flat from F to 10 F frames (the 10 F recording of the
+default is 20,000 frames, 5 GB in the temporary directory: TMPDIR must hold it).
 """
 
 from __future__ import annotations
@@ -29,6 +32,9 @@ import numpy as np
 from fmcwnet import _core
 from fmcwnet.detection import Target, load_radar
 from fmcwnet.recording import simulate_recording
+from fmcwnet.streaming.frames import METHODS
+
+import machine
 
 REPO = Path(__file__).resolve().parents[2]
 PERIOD_S = 0.05
@@ -76,12 +82,13 @@ def accuracy(out: Path, radar):
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=2000)
-    ap.add_argument("--method", default="music", choices=["music", "fft"])
+    ap.add_argument("--method", default="music", choices=list(METHODS),
+                    help="music = small.json's paper mode, zoom, fft (detect-stream --method)")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--no-10x", action="store_true", help="skip the 10x-frames memory run")
     args = ap.parse_args()
     radar = load_radar(REPO / "data" / "radars" / "small.json")
-    print(f"machine: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at start")
+    print(machine.describe())
     with tempfile.TemporaryDirectory() as tmp:
         for frames in ([args.frames] if args.no_10x else [args.frames, 10 * args.frames]):
             rec, out = Path(tmp) / f"rec{frames}.h5", Path(tmp) / f"plots{frames}.csv"

@@ -37,7 +37,7 @@ def _truth(obj, t):
 
 @pytest.fixture(scope="module")
 def plots(crossing):
-    return detect_stream(crossing[1])
+    return detect_stream(crossing[1], method="zoom")  # the Detector's zoom mode (small.json says paper)
 
 
 def _by_truth(rows):
@@ -73,13 +73,10 @@ def _crb(radar, drone):
                      drone.snr_db)  # the radar's signal model (coupling included) is in the waveform
 
 
-# The plots are the detector's measurements; the target is an RMSE within 2 x CRB. Azimuth meets it
-# and range rate (~1.6 x) with the paper-mode MUSIC of today; range (~3 x CRB) does not: the estimator's.
-@pytest.mark.parametrize("axis, name", [
-    (1, "azimuth"),
-    pytest.param(0, "range", marks=pytest.mark.xfail(reason="paper-mode MUSIC range RMSE ~3 x CRB", strict=False)),
-    (2, "velocity"),
-])
+# The plots are the detector's measurements; the target is an RMSE within 2 x CRB on every axis. Zoom
+# mode reaches ~1 x CRB on all three; the small preset's paper mode gives range ~3.3 x CRB (its grid's
+# range estimate), azimuth ~1.1 x, range rate ~1.7 x (docs/tracking.md).
+@pytest.mark.parametrize("axis, name", [(0, "range"), (1, "azimuth"), (2, "velocity")])
 def test_plot_errors_within_twice_the_crb(crossing, plots, axis, name):
     radar, _ = crossing
     _, errors = _by_truth(plots)
@@ -177,3 +174,20 @@ def test_cli_asterix_output_matches_the_csv(crossing, tmp_path, run_cli):
         assert (rep.sac, rep.sic, rep.track_id) == (3, 4, int(row["track_id"]))
         assert abs(rep.range_m - float(row["range_m"])) <= CAT010_RANGE_LSB_M
         assert abs((rep.azimuth_deg - float(row["azimuth_deg"]) + 180) % 360 - 180) <= THETA_LSB_DEG
+
+
+def test_tdm_radar_zoom_plots_within_twice_the_crb(tmp_path):
+    # A TDM-MIMO radar (the TI preset: 2 transmitters) in zoom mode: the motion-compensated path.
+    # One target at 12 m, 20 deg, receding at 10 m/s (the slot phase would bias the azimuth by degrees).
+    ti = load_radar(DATA / "radars" / "ti_xwr18xx.json")
+    target = Target(12.0, math.radians(20.0), 10.0, 10.0)
+    path = tmp_path / "tdm.h5"
+    recording.simulate_recording(path, ti, [target], frames=20, frame_period_s=0.01, seed=3, radar_id="ti",
+                                 heading_deg=0.0)
+    rows = detect_stream(path, method="zoom")
+    assert len(rows) >= 17 and {r.track_id for r in rows} == {1}  # confirmed on the third frame, then every one
+    b = _crb(ti, target)
+    range_error = [r.range_m - (target.range_m + target.radial_velocity_mps * r.time_s) for r in rows]
+    azimuth_error = [r.azimuth_deg - 20.0 for r in rows]
+    assert np.sqrt(np.mean(np.square(range_error))) < 2 * b.range_m
+    assert np.sqrt(np.mean(np.square(azimuth_error))) < 2 * math.degrees(b.azimuth_rad)

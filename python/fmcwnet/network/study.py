@@ -3,7 +3,10 @@ run the whole chain, and score the fused picture against the truth three ways: t
 (before calibration), the chain's corrections (after), and the true corrections (= a tracker fed
 bias-free plots: measured = true + bias + noise, minus the true bias, with the true clocks).
 
-    python -m fmcwnet.network.study --layouts triangle,square --seeds 1-3 --duration-s 120 -o out/study
+    nice -n 10 .venv/bin/python -m fmcwnet.network.study -o out/study   # triangle and square, seeds 1-10, 120 s
+
+Cases run two at a time (``--workers``), one core each, so the per-case stage times are one
+core's; ``cases.json`` is rewritten after every case and ``summary.md`` holds the tables.
 """
 
 from __future__ import annotations
@@ -105,9 +108,11 @@ def summarize(cases: Sequence[Dict[str, Any]]) -> str:
                     vals.append(f"{sum(c[v][key] for c in mine) / hours:.0f}" if hours else "-")
             cells.append(" / ".join(vals))
         within = f"{sum(r <= 1.5 for r in ratios)}/{len(ratios)}"
-        lines.append(f"| {layout} | {len(mine)} | {int(np.sum(np.abs(z) < 3))}/{z.size} | {np.max(np.abs(z)):.2f} | "
-                     f"{np.sqrt(np.mean(err ** 2)):.3f} / {np.max(np.abs(err)):.3f} | {cells[0]} | {within} | "
-                     + " | ".join(cells[1:]) + " |")
+        fit = np.isfinite(z)  # a radar that never saw the friend has no correction: not within 3 std
+        worst = f"{np.max(np.abs(z[fit])):.2f}" if fit.any() else "-"
+        errors = f"{np.sqrt(np.mean(err[fit] ** 2)):.3f} / {np.max(np.abs(err[fit])):.3f}" if fit.any() else "-"
+        lines.append(f"| {layout} | {len(mine)} | {int(np.sum(np.abs(z[fit]) < 3))}/{z.size} | {worst} | {errors} | "
+                     f"{cells[0]} | {within} | " + " | ".join(cells[1:]) + " |")
     lines += ["", "| layout | seed | recording s | detect+track s | calibrate s | fuse s | chain x real time |",
               "| --- | --- | --- | --- | --- | --- | --- |"]
     for c in cases:

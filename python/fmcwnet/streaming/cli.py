@@ -11,7 +11,7 @@ import math
 import sys
 from typing import Dict, Optional, Tuple
 
-from ..detection.api import METHODS
+from .frames import METHODS
 from ..errors import InputError
 from ..files import read_csv_columns
 from ..outputs import check_distinct, check_output
@@ -30,7 +30,8 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("--sites", metavar="SITES.csv", help="take heading_deg from this file's row for the radar")
     p.add_argument("--heading-deg", type=float, help="boresight azimuth from north (deg), overrides the recording")
     p.add_argument("--format", help="recording format (default: by content)")
-    p.add_argument("--method", choices=METHODS, default="music", help="detector (default: the radar's MUSIC mode)")
+    p.add_argument("--method", choices=METHODS, default="music",
+                   help="detector: music = MUSIC in the radar's estimator.mode (default), zoom = zoom mode, fft")
     p.add_argument("--update-period-s", type=float, help="at most one plot per track per this period (s)")
     p.add_argument("--threads", type=int, default=0, help="detector threads (0 = all cores)")
     p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,

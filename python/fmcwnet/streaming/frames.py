@@ -8,23 +8,30 @@ from typing import Callable
 
 import numpy as np
 
-from ..detection import api as detection_api
+from ..detection.detector import METHODS, Detector
 from ..detection.radar import Radar
 from ..detection.tdm import detect_tdm
+from ..errors import InputError
 
-__all__ = ["frame_detector"]
+__all__ = ["frame_detector", "METHODS"]
 
 
 def frame_detector(radar: Radar, method: str = "music", threads: int = 0) -> Callable[[np.ndarray], np.ndarray]:
     """A callable cube -> (n, 4) float array [range_m, azimuth_rad, radial_velocity_mps, power_db].
-    TDM-MIMO radars (tx > 1) get the motion-compensated azimuths of :func:`detect_tdm`."""
-    detector_class = getattr(detection_api, "Detector", None)  # the streaming detector, once on main
-    if detector_class is not None and radar.waveform.tx == 1:
-        detector = detector_class(radar, threads=threads) if method == "music" else \
-            detector_class(radar, threads=threads, method=method)
+    ``method``: "music" = MUSIC in the radar's mode (RADAR.json ``estimator.mode``), "zoom" = zoom
+    mode whatever the radar file says, "fft" = the FFT + CFAR chain. TDM-MIMO radars (tx > 1) get
+    the motion-compensated azimuths of :func:`detect_tdm`."""
+    if method not in METHODS:
+        raise InputError(f"must be one of {', '.join(METHODS)}, got {method!r}", field="method")
+    if radar.waveform.tx == 1:
+        detector = Detector(radar, threads=threads) if method == "music" else \
+            Detector(radar, threads=threads, method=method)
 
         def run(cube: np.ndarray) -> np.ndarray:
             return _rows(detector.process(cube))
+    elif method == "zoom":
+        def run(cube: np.ndarray) -> np.ndarray:
+            return _rows(detect_tdm(cube, radar, "music", threads=threads, mode="zoom"))
     else:
         def run(cube: np.ndarray) -> np.ndarray:
             return _rows(detect_tdm(cube, radar, method, threads=threads))
