@@ -74,3 +74,28 @@ def test_raw_headings_break_the_picture(network):
     assert raw_tracks.tracks > sum(good.tracks.values()) + good.false_tracks
     assert raw.false_tracks > 0 or any(raw.rmse_m[k] > 2 * good.rmse_m[k] for k in good.rmse_m
                                        if np.isfinite(good.rmse_m[k]))
+
+
+def test_a_radar_of_unknown_north_is_left_out(network):
+    # Radar 2's correction NaN (the calibration never saw the friend from it): the picture is the
+    # one fused from radars 0 and 1's plots alone, not one with radar 2's ghosts.
+    s, sites, p, _, options = network
+    correction = -s.bias_rad.copy()
+    correction[2] = np.nan
+    tracks = fuse(sites, p["time_s"], p["radar"].astype(int), p["range_m"], p["azimuth_rad"], p["rate"],
+                  Corrections(correction, s.clock_offset_s, np.zeros(3)), options)
+    mine = p["radar"] != 2
+    alone = fuse(sites, p["time_s"][mine], p["radar"][mine].astype(int), p["range_m"][mine], p["azimuth_rad"][mine],
+                 p["rate"][mine], Corrections(np.nan_to_num(correction), s.clock_offset_s, np.zeros(3)), options)
+    assert tracks.tracks == alone.tracks and np.array_equal(tracks.enu_m, alone.enu_m)
+
+
+def test_the_correction_std_widens_the_azimuth_noise(network):
+    s, sites, p, truths, options = network
+    exact = Corrections(-s.bias_rad, s.clock_offset_s, np.zeros(3))
+    same = Corrections(-s.bias_rad, s.clock_offset_s, np.zeros(3), np.zeros(3))
+    wide = Corrections(-s.bias_rad, s.clock_offset_s, np.zeros(3), np.full(3, math.radians(3.0)))
+    args = (sites, p["time_s"], p["radar"].astype(int), p["range_m"], p["azimuth_rad"], p["rate"])
+    a, b, c = (fuse(*args, corr, options) for corr in (exact, same, wide))
+    assert np.array_equal(a.enu_m, b.enu_m)  # a zero std changes nothing
+    assert not np.array_equal(a.enu_m, c.enu_m)  # a 3 deg one weighs the azimuths less

@@ -59,11 +59,17 @@ class FusionOptions:
 @dataclass
 class Corrections:
     """Per radar (site order): azimuth correction (added, eq. 24), clock offset (true time = radar
-    time + offset) and range bias (subtracted). :meth:`none` = the raw plots."""
+    time + offset) and range bias (subtracted). :meth:`none` = the raw plots.
+
+    ``correction_std_rad``: the azimuth correction's standard error, added in quadrature to the
+    plots' azimuth noise (default 0). A radar whose correction is NaN (the calibration could not
+    estimate its north: it never saw the friend) is left out of the fusion: its plots would be
+    ghosts up to the heading error away."""
 
     correction_rad: np.ndarray
     clock_offset_s: np.ndarray
     range_bias_m: np.ndarray
+    correction_std_rad: Optional[np.ndarray] = None
 
     @classmethod
     def none(cls, n: int) -> "Corrections":
@@ -71,10 +77,22 @@ class Corrections:
 
     @classmethod
     def from_calibration(cls, calibration: Any) -> "Corrections":
-        """From a :class:`~fmcwnet.calibration.BatchCalibration` (NaN = not estimated: 0)."""
-        return cls(np.nan_to_num(np.asarray(calibration.correction_rad, float)),
+        """From a :class:`~fmcwnet.calibration.BatchCalibration` (a clock offset or range bias
+        not estimated: 0)."""
+        return cls(np.asarray(calibration.correction_rad, float),
                    np.nan_to_num(np.asarray(calibration.clock_offset_s, float)),
-                   np.nan_to_num(np.asarray(calibration.range_bias_m, float)))
+                   np.nan_to_num(np.asarray(calibration.range_bias_m, float)),
+                   np.asarray(calibration.std_rad, float))
+
+    def usable(self) -> np.ndarray:
+        """Per radar: True where its north is known (a finite correction)."""
+        return np.isfinite(np.asarray(self.correction_rad, float))
+
+    def azimuth_variance_rad2(self) -> np.ndarray:
+        """Per radar: the correction's variance (0 where not given or not finite)."""
+        if self.correction_std_rad is None:
+            return np.zeros(len(self.correction_rad))
+        return np.nan_to_num(np.asarray(self.correction_std_rad, float) ** 2, nan=0.0, posinf=0.0)
 
 
 @dataclass
@@ -131,18 +149,22 @@ def fuse(sites: Any, time_s: np.ndarray, radar: np.ndarray, range_m: np.ndarray,
     n = len(sites)
     c = corrections or Corrections.none(n)
     radar = np.asarray(radar, dtype=np.int64)
+    keep = c.usable()[radar]  # radars of unknown north left out (Corrections)
+    time_s, radar, range_m, azimuth_rad, radial_velocity_mps = (
+        np.asarray(a)[keep] for a in (time_s, radar, range_m, azimuth_rad, radial_velocity_mps))
     t_true = np.asarray(time_s, float) + c.clock_offset_s[radar]
     az = np.asarray(azimuth_rad, float) + c.correction_rad[radar] + np.asarray(sites.north_offset_rad)[radar]
     rng = np.asarray(range_m, float) - c.range_bias_m[radar]
     dz = o.target_up_m - np.asarray(sites.enu_m)[radar, 2]
     horizontal, rate = _horizontal(rng, np.asarray(radial_velocity_mps, float), dz)
     sigma_h = np.sqrt(o.sigma_range_m ** 2 + (dz / horizontal * o.target_up_sigma_m) ** 2)
+    var_az = o.sigma_azimuth_rad ** 2 + c.azimuth_variance_rad2()[radar]  # plot noise + the correction's
     bearing = np.pi / 2 - az  # Stone Soup: atan2(north, east); the plots: from north, clockwise
 
     offsets = [np.asarray(sites.enu_m, float)[i, :2].reshape(2, 1) for i in range(n)]
 
-    def model(k: int):  # per plot: its horizontal-range noise depends on its range
-        covar = np.diag([o.sigma_azimuth_rad ** 2, sigma_h[k] ** 2, o.sigma_range_rate_mps ** 2])
+    def model(k: int):  # per plot: its horizontal-range noise depends on its range, its azimuth noise on its radar
+        covar = np.diag([var_az[k], sigma_h[k] ** 2, o.sigma_range_rate_mps ** 2])
         return SiteBearingRangeRate(ndim_state=4, mapping=(0, 2), velocity_mapping=(1, 3), noise_covar=covar,
                          translation_offset=offsets[radar[k]])
     transition = NearlyConstantVelocity2D([ConstantVelocity(o.acceleration_psd), ConstantVelocity(o.acceleration_psd)])
