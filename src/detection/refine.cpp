@@ -23,6 +23,19 @@ struct Moments {
   cd M[3][3][3] = {};
 };
 
+// A sweep or a joint step that lowers the residual by less than this many noise powers (a change
+// of the log-likelihood of 1e-3: estimates within ~0.05 standard deviations of the optimum) has
+// converged, whatever the frequencies still do (a model that does not fit, e.g. an extended target
+// fitted as a few sinusoids, would otherwise iterate to the limits).
+constexpr double kNegligibleNoisePowers = 1e-3;
+
+// a u(w) with or without the migration term (ToneFitter::add).
+struct Tone {
+  Freq w;
+  cd a;
+  bool migrating;
+};
+
 struct Eval {
   double f = -std::numeric_limits<double>::infinity();  // log periodogram log(|u^H r|^2 / ||Pu||^2)
   double grad[3] = {0.0, 0.0, 0.0};
@@ -33,9 +46,8 @@ struct Eval {
 
 // out[n] = base[n] exp(j delta (n - centre)), n = 0..N-1: blocks of 64 from two short recurrences
 // (no sine per sample, products independent of each other).
-void rotate_row(const std::vector<cd>& base, double delta, double centre, cd* out) {
+void rotate_row(const cd* base, int N, double delta, double centre, cd* out) {
   constexpr int kBlock = 64;
-  const int N = static_cast<int>(base.size());
   double G[2 * kBlock];
   const cd step = std::polar(1.0, delta);
   cd g(1.0);
@@ -45,7 +57,7 @@ void rotate_row(const std::vector<cd>& base, double delta, double centre, cd* ou
   }
   const cd block_step = std::polar(1.0, delta * kBlock);
   cd H = std::polar(1.0, -delta * centre);
-  const double* b = reinterpret_cast<const double*>(base.data());
+  const double* b = reinterpret_cast<const double*>(base);
   double* o = reinterpret_cast<double*>(out);
   for (int blk = 0; blk * kBlock < N; ++blk, H *= block_step) {  // real arithmetic: no NaN checks
     const int start = blk * kBlock, end = std::min(N, start + kBlock);
@@ -79,6 +91,10 @@ class ToneFitter {
   double kappa(const Freq& w, bool migrating) const { return migrating ? migration_ * w[1] : 0.0; }
 
   int size(int axis) const { return size_[axis]; }
+  // Real degrees of freedom of the residual (the projection removes one chirp).
+  double dof() const {
+    return static_cast<double>(size_[2]) * size_[0] * (projected_ ? size_[1] - 1 : size_[1]);
+  }
   bool projected() const { return projected_; }
 
   // sum_x x^q exp(j d x) over the centred indices of an axis, q = 0, 1, 2.
@@ -119,6 +135,41 @@ class ToneFitter {
     return {LN * (P - h / P), -LN * h1 / P, -LN * h2 / P};
   }
 
+  // <P u(w_i), P u(w_j)> of two sinusoids as add() writes them (indices from 0, migration centred
+  // when `migrating`), in closed form: a Dirichlet kernel per axis, per chirp on fast time when the
+  // migration rates differ.
+  cd gram(const Tone& i, const Tone& j) const {
+    const int N = size_[0], P = size_[1], L = size_[2];
+    auto dirichlet = [](double theta, int n) {  // sum_{t<n} exp(j theta t), stable near theta = 0
+      theta = std::remainder(theta, 2.0 * kPi);
+      const double s = std::sin(0.5 * theta);
+      const double ratio = s == 0.0 ? n : std::sin(0.5 * n * theta) / s;
+      return std::polar(ratio, 0.5 * (n - 1) * theta);
+    };
+    const cd spatial = dirichlet(j.w[2] - i.w[2], L);
+    const double dk = kappa(j.w, j.migrating) - kappa(i.w, i.migrating);
+    cd slow_fast(0.0);
+    if (dk == 0.0) {
+      slow_fast = dirichlet(j.w[1] - i.w[1], P) * dirichlet(j.w[0] - i.w[0], N);
+    } else {
+      for (int p = 0; p < P; ++p) {
+        const double q = dk * (p - centre(1));
+        slow_fast += std::polar(1.0, (j.w[1] - i.w[1]) * p - q * centre(0)) *
+                     dirichlet(j.w[0] - i.w[0] + q, N);
+      }
+    }
+    if (projected_)  // - (1/P) conj(sum_p u_i) sum_p u_j on slow time (no migration here)
+      slow_fast -= std::conj(dirichlet(i.w[1], P)) * dirichlet(j.w[1], P) / static_cast<double>(P) *
+                   dirichlet(j.w[0] - i.w[0], N);
+    return std::conj(i.a) * j.a * spatial * slow_fast;
+  }
+
+  // <u(w), r> (indices from 0) with the migration term of w: the amplitude numerator.
+  cd inner(const Freq& w, bool migrating) const {
+    const Moments mo = moments(w, 0, migrating);
+    return mo.M[0][0][0] * std::polar(1.0, -(w[0] * centre(0) + w[1] * centre(1) + w[2] * centre(2)));
+  }
+
   // M[a][b][c] = sum x_n^a x_p^b x_l^c r exp(-j w.x) over the cube (centred x), a + b + c <= order,
   // with the migration term of w.
   Moments moments(const Freq& w, int order, bool migrating) const {
@@ -144,7 +195,7 @@ class ToneFitter {
       const double* e = reinterpret_cast<const double*>(en.data());
       if (k != 0.0) {  // this chirp's fast-time frequency w_r + kappa (p - p_c)
         rotated.resize(N);
-        rotate_row(en, -k * (static_cast<int>(row % P) - centre(1)), centre(0), rotated.data());
+        rotate_row(en.data(), N, -k * (static_cast<int>(row % P) - centre(1)), centre(0), rotated.data());
         e = reinterpret_cast<const double*>(rotated.data());
       }
       double s0r = 0.0, s0i = 0.0, s1r = 0.0, s1i = 0.0, s2r = 0.0, s2i = 0.0;
@@ -236,25 +287,39 @@ class ToneFitter {
     return e;
   }
 
-  // r += a * P u(w), indices from 0, with the migration term centred (never with the projection).
-  void add(const Freq& w, cd a, bool migrating) {
+  // r += sum_t a_t P u(w_t), indices from 0, with the migration term centred (never with the
+  // projection), in one pass over the residual (rows in parallel); returns ||r||^2 after it when
+  // `norm` (per-row sums added in row order: the same bits on any thread count).
+  double add(const Tone* tones, int count, bool norm = false) {
     const int N = size_[0], P = size_[1], L = size_[2];
-    std::vector<cd> en(N), fp(P), row;
-    for (int n = 0; n < N; ++n) en[n] = std::polar(1.0, w[0] * n);
-    cd mean(0.0);
-    for (int p = 0; p < P; ++p) mean += fp[p] = std::polar(1.0, w[1] * p);
-    mean /= static_cast<double>(P);
-    const double k = kappa(w, migrating);
-    if (k != 0.0) row.resize(N);
-    for (int l = 0; l < L; ++l) {
-      const cd al = a * std::polar(1.0, w[2] * l);
-      for (int p = 0; p < P; ++p) {
-        const cd c = al * (projected_ ? fp[p] - mean : fp[p]);
-        double* x = reinterpret_cast<double*>(&r[(static_cast<std::size_t>(l) * P + p) * N]);
-        const double* e = reinterpret_cast<const double*>(en.data());
-        if (k != 0.0) {
-          rotate_row(en, k * (p - centre(1)), centre(0), row.data());
-          e = reinterpret_cast<const double*>(row.data());
+    tone_fast_.resize(static_cast<std::size_t>(count) * N);
+    tone_slow_.resize(static_cast<std::size_t>(count) * P);
+    tone_kappa_.resize(count);
+    for (int t = 0; t < count; ++t) {
+      const Tone& tone = tones[t];
+      cd* en = &tone_fast_[static_cast<std::size_t>(t) * N];
+      cd* fp = &tone_slow_[static_cast<std::size_t>(t) * P];
+      for (int n = 0; n < N; ++n) en[n] = std::polar(1.0, tone.w[0] * n);
+      cd mean(0.0);
+      for (int p = 0; p < P; ++p) mean += fp[p] = std::polar(1.0, tone.w[1] * p);
+      mean /= static_cast<double>(P);
+      for (int p = 0; p < P; ++p) fp[p] = tone.a * (projected_ ? fp[p] - mean : fp[p]);
+      tone_kappa_[t] = kappa(tone.w, tone.migrating);
+    }
+    row_norm_.assign(static_cast<std::size_t>(L) * P, 0.0);
+    parallel_for(static_cast<std::size_t>(L) * P, threads_, [&](std::size_t row) {
+      const int l = static_cast<int>(row / P), p = static_cast<int>(row % P);
+      double* x = reinterpret_cast<double*>(&r[row * N]);
+      thread_local std::vector<cd> rotated;
+      for (int t = 0; t < count; ++t) {
+        const cd c = tone_slow_[static_cast<std::size_t>(t) * P + p] *
+                     std::polar(1.0, tones[t].w[2] * l);
+        const cd* en = &tone_fast_[static_cast<std::size_t>(t) * N];
+        const double* e = reinterpret_cast<const double*>(en);
+        if (tone_kappa_[t] != 0.0) {
+          rotated.resize(N);
+          rotate_row(en, N, tone_kappa_[t] * (p - centre(1)), centre(0), rotated.data());
+          e = reinterpret_cast<const double*>(rotated.data());
         }
         const double cr = c.real(), ci = c.imag();
         for (int n = 0; n < N; ++n) {
@@ -262,7 +327,19 @@ class ToneFitter {
           x[2 * n + 1] += cr * e[2 * n + 1] + ci * e[2 * n];
         }
       }
-    }
+      if (norm) {
+        double s = 0.0;
+        for (int n = 0; n < 2 * N; ++n) s += x[n] * x[n];
+        row_norm_[row] = s;
+      }
+    });
+    double s = 0.0;
+    for (double v : row_norm_) s += v;
+    return s;
+  }
+  void add(const Freq& w, cd a, bool migrating) {
+    const Tone t{w, a, migrating};
+    add(&t, 1);
   }
 
   // Damped Newton ascent of the log periodogram from w (axes with one sample stay fixed); the step
@@ -332,7 +409,7 @@ class ToneFitter {
     parallel_for(static_cast<std::size_t>(P), threads_, [&](std::size_t p) {
       thread_local std::vector<cd> phase;
       phase.resize(N);
-      rotate_row(ones, -k * (static_cast<double>(p) - centre(1)), centre(0), phase.data());
+      rotate_row(ones.data(), N, -k * (static_cast<double>(p) - centre(1)), centre(0), phase.data());
       const double* e = reinterpret_cast<const double*>(phase.data());
       for (int l = 0; l < L; ++l) {
         const std::size_t off = (static_cast<std::size_t>(l) * P + p) * N;
@@ -348,6 +425,8 @@ class ToneFitter {
 
   int size_[3];
   bool projected_;
+  std::vector<cd> tone_fast_, tone_slow_;  // add(): per tone exp(j w_r n), a P exp(j w_d p)
+  std::vector<double> tone_kappa_, row_norm_;
   std::vector<cd> demigrated_;
   double migration_;  // kappa / w_d
   int threads_;
@@ -388,16 +467,19 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
   auto phase_c = [&](const Freq& w) {
     return w[0] * fit.centre(0) + w[1] * fit.centre(1) + w[2] * fit.centre(2);
   };
-  for (Fit& f : fits)  // every fit with the migration term: the pairs here overlap
+  std::vector<Tone> change;  // every fit with the migration term: the pairs here overlap
+  for (Fit& f : fits)
     if (!f.migrating) {
-      fit.add(f.w, f.a, false);
-      fit.add(f.w, -f.a, true);
+      change.push_back({f.w, f.a, false});
+      change.push_back({f.w, -f.a, true});
       f.migrating = true;
     }
+  double cost = change.empty() ? fit.residual_norm()
+                               : fit.add(change.data(), static_cast<int>(change.size()), true);
   const int P = fit.size(1);
-  double cost = fit.residual_norm(), lambda = 1e-3;
+  double lambda = 1e-3;
   for (int it = 0; it < iterations; ++it) {
-    std::vector<cd> b(K);
+    std::vector<cd> b(K), inner(K);  // inner: <u_k, r> at the current fits
     for (int k = 0; k < K; ++k) b[k] = fits[k].a * std::polar(1.0, phase_c(fits[k].w));
     // Column j of target k: (coefficient, x-power axis or -1): j b v_{k,a} for w_a, v_k for Re b, j
     // v_k for Im b.
@@ -408,6 +490,7 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
     Eigen::VectorXd g(dim);
     for (int k = 0; k < K; ++k) {
       const Moments mo = fit.moments(fits[k].w, 1, true);
+      inner[k] = mo.M[0][0][0] * std::polar(1.0, -phase_c(fits[k].w));
       for (int s = 0; s < per; ++s) {
         const int ax = power_axis(s);
         int idx[3] = {0, 0, 0};
@@ -456,21 +539,26 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
         const cd nb = b[k] + cd(step(k * per + na), step(k * per + na + 1));
         trial[k].a = nb * std::polar(1.0, -phase_c(trial[k].w));
         trial[k].g = fit.model_norm(trial[k].w[1])[0];
-        fit.add(fits[k].w, fits[k].a, true);
-        fit.add(trial[k].w, -trial[k].a, true);
       }
-      const double c = fit.residual_norm();
+      // The trial's cost ||r + sum_k (a_k u_k - a'_k u'_k)||^2 in closed form: the residual is
+      // touched only when the step is taken.
+      change.clear();
+      for (int k = 0; k < K; ++k) change.push_back({fits[k].w, fits[k].a, true});
+      for (int k = 0; k < K; ++k) change.push_back({trial[k].w, -trial[k].a, true});
+      double c = cost;
+      for (int k = 0; k < 2 * K; ++k) {
+        const cd ur = k < K ? inner[k] : fit.inner(change[k].w, true);
+        c += 2.0 * std::real(std::conj(change[k].a) * ur);
+        for (int m = 0; m < 2 * K; ++m) c += std::real(fit.gram(change[k], change[m]));
+      }
       if (c <= cost) {
         accepted = true;
-        cost = c;
+        const double before = cost;
+        cost = fit.add(change.data(), static_cast<int>(change.size()), true);
         fits = trial;
         lambda = std::max(lambda / 3.0, 1e-9);
-        if (moved < tol_bins) return;
+        if (moved < tol_bins || before - cost < kNegligibleNoisePowers * cost / fit.dof()) return;
       } else {
-        for (int k = 0; k < K; ++k) {
-          fit.add(trial[k].w, trial[k].a, true);
-          fit.add(fits[k].w, -fits[k].a, true);
-        }
         lambda *= 4.0;
       }
     }
@@ -525,6 +613,7 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
   auto tone = [](const Fit& f) {
     return NormalizedTone{f.w[0] / (2.0 * kPi), f.w[1] / (2.0 * kPi), f.w[2] / (2.0 * kPi)};
   };
+  double residual = fit.residual_norm();
   auto refine_one = [&](Fit& f) {
     if (f.fitted) fit.add(f.w, f.a, f.migrating);  // back into the residual
     // The migration term only where another fit overlaps (within 2 bins): a lone sinusoid's fit is
@@ -536,7 +625,8 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
     const Eval e = fit.maximize(f.w, o.newton_iterations, o.tolerance_bins, f.migrating);
     f.a = e.y_raw / e.g;
     f.g = e.g;
-    fit.add(f.w, -f.a, f.migrating);
+    const Tone fitted{f.w, -f.a, f.migrating};
+    residual = fit.add(&fitted, 1, true);
     f.fitted = true;
     double moved = 0.0;
     for (int i = 0; i < 3; ++i)
@@ -544,14 +634,14 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
     return moved;
   };
   auto drop = [&](std::size_t i) {
-    fit.add(fits[i].w, fits[i].a, fits[i].migrating);
+    const Tone back{fits[i].w, fits[i].a, fits[i].migrating};
+    residual = fit.add(&back, 1, true);
     fits.erase(fits.begin() + static_cast<std::ptrdiff_t>(i));
   };
-  const double dof = static_cast<double>(L) * N * (o.remove_chirp_mean ? P - 1 : P);
   auto noise_power = [&] {
     double s = 0.0;
     for (const cd& x : fit.r) s += std::norm(x);
-    return std::max(s / std::max(dof, 1.0), std::numeric_limits<double>::min());
+    return std::max(s / std::max(fit.dof(), 1.0), std::numeric_limits<double>::min());
   };
   auto merge_one = [&] {  // drop the weaker of one pair that converged onto the same target
     for (std::size_t i = 0; i < fits.size(); ++i)
@@ -588,12 +678,37 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
     for (int s = 0; s < o.max_sweeps && !fits.empty(); ++s) {
       ++res.sweeps;
       double moved = 0.0;
+      const double before = residual;
       for (Fit& f : fits) moved = std::max(moved, refine_one(f));
+      const bool negligible =
+          s > 0 && before - residual < kNegligibleNoisePowers * residual / fit.dof();
       if (merge_one() || drop_weakest()) continue;
       // Close pairs: the joint step finishes what RELAX converges to slowly.
-      if (moved < (close_pair() ? std::max(o.tolerance_bins, 1e-2) : o.tolerance_bins)) break;
+      if (negligible ||
+          moved < (close_pair() ? std::max(o.tolerance_bins, 1e-2) : o.tolerance_bins))
+        break;
     }
-    if (close_pair()) joint_refine(fit, fits, 4 * o.newton_iterations, o.tolerance_bins);
+    // The joint step per group of fits linked by close pairs (fits farther apart are converged by
+    // RELAX): its cost grows with the group, not with the frame.
+    std::vector<int> group(fits.size());
+    for (std::size_t i = 0; i < fits.size(); ++i) group[i] = static_cast<int>(i);
+    for (std::size_t i = 0; i < fits.size(); ++i)
+      for (std::size_t j = i + 1; j < fits.size(); ++j)
+        if (bins_apart(tone(fits[i]), tone(fits[j]), N, P, L) < 2.0) {
+          const int from = group[j], to = group[i];
+          for (int& g : group)
+            if (g == from) g = to;
+        }
+    for (std::size_t i = 0; i < fits.size(); ++i) {
+      std::vector<Fit> members;
+      for (std::size_t j = 0; j < fits.size(); ++j)
+        if (group[j] == static_cast<int>(i)) members.push_back(fits[j]);
+      if (members.size() < 2) continue;
+      joint_refine(fit, members, 4 * o.newton_iterations, o.tolerance_bins);
+      for (std::size_t j = 0, m = 0; j < fits.size(); ++j)
+        if (group[j] == static_cast<int>(i)) fits[j] = members[m++];
+      residual = fit.residual_norm();
+    }
     if (!merge_one() && !drop_weakest()) break;
   }
   while (drop_weakest()) continue;
