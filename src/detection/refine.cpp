@@ -7,9 +7,9 @@
 #include <cmath>
 #include <limits>
 
+#include "core/parallel.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "core/parallel.hpp"
 #include "fmcwnet/detection/clutter.hpp"
 #include "fmcwnet/detection/range_doppler.hpp"
 
@@ -74,10 +74,11 @@ void rotate_row(const cd* base, int N, double delta, double centre, cd* out) {
 // Residual cube and the periodogram of one sinusoid on it. Axis 0 = fast time (n), 1 = chirps (p),
 // 2 = elements (l); indices are centred in the sums (same |u^H r|, better-conditioned moments).
 // The sinusoid carries the model's range-migration term kappa (p - p_c)(n - n_c), kappa = migration
-// * w_d (tone_map.hpp: the fast-time tone drifts with the chirp), so that overlapping targets do not
-// leave each other's migration in the residual. Not in the projected (chirp-mean removed) model:
-// there the norm ||P u|| and its derivatives would need the term too, and without them a fit started
-// near zero Doppler ran into the degenerate w_d -> 0 (||P u|| -> 0); a single target needs no term.
+// * w_d (tone_map.hpp: the fast-time tone drifts with the chirp), so that overlapping targets do
+// not leave each other's migration in the residual. Not in the projected (chirp-mean removed)
+// model: there the norm ||P u|| and its derivatives would need the term too, and without them a fit
+// started near zero Doppler ran into the degenerate w_d -> 0 (||P u|| -> 0); a single target needs
+// no term.
 class ToneFitter {
  public:
   ToneFitter(int L, int P, int N, bool projected, double migration, int threads)
@@ -167,7 +168,8 @@ class ToneFitter {
   // <u(w), r> (indices from 0) with the migration term of w: the amplitude numerator.
   cd inner(const Freq& w, bool migrating) const {
     const Moments mo = moments(w, 0, migrating);
-    return mo.M[0][0][0] * std::polar(1.0, -(w[0] * centre(0) + w[1] * centre(1) + w[2] * centre(2)));
+    return mo.M[0][0][0] *
+           std::polar(1.0, -(w[0] * centre(0) + w[1] * centre(1) + w[2] * centre(2)));
   }
 
   // M[a][b][c] = sum x_n^a x_p^b x_l^c r exp(-j w.x) over the cube (centred x), a + b + c <= order,
@@ -195,7 +197,8 @@ class ToneFitter {
       const double* e = reinterpret_cast<const double*>(en.data());
       if (k != 0.0) {  // this chirp's fast-time frequency w_r + kappa (p - p_c)
         rotated.resize(N);
-        rotate_row(en.data(), N, -k * (static_cast<int>(row % P) - centre(1)), centre(0), rotated.data());
+        rotate_row(en.data(), N, -k * (static_cast<int>(row % P) - centre(1)), centre(0),
+                   rotated.data());
         e = reinterpret_cast<const double*>(rotated.data());
       }
       double s0r = 0.0, s0i = 0.0, s1r = 0.0, s1i = 0.0, s2r = 0.0, s2i = 0.0;
@@ -312,8 +315,8 @@ class ToneFitter {
       double* x = reinterpret_cast<double*>(&r[row * N]);
       thread_local std::vector<cd> rotated;
       for (int t = 0; t < count; ++t) {
-        const cd c = tone_slow_[static_cast<std::size_t>(t) * P + p] *
-                     std::polar(1.0, tones[t].w[2] * l);
+        const cd c =
+            tone_slow_[static_cast<std::size_t>(t) * P + p] * std::polar(1.0, tones[t].w[2] * l);
         const cd* en = &tone_fast_[static_cast<std::size_t>(t) * N];
         const double* e = reinterpret_cast<const double*>(en);
         if (tone_kappa_[t] != 0.0) {
@@ -409,7 +412,8 @@ class ToneFitter {
     parallel_for(static_cast<std::size_t>(P), threads_, [&](std::size_t p) {
       thread_local std::vector<cd> phase;
       phase.resize(N);
-      rotate_row(ones.data(), N, -k * (static_cast<double>(p) - centre(1)), centre(0), phase.data());
+      rotate_row(ones.data(), N, -k * (static_cast<double>(p) - centre(1)), centre(0),
+                 phase.data());
       const double* e = reinterpret_cast<const double*>(phase.data());
       for (int l = 0; l < L; ++l) {
         const std::size_t off = (static_cast<std::size_t>(l) * P + p) * N;
@@ -725,7 +729,8 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
     res.detections.push_back(d);
     // The model's value at (0, 0, 0): the migration term is centred (fitted or, for a lone fit, the
     // symmetric part a separable fit leaves out), kappa p_c n_c from the origin.
-    res.amplitudes.push_back(f.a * std::polar(1.0, fit.kappa(f.w, true) * fit.centre(1) * fit.centre(0)));
+    res.amplitudes.push_back(f.a *
+                             std::polar(1.0, fit.kappa(f.w, true) * fit.centre(1) * fit.centre(0)));
     res.tones.push_back(t);
     res.snr_db.push_back(10.0 * std::log10(std::max(f.strength() / res.noise_power, 1e-300)));
   }
