@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/parallel.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "fmcwnet/detection/subspace.hpp"
@@ -41,7 +42,9 @@ ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& o) {
   FMCWNET_REQUIRE(
       std::isfinite(o.band_cycles) && o.band_cycles >= 0.0 && o.band_cycles < 0.5,
       "clutter.band_cycles must be in [0, 0.5) cycles per chirp, got " << o.band_cycles);
-  const int L = cube.L, P = cube.P, N = cube.N;
+  FMCWNET_REQUIRE(o.threads >= 0,
+                  "clutter.threads must be >= 0 (0 = all cores), got " << o.threads);
+  const int L = cube.L, P = cube.P, N = cube.N, threads = o.threads;
   ClutterResult<T> r;
   r.cube = Cube<T>(L, P, N);
   std::vector<cd> work(cube.size());
@@ -59,11 +62,20 @@ ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& o) {
     }
   }
   if (o.method == ClutterMitigation::kSubspace) {  // eqs. (23)-(24) after Tivive et al. [30]
+    // C = sum over (l, n) of x_{l,n} x_{l,n}^H: the lower triangle of fixed column chunks in
+    // parallel (a chunk count independent of the threads: the same sum on any thread count).
+    constexpr int kChunks = 8;
+    std::vector<Eigen::MatrixXcd> partial(kChunks, Eigen::MatrixXcd::Zero(P, P));
+    parallel_for(kChunks, threads, [&](std::size_t c) {
+      const int begin = static_cast<int>(c) * N / kChunks;
+      const int end = static_cast<int>(c + 1) * N / kChunks;
+      for (int l = 0; l < L; ++l)
+        partial[c].selfadjointView<Eigen::Lower>().rankUpdate(
+            block(l).middleCols(begin, end - begin));
+    });
     Eigen::MatrixXcd C = Eigen::MatrixXcd::Zero(P, P);
-    for (int l = 0; l < L; ++l) {
-      const auto Y = block(l);
-      C.noalias() += Y * Y.adjoint();  // sum over n of x_{l,n} x_{l,n}^H
-    }
+    for (const Eigen::MatrixXcd& part : partial) C += part;
+    C = C.selfadjointView<Eigen::Lower>();
     C /= static_cast<double>(L) * N;
     const EigenDecomposition e = hermitian_eig(C);
     std::vector<double> sorted(e.values.data(), e.values.data() + P);
@@ -81,11 +93,13 @@ ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& o) {
     if (!chosen.empty()) {
       Eigen::MatrixXcd Vc(P, r.subspace_rank);
       for (int i = 0; i < r.subspace_rank; ++i) Vc.col(i) = e.vectors.col(chosen[i]);
-      for (int l = 0; l < L; ++l) {
-        auto Y = block(l);
+      parallel_for(static_cast<std::size_t>(L) * kChunks, threads, [&](std::size_t i) {
+        const int l = static_cast<int>(i / kChunks), c = static_cast<int>(i % kChunks);
+        const int begin = c * N / kChunks, end = (c + 1) * N / kChunks;
+        auto Y = block(l).middleCols(begin, end - begin);
         const Eigen::MatrixXcd coeff = Vc.adjoint() * Y;
         Y -= Vc * coeff;  // P_c = I - Vc Vc^H
-      }
+      });
     }
   }
   for (std::size_t i = 0; i < work.size(); ++i) r.cube.data[i] = std::complex<T>(work[i]);

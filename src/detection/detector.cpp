@@ -93,29 +93,8 @@ struct Detector::Impl {
   }
 
   template <typename T>
-  void check_frame(CubeView<T> c) const {
-    const Waveform& w = waveform;
-    FMCWNET_REQUIRE(c.data != nullptr, "frame has no data");
-    FMCWNET_REQUIRE(c.L == w.elements() && c.P == w.chirps_per_frame && c.N == w.samples_per_chirp,
-                    "frame shape (" << c.L << ", " << c.P << ", " << c.N
-                                    << ") does not match the waveform (rx, chirps_per_frame, "
-                                       "samples_per_chirp) = ("
-                                    << w.elements() << ", " << w.chirps_per_frame << ", "
-                                    << w.samples_per_chirp << ")");
-    const T* x = reinterpret_cast<const T*>(c.data);
-    bool finite = true;
-    for (std::size_t i = 0; i < 2 * c.size(); ++i) finite &= std::isfinite(x[i]);
-    if (finite) return;
-    for (std::size_t i = 0; i < c.size(); ++i)
-      FMCWNET_REQUIRE(std::isfinite(c.data[i].real()) && std::isfinite(c.data[i].imag()),
-                      "frame sample (" << i / (static_cast<std::size_t>(c.P) * c.N) << ", "
-                                       << (i / c.N) % c.P << ", " << i % c.N
-                                       << ") is not finite");
-  }
-
-  template <typename T>
   const DetectionResult& process(CubeView<T> frame) {
-    check_frame(frame);
+    check_cube(frame, waveform, "frame");
     std::optional<PoolScope> scope;
     if (pool) scope.emplace(*pool);
     result.detections.clear();
@@ -150,7 +129,7 @@ struct Detector::Impl {
     if (o.clutter == ClutterMitigation::kNone) {
       peaks = music_spectrum_peaks(cube, wo);
     } else {
-      const Cube<T> clean = mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0}).cube;  // 6.1
+      const Cube<T> clean = mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0, o.threads}).cube;  // 6.1
       peaks = music_spectrum_peaks(clean.view(), wo);
     }
     result.model_order = peaks.model_order;
@@ -185,7 +164,7 @@ struct Detector::Impl {
     // Clutter mitigation of the whole frame (section 6.1), then the coarse range-Doppler CFAR.
     Cube<T> mitigated;
     if (e.clutter != ClutterMitigation::kNone)
-      mitigated = mitigate_clutter(cube, ClutterOptions{e.clutter, 0.0}).cube;
+      mitigated = mitigate_clutter(cube, ClutterOptions{e.clutter, 0.0, e.threads}).cube;
     const CubeView<T> data = e.clutter != ClutterMitigation::kNone ? mitigated.view() : cube;
     range_doppler_map(data, waveform, options.fft.map, map);
     cfar(map, options.fft.cfar, cfar_workspace, coarse);

@@ -155,7 +155,7 @@ MusicSpectrumResult music_frame_spectrum(CubeView<T> cube, const Waveform& w, co
   check_music_input(cube, w, o);
   const Cube<T> data = o.clutter == ClutterMitigation::kNone
                            ? copy_cube(cube)
-                           : mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0}).cube;
+                           : mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0, o.threads}).cube;
   AutocorrelationOptions ao;
   ao.subarray = o.subarray;
   ao.forward_backward = o.forward_backward;

@@ -76,6 +76,10 @@ void check_cube(CubeView<T> cube, const Waveform& w, const char* where) {
       where << ": cube shape (" << cube.L << ", " << cube.P << ", " << cube.N
             << ") does not match the waveform (rx, chirps_per_frame, samples_per_chirp) = (" << w.elements()
             << ", " << w.chirps_per_frame << ", " << w.samples_per_chirp << ")");
+  const T* x = reinterpret_cast<const T*>(cube.data);
+  bool finite = true;  // branch-free scan first (vectorised); the sample is located only on failure
+  for (std::size_t i = 0; i < 2 * cube.size(); ++i) finite &= std::isfinite(x[i]);
+  if (finite) return;
   for (std::size_t i = 0; i < cube.size(); ++i) {
     const std::complex<T> y = cube.data[i];
     if (!std::isfinite(y.real()) || !std::isfinite(y.imag())) {

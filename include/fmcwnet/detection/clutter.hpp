@@ -25,6 +25,7 @@ struct ClutterOptions {
   ClutterMitigation method = ClutterMitigation::kMean;
   double band_cycles =
       0.0;  // clutter band half-width in cycles per chirp; 0 = 1/P (one Doppler cell)
+  int threads = 1;  // for the subspace's Gram matrix and projection (0 = all cores)
 };
 
 template <typename T>
