@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/parallel.hpp"
+#include "detection/chirp_mean.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "fmcwnet/detection/subspace.hpp"
@@ -35,6 +36,14 @@ double low_frequency_fraction(const Eigen::VectorXcd& v, double band) {
 
 }  // namespace
 
+void remove_chirp_mean(std::complex<double>* data, int L, int P, int N) {
+  for (int l = 0; l < L; ++l) {
+    Eigen::Map<RowMat> Y(data + static_cast<std::size_t>(l) * P * N, P, N);
+    const Eigen::RowVectorXcd mean = Y.colwise().mean();
+    Y.rowwise() -= mean;
+  }
+}
+
 template <typename T>
 ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& o) {
   FMCWNET_REQUIRE(cube.data != nullptr && cube.L >= 1 && cube.P >= 1 && cube.N >= 1,
@@ -55,11 +64,7 @@ ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& o) {
 
   if (o.method != ClutterMitigation::kNone) {
     FMCWNET_REQUIRE(P >= 2, "clutter mitigation needs at least 2 chirps, got P = " << P);
-    for (int l = 0; l < L; ++l) {  // section 6.1 erratum: the zero-Doppler part, per (l, n)
-      auto Y = block(l);
-      const Eigen::RowVectorXcd mean = Y.colwise().mean();
-      Y.rowwise() -= mean;
-    }
+    remove_chirp_mean(work.data(), L, P, N);
   }
   if (o.method == ClutterMitigation::kSubspace) {  // eqs. (23)-(24) after Tivive et al. [30]
     // C = sum over (l, n) of x_{l,n} x_{l,n}^H: the lower triangle of fixed column chunks in

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <optional>
 
-#include "fmcwnet/core/error.hpp"
 #include "core/parallel.hpp"
+#include "fmcwnet/core/error.hpp"
 #include "fmcwnet/detection/cfar.hpp"
 #include "fmcwnet/detection/clutter.hpp"
 #include "fmcwnet/detection/range_doppler.hpp"
@@ -29,7 +29,8 @@ void check_zoom_options(const Waveform& w, const MusicOptions& e, const ZoomOpti
   FMCWNET_REQUIRE(o.max_model_order >= 1,
                   "zoom.max_model_order must be >= 1, got " << o.max_model_order);
   lowpass_length(1, o.stopband_db);  // zoom.stopband_db range
-  plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.elements(), e, o);  // decimations, snapshot_ratio
+  plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.elements(), e,
+            o);  // decimations, snapshot_ratio
   check_refine_options(o.refine);
 }
 
@@ -129,7 +130,8 @@ struct Detector::Impl {
     if (o.clutter == ClutterMitigation::kNone) {
       peaks = music_spectrum_peaks(cube, wo);
     } else {
-      const Cube<T> clean = mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0, o.threads}).cube;  // 6.1
+      const Cube<T> clean =
+          mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0, o.threads}).cube;  // 6.1
       peaks = music_spectrum_peaks(clean.view(), wo);
     }
     result.model_order = peaks.model_order;
@@ -179,9 +181,9 @@ struct Detector::Impl {
       bool grouped = false;
       for (std::size_t j : objects) {
         const CfarPeak& q = coarse.peaks[j];
-        grouped |= std::abs(p.range_index - q.range_index) <= pass.range_bins &&
-                   doppler_apart(p.doppler_index, q.doppler_index, map.doppler_bins) <=
-                       pass.doppler_bins;
+        grouped |=
+            std::abs(p.range_index - q.range_index) <= pass.range_bins &&
+            doppler_apart(p.doppler_index, q.doppler_index, map.doppler_bins) <= pass.doppler_bins;
       }
       if (!grouped) objects.push_back(i);
     }
@@ -243,8 +245,12 @@ Detector::~Detector() = default;
 Detector::Detector(Detector&&) noexcept = default;
 Detector& Detector::operator=(Detector&&) noexcept = default;
 
-const DetectionResult& Detector::process(CubeView<float> frame) { return impl_->process(frame); }
-const DetectionResult& Detector::process(CubeView<double> frame) { return impl_->process(frame); }
+const DetectionResult& Detector::process(CubeView<float> frame) {
+  return impl_->process(frame);
+}
+const DetectionResult& Detector::process(CubeView<double> frame) {
+  return impl_->process(frame);
+}
 
 const DetectionResult& Detector::process(Int16CubeView frame) {
   const Waveform& w = impl_->waveform;
@@ -263,8 +269,12 @@ const DetectionResult& Detector::process(Int16CubeView frame) {
   return impl_->process(c.view());
 }
 
-const Waveform& Detector::waveform() const { return impl_->waveform; }
-const DetectorOptions& Detector::options() const { return impl_->options; }
+const Waveform& Detector::waveform() const {
+  return impl_->waveform;
+}
+const DetectorOptions& Detector::options() const {
+  return impl_->options;
+}
 
 template <typename T>
 DetectionResult detect_music(CubeView<T> cube, const Waveform& w, const MusicOptions& o) {
@@ -296,10 +306,10 @@ DetectionResult detect_fft(CubeView<T> cube, const Waveform& w, const FftOptions
   return Detector(w, d).process(cube);
 }
 
-#define FMCWNET_DETECTOR_INSTANTIATE(T)                                                        \
-  template DetectionResult detect_music(CubeView<T>, const Waveform&, const MusicOptions&);    \
-  template DetectionResult detect_zoom(CubeView<T>, const Waveform&, const MusicOptions&,      \
-                                       const ZoomOptions&, const FftOptions&);                 \
+#define FMCWNET_DETECTOR_INSTANTIATE(T)                                                     \
+  template DetectionResult detect_music(CubeView<T>, const Waveform&, const MusicOptions&); \
+  template DetectionResult detect_zoom(CubeView<T>, const Waveform&, const MusicOptions&,   \
+                                       const ZoomOptions&, const FftOptions&);              \
   template DetectionResult detect_fft(CubeView<T>, const Waveform&, const FftOptions&);
 FMCWNET_DETECTOR_INSTANTIATE(float)
 FMCWNET_DETECTOR_INSTANTIATE(double)

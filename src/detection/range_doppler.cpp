@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 
+#include "detection/dft.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "detection/dft.hpp"
 
 namespace fmcwnet::detection {
 namespace {
@@ -42,6 +45,22 @@ double jacobsen(int elements, int n, Get get) {
   return std::clamp(std::tan(u) / u * num / den, -0.5, 0.5);
 }
 
+// Branch-free (vectorised) scan of the exponent bits: all ones is an infinity or a NaN.
+template <typename T>
+bool all_finite(CubeView<T> cube) {
+  using Bits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+  constexpr Bits exponent = static_cast<Bits>(sizeof(T) == 4 ? 0x7f800000ull : 0x7ff0000000000000ull);
+  const std::size_t n = 2 * cube.size();
+  const unsigned char* bytes = reinterpret_cast<const unsigned char*>(cube.data);
+  Bits bad = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Bits v;
+    std::memcpy(&v, bytes + i * sizeof(T), sizeof(T));
+    bad |= static_cast<Bits>((v & exponent) == exponent);
+  }
+  return bad == 0;
+}
+
 }  // namespace
 
 std::vector<double> window_coefficients(Window window, int n) {
@@ -74,12 +93,9 @@ void check_cube(CubeView<T> cube, const Waveform& w, const char* where) {
   FMCWNET_REQUIRE(
       cube.L == w.elements() && cube.P == w.chirps_per_frame && cube.N == w.samples_per_chirp,
       where << ": cube shape (" << cube.L << ", " << cube.P << ", " << cube.N
-            << ") does not match the waveform (rx, chirps_per_frame, samples_per_chirp) = (" << w.elements()
-            << ", " << w.chirps_per_frame << ", " << w.samples_per_chirp << ")");
-  const T* x = reinterpret_cast<const T*>(cube.data);
-  bool finite = true;  // branch-free scan first (vectorised); the sample is located only on failure
-  for (std::size_t i = 0; i < 2 * cube.size(); ++i) finite &= std::isfinite(x[i]);
-  if (finite) return;
+            << ") does not match the waveform (rx, chirps_per_frame, samples_per_chirp) = ("
+            << w.elements() << ", " << w.chirps_per_frame << ", " << w.samples_per_chirp << ")");
+  if (all_finite(cube)) return;  // the sample is located only on failure
   for (std::size_t i = 0; i < cube.size(); ++i) {
     const std::complex<T> y = cube.data[i];
     if (!std::isfinite(y.real()) || !std::isfinite(y.imag())) {
@@ -199,8 +215,8 @@ template RangeDopplerMap range_doppler_map<float>(CubeView<float>, const Wavefor
                                                   const RangeDopplerOptions&);
 template RangeDopplerMap range_doppler_map<double>(CubeView<double>, const Waveform&,
                                                    const RangeDopplerOptions&);
-template void range_doppler_map<float>(CubeView<float>, const Waveform&,
-                                       const RangeDopplerOptions&, RangeDopplerMap&);
+template void range_doppler_map<float>(CubeView<float>, const Waveform&, const RangeDopplerOptions&,
+                                       RangeDopplerMap&);
 template void range_doppler_map<double>(CubeView<double>, const Waveform&,
                                         const RangeDopplerOptions&, RangeDopplerMap&);
 

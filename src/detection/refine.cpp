@@ -8,9 +8,9 @@
 #include <limits>
 
 #include "core/parallel.hpp"
+#include "detection/chirp_mean.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "fmcwnet/detection/clutter.hpp"
 #include "fmcwnet/detection/range_doppler.hpp"
 
 namespace fmcwnet::detection {
@@ -382,6 +382,11 @@ class ToneFitter {
         if (std::abs(step(a)) * scale > limit) scale = limit / std::abs(step(a));
       }
       step *= scale;
+      // A full step below the tolerance: converged, without evaluating it.
+      double proposed = 0.0;
+      for (int a = 0; a < k; ++a)
+        proposed = std::max(proposed, std::abs(step(a)) * size_[axes[a]] / (2.0 * kPi));
+      if (proposed < tol_bins) break;
       bool accepted = false;
       Freq trial = w;
       Eval et;
@@ -597,13 +602,9 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
   }
   const int L = cube.L, P = cube.P, N = cube.N;
   ToneFitter fit(L, P, N, o.remove_chirp_mean, migration_per_doppler(wf), o.threads);
-  if (o.remove_chirp_mean) {  // section 6.1 mean removal; the model is projected to match
-    const Cube<T> clean =
-        mitigate_clutter(cube, ClutterOptions{ClutterMitigation::kMean, 0.0}).cube;
-    for (std::size_t i = 0; i < clean.data.size(); ++i) fit.r[i] = cd(clean.data[i]);
-  } else {
-    for (std::size_t i = 0; i < cube.size(); ++i) fit.r[i] = cd(cube.data[i]);
-  }
+  for (std::size_t i = 0; i < cube.size(); ++i) fit.r[i] = cd(cube.data[i]);
+  // Section 6.1 mean removal; the model is projected to match.
+  if (o.remove_chirp_mean) remove_chirp_mean(fit.r.data(), L, P, N);
 
   std::vector<Fit> fits;
   for (const Detection& d : initial) {
