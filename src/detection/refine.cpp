@@ -44,8 +44,8 @@ struct Eval {
   double g = 0.0;  // ||P u||^2
 };
 
-// out[n] = base[n] exp(j delta (n - centre)), n = 0..N-1: blocks of 64 from two short recurrences
-// (no sine per sample, products independent of each other).
+// out[n] = base[n] exp(j delta (n - centre)), n = 0..N-1 (base null: 1): blocks of 64 from two
+// short recurrences (no sine per sample, products independent of each other).
 void rotate_row(const cd* base, int N, double delta, double centre, cd* out) {
   constexpr int kBlock = 64;
   double G[2 * kBlock];
@@ -62,12 +62,60 @@ void rotate_row(const cd* base, int N, double delta, double centre, cd* out) {
   for (int blk = 0; blk * kBlock < N; ++blk, H *= block_step) {  // real arithmetic: no NaN checks
     const int start = blk * kBlock, end = std::min(N, start + kBlock);
     const double hr = H.real(), hi = H.imag();
+    if (!b) {
+      for (int n = start; n < end; ++n) {
+        const double gr = G[2 * (n - start)], gi = G[2 * (n - start) + 1];
+        o[2 * n] = hr * gr - hi * gi;
+        o[2 * n + 1] = hr * gi + hi * gr;
+      }
+      continue;
+    }
     for (int n = start; n < end; ++n) {
       const double gr = G[2 * (n - start)], gi = G[2 * (n - start) + 1];
       const double er = hr * gr - hi * gi, ei = hr * gi + hi * gr;
       o[2 * n] = b[2 * n] * er - b[2 * n + 1] * ei;
       o[2 * n + 1] = b[2 * n] * ei + b[2 * n + 1] * er;
     }
+  }
+}
+
+// sum_n x_n^q y[n] e[n], q = 0..Order, of one row (interleaved re, im; x_n = xn[n]) into out
+// (re, im per q). KLanes independent partial sums per component, added in lane order at the end:
+// the loop vectorises without reassociation, and the sum is the same on every thread count.
+template <int Order>
+void row_moments(const double* y, const double* e, const double* xn, int N, double out[6]) {
+  constexpr int kLanes = 8;
+  double acc[6][kLanes] = {};
+  int n = 0;
+  for (; n + kLanes <= N; n += kLanes)
+    for (int j = 0; j < kLanes; ++j) {
+      const int t = n + j;
+      const double tr = y[2 * t] * e[2 * t] - y[2 * t + 1] * e[2 * t + 1];
+      const double ti = y[2 * t] * e[2 * t + 1] + y[2 * t + 1] * e[2 * t];
+      acc[0][j] += tr;
+      acc[1][j] += ti;
+      if (Order >= 1) {
+        acc[2][j] += xn[t] * tr;
+        acc[3][j] += xn[t] * ti;
+      }
+      if (Order >= 2) {
+        acc[4][j] += xn[t] * xn[t] * tr;
+        acc[5][j] += xn[t] * xn[t] * ti;
+      }
+    }
+  for (int j = 0; n < N; ++n, ++j) {  // the tail, lane by lane
+    const double tr = y[2 * n] * e[2 * n] - y[2 * n + 1] * e[2 * n + 1];
+    const double ti = y[2 * n] * e[2 * n + 1] + y[2 * n + 1] * e[2 * n];
+    acc[0][j] += tr;
+    acc[1][j] += ti;
+    acc[2][j] += xn[n] * tr;
+    acc[3][j] += xn[n] * ti;
+    acc[4][j] += xn[n] * xn[n] * tr;
+    acc[5][j] += xn[n] * xn[n] * ti;
+  }
+  for (int c = 0; c < 6; ++c) {
+    out[c] = 0.0;
+    for (int j = 0; j < kLanes; ++j) out[c] += acc[c][j];
   }
 }
 
@@ -182,7 +230,7 @@ class ToneFitter {
   Moments moments_of(const std::vector<cd>& data, const Freq& w, int order, double k) const {
     const int N = size_[0], P = size_[1], L = size_[2];
     std::vector<cd> en(N), fp(P), gl(L);
-    for (int n = 0; n < N; ++n) en[n] = std::polar(1.0, -w[0] * (n - centre(0)));
+    rotate_row(nullptr, N, -w[0], centre(0), en.data());
     for (int p = 0; p < P; ++p) fp[p] = std::polar(1.0, -w[1] * (p - centre(1)));
     for (int l = 0; l < L; ++l) gl[l] = std::polar(1.0, -w[2] * (l - centre(2)));
     // Stage 1 (fast time): moments sum_n x^a r e per row.
@@ -201,35 +249,14 @@ class ToneFitter {
                    rotated.data());
         e = reinterpret_cast<const double*>(rotated.data());
       }
-      double s0r = 0.0, s0i = 0.0, s1r = 0.0, s1i = 0.0, s2r = 0.0, s2i = 0.0;
-      if (order == 0) {
-        for (int n = 0; n < N; ++n) {
-          s0r += x[2 * n] * e[2 * n] - x[2 * n + 1] * e[2 * n + 1];
-          s0i += x[2 * n] * e[2 * n + 1] + x[2 * n + 1] * e[2 * n];
-        }
-      } else if (order == 1) {
-        for (int n = 0; n < N; ++n) {
-          const double tr = x[2 * n] * e[2 * n] - x[2 * n + 1] * e[2 * n + 1];
-          const double ti = x[2 * n] * e[2 * n + 1] + x[2 * n + 1] * e[2 * n];
-          s0r += tr;
-          s0i += ti;
-          s1r += xn[n] * tr;
-          s1i += xn[n] * ti;
-        }
-      } else {
-        for (int n = 0; n < N; ++n) {
-          const double tr = x[2 * n] * e[2 * n] - x[2 * n + 1] * e[2 * n + 1];
-          const double ti = x[2 * n] * e[2 * n + 1] + x[2 * n + 1] * e[2 * n];
-          const double a = xn[n], a2 = a * a;
-          s0r += tr;
-          s0i += ti;
-          s1r += a * tr;
-          s1i += a * ti;
-          s2r += a2 * tr;
-          s2i += a2 * ti;
-        }
-      }
-      A[row] = {cd(s0r, s0i), cd(s1r, s1i), cd(s2r, s2i)};
+      double m[6];
+      if (order == 0)
+        row_moments<0>(x, e, xn.data(), N, m);
+      else if (order == 1)
+        row_moments<1>(x, e, xn.data(), N, m);
+      else
+        row_moments<2>(x, e, xn.data(), N, m);
+      A[row] = {cd(m[0], m[1]), cd(m[2], m[3]), cd(m[4], m[5])};
     });
     // Stages 2 (chirps) and 3 (elements).
     Moments mo;
@@ -302,7 +329,7 @@ class ToneFitter {
       const Tone& tone = tones[t];
       cd* en = &tone_fast_[static_cast<std::size_t>(t) * N];
       cd* fp = &tone_slow_[static_cast<std::size_t>(t) * P];
-      for (int n = 0; n < N; ++n) en[n] = std::polar(1.0, tone.w[0] * n);
+      rotate_row(nullptr, N, tone.w[0], 0.0, en);
       cd mean(0.0);
       for (int p = 0; p < P; ++p) mean += fp[p] = std::polar(1.0, tone.w[1] * p);
       mean /= static_cast<double>(P);
@@ -413,12 +440,10 @@ class ToneFitter {
   void demigrate(double k) {
     const int N = size_[0], P = size_[1], L = size_[2];
     demigrated_.resize(r.size());
-    std::vector<cd> ones(N, cd(1.0));
     parallel_for(static_cast<std::size_t>(P), threads_, [&](std::size_t p) {
       thread_local std::vector<cd> phase;
       phase.resize(N);
-      rotate_row(ones.data(), N, -k * (static_cast<double>(p) - centre(1)), centre(0),
-                 phase.data());
+      rotate_row(nullptr, N, -k * (static_cast<double>(p) - centre(1)), centre(0), phase.data());
       const double* e = reinterpret_cast<const double*>(phase.data());
       for (int l = 0; l < L; ++l) {
         const std::size_t off = (static_cast<std::size_t>(l) * P + p) * N;

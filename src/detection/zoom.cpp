@@ -135,12 +135,27 @@ ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Dec
       for (int m = 0; m < N1; ++m) {
         const T* x = reinterpret_cast<const T*>(row + static_cast<std::size_t>(m) * fd.factor);
         const double* h = reinterpret_cast<const double*>(ff.taps.data());
-        double sr = 0.0, si = 0.0;  // real arithmetic: no NaN checks in the product
-        for (int t = 0; t < fd.taps; ++t) {
-          sr += h[2 * t] * x[2 * t] - h[2 * t + 1] * x[2 * t + 1];
-          si += h[2 * t] * x[2 * t + 1] + h[2 * t + 1] * x[2 * t];
+        // Real arithmetic (no NaN checks in the product), kLanes independent partial sums added
+        // in lane order: the loop vectorises without reassociation.
+        constexpr int kLanes = 8;
+        double sr[kLanes] = {}, si[kLanes] = {};
+        int t = 0;
+        for (; t + kLanes <= fd.taps; t += kLanes)
+          for (int j = 0; j < kLanes; ++j) {
+            const int u = t + j;
+            sr[j] += h[2 * u] * x[2 * u] - h[2 * u + 1] * x[2 * u + 1];
+            si[j] += h[2 * u] * x[2 * u + 1] + h[2 * u + 1] * x[2 * u];
+          }
+        for (int j = 0; t < fd.taps; ++t, ++j) {
+          sr[j] += h[2 * t] * x[2 * t] - h[2 * t + 1] * x[2 * t + 1];
+          si[j] += h[2 * t] * x[2 * t + 1] + h[2 * t + 1] * x[2 * t];
         }
-        out[m] = cd(sr, si) * ff.phase[m];
+        double re = 0.0, im = 0.0;
+        for (int j = 0; j < kLanes; ++j) {
+          re += sr[j];
+          im += si[j];
+        }
+        out[m] = cd(re, im) * ff.phase[m];
       }
     }
   // Chirps: (L, P, N1) -> (L, P1, N1).
@@ -162,8 +177,8 @@ ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Dec
   return w;
 }
 
-#define FMCWNET_ZOOM_INSTANTIATE(T)                                                       \
-  template ZoomWindow zoom_window(CubeView<T>, const NormalizedTone&, const Decimation&,  \
+#define FMCWNET_ZOOM_INSTANTIATE(T)                                                      \
+  template ZoomWindow zoom_window(CubeView<T>, const NormalizedTone&, const Decimation&, \
                                   const Decimation&, double);
 FMCWNET_ZOOM_INSTANTIATE(float)
 FMCWNET_ZOOM_INSTANTIATE(double)
