@@ -119,6 +119,19 @@ void row_moments(const double* y, const double* e, const double* xn, int N, doub
   }
 }
 
+// sum of x[i]^2, i < n, in kLanes independent partial sums (as row_moments).
+double squared_norm(const double* x, std::size_t n) {
+  constexpr int kLanes = 8;
+  double acc[kLanes] = {};
+  std::size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes)
+    for (int j = 0; j < kLanes; ++j) acc[j] += x[i + j] * x[i + j];
+  for (int j = 0; i < n; ++i, ++j) acc[j] += x[i] * x[i];
+  double s = 0.0;
+  for (double a : acc) s += a;
+  return s;
+}
+
 // Residual cube and the periodogram of one sinusoid on it. Axis 0 = fast time (n), 1 = chirps (p),
 // 2 = elements (l); indices are centred in the sums (same |u^H r|, better-conditioned moments).
 // The sinusoid carries the model's range-migration term kappa (p - p_c)(n - n_c), kappa = migration
@@ -160,9 +173,7 @@ class ToneFitter {
   }
 
   double residual_norm() const {
-    double s = 0.0;
-    for (const cd& x : r) s += std::norm(x);
-    return s;
+    return squared_norm(reinterpret_cast<const double*>(r.data()), 2 * r.size());
   }
   double centre(int axis) const { return 0.5 * (size_[axis] - 1); }
 
@@ -238,25 +249,28 @@ class ToneFitter {
     std::vector<std::array<cd, 3>> A(rows);
     std::vector<double> xn(N);
     for (int n = 0; n < N; ++n) xn[n] = n - centre(0);
-    parallel_for(rows, threads_, [&](std::size_t row) {
+    parallel_for(static_cast<std::size_t>(P), threads_, [&](std::size_t p) {
       // Real arithmetic (std::complex products carry NaN checks that block the pipeline).
-      const double* x = reinterpret_cast<const double*>(&data[row * N]);
       thread_local std::vector<cd> rotated;
       const double* e = reinterpret_cast<const double*>(en.data());
-      if (k != 0.0) {  // this chirp's fast-time frequency w_r + kappa (p - p_c)
+      if (k != 0.0) {  // this chirp's fast-time frequency w_r + kappa (p - p_c), for every element
         rotated.resize(N);
-        rotate_row(en.data(), N, -k * (static_cast<int>(row % P) - centre(1)), centre(0),
+        rotate_row(en.data(), N, -k * (static_cast<double>(p) - centre(1)), centre(0),
                    rotated.data());
         e = reinterpret_cast<const double*>(rotated.data());
       }
-      double m[6];
-      if (order == 0)
-        row_moments<0>(x, e, xn.data(), N, m);
-      else if (order == 1)
-        row_moments<1>(x, e, xn.data(), N, m);
-      else
-        row_moments<2>(x, e, xn.data(), N, m);
-      A[row] = {cd(m[0], m[1]), cd(m[2], m[3]), cd(m[4], m[5])};
+      for (int l = 0; l < L; ++l) {
+        const std::size_t row = static_cast<std::size_t>(l) * P + p;
+        const double* x = reinterpret_cast<const double*>(&data[row * N]);
+        double m[6];
+        if (order == 0)
+          row_moments<0>(x, e, xn.data(), N, m);
+        else if (order == 1)
+          row_moments<1>(x, e, xn.data(), N, m);
+        else
+          row_moments<2>(x, e, xn.data(), N, m);
+        A[row] = {cd(m[0], m[1]), cd(m[2], m[3]), cd(m[4], m[5])};
+      }
     });
     // Stages 2 (chirps) and 3 (elements).
     Moments mo;
@@ -325,6 +339,7 @@ class ToneFitter {
     tone_fast_.resize(static_cast<std::size_t>(count) * N);
     tone_slow_.resize(static_cast<std::size_t>(count) * P);
     tone_kappa_.resize(count);
+    tone_spatial_.resize(static_cast<std::size_t>(count) * L);
     for (int t = 0; t < count; ++t) {
       const Tone& tone = tones[t];
       cd* en = &tone_fast_[static_cast<std::size_t>(t) * N];
@@ -335,32 +350,37 @@ class ToneFitter {
       mean /= static_cast<double>(P);
       for (int p = 0; p < P; ++p) fp[p] = tone.a * (projected_ ? fp[p] - mean : fp[p]);
       tone_kappa_[t] = kappa(tone.w, tone.migrating);
+      for (int l = 0; l < L; ++l)
+        tone_spatial_[static_cast<std::size_t>(t) * L + l] = std::polar(1.0, tone.w[2] * l);
     }
     row_norm_.assign(static_cast<std::size_t>(L) * P, 0.0);
-    parallel_for(static_cast<std::size_t>(L) * P, threads_, [&](std::size_t row) {
-      const int l = static_cast<int>(row / P), p = static_cast<int>(row % P);
-      double* x = reinterpret_cast<double*>(&r[row * N]);
+    parallel_for(static_cast<std::size_t>(P), threads_, [&](std::size_t chirp) {
+      const int p = static_cast<int>(chirp);
       thread_local std::vector<cd> rotated;
       for (int t = 0; t < count; ++t) {
-        const cd c =
-            tone_slow_[static_cast<std::size_t>(t) * P + p] * std::polar(1.0, tones[t].w[2] * l);
         const cd* en = &tone_fast_[static_cast<std::size_t>(t) * N];
         const double* e = reinterpret_cast<const double*>(en);
-        if (tone_kappa_[t] != 0.0) {
+        if (tone_kappa_[t] != 0.0) {  // this chirp's migration, for every element
           rotated.resize(N);
           rotate_row(en, N, tone_kappa_[t] * (p - centre(1)), centre(0), rotated.data());
           e = reinterpret_cast<const double*>(rotated.data());
         }
-        const double cr = c.real(), ci = c.imag();
-        for (int n = 0; n < N; ++n) {
-          x[2 * n] += cr * e[2 * n] - ci * e[2 * n + 1];
-          x[2 * n + 1] += cr * e[2 * n + 1] + ci * e[2 * n];
+        for (int l = 0; l < L; ++l) {
+          const cd c = tone_slow_[static_cast<std::size_t>(t) * P + p] *
+                       tone_spatial_[static_cast<std::size_t>(t) * L + l];
+          double* x = reinterpret_cast<double*>(&r[(static_cast<std::size_t>(l) * P + p) * N]);
+          const double cr = c.real(), ci = c.imag();
+          for (int n = 0; n < N; ++n) {
+            x[2 * n] += cr * e[2 * n] - ci * e[2 * n + 1];
+            x[2 * n + 1] += cr * e[2 * n + 1] + ci * e[2 * n];
+          }
         }
       }
-      if (norm) {
-        double s = 0.0;
-        for (int n = 0; n < 2 * N; ++n) s += x[n] * x[n];
-        row_norm_[row] = s;
+      if (!norm) return;
+      for (int l = 0; l < L; ++l) {
+        const std::size_t row = static_cast<std::size_t>(l) * P + p;
+        row_norm_[row] = squared_norm(reinterpret_cast<const double*>(&r[row * N]),
+                                      2 * static_cast<std::size_t>(N));
       }
     });
     double s = 0.0;
@@ -459,7 +479,8 @@ class ToneFitter {
 
   int size_[3];
   bool projected_;
-  std::vector<cd> tone_fast_, tone_slow_;  // add(): per tone exp(j w_r n), a P exp(j w_d p)
+  // add(): per tone exp(j w_r n), a P exp(j w_d p), exp(j w_s l)
+  std::vector<cd> tone_fast_, tone_slow_, tone_spatial_;
   std::vector<double> tone_kappa_, row_norm_;
   std::vector<cd> demigrated_;
   double migration_;  // kappa / w_d
