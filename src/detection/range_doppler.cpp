@@ -7,6 +7,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "core/parallel.hpp"
 #include "detection/dft.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
@@ -49,7 +50,8 @@ double jacobsen(int elements, int n, Get get) {
 template <typename T>
 bool all_finite(CubeView<T> cube) {
   using Bits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-  constexpr Bits exponent = static_cast<Bits>(sizeof(T) == 4 ? 0x7f800000ull : 0x7ff0000000000000ull);
+  constexpr Bits exponent =
+      static_cast<Bits>(sizeof(T) == 4 ? 0x7f800000ull : 0x7ff0000000000000ull);
   const std::size_t n = 2 * cube.size();
   const unsigned char* bytes = reinterpret_cast<const unsigned char*>(cube.data);
   Bits bad = 0;
@@ -150,9 +152,14 @@ void range_doppler_map(CubeView<T> cube, const Waveform& w, const RangeDopplerOp
 
   // Rows p < P of each element's plane: windowed, zero-padded samples of the cube, with the mean
   // over chirps removed first (section 6.1) when asked.
-  map.spectrum.assign(static_cast<std::size_t>(L) * plane, cd(0.0));
-  for (int l = 0; l < L; ++l) {
+  // Elements in parallel on the current pool (a Detector's own inside process()).
+  map.spectrum.resize(static_cast<std::size_t>(L) * plane);
+  parallel_for(static_cast<std::size_t>(L), 0, [&](std::size_t element) {
+    const int l = static_cast<int>(element);
     cd* base = &map.spectrum[l * plane];
+    for (int p = 0; p < P; ++p)  // the padding of each row
+      std::fill(base + static_cast<std::size_t>(p) * Nf + N,
+                base + static_cast<std::size_t>(p + 1) * Nf, cd(0.0));
     for (int n = 0; n < N; ++n) {
       cd mean(0.0);
       if (o.remove_chirp_mean) {
@@ -164,14 +171,12 @@ void range_doppler_map(CubeView<T> cube, const Waveform& w, const RangeDopplerOp
         base[static_cast<std::size_t>(p) * Nf + n] =
             (cd(cube(l, p, n)) - mean) * (map.doppler_window[p] * wr);
     }
-  }
-  for (int l = 0; l < L; ++l) {
-    cd* base = &map.spectrum[l * plane];
+    std::fill(base + static_cast<std::size_t>(P) * Nf, base + plane, cd(0.0));
     dft_batch(base, Nf, P, 1, Nf, DftDirection::kForward);   // range FFT of the P rows
     dft_batch(base, Pf, Nf, Nf, 1, DftDirection::kForward);  // Doppler FFT of the N_fft columns
     // fftshift along Doppler: row m <- FFT bin (m - P_fft/2) mod P_fft.
     std::rotate(base, base + static_cast<std::size_t>(Pf - Pf / 2) * Nf, base + plane);
-  }
+  });
   map.power.assign(plane, 0.0);
   for (int l = 0; l < L; ++l)
     for (std::size_t i = 0; i < plane; ++i) map.power[i] += std::norm(map.spectrum[l * plane + i]);
