@@ -50,23 +50,23 @@ void BM_BatchCalibration(benchmark::State& state, const char* layout, const char
     r = fc::calibrate_batch(f.faulted.sites, f.faulted.plots, f.options);
     benchmark::DoNotOptimize(r.radars.data());
   }
-  double se = 0.0, std_sum = 0.0, crlb_sum = 0.0;
+  double se = 0.0, std_sum = 0.0, crb_sum = 0.0;
   const auto n = static_cast<double>(r.radars.size());
   for (std::size_t i = 0; i < r.radars.size(); ++i) {
     const double e = r.radars[i].bias_rad - f.scenario.bias_rad[Eigen::Index(i)];
     se += e * e;
     std_sum += r.radars[i].std_rad;
-    crlb_sum += r.radars[i].crlb_rad;
+    crb_sum += r.radars[i].crb_rad;
   }
   state.counters["plots"] = static_cast<double>(f.faulted.plots.size());
   state.counters["iterations"] = r.iterations;
   state.counters["rms_err_deg"] = rad_to_deg(std::sqrt(se / n));
   state.counters["mean_std_deg"] = rad_to_deg(std_sum / n);
-  state.counters["mean_crlb_deg"] = rad_to_deg(crlb_sum / n);
+  state.counters["mean_crb_deg"] = rad_to_deg(crb_sum / n);
   state.counters["warnings"] = static_cast<double>(r.warnings.size());
 }
 
-void BM_BatchCrlb(benchmark::State& state) {
+void BM_BatchCrb(benchmark::State& state) {
   const Flight f = make_flight("square", "none");
   const fc::Route route(f.scenario.layout);
   fc::DroneTrack truth;
@@ -83,12 +83,12 @@ void BM_BatchCrlb(benchmark::State& state) {
     s.sigma_range_m = 1.0;
     s.sigma_azimuth_rad = deg_to_rad(1.0);
   }
-  fc::BatchCrlb c;
+  fc::BatchCrb c;
   for (auto _ : state) {
-    c = fc::crlb(sites, f.faulted.plots, truth);
+    c = fc::batch_crb(sites, f.faulted.plots, truth);
     benchmark::DoNotOptimize(c.bias_rad.data());
   }
-  state.counters["crlb_R1_deg"] = rad_to_deg(c.bias_rad[0]);
+  state.counters["crb_R1_deg"] = rad_to_deg(c.bias_rad[0]);
 }
 
 }  // namespace
@@ -98,6 +98,6 @@ BENCHMARK_CAPTURE(BM_BatchCalibration, triangle_2hz, "triangle", "none")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BatchCalibration, square_2hz_realistic, "square", "realistic")
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_BatchCrlb)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BatchCrb)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -137,7 +137,7 @@ void bind_result(py::module_& m) {
   field("bias_rad", &R::bias_rad);
   field("correction_rad", &R::correction_rad);
   field("std_rad", &R::std_rad);
-  field("crlb_rad", &R::crlb_rad);
+  field("crb_rad", &R::crb_rad);
   field("clock_offset_s", &R::clock_offset_s);
   field("clock_offset_std_s", &R::clock_offset_std_s);
   field("range_bias_m", &R::range_bias_m);
@@ -209,7 +209,7 @@ void bind_montecarlo(py::module_& m) {
       .def_readonly("paper_rad", &fc::FaultMonteCarloResult::paper_rad)
       .def_readonly("batch_rad", &fc::FaultMonteCarloResult::batch_rad)
       .def_readonly("batch_std_rad", &fc::FaultMonteCarloResult::batch_std_rad)
-      .def_readonly("crlb_rad", &fc::FaultMonteCarloResult::crlb_rad)
+      .def_readonly("crb_rad", &fc::FaultMonteCarloResult::crb_rad)
       .def_readonly("sigma_range_m", &fc::FaultMonteCarloResult::sigma_range_m)
       .def_readonly("sigma_azimuth_rad", &fc::FaultMonteCarloResult::sigma_azimuth_rad)
       .def_readonly("scan_rate_hz", &fc::FaultMonteCarloResult::scan_rate_hz)
@@ -244,14 +244,14 @@ void bind_montecarlo(py::module_& m) {
   m.def(
       "fault_summary",
       [](const fc::RunMatrix& before, const fc::RunMatrix& paper, const fc::RunMatrix& batch,
-         const fc::RunMatrix& crlb) {
+         const fc::RunMatrix& crb) {
         fc::FaultMonteCarloResult r;
         r.before_rad = before;
         r.paper_rad = paper;
         r.batch_rad = batch;
-        r.crlb_rad = crlb;
+        r.crb_rad = crb;
         const std::pair<const char*, const fc::RunMatrix*> others[] = {
-            {"paper_rad", &paper}, {"batch_rad", &batch}, {"crlb_rad", &crlb}};
+            {"paper_rad", &paper}, {"batch_rad", &batch}, {"crb_rad", &crb}};
         for (const auto& [name, m] : others)
           FMCWNET_REQUIRE(m->rows() == before.rows() && m->cols() == before.cols(),
                           name << ": shape (" << m->rows() << ", " << m->cols()
@@ -259,7 +259,7 @@ void bind_montecarlo(py::module_& m) {
                                << before.cols() << ")");
         return list_of(fc::summarize(r));
       },
-      py::arg("before_rad"), py::arg("paper_rad"), py::arg("batch_rad"), py::arg("crlb_rad"),
+      py::arg("before_rad"), py::arg("paper_rad"), py::arg("batch_rad"), py::arg("crb_rad"),
       "FaultMonteCarloResult.summary() of per-run arrays (runs, n), e.g. chunks of one study "
       "concatenated in run order: the same C++ statistics.");
 
@@ -269,7 +269,7 @@ void bind_montecarlo(py::module_& m) {
          const std::variant<fc::FaultOptions, std::string>& faults,
          const std::optional<fc::BatchOptions>& batch,
          const std::optional<fc::CalibrationOptions>& calibration, int first_run,
-         bool fit_fault_unknowns, bool batch_knows_noise, bool compute_crlb) {
+         bool fit_fault_unknowns, bool batch_knows_noise, bool compute_crb) {
         const fc::Layout l = layout_of(layout);
         fc::FaultMonteCarloOptions o;
         o.paper.runs = runs;
@@ -281,7 +281,7 @@ void bind_montecarlo(py::module_& m) {
         o.paper.first_run = first_run;
         o.fit_fault_unknowns = fit_fault_unknowns;
         o.batch_knows_noise = batch_knows_noise;
-        o.compute_crlb = compute_crlb;
+        o.compute_crb = compute_crb;
         py::gil_scoped_release release;
         return fc::fault_montecarlo(l, o);
       },
@@ -289,7 +289,7 @@ void bind_montecarlo(py::module_& m) {
       py::arg("faults") = "realistic", py::arg("batch_options") = py::none(),
       py::arg("calibration_options") = py::none(), py::arg("first_run") = 0,
       py::arg("fit_fault_unknowns") = true, py::arg("batch_knows_noise") = false,
-      py::arg("compute_crlb") = true,
+      py::arg("compute_crb") = true,
       "The paper's section 3 study with faults, solved by the paper's method and the batch solve "
       "on the "
       "same runs (runs first_run .. first_run + runs - 1; chunks concatenate to the same "
@@ -333,7 +333,7 @@ void bind_calibration_batch(py::module_& m) {
       "input.");
 
   m.def(
-      "crlb",
+      "batch_crb",
       [](const Eigen::Ref<const RowsX3>& site_enu, const Eigen::Ref<const Vec>& north,
          const Eigen::Ref<const Vec>& sigma_range_m, const Eigen::Ref<const Vec>& sigma_azimuth_rad,
          const Eigen::Ref<const Vec>& time_s, const Eigen::Ref<const VecI64>& radar,
@@ -348,10 +348,10 @@ void bind_calibration_batch(py::module_& m) {
             make_track(Vec(truth_time_s), RowsX3(truth_enu_m), "true track");
         const fc::DroneTrack gnss = make_track(track_time_s, track_enu_m, "drone track");
         const fc::BatchOptions opt = options.value_or(fc::BatchOptions{});
-        fc::BatchCrlb c;
+        fc::BatchCrb c;
         {
           py::gil_scoped_release release;
-          c = fc::crlb(sites, plots, truth, opt, gnss);
+          c = fc::batch_crb(sites, plots, truth, opt, gnss);
         }
         py::dict d;
         d["bias_rad"] =

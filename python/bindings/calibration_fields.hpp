@@ -51,8 +51,8 @@ struct Fields<calibration::FaultRadarSummary> {
     using S = calibration::FaultRadarSummary;
     return std::make_tuple(field("paper", &S::paper), field("batch", &S::batch),
                            field("compared_runs", &S::compared_runs),
-                           field("crlb_rms_rad", &S::crlb_rms_rad),
-                           field("rmse_over_crlb", &S::rmse_over_crlb));
+                           field("crb_rms_rad", &S::crb_rms_rad),
+                           field("rmse_over_crb", &S::rmse_over_crb));
   }
 };
 

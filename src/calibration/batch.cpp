@@ -174,7 +174,7 @@ class Solver {
     }
   }
 
-  // Only the Fisher-information path (crlb): a given state, all plots used with unit weights.
+  // Only the Fisher-information path (crb): a given state, all plots used with unit weights.
   Solver& with_state(const State& state) {
     state_ = state;
     model_.height_prior_m = state.height_m;
@@ -194,7 +194,7 @@ class Solver {
   Eigen::MatrixXd fisher_covariance() {
     ArrowNormalEquations normal = make_normal();
     build(state_, false, &normal);
-    FMCWNET_REQUIRE(normal.factorize(0.0), "crlb: the Fisher information is singular");
+    FMCWNET_REQUIRE(normal.factorize(0.0), "crb: the Fisher information is singular");
     return normal.global_covariance();
   }
   const ParameterLayout& layout() const { return model_.layout; }
@@ -429,7 +429,7 @@ class Solver {
       r.bias_rad = state_.bias_rad(i);
       r.correction_rad = -r.bias_rad;  // eq. (23)
       r.std_rad = sd(cov, l.bias[i]);
-      r.crlb_rad = sd(fisher_cov, l.bias[i]);
+      r.crb_rad = sd(fisher_cov, l.bias[i]);
       r.clock_offset_s = state_.clock_s(i);
       r.clock_offset_std_s =
           l.clock[i] >= 0 ? sd(cov, l.clock[i]) : (opt_.estimate_clock_offset ? 0.0 : kNaN);
@@ -545,12 +545,12 @@ BatchResult calibrate_batch(const std::vector<RadarSite>& sites, const std::vect
   return Solver(sites, plots, options, within_flight(track, plots)).run();
 }
 
-BatchCrlb crlb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
+BatchCrb batch_crb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
                const DroneTrack& truth, const BatchOptions& options, const DroneTrack& gnss) {
   validate(sites, plots, options, gnss, false);
   FMCWNET_REQUIRE(truth.time_s.size() >= 2 && truth.enu_m.rows() == truth.time_s.size() &&
                       truth.time_s.allFinite() && truth.enu_m.allFinite(),
-                  "crlb: the true track needs >= 2 finite samples");
+                  "crb: the true track needs >= 2 finite samples");
   for (std::size_t i = 0; i < sites.size(); ++i)
     FMCWNET_REQUIRE_AT(
         std::isfinite(sites[i].sigma_range_m) && std::isfinite(sites[i].sigma_azimuth_rad), "sites",
@@ -575,7 +575,7 @@ BatchCrlb crlb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plo
   const Eigen::MatrixXd cov = solver.with_state(state).fisher_covariance();
   const batch_detail::ParameterLayout& l = solver.layout();
   auto sd = [&](int g) { return g >= 0 ? std::sqrt(cov(g, g)) : kNaN; };
-  BatchCrlb out;
+  BatchCrb out;
   for (int i = 0; i < nr; ++i) {
     out.bias_rad.push_back(sd(l.bias[i]));
     out.clock_offset_s.push_back(sd(l.clock[i]));

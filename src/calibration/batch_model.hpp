@@ -1,5 +1,5 @@
 #pragma once
-// Internals of the batch calibration shared by the solver, its initialization and the CRLB: the
+// Internals of the batch calibration shared by the solver, its initialization and the CRB: the
 // parameter layout, the measurement model of one plot with its Jacobian, and the priors.
 
 #include <Eigen/Core>

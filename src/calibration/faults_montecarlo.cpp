@@ -44,7 +44,7 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
   res.first_run = mc.first_run;
   res.seed = mc.seed;
   for (RunMatrix* m :
-       {&res.before_rad, &res.paper_rad, &res.batch_rad, &res.batch_std_rad, &res.crlb_rad,
+       {&res.before_rad, &res.paper_rad, &res.batch_rad, &res.batch_std_rad, &res.crb_rad,
         &res.sigma_range_m, &res.sigma_azimuth_rad, &res.scan_rate_hz, &res.clock_offset_s,
         &res.range_bias_m, &res.batch_clock_error_s, &res.batch_range_bias_error_m})
     m->setConstant(mc.runs, n, kNaN);
@@ -114,7 +114,7 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
     } catch (const InvalidInput&) {  // nothing to initialize from: no correction (NaN)
     }
 
-    if (o.compute_crlb) {  // the bound for the friend drone's plots at their true times
+    if (o.compute_crb) {  // the bound for the friend drone's plots at their true times
       std::vector<Plot> plots;
       for (std::size_t k = 0; k < ff.plots.size(); ++k)
         if (!ff.false_plot[k]) {
@@ -132,8 +132,8 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
         truth_track.enu_m(k, 2) = ff.drone_height_m;
       }
       try {
-        const BatchCrlb c = crlb(noisy, plots, truth_track, bo);
-        for (Eigen::Index i = 0; i < n; ++i) res.crlb_rad(run, i) = c.bias_rad[i];
+        const BatchCrb c = batch_crb(noisy, plots, truth_track, bo);
+        for (Eigen::Index i = 0; i < n; ++i) res.crb_rad(run, i) = c.bias_rad[i];
       } catch (const InvalidInput&) {
       }
     }
@@ -187,14 +187,14 @@ std::vector<FaultRadarSummary> summarize(const FaultMonteCarloResult& r) {
     double c2 = 0.0, e2 = 0.0;
     int nc = 0;
     for (const Eigen::Index run : runs)
-      if (std::isfinite(r.crlb_rad(run, i))) {
-        c2 += r.crlb_rad(run, i) * r.crlb_rad(run, i);
+      if (std::isfinite(r.crb_rad(run, i))) {
+        c2 += r.crb_rad(run, i) * r.crb_rad(run, i);
         e2 += r.batch_rad(run, i) * r.batch_rad(run, i);
         ++nc;
       }
     if (nc > 0) {
-      s.crlb_rms_rad = std::sqrt(c2 / nc);
-      s.rmse_over_crlb = std::sqrt(e2 / nc) / s.crlb_rms_rad;  // on the same runs
+      s.crb_rms_rad = std::sqrt(c2 / nc);
+      s.rmse_over_crb = std::sqrt(e2 / nc) / s.crb_rms_rad;  // on the same runs
     }
   }
   return out;

@@ -42,10 +42,10 @@ def test_binding_recovers_biases_and_clock_offsets_within_their_errors():
     clock_err = np.asarray(r.clock_offset_s) - (offsets - offsets[0])
     assert clock_err[0] == 0.0
     assert np.all(np.abs(clock_err[1:]) < 4 * np.asarray(r.clock_offset_std_s)[1:]), clock_err
-    # The standard errors are the bound: at the estimate, and at the truth (_core.crlb).
-    np.testing.assert_allclose(r.std_rad, r.crlb_rad, rtol=0.05)
+    # The standard errors are the bound: at the estimate, and at the truth (_core.batch_crb).
+    np.testing.assert_allclose(r.std_rad, r.crb_rad, rtol=0.05)
     t = np.arange(0.0, layout.duration_s + 0.5, 0.5)
-    bound = _core.crlb(enu, np.zeros(3), sigma_r, sigma_a, f["true_time_s"], f["radar"], t, layout.drone_enu_at(t), o)
+    bound = _core.batch_crb(enu, np.zeros(3), sigma_r, sigma_a, f["true_time_s"], f["radar"], t, layout.drone_enu_at(t), o)
     np.testing.assert_allclose(r.std_rad, bound["bias_rad"], rtol=0.05)
 
 
@@ -75,12 +75,12 @@ def test_parse_fit():
 
 # ---- (b) the command line: batch by default, paper on request --------------------------------
 
-def test_calibrate_defaults_to_batch_and_writes_std_and_crlb(run_cli, tmp_path):
+def test_calibrate_defaults_to_batch_and_writes_std_and_crb(run_cli, tmp_path):
     run_cli("simulate-flight", "--layout", "square", "--seed", "2", "-o", tmp_path, check=True)
     out, png = tmp_path / "corrections.json", tmp_path / "report.png"
     proc = run_cli("calibrate", tmp_path / "sites.csv", tmp_path / "plots.csv", "-o", out, "--truth",
                    tmp_path / "truth.json", "--plot", png, check=True)
-    for text in ("crlb_deg", "error/std", "rejected", "relative to radar R1", "drone height"):
+    for text in ("crb_deg", "error/std", "rejected", "relative to radar R1", "drone height"):
         assert text in proc.stdout, text
     doc = json.loads(out.read_text())
     assert doc["method"] == "batch" and doc["fit"] == ["clock", "range-bias"] and doc["clock_reference"] == "R1"
@@ -88,12 +88,12 @@ def test_calibrate_defaults_to_batch_and_writes_std_and_crlb(run_cli, tmp_path):
     truth = json.loads((tmp_path / "truth.json").read_text())
     for r, t in zip(doc["radars"], truth["radars"]):
         assert r["radar"] == t["radar"]
-        assert {"bias_deg", "correction_deg", "std_deg", "crlb_deg", "clock_offset_s", "clock_offset_std_s",
+        assert {"bias_deg", "correction_deg", "std_deg", "crb_deg", "clock_offset_s", "clock_offset_std_s",
                 "range_bias_m", "range_bias_std_m", "sigma_range_m", "sigma_azimuth_deg", "sigma_estimated", "plots",
                 "plots_used", "rejected"} <= set(r)
         assert set(r["rejected"]) == {"gate", "outside_track"}
         assert r["correction_deg"] == pytest.approx(-r["bias_deg"])
-        assert r["std_deg"] == pytest.approx(r["crlb_deg"], rel=0.05)
+        assert r["std_deg"] == pytest.approx(r["crb_deg"], rel=0.05)
         assert abs(r["bias_deg"] - t["bias_deg"]) < 4 * r["std_deg"], (r, t)
         # The sites file gives the noise: used as given.
         assert not r["sigma_estimated"] and r["sigma_range_m"] == pytest.approx(t["sigma_range_m"])
@@ -110,10 +110,10 @@ def test_paper_method_keeps_its_schema_and_shares_the_common_keys(run_cli, tmp_p
         run_cli("calibrate", sites, plots, "--method", method, "-o", tmp_path / f"{method}.json", check=True)
         docs[method] = json.loads((tmp_path / f"{method}.json").read_text())
     assert set(docs["paper"]) == {"radars", "method", "epochs", "warnings"} and docs["paper"]["method"] == "paper"
-    common = {"radar", "bias_deg", "correction_deg", "std_deg", "crlb_deg", "residual_rms_deg"}
+    common = {"radar", "bias_deg", "correction_deg", "std_deg", "crb_deg", "residual_rms_deg"}
     for p, b in zip(docs["paper"]["radars"], docs["batch"]["radars"]):
-        assert set(p) == common | {"epochs"} and p["crlb_deg"] is None
-        assert common <= set(b) and b["crlb_deg"] > 0
+        assert set(p) == common | {"epochs"} and p["crb_deg"] is None
+        assert common <= set(b) and b["crb_deg"] > 0
         assert abs(p["bias_deg"] - b["bias_deg"]) < 4 * math.hypot(p["std_deg"], b["std_deg"])
 
 

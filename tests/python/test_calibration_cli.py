@@ -69,7 +69,7 @@ def test_simulate_flight_from_a_layout_file(run_cli, data_dir, tmp_path):
 
 
 def test_calibrate_prints_and_writes_corrections(run_cli, flight_dir, tmp_path):
-    # The paper's method (no longer the default): its schema, plus the batch method's crlb_deg (null).
+    # The paper's method (no longer the default): its schema, plus the batch method's crb_deg (null).
     out = tmp_path / "corrections.json"
     proc = run_cli("calibrate", flight_dir / "sites.csv", flight_dir / "plots.csv", "-o", out, "--method", "paper",
                    check=True)
@@ -79,8 +79,8 @@ def test_calibrate_prints_and_writes_corrections(run_cli, flight_dir, tmp_path):
     assert doc["method"] == "paper" and doc["epochs"] > 100 and isinstance(doc["warnings"], list)
     truth = json.loads((flight_dir / "truth.json").read_text())
     for r, t in zip(doc["radars"], truth["radars"]):
-        assert set(r) == {"radar", "bias_deg", "correction_deg", "std_deg", "crlb_deg", "epochs", "residual_rms_deg"}
-        assert r["crlb_deg"] is None
+        assert set(r) == {"radar", "bias_deg", "correction_deg", "std_deg", "crb_deg", "epochs", "residual_rms_deg"}
+        assert r["crb_deg"] is None
         assert r["radar"] == t["radar"]
         assert r["correction_deg"] == pytest.approx(-r["bias_deg"])
         # Assumed 5 deg elevation (paper default), noise: well inside 0.5 deg of the truth.

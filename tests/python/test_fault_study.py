@@ -68,25 +68,25 @@ def test_bad_api_arguments():
         fault_study("triangle", 4, faults="clock,bogus")
     with pytest.raises(ValueError, match="after_rad"):
         _core.montecarlo_summary(np.zeros((3, 2)), np.zeros((2, 2)))
-    with pytest.raises(ValueError, match="crlb_rad"):
+    with pytest.raises(ValueError, match="crb_rad"):
         _core.fault_summary(np.zeros((3, 2)), np.zeros((3, 2)), np.zeros((3, 2)), np.zeros((3, 1)))
 
 
 def test_batch_attains_the_bound_on_the_papers_error_model():
     s = fault_study("triangle", 60, seed=11, faults="none")
     assert s.faults == "none" and not s.false_plots.any()
-    crlb = s.crlb_rad
-    # RMSE^2 / CRLB_rms^2 = sum(c_r^2 z_r^2) / sum(c_r^2), z_r ~ N(0, 1) for an estimator at the
+    crb = s.crb_rad
+    # RMSE^2 / CRB_rms^2 = sum(c_r^2 z_r^2) / sum(c_r^2), z_r ~ N(0, 1) for an estimator at the
     # bound: about chi2_k / k with k = (sum c^2)^2 / sum c^4 effective degrees of freedom (60 if the
     # bound were the same in every run; the drawn noise and scan rates make it vary: k = 38-40 here).
     # For k >= 35 the 99.99 % point of chi2_k / k is <= 2.15 (Wilson-Hilferty), sqrt = 1.47: 1.5
     # passes an estimator at the bound with probability > 0.9999 per radar. The same argument from
     # below: the 0.01 % point of chi2_k / k is >= 0.339 for k >= 35 ((1 - 2/9k - 3.719 sqrt(2/9k))^3),
     # sqrt = 0.582: a ratio under 0.58 (a bound inflated by ~1.7x, or a "too good" RMSE) fails.
-    k_eff = np.sum(crlb**2, axis=0) ** 2 / np.sum(crlb**4, axis=0)
+    k_eff = np.sum(crb**2, axis=0) ** 2 / np.sum(crb**4, axis=0)
     assert np.all(k_eff >= 35), k_eff
     for r, summary in zip(s.radar_ids, s.summary):
-        assert 0.58 <= summary["rmse_over_crlb"] <= 1.5, (r, summary)
+        assert 0.58 <= summary["rmse_over_crb"] <= 1.5, (r, summary)
         assert summary["batch"]["failed_runs"] == 0
 
 
@@ -94,7 +94,7 @@ def test_cli_fault_study_prints_both_methods_and_writes_summary(run_cli, tmp_pat
     proc = run_cli("montecarlo", "--layout", "triangle", "--faults", "realistic", "--runs", "20", "--seed", "5",
                    "-o", tmp_path, check=True)
     for text in ("R1 paper", "R1 batch", "R3 batch", "Standard deviation", "99th percentile", "Worst", "Got worse",
-                 "Max worsening", "RMSE / CRLB", "RMS CRLB", "runs/s", "false plots injected"):
+                 "Max worsening", "RMSE / CRB", "RMS CRB", "runs/s", "false plots injected"):
         assert text in proc.stdout, text
     doc = json.loads((tmp_path / "summary.json").read_text())
     assert (doc["layout"], doc["faults"], doc["seed"], doc["runs"]) == \
@@ -106,8 +106,8 @@ def test_cli_fault_study_prints_both_methods_and_writes_summary(run_cli, tmp_pat
                 assert entry[m][f"{key}_deg"] == math.degrees(s[m][f"{key}_rad"]), (m, key)
             assert entry[m]["worse_fraction"] == s[m]["worse_fraction"]
             assert entry[m]["failed_runs"] == s[m]["failed_runs"]
-        assert entry["crlb_rms_deg"] == math.degrees(s["crlb_rms_rad"])
-        assert entry["rmse_over_crlb"] == s["rmse_over_crlb"]
+        assert entry["crb_rms_deg"] == math.degrees(s["crb_rms_rad"])
+        assert entry["rmse_over_crb"] == s["rmse_over_crb"]
     assert doc["plots"]["false_injected"] > 0 and doc["elapsed_s"] > 0 and doc["runs_per_s"] > 0
     assert (tmp_path / "errors_cdf.png").stat().st_size > 10000
 

@@ -1,6 +1,6 @@
 """Route planning (fmcwnet plan-route): criteria, bound against the built-in routes, the 1/sqrt(T)
 law, executors, CLI and bad input. The bound of a route is recomputed here independently with
-``_core.crlb`` on plots at every scan time (docs/route-planning.md)."""
+``_core.batch_crb`` on plots at every scan time (docs/route-planning.md)."""
 
 import concurrent.futures
 import csv
@@ -41,7 +41,7 @@ def _fly(waypoints, length_m):
 
 
 def _worst_bound(layout, waypoints, length_m, fit=("clock", "range-bias")):
-    """Worst radar's bias CRLB (deg) and plots per radar for the route flown length_m."""
+    """Worst radar's bias CRB (deg) and plots per radar for the route flown length_m."""
     site = np.asarray(layout.site_enu_m)
     n = site.shape[0]
     lay = _core.Layout("t", list(layout.radar_ids), site, _fly(waypoints, length_m), 10.0, 20.0, 2500.0)
@@ -54,7 +54,7 @@ def _worst_bound(layout, waypoints, length_m, fit=("clock", "range-bias")):
     options = _core.BatchOptions()
     options.estimate_clock_offset = "clock" in fit
     options.estimate_range_bias = "range-bias" in fit
-    c = _core.crlb(site, np.zeros(n), np.full(n, SIGMA_RANGE_M), np.full(n, math.radians(SIGMA_AZIMUTH_DEG)),
+    c = _core.batch_crb(site, np.zeros(n), np.full(n, SIGMA_RANGE_M), np.full(n, math.radians(SIGMA_AZIMUTH_DEG)),
                    times[order], radar[order], truth_t, np.ascontiguousarray(lay.drone_enu_at(truth_t)), options)
     return math.degrees(float(np.max(c["bias_rad"]))), t.size
 
@@ -85,8 +85,8 @@ def test_planned_bound_is_at_most_the_builtin_routes(planned):
     _, layout, plan = planned
     planned_deg, plots = _worst_bound(layout, plan.waypoints_en_m, layout.route_length_m)
     builtin_deg, _ = _worst_bound(layout, np.asarray(layout.waypoints_en_m), layout.route_length_m)
-    assert planned_deg == pytest.approx(math.degrees(plan.route.worst_crlb_rad), rel=1e-9)
-    assert builtin_deg == pytest.approx(math.degrees(plan.compare.worst_crlb_rad), rel=1e-9)
+    assert planned_deg == pytest.approx(math.degrees(plan.route.worst_crb_rad), rel=1e-9)
+    assert builtin_deg == pytest.approx(math.degrees(plan.compare.worst_crb_rad), rel=1e-9)
     assert planned_deg <= builtin_deg
     # Within the common coverage every radar sees every scan: the bound is near sigma_az / sqrt(plots);
     # the extra unknowns (clock offsets, range biases) cost the rest, by geometry.
@@ -97,12 +97,12 @@ def test_time_to_target_follows_the_inverse_sqrt_law(planned):
     _, layout, plan = planned
     r = plan.route
     target_deg = math.degrees(plan.target_rad)
-    law = r.duration_s * (P99_SIGMAS * r.worst_crlb_rad / plan.target_rad) ** 2
+    law = r.duration_s * (P99_SIGMAS * r.worst_crb_rad / plan.target_rad) ** 2
     assert r.time_to_target_p99_s == pytest.approx(law)
     # A flight of several laps: the direct evaluation there meets the law within a few %.
     direct_deg, _ = _worst_bound(layout, plan.route.loop_en_m, r.time_to_target_p99_s * 10.0)
     assert direct_deg * P99_SIGMAS == pytest.approx(target_deg, rel=0.03)
-    assert math.degrees(r.crlb_at_target_p99_rad) == pytest.approx(direct_deg, rel=1e-9)
+    assert math.degrees(r.crb_at_target_p99_rad) == pytest.approx(direct_deg, rel=1e-9)
     # The shortest flight on this loop found by bisection meets the goal there.
     assert math.isfinite(r.flown_to_target_s)
     assert _worst_bound(layout, plan.route.loop_en_m, r.flown_to_target_s * 10.0)[0] <= target_deg
@@ -163,7 +163,7 @@ def test_cli_writes_route_figure_and_prints_accuracy(tmp_path, run_cli):
                    check=True)
     for name in ("route.csv", "route_plan.json", "route.png"):
         assert (out / name).stat().st_size > 0
-    for text in ("R1", "R4", "crlb_deg planned", "crlb_deg square", "flight time 6 min 40 s",
+    for text in ("R1", "R4", "crb_deg planned", "crb_deg square", "flight time 6 min 40 s",
                  "99 % within 0.1 deg", "the paper flies 10 min 40 s"):
         assert text in proc.stdout, (text, proc.stdout)
     header = (out / "route.csv").read_text().splitlines()[0]

@@ -52,7 +52,7 @@ def irregular_sites(tmp_path_factory):
 @pytest.mark.parametrize("min_radial_speed_mps", [2.5, 0.5])
 def test_irregular_layout_gets_the_best_route_with_its_broken_stretches(irregular_sites, min_radial_speed_mps):
     plan = plan_route(irregular_sites, min_radial_speed_mps=min_radial_speed_mps)
-    assert plan.waypoints_en_m.shape[0] >= 3 and math.isfinite(plan.route.worst_crlb_rad)
+    assert plan.waypoints_en_m.shape[0] >= 3 and math.isfinite(plan.route.worst_crb_rad)
     assert plan.feasible == 0 and plan.route.violations  # the case the planner used to refuse
     listed = {x["criterion"] for x in plan.route.stretches}
     assert listed == set(plan.route.violations) - {"bound"}

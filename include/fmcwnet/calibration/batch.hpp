@@ -73,7 +73,7 @@ struct BatchRadarResult {
   double bias_rad = 0.0;        // delta: measured = true + bias
   double correction_rad = 0.0;  // c = -delta (eq. (23))
   double std_rad = kNaN;        // standard error from the normal matrix
-  double crlb_rad = kNaN;       // Cramer-Rao bound of the bias at the estimate
+  double crb_rad = kNaN;       // Cramer-Rao bound of the bias at the estimate
   double clock_offset_s = 0.0;  // true time = radar time + clock offset
   double clock_offset_std_s = kNaN;
   double range_bias_m = 0.0;  // measured range = true range + range bias
@@ -117,7 +117,7 @@ struct BatchResult {
 };
 
 // The options' own checks (ceres-style Options validation): InvalidInput with source "options"
-// and the field. calibrate_batch() and crlb() call it.
+// and the field. calibrate_batch() and batch_crb() call it.
 void validate(const BatchOptions& options);
 
 // The batch solve. Sites carry sigma_range_m / sigma_azimuth_rad when known (NaN: estimated from
@@ -126,7 +126,7 @@ BatchResult calibrate_batch(const std::vector<RadarSite>& sites, const std::vect
                             const BatchOptions& options = {}, const DroneTrack& track = {});
 
 // Cramer-Rao lower bounds (standard deviations) of the batch model's parameters.
-struct BatchCrlb {
+struct BatchCrb {
   std::vector<double> bias_rad;
   std::vector<double> clock_offset_s;  // NaN where not estimated
   std::vector<double> range_bias_m;    // NaN where not estimated
@@ -138,7 +138,7 @@ struct BatchCrlb {
 // its mean up), for plots at their time stamps (taken as true times; measured values are not used)
 // with each site's sigma_range_m and sigma_azimuth_rad (required). Same unknowns and motion prior
 // as calibrate_batch with `options`; `gnss` adds the drone-track prior.
-BatchCrlb crlb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
+BatchCrb batch_crb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
                const DroneTrack& truth, const BatchOptions& options = {},
                const DroneTrack& gnss = {});
 

@@ -15,7 +15,7 @@ void check_sites(const std::vector<RadarSite>& sites);
 
 // Every plot: radar a site index in [0, radars); time finite; slant range finite and > 0;
 // azimuth finite within one turn ([-2 pi, 2 pi]); elevation NaN (2D radar) or in (-pi/2, pi/2).
-// measured = false: only the radar and the time (the plot schedule of a bound, crlb()).
+// measured = false: only the radar and the time (the plot schedule of a bound, batch_crb()).
 void check_plots(const std::vector<Plot>& plots, int radars, bool measured = true);
 
 }  // namespace fmcwnet::calibration

@@ -5,7 +5,7 @@ Read the inputs, calibrate, write the corrections::
     from fmcwnet.calibration import read_sites, read_plots, calibrate_batch
     sites = read_sites("SITES.csv")
     plots = read_plots("PLOTS.csv", sites)
-    result = calibrate_batch(sites, plots)    # BatchCalibration: bias_rad, std_rad, crlb_rad, ...
+    result = calibrate_batch(sites, plots)    # BatchCalibration: bias_rad, std_rad, crb_rad, ...
     print(result.format_table())              # calibrate(sites, plots): the paper's per-epoch method
 
 SI units inside (m, s, rad); degrees only in files and in names that say so. The heavy work runs

@@ -108,7 +108,7 @@ class BatchCalibration:
     """Result of :func:`calibrate_batch`, per radar in site order (SI units).
 
     ``bias_rad`` (measured = true + bias, eq. 3), ``correction_rad = -bias_rad`` (eq. 23), its
-    standard error ``std_rad`` (normal matrix) and Cramer-Rao bound ``crlb_rad``; NaN for a radar
+    standard error ``std_rad`` (normal matrix) and Cramer-Rao bound ``crb_rad``; NaN for a radar
     no plot of which fits the friend track (see ``warnings``). ``clock_offset_s`` (true time =
     radar time + offset; unless a drone track was given, relative to ``clock_reference``, the
     first radar with 10 or more plots) and ``range_bias_m`` with their standard errors (NaN when
@@ -121,7 +121,7 @@ class BatchCalibration:
     bias_rad: np.ndarray
     correction_rad: np.ndarray
     std_rad: np.ndarray
-    crlb_rad: np.ndarray
+    crb_rad: np.ndarray
     clock_offset_s: np.ndarray
     clock_offset_std_s: np.ndarray
     range_bias_m: np.ndarray
@@ -163,7 +163,7 @@ class BatchCalibration:
             radars.append({
                 "radar": r, "bias_deg": deg_or_none(self.bias_rad[i]),
                 "correction_deg": deg_or_none(self.correction_rad[i]), "std_deg": deg_or_none(self.std_rad[i]),
-                "crlb_deg": deg_or_none(self.crlb_rad[i]),
+                "crb_deg": deg_or_none(self.crb_rad[i]),
                 "clock_offset_s": num(self.clock_offset_s[i]),
                 "clock_offset_std_s": num(self.clock_offset_std_s[i]),
                 "range_bias_m": num(self.range_bias_m[i]), "range_bias_std_m": num(self.range_bias_std_m[i]),
@@ -183,10 +183,10 @@ class BatchCalibration:
                 "chi2_dof": num(self.chi2_dof), "warnings": list(self.warnings)}
 
     def format_table(self, true_bias_rad: Optional[np.ndarray] = None) -> str:
-        """The corrections with std and CRLB side by side; the fitted clock offsets / range biases;
+        """The corrections with std and CRB side by side; the fitted clock offsets / range biases;
         the rejected plots and why; with ``true_bias_rad`` also the truth and the error left."""
         clock, rbias = "clock" in self.fit, "range-bias" in self.fit
-        head = ["radar", "bias_deg", "correction_deg", "std_deg", "crlb_deg"]
+        head = ["radar", "bias_deg", "correction_deg", "std_deg", "crb_deg"]
         head += ["clock_offset_s"] * clock + ["range_bias_m"] * rbias
         head += ["sigma_range_m", "sigma_az_deg", "plots_used"]
         if true_bias_rad is not None:
@@ -195,7 +195,7 @@ class BatchCalibration:
         for i, r in enumerate(self.radar):
             mark = "*" if self.sigma_estimated[i] else ""
             row = [r, deg_text(self.bias_rad[i], 4, "+"), deg_text(self.correction_rad[i], 4, "+"),
-                   deg_text(self.std_rad[i], 4), deg_text(self.crlb_rad[i], 4)]
+                   deg_text(self.std_rad[i], 4), deg_text(self.crb_rad[i], 4)]
             row += [_pm(self.clock_offset_s[i], self.clock_offset_std_s[i], 4)] * clock
             row += [_pm(self.range_bias_m[i], self.range_bias_std_m[i], 2)] * rbias
             row += [f"{self.sigma_range_m[i]:.2f}{mark}", deg_text(self.sigma_azimuth_rad[i], 2) + mark,
@@ -311,7 +311,7 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
     height = float(r.drone_height_m) - offset if mode != "assumed elevation" else math.nan
     return BatchCalibration(
         radar=list(sites.radar), bias_rad=per_radar(r.bias_rad), correction_rad=per_radar(r.correction_rad),
-        std_rad=per_radar(r.std_rad), crlb_rad=per_radar(r.crlb_rad),
+        std_rad=per_radar(r.std_rad), crb_rad=per_radar(r.crb_rad),
         clock_offset_s=per_radar(r.clock_offset_s) if options.estimate_clock_offset else np.full(len(sites), np.nan),
         clock_offset_std_s=per_radar(r.clock_offset_std_s),
         range_bias_m=per_radar(r.range_bias_m) if options.estimate_range_bias else np.full(len(sites), np.nan),

@@ -51,7 +51,7 @@ def register(sub: "argparse._SubParsersAction") -> None:
                         "bias would absorb the elevation model's error)")
     p.add_argument("--site-sigma-m", metavar="S", type=float,
                    help="batch: the sites' east/north are known to S metres (e.g. 0.5 for SBAS); their offsets "
-                        "are fitted under that prior and std/CRLB include them (default 0: sites exact)")
+                        "are fitted under that prior and std/CRB include them (default 0: sites exact)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--assumed-elevation-deg", metavar="E", type=float,
                    help="elevation for plots without one, eq. (5) (paper: default 5, half the beam width; "
@@ -291,7 +291,7 @@ def _plan_route(args: argparse.Namespace) -> int:
             versus = f"; {short.compare.name} flown: {flown / 60:.1f} min"
         print(f"shortest planned flight for {args.target_deg:g} deg ({what}): {short.duration_s / 60:.1f} min "
               f"({short.route.length_m:.0f} m, {short.family}, worst bound "
-              f"{math.degrees(short.route.worst_crlb_rad):.4f} deg){versus}; its waypoints: --max-length-m "
+              f"{math.degrees(short.route.worst_crb_rad):.4f} deg){versus}; its waypoints: --max-length-m "
               f"{short.route.length_m:.0f}")
     if args.output:
         for p in write_route(args.output, plan, [args.sites, args.compare]):

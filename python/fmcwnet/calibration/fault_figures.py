@@ -21,7 +21,7 @@ FAULT_FIGURE = "errors_cdf.png"  # the file name fmcwnet montecarlo --faults -o 
 
 def fault_figure(path: PathLike, study, inputs: Sequence[Optional[PathLike]] = ()) -> Path:
     """Write the |error| CDFs of a :class:`~fmcwnet.calibration.fault_study.FaultStudy` to
-    ``path`` (log x axis, degrees): one panel per radar; vertical lines at the RMS CRLB and at
+    ``path`` (log x axis, degrees): one panel per radar; vertical lines at the RMS CRB and at
     2.58 times it (the 99th percentile of an estimator that attains the bound)."""
     n = len(study.radar_ids)
     fig = _figure(3.6 * n, 3.4)
@@ -34,10 +34,10 @@ def fault_figure(path: PathLike, study, inputs: Sequence[Optional[PathLike]] = (
                 s = study.summary[i][method]
                 ax.step(np.maximum(err, 1e-4), np.arange(1, err.size + 1) / err.size, where="post", color=colour,
                         label=f"{method}: p99 {math.degrees(s['p99_rad']):.3f}°")
-        crlb = math.degrees(study.summary[i]["crlb_rms_rad"])
-        if math.isfinite(crlb):
-            ax.axvline(crlb, color="k", ls="--", lw=0.8, label=f"RMS CRLB {crlb:.3f}°")
-            ax.axvline(P99_SIGMAS * crlb, color="k", ls=":", lw=0.8, label="2.58 × CRLB (99 %)")
+        crb = math.degrees(study.summary[i]["crb_rms_rad"])
+        if math.isfinite(crb):
+            ax.axvline(crb, color="k", ls="--", lw=0.8, label=f"RMS CRB {crb:.3f}°")
+            ax.axvline(P99_SIGMAS * crb, color="k", ls=":", lw=0.8, label="2.58 × CRB (99 %)")
         ax.set_xscale("log")
         ax.set_xlabel("|constant azimuth error| after calibration [deg]", fontsize=8)
         ax.set_title(study.radar_ids[i], fontsize=9)

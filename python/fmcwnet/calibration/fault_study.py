@@ -50,7 +50,7 @@ class FaultStudy:
     paper_rad: np.ndarray  # (runs, n) after the paper's method; NaN: no correction
     batch_rad: np.ndarray  # (runs, n) after the batch solve; NaN: no correction
     batch_std_rad: np.ndarray
-    crlb_rad: np.ndarray  # the batch model's bound at the truth
+    crb_rad: np.ndarray  # the batch model's bound at the truth
     sigma_range_m: np.ndarray
     sigma_azimuth_rad: np.ndarray
     scan_rate_hz: np.ndarray
@@ -67,7 +67,7 @@ class FaultStudy:
     summary: List[Dict[str, Any]] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        self.summary = _core.fault_summary(self.before_rad, self.paper_rad, self.batch_rad, self.crlb_rad)
+        self.summary = _core.fault_summary(self.before_rad, self.paper_rad, self.batch_rad, self.crb_rad)
 
     @classmethod
     def run_arrays(cls) -> List[str]:
@@ -88,8 +88,8 @@ class FaultStudy:
                 stats.update(worse_fraction=float(s[m]["worse_fraction"]), failed_runs=int(s[m]["failed_runs"]))
                 entry[m] = stats
             entry["compared_runs"] = int(s["compared_runs"])  # both methods gave a correction
-            entry["crlb_rms_deg"] = deg_or_none(s["crlb_rms_rad"])
-            entry["rmse_over_crlb"] = float(s["rmse_over_crlb"]) if math.isfinite(s["rmse_over_crlb"]) else None
+            entry["crb_rms_deg"] = deg_or_none(s["crb_rms_rad"])
+            entry["rmse_over_crb"] = float(s["rmse_over_crb"]) if math.isfinite(s["rmse_over_crb"]) else None
             radars.append(entry)
         return {"layout": self.layout, "faults": self.faults, "seed": self.seed, "runs": self.runs,
                 "elapsed_s": self.elapsed_s, "runs_per_s": self.runs_per_s, "radars": radars,
@@ -115,9 +115,9 @@ class FaultStudy:
         lines += _table(cols, [("Mean", deg("mean_rad")), ("Standard deviation", deg("std_rad")),
                                ("RMSE", deg("rmse_rad")), ("99th percentile |error|", deg("p99_rad")),
                                ("Worst |error|", deg("worst_rad")), ("Max worsening", deg("max_worsening_rad")),
-                               ("RMS CRLB", batch_only(lambda s: math.degrees(s["crlb_rms_rad"]))),
+                               ("RMS CRB", batch_only(lambda s: math.degrees(s["crb_rms_rad"]))),
                                ("Got worse, %", [100 * s[m]["worse_fraction"] for s, m in per], "{:.2f}"),
-                               ("RMSE / CRLB", batch_only(lambda s: s["rmse_over_crlb"]), "{:.2f}")], "{:.3f}")
+                               ("RMSE / CRB", batch_only(lambda s: s["rmse_over_crb"]), "{:.2f}")], "{:.3f}")
         failed = [f"{r} {m} {s[m]['failed_runs']}" for r, s in zip(self.radar_ids, self.summary) for m in METHODS
                   if s[m]["failed_runs"]]
         if failed:

@@ -233,7 +233,7 @@ def batch_report_figure(path: PathLike, sites, calibration, plots, truth: Option
 
     x = np.arange(n)
     ax_std.bar(x - 0.2, np.rad2deg(calibration.std_rad), 0.4, color="C0", label="std (normal matrix)")
-    ax_std.bar(x + 0.2, np.rad2deg(calibration.crlb_rad), 0.4, color="0.6", label="CRLB")
+    ax_std.bar(x + 0.2, np.rad2deg(calibration.crb_rad), 0.4, color="0.6", label="CRB")
     if truth is not None:
         err = np.abs(np.rad2deg(wrap_angle(calibration.bias_rad - truth["bias_rad"])))
         ax_std.plot(x, err, "kD", ms=5, label="|error| (truth)")

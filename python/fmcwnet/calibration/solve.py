@@ -73,12 +73,12 @@ class Calibration:
 
     def to_dict(self) -> Dict[str, Any]:
         """The corrections.json payload (degrees; ``null`` for a radar without epochs).
-        ``crlb_deg`` is always ``null`` (the batch method's key; this method has no bound)."""
+        ``crb_deg`` is always ``null`` (the batch method's key; this method has no bound)."""
         radars = []
         for i, r in enumerate(self.radar):
             radars.append({"radar": r, "bias_deg": deg_or_none(self.bias_rad[i]),
                            "correction_deg": deg_or_none(self.correction_rad[i]),
-                           "std_deg": deg_or_none(self.std_rad[i]), "crlb_deg": None,
+                           "std_deg": deg_or_none(self.std_rad[i]), "crb_deg": None,
                            "epochs": int(self.radar_epochs[i]),
                            "residual_rms_deg": deg_or_none(self.residual_rms_rad[i])})
         return {"radars": radars, "method": self.method, "epochs": int(self.epochs), "warnings": list(self.warnings)}

@@ -21,15 +21,15 @@ fc::FaultMonteCarloOptions study(int runs, const std::string& faults, int thread
 
 // Section 3 of the paper: the batch solve is efficient (RMSE within 1.2x the bound; with 60 runs
 // the RMSE estimate itself scatters by about 1/sqrt(2*60) = 9 %) and beats the paper's method.
-TEST(BatchMonteCarlo, PaperErrorModelRmseWithinCrlbAndBetterThanPaper) {
+TEST(BatchMonteCarlo, PaperErrorModelRmseWithinCrbAndBetterThanPaper) {
   for (const char* name : {"triangle", "square"}) {
     const fc::FaultMonteCarloResult r =
         fc::fault_montecarlo(fc::builtin_layout(name), study(60, "none", 2));
     double batch = 0.0, paper = 0.0;
     for (const fc::FaultRadarSummary& s : fc::summarize(r)) {
       EXPECT_EQ(s.batch.failed_runs, 0);
-      EXPECT_LE(s.rmse_over_crlb, 1.2) << name;
-      EXPECT_GT(s.rmse_over_crlb, 0.75) << name;
+      EXPECT_LE(s.rmse_over_crb, 1.2) << name;
+      EXPECT_GT(s.rmse_over_crb, 0.75) << name;
       batch += s.batch.rmse_rad * s.batch.rmse_rad;
       paper += s.paper.rmse_rad * s.paper.rmse_rad;
     }
@@ -58,7 +58,7 @@ TEST(BatchMonteCarlo, SameNumbersOnOneAndTwoThreads) {
   const fc::FaultMonteCarloResult b = fc::fault_montecarlo(layout, study(6, "realistic", 2));
   EXPECT_EQ(a.batch_rad, b.batch_rad);
   EXPECT_EQ(a.paper_rad, b.paper_rad);
-  EXPECT_EQ(a.crlb_rad, b.crlb_rad);
+  EXPECT_EQ(a.crb_rad, b.crb_rad);
   EXPECT_EQ(a.batch_std_rad, b.batch_std_rad);
   EXPECT_EQ(a.batch_rejected, b.batch_rejected);
   // A chunk of the study (runs 4 and 5) gives the same rows.

@@ -65,23 +65,23 @@ def route_plan_figure(path: PathLike, plan: RoutePlan, inputs: Sequence[Optional
     width = 0.8 / len(routes)
     target = math.degrees(plan.target_rad)
     for k, (r, color, _) in enumerate(routes):
-        ax_bar.bar(x + (k - (len(routes) - 1) / 2) * width, np.degrees(r.crlb_rad), width, color=color, label=r.name)
+        ax_bar.bar(x + (k - (len(routes) - 1) / 2) * width, np.degrees(r.crb_rad), width, color=color, label=r.name)
     ax_bar.axhline(target / P99_SIGMAS, color="0.3", ls=":", lw=1.0, label=f"{target:g}/{P99_SIGMAS:.3f} deg (99 %)")
     ax_bar.set_xticks(x, plan.radar)
-    ax_bar.set_ylabel("bias CRLB (1 sigma) [deg]")
+    ax_bar.set_ylabel("bias CRB (1 sigma) [deg]")
     ax_bar.set_title(f"per radar, {plan.route.duration_s / 60:.1f} min flight", fontsize=9)
     ax_bar.legend(fontsize=8)
 
     for r, color, style in routes:
-        if not math.isfinite(r.worst_crlb_rad):
+        if not math.isfinite(r.worst_crb_rad):
             continue
         t_end = max(r.time_to_target_p99_s, r.duration_s) * 1.3
         times = np.linspace(0.05 * t_end, t_end, 200)
-        ax_time.plot(times / 60, math.degrees(r.worst_crlb_rad) * np.sqrt(r.duration_s / times), style, color=color,
+        ax_time.plot(times / 60, math.degrees(r.worst_crb_rad) * np.sqrt(r.duration_s / times), style, color=color,
                      label=f"{r.name}: 1 sigma {r.time_to_target_s / 60:.1f} min, "
                            f"99 % {r.time_to_target_p99_s / 60:.1f} min")
-        for t_check, value in ((r.time_to_target_s, r.crlb_at_target_rad),
-                               (r.time_to_target_p99_s, r.crlb_at_target_p99_rad)):
+        for t_check, value in ((r.time_to_target_s, r.crb_at_target_rad),
+                               (r.time_to_target_p99_s, r.crb_at_target_p99_rad)):
             if math.isfinite(value):
                 ax_time.plot(t_check / 60, math.degrees(value), "x", color=color, ms=7)
     ax_time.axhline(target, color="0.3", ls="-", lw=0.8)
@@ -91,7 +91,7 @@ def route_plan_figure(path: PathLike, plan: RoutePlan, inputs: Sequence[Optional
         ax_time.axvline(paper / 60, color="C3", lw=0.8, label=f"the paper's flight ({paper / 60:.1f} min)")
     ax_time.set_yscale("log")
     ax_time.set_xlabel("flight time [min]")
-    ax_time.set_ylabel("worst radar's bias CRLB [deg]")
+    ax_time.set_ylabel("worst radar's bias CRB [deg]")
     ax_time.set_title(f"1/sqrt(T) law (x: evaluated); target {target:g} deg", fontsize=9)
     ax_time.legend(fontsize=7)
     return _save(fig, path, inputs)

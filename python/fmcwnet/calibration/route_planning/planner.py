@@ -12,7 +12,7 @@ Candidates are closed loops from two families parameterized by a few numbers, fl
 and truncated to the flight length: ``spokes`` (a spoke toward every radar from a hub around the
 centre, the family of the built-in routes) and ``lawnmower`` (serpentine lanes, 2 lanes = a
 racetrack, at any orientation). Each candidate is checked against the paper's criteria
-(section 3, points 1-5) with ``_core.check_route`` and scored by ``_core.crlb`` (the batch
+(section 3, points 1-5) with ``_core.check_route`` and scored by ``_core.batch_crb`` (the batch
 model's bound at the true trajectory, plots at every radar's scan times); the grid is searched
 coarse to fine (:mod:`.search`). Chunks of candidates run on any
 ``concurrent.futures.Executor`` (:func:`fmcwnet.executors.map_ordered`): the result does not
@@ -106,16 +106,16 @@ def _assess(setup: SearchSetup, name: str, loop: np.ndarray, target_rad: float) 
     status, bound, criteria, plots, _, broken = evaluate_loop(setup, loop, setup.length_m, bound_always=True)
     violations = [n for b, (n, _) in enumerate(REASONS) if status & (1 << b)]
     e = RouteEvaluation(name=name, loop_en_m=loop, waypoints_en_m=fly_loop(loop, setup.length_m),
-                        length_m=setup.length_m, duration_s=setup.length_m / setup.speed_mps, crlb_rad=bound,
+                        length_m=setup.length_m, duration_s=setup.length_m / setup.speed_mps, crb_rad=bound,
                         plots=plots, criteria={k: (np.asarray(v) if np.ndim(v) else float(v))
                                                for k, v in (criteria or {}).items()}, violations=violations,
                         stretches=broken)
-    worst = e.worst_crlb_rad
+    worst = e.worst_crb_rad
     if math.isfinite(worst):
         e.time_to_target_s = e.duration_s * (worst / target_rad) ** 2
         e.time_to_target_p99_s = e.duration_s * (P99_SIGMAS * worst / target_rad) ** 2
-        e.crlb_at_target_rad, e.flown_to_target_s = _flown_to(setup, loop, e.time_to_target_s, target_rad)
-        e.crlb_at_target_p99_rad, e.flown_to_target_p99_s = _flown_to(setup, loop, e.time_to_target_p99_s,
+        e.crb_at_target_rad, e.flown_to_target_s = _flown_to(setup, loop, e.time_to_target_s, target_rad)
+        e.crb_at_target_p99_rad, e.flown_to_target_p99_s = _flown_to(setup, loop, e.time_to_target_p99_s,
                                                                       target_rad / P99_SIGMAS)
     return e
 
@@ -174,7 +174,7 @@ def plan_route(sites: Union[Sites, PathLike], *, max_length_m: float = DEFAULT_L
                min_distance_m: float = 100.0, turn_window_s: float = 5.0, fit: Sequence[str] = FIT_TERMS,
                compare_en_m: Optional[np.ndarray] = None, compare_name: str = "compare",
                executor=None) -> RoutePlan:
-    """Plan the calibration route minimizing the worst radar's bias CRLB for a flight of
+    """Plan the calibration route minimizing the worst radar's bias CRB for a flight of
     ``max_length_m`` at ``speed_mps`` and ``height_m`` above the mean site height.
 
     Noise per radar from the sites' ``sigma_range_m`` / ``sigma_azimuth_rad`` where given, else
@@ -233,7 +233,7 @@ def shortest_plan(sites: Union[Sites, PathLike], *, sigmas: float = 1.0, max_pla
     goal = plan.target_rad / _check_positive("sigmas", sigmas)
     best: Optional[RoutePlan] = None
     for _ in range(max_plans):
-        worst = plan.route.worst_crlb_rad
+        worst = plan.route.worst_crb_rad
         if worst <= goal and (best is None or plan.route.length_m < best.route.length_m):
             best = plan
         if best is not None and abs(worst / goal - 1.0) < 0.005:

@@ -20,12 +20,12 @@ PAPER_FLIGHT_S = {3: 670.0, 4: 640.0}  # section 3, point 3: 11 min 10 s (3 rada
 @dataclass
 class RouteEvaluation:
     """One route flown repeatedly and truncated to ``length_m`` (SI units; per-radar arrays in site
-    order). ``crlb_rad``: bias Cramer-Rao bound per radar; ``plots``: plots per radar;
+    order). ``crb_rad``: bias Cramer-Rao bound per radar; ``plots``: plots per radar;
     ``violations``: the criteria it fails (names of the rejection reasons, empty = all met);
     ``stretches``: where in the flight each radar's criterion breaks (time span, radar, criterion).
     ``time_to_target_s`` / ``time_to_target_p99_s``: flight time for the worst bound to reach
     the target (1 sigma) / target / 2.576 (99 % of flights within the target), from the
-    1/sqrt(T) law; ``crlb_at_target_rad`` / ``crlb_at_target_p99_rad``: the worst bound evaluated
+    1/sqrt(T) law; ``crb_at_target_rad`` / ``crb_at_target_p99_rad``: the worst bound evaluated
     directly on the loop flown that long; ``flown_to_target_s`` / ``flown_to_target_p99_s``: the
     shortest flight time on this loop at which the directly evaluated worst bound meets the goal
     (bisection, to 0.5 %). NaN: beyond MAX_FLIGHT_S or not found."""
@@ -35,38 +35,38 @@ class RouteEvaluation:
     waypoints_en_m: np.ndarray
     length_m: float
     duration_s: float
-    crlb_rad: np.ndarray
+    crb_rad: np.ndarray
     plots: np.ndarray
     criteria: Dict[str, Any]
     violations: List[str]
     stretches: List[Dict[str, Any]] = field(default_factory=list)  # {"radar", "criterion", "start_s", "end_s"}
     time_to_target_s: float = math.nan
     time_to_target_p99_s: float = math.nan
-    crlb_at_target_rad: float = math.nan
-    crlb_at_target_p99_rad: float = math.nan
+    crb_at_target_rad: float = math.nan
+    crb_at_target_p99_rad: float = math.nan
     flown_to_target_s: float = math.nan
     flown_to_target_p99_s: float = math.nan
 
     @property
-    def worst_crlb_rad(self) -> float:
-        return float(np.max(self.crlb_rad)) if np.all(np.isfinite(self.crlb_rad)) else math.nan
+    def worst_crb_rad(self) -> float:
+        return float(np.max(self.crb_rad)) if np.all(np.isfinite(self.crb_rad)) else math.nan
 
     def efficiency(self, sigma_azimuth_rad: np.ndarray) -> np.ndarray:
-        """crlb * sqrt(plots) / sigma_azimuth per radar: 1 = each plot's azimuth gives the bias
+        """crb * sqrt(plots) / sigma_azimuth per radar: 1 = each plot's azimuth gives the bias
         its full information; above 1 = information lost to the other unknowns (geometry)."""
-        return self.crlb_rad * np.sqrt(np.maximum(self.plots, 1)) / sigma_azimuth_rad
+        return self.crb_rad * np.sqrt(np.maximum(self.plots, 1)) / sigma_azimuth_rad
 
     def to_dict(self, radar: Sequence[str]) -> Dict[str, Any]:
         return {"name": self.name, "length_m": self.length_m, "duration_s": self.duration_s,
-                "worst_crlb_deg": deg_or_none(self.worst_crlb_rad),
-                "radars": [{"radar": r, "crlb_deg": deg_or_none(self.crlb_rad[i]), "plots": int(self.plots[i]),
+                "worst_crb_deg": deg_or_none(self.worst_crb_rad),
+                "radars": [{"radar": r, "crb_deg": deg_or_none(self.crb_rad[i]), "plots": int(self.plots[i]),
                             **{k: float(np.asarray(v)[i]) for k, v in self.criteria.items() if np.ndim(v) == 1}}
                            for i, r in enumerate(radar)],
                 "violations": list(self.violations), "stretches": list(self.stretches),
                 "time_to_target_s": num(self.time_to_target_s),
                 "time_to_target_p99_s": num(self.time_to_target_p99_s),
-                "crlb_at_target_deg": deg_or_none(self.crlb_at_target_rad),
-                "crlb_at_target_p99_deg": deg_or_none(self.crlb_at_target_p99_rad),
+                "crb_at_target_deg": deg_or_none(self.crb_at_target_rad),
+                "crb_at_target_p99_deg": deg_or_none(self.crb_at_target_p99_rad),
                 "flown_to_target_s": num(self.flown_to_target_s),
                 "flown_to_target_p99_s": num(self.flown_to_target_p99_s),
                 "loop_en_m": self.loop_en_m.tolist()}
@@ -125,23 +125,23 @@ class RoutePlan:
                  f"noise: worst-case unless the sites give it; bound of the batch model with the unknowns: "
                  f"biases, trajectory, height{''.join(', ' + t for t in self.fit)}"]
         head = f"{'radar':<8}{'sigma_range_m':>14}{'sigma_az_deg':>13}{'scan_hz':>8}"
-        head += "".join(f"{'crlb_deg ' + r.name:>22}" for r in routes)
+        head += "".join(f"{'crb_deg ' + r.name:>22}" for r in routes)
         lines.append(head)
         for i, r in enumerate(self.radar):
             row = f"{r:<8}{self.sigma_range_m[i]:>14.2f}{math.degrees(self.sigma_azimuth_rad[i]):>13.2f}"
             row += f"{self.scan_rate_hz[i]:>8.2f}"
-            row += "".join(f"{_deg_text(e.crlb_rad[i]):>22}" for e in routes)
+            row += "".join(f"{_deg_text(e.crb_rad[i]):>22}" for e in routes)
             lines.append(row)
         target = math.degrees(self.target_rad)
         for e in routes:
             lines.append(f"{e.name}: {e.length_m / 1000:.2f} km, flight time {_time_text(e.duration_s)} at "
-                         f"{self.speed_mps:g} m/s, {self.height_m:g} m; worst bound {_deg_text(e.worst_crlb_rad)}; "
+                         f"{self.speed_mps:g} m/s, {self.height_m:g} m; worst bound {_deg_text(e.worst_crb_rad)}; "
                          + ("meets the criteria" if not e.violations else "fails: " + ", ".join(e.violations)))
             lines += _stretch_lines(e.stretches)
             for what, law, there, flown in (
-                    (f"worst bound {target:g} deg (1 sigma)", e.time_to_target_s, e.crlb_at_target_rad,
+                    (f"worst bound {target:g} deg (1 sigma)", e.time_to_target_s, e.crb_at_target_rad,
                      e.flown_to_target_s),
-                    (f"99 % within {target:g} deg (2.576 sigma)", e.time_to_target_p99_s, e.crlb_at_target_p99_rad,
+                    (f"99 % within {target:g} deg (2.576 sigma)", e.time_to_target_p99_s, e.crb_at_target_p99_rad,
                      e.flown_to_target_p99_s)):
                 lines.append(f"  {what}: {_time_text(law)} by the 1/sqrt(T) law (bound evaluated there "
                              f"{_deg_text(there)}); flown on this loop: {_time_text(flown)}")

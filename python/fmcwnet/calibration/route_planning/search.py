@@ -23,7 +23,7 @@ __all__ = ["SearchSetup", "make_setup", "FAMILIES", "LOOPS", "REASONS", "dedupe"
            "evaluate_loop", "search", "in_sector", "criterion_breaks", "stretches"]
 
 _CHECK_STEP_S = 0.1  # check_route sampling
-_TRUTH_STEP_S = 0.5  # true-trajectory samples handed to crlb (knots every 1 s)
+_TRUTH_STEP_S = 0.5  # true-trajectory samples handed to crb (knots every 1 s)
 _CHUNK = 48  # candidates per executor task (~0.1 s of work)
 _SEEDS = 3  # best candidates refined per round
 _ROUNDS = 2  # refinement rounds (the local step halves each round)
@@ -243,7 +243,7 @@ def stretches(breaks: Dict[str, np.ndarray], time_s: np.ndarray, radar: Sequence
 
 
 def _bound(s: SearchSetup, layout: "_core.Layout") -> Tuple[np.ndarray, np.ndarray]:
-    """Per radar: the bias CRLB (rad; NaN if not computable) and its number of plots, every scan
+    """Per radar: the bias CRB (rad; NaN if not computable) and its number of plots, every scan
     (phase 0) while the drone is within the detection range."""
     duration = layout.duration_s
     truth_t = np.append(np.arange(0.0, duration, _TRUTH_STEP_S), duration)
@@ -263,7 +263,7 @@ def _bound(s: SearchSetup, layout: "_core.Layout") -> Tuple[np.ndarray, np.ndarr
     options.estimate_clock_offset = s.estimate_clock_offset
     options.estimate_range_bias = s.estimate_range_bias
     try:
-        c = _core.crlb(s.site_enu_m, s.north_offset_rad, s.sigma_range_m, s.sigma_azimuth_rad, t_all[order],
+        c = _core.batch_crb(s.site_enu_m, s.north_offset_rad, s.sigma_range_m, s.sigma_azimuth_rad, t_all[order],
                        r_all[order], truth_t, truth, options)
         bound = np.asarray(c["bias_rad"], dtype=float)
     except ValueError:  # too few plots or a singular information matrix
