@@ -3,6 +3,7 @@
 // accuracy beside the time (counters).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "fmcwnet/calibration/calibrate.hpp"
@@ -109,12 +110,18 @@ void BM_CalibrateFlight(benchmark::State& state) {
   fc::CalibrationResult r;
   for (auto _ : state) {
     r = fc::calibrate(s.layout.sites, f.plots);
-    benchmark::DoNotOptimize(r.bias_rad.data());
+    benchmark::DoNotOptimize(r.radars.data());
+  }
+  double max_err = 0.0, max_std = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const fc::RadarCalibration& x = r.radars[std::size_t(i)];
+    max_err = std::max(max_err, std::abs(x.bias_rad - s.bias_rad[i]));
+    max_std = std::max(max_std, x.std_rad);
   }
   state.counters["plots"] = double(f.plots.size());
   state.counters["epochs"] = r.epochs;
-  state.counters["max_abs_err_deg"] = rad_to_deg((r.bias_rad - s.bias_rad).cwiseAbs().maxCoeff());
-  state.counters["max_std_deg"] = rad_to_deg(r.std_rad.maxCoeff());
+  state.counters["max_abs_err_deg"] = rad_to_deg(max_err);
+  state.counters["max_std_deg"] = rad_to_deg(max_std);
 }
 
 // Monte Carlo of section 3: runs per second on 1 and 2 threads; after-calibration error std.

@@ -32,6 +32,10 @@ VecI64 to_i64(const Eigen::VectorXi& v) {
   return v.cast<std::int64_t>();
 }
 
+VecI64 to_i64(const std::vector<int>& v) {
+  return Eigen::Map<const Eigen::VectorXi>(v.data(), Eigen::Index(v.size())).cast<std::int64_t>();
+}
+
 fc::Layout make_layout(const std::string& name, const std::vector<std::string>& ids,
                        const Eigen::Ref<const RowsX3>& enu, const Eigen::Ref<const RowsX2>& wp,
                        double speed, double height, double detection_range) {
@@ -129,40 +133,40 @@ void bind_calibration(py::module_& m) {
                ", min_radars=" + std::to_string(o.min_radars) + ")";
       });
 
+  py::class_<fc::RadarCalibration> radar(
+      m, "RadarCalibration",
+      "One radar's answer of either method (CalibrationResult.radars, BatchResult.radars); the "
+      "fields the other method does not fill keep their defaults (NaN, 0).");
+  def_fields(radar, Fields<fc::RadarCalibration>::list());
+  radar.def("__repr__", [](const fc::RadarCalibration& r) {
+    return "RadarCalibration(bias_rad=" + std::to_string(r.bias_rad) +
+           ", std_rad=" + std::to_string(r.std_rad) + ")";
+  });
+
   py::class_<fc::CalibrationResult>(m, "CalibrationResult",
                                     "Per-radar corrections and per-epoch data of one flight.")
-      .def_readonly("bias_rad", &fc::CalibrationResult::bias_rad)
-      .def_readonly("correction_rad", &fc::CalibrationResult::correction_rad)
-      .def_readonly("std_rad", &fc::CalibrationResult::std_rad)
-      .def_property_readonly("radar_epochs",
-                             [](const fc::CalibrationResult& r) { return to_i64(r.radar_epochs); })
-      .def_readonly("residual_rms_rad", &fc::CalibrationResult::residual_rms_rad)
-      .def_readonly("range_residual_rms_m", &fc::CalibrationResult::range_residual_rms_m)
+      .def_readonly("radars", &fc::CalibrationResult::radars)
+      .def(
+          "radar_columns",
+          [](const fc::CalibrationResult& r) { return columns_of(r.radars, paper_radar_fields()); },
+          "The fields of `radars` this method fills, as {name: array over the radars}.")
       .def_readonly("epochs", &fc::CalibrationResult::epochs)
       .def_readonly("rejected_poor_geometry", &fc::CalibrationResult::rejected_poor_geometry)
       .def_readonly("rejected_diverged", &fc::CalibrationResult::rejected_diverged)
       .def_readonly("warnings", &fc::CalibrationResult::warnings)
       .def_property_readonly(
           "epoch_time_s", [](const fc::CalibrationResult& r) { return array_of(r.epoch_time_s); })
-      .def_property_readonly("epoch_reference_radar",
-                             [](const fc::CalibrationResult& r) {
-                               return VecI64(Eigen::Map<const Eigen::VectorXi>(
-                                                 r.epoch_reference_radar.data(),
-                                                 Eigen::Index(r.epoch_reference_radar.size()))
-                                                 .cast<std::int64_t>());
-                             })
+      .def_property_readonly(
+          "epoch_reference_radar",
+          [](const fc::CalibrationResult& r) { return to_i64(r.epoch_reference_radar); })
       .def_property_readonly(
           "epoch_iterations",
-          [](const fc::CalibrationResult& r) {
-            return VecI64(Eigen::Map<const Eigen::VectorXi>(r.epoch_iterations.data(),
-                                                            Eigen::Index(r.epoch_iterations.size()))
-                              .cast<std::int64_t>());
-          })
+          [](const fc::CalibrationResult& r) { return to_i64(r.epoch_iterations); })
       .def_property_readonly(
           "drone_en_m",
           [](const fc::CalibrationResult& r) { return array_of(r.drone_en_m, {r.epochs, 2}); })
       .def_property_readonly("epoch_bias_rad", [](const fc::CalibrationResult& r) {
-        return array_of(r.epoch_bias_rad, {r.epochs, r.bias_rad.size()});
+        return array_of(r.epoch_bias_rad, {r.epochs, Eigen::Index(r.radars.size())});
       });
 
   m.def(

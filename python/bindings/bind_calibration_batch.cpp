@@ -8,7 +8,6 @@
 
 #include <cstdint>
 #include <optional>
-#include <type_traits>
 #include <string>
 #include <utility>
 #include <variant>
@@ -38,25 +37,6 @@ fc::DroneTrack make_track(const std::optional<Vec>& time_s, const std::optional<
   t.enu_m = *enu;
   return t;
 }
-
-// One per-radar field of BatchResult (a member of BatchRadarResult) as an array over the radars:
-// (n,) float64 / int64 / bool, or (n, 2) for the east/north pairs.
-template <typename M>
-auto per_radar(const fc::BatchResult& r, M fc::BatchRadarResult::*field) {
-  const auto n = static_cast<Eigen::Index>(r.radars.size());
-  if constexpr (std::is_same_v<M, Eigen::Vector2d>) {
-    RowsX2 v(n, 2);
-    for (Eigen::Index i = 0; i < n; ++i) v.row(i) = (r.radars[std::size_t(i)].*field).transpose();
-    return v;
-  } else {
-    using Out = std::conditional_t<std::is_same_v<M, bool>, bool,
-                                   std::conditional_t<std::is_same_v<M, int>, std::int64_t, double>>;
-    Eigen::Matrix<Out, Eigen::Dynamic, 1> v(n);
-    for (Eigen::Index i = 0; i < n; ++i) v[i] = static_cast<Out>(r.radars[std::size_t(i)].*field);
-    return v;
-  }
-}
-
 
 fc::FaultOptions faults_of(const std::variant<fc::FaultOptions, std::string>& faults) {
   return std::holds_alternative<std::string>(faults)
@@ -126,38 +106,13 @@ void bind_options(py::module_& m) {
 }
 
 void bind_result(py::module_& m) {
-  using R = fc::BatchRadarResult;
-  py::class_<fc::BatchResult> result(m, "BatchResult",
-                                     "Per-radar estimates of one batch calibration (arrays of n).");
-  // The per-radar fields: BatchRadarResult's members under their own names (chi2 and chi2_dof of
-  // one radar as radar_chi2, radar_chi2_dof: BatchResult has its own).
-  const auto field = [&result](const char* name, auto member) {
-    result.def_property_readonly(name, [member](const fc::BatchResult& r) { return per_radar(r, member); });
-  };
-  field("bias_rad", &R::bias_rad);
-  field("correction_rad", &R::correction_rad);
-  field("std_rad", &R::std_rad);
-  field("crb_rad", &R::crb_rad);
-  field("clock_offset_s", &R::clock_offset_s);
-  field("clock_offset_std_s", &R::clock_offset_std_s);
-  field("range_bias_m", &R::range_bias_m);
-  field("range_bias_std_m", &R::range_bias_std_m);
-  field("site_offset_m", &R::site_offset_m);
-  field("site_offset_std_m", &R::site_offset_std_m);
-  field("sigma_range_m", &R::sigma_range_m);
-  field("sigma_azimuth_rad", &R::sigma_azimuth_rad);
-  field("sigma_estimated", &R::sigma_estimated);
-  field("plots", &R::plots);
-  field("plots_used", &R::plots_used);
-  field("rejected_gate", &R::rejected_gate);
-  field("rejected_outside_track", &R::rejected_outside_track);
-  field("residual_rms_range_m", &R::residual_rms_range_m);
-  field("residual_rms_azimuth_rad", &R::residual_rms_azimuth_rad);
-  field("radar_chi2", &R::chi2);
-  field("radar_chi2_dof", &R::chi2_dof);
-  field("drift_chi2", &R::drift_chi2);
-  field("drift_dof", &R::drift_dof);
-  result      .def_readonly("drone_height_m", &fc::BatchResult::drone_height_m)
+  py::class_<fc::BatchResult>(m, "BatchResult", "Per-radar estimates of one batch calibration.")
+      .def_readonly("radars", &fc::BatchResult::radars)
+      .def(
+          "radar_columns",
+          [](const fc::BatchResult& r) { return columns_of(r.radars, batch_radar_fields()); },
+          "The fields of `radars` this method fills, as {name: array over the radars}.")
+      .def_readonly("drone_height_m", &fc::BatchResult::drone_height_m)
       .def_readonly("drone_height_std_m", &fc::BatchResult::drone_height_std_m)
       .def_property_readonly("plot_status",
                              [](const fc::BatchResult& r) {

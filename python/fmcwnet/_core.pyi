@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MAX_PLOTS', 'MEMORY_BUDGET_BYTES', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SignalModel', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'batch_crb', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_plots', 'check_route', 'check_sites', 'choi2018_waveform', 'crb', 'doppler_hz', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'paper_sensor_sets', 'parse_faults', 'range_doppler_map', 'refine', 'require_plots', 'run_settings', 'simulate_flight', 'simulate_frame', 'simulate_run', 'solve_assignment', 'wrap_angle']
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MAX_PLOTS', 'MEMORY_BUDGET_BYTES', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RadarCalibration', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SignalModel', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'batch_crb', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_plots', 'check_route', 'check_sites', 'choi2018_waveform', 'crb', 'doppler_hz', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'paper_sensor_sets', 'parse_faults', 'range_doppler_map', 'refine', 'require_plots', 'run_settings', 'simulate_flight', 'simulate_frame', 'simulate_run', 'solve_assignment', 'wrap_angle']
 class CalibrationOptions:
     """
     Options of the paper's per-epoch method (Nowak 2019).
@@ -79,16 +79,92 @@ class CalibrationOptions:
     @min_radars.setter
     def min_radars(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
+class RadarCalibration:
+    """
+    One radar's answer of either method (CalibrationResult.radars, BatchResult.radars); the fields the other method does not fill keep their defaults (NaN, 0).
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def bias_rad(self) -> float:
+        ...
+    @property
+    def clock_offset_s(self) -> float:
+        ...
+    @property
+    def clock_offset_std_s(self) -> float:
+        ...
+    @property
+    def correction_rad(self) -> float:
+        ...
+    @property
+    def crb_rad(self) -> float:
+        ...
+    @property
+    def drift_chi2(self) -> float:
+        ...
+    @property
+    def drift_dof(self) -> int:
+        ...
+    @property
+    def epochs_used(self) -> int:
+        ...
+    @property
+    def plots(self) -> int:
+        ...
+    @property
+    def plots_used(self) -> int:
+        ...
+    @property
+    def range_bias_m(self) -> float:
+        ...
+    @property
+    def range_bias_std_m(self) -> float:
+        ...
+    @property
+    def rejected_gate(self) -> int:
+        ...
+    @property
+    def rejected_outside_track(self) -> int:
+        ...
+    @property
+    def residual_chi2(self) -> float:
+        ...
+    @property
+    def residual_chi2_dof(self) -> float:
+        ...
+    @property
+    def residual_rms_azimuth_rad(self) -> float:
+        ...
+    @property
+    def residual_rms_range_m(self) -> float:
+        ...
+    @property
+    def sigma_azimuth_rad(self) -> float:
+        ...
+    @property
+    def sigma_estimated(self) -> bool:
+        ...
+    @property
+    def sigma_range_m(self) -> float:
+        ...
+    @property
+    def site_offset_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        ...
+    @property
+    def site_offset_std_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        ...
+    @property
+    def std_rad(self) -> float:
+        ...
 class CalibrationResult:
     """
     Per-radar corrections and per-epoch data of one flight.
     """
-    @property
-    def bias_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def correction_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
+    def radar_columns(self) -> dict:
+        """
+        The fields of `radars` this method fills, as {name: array over the radars}.
+        """
     @property
     def drone_en_m(self) -> numpy.typing.NDArray[numpy.float64]:
         ...
@@ -108,22 +184,13 @@ class CalibrationResult:
     def epochs(self) -> int:
         ...
     @property
-    def radar_epochs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
-        ...
-    @property
-    def range_residual_rms_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def radars(self) -> list[RadarCalibration]:
         ...
     @property
     def rejected_diverged(self) -> int:
         ...
     @property
     def rejected_poor_geometry(self) -> int:
-        ...
-    @property
-    def residual_rms_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def std_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
     @property
     def warnings(self) -> list[str]:
@@ -424,15 +491,16 @@ class FaultOptions:
         ...
 class BatchResult:
     """
-    Per-radar estimates of one batch calibration (arrays of n).
+    Per-radar estimates of one batch calibration.
     """
+    def radar_columns(self) -> dict:
+        """
+        The fields of `radars` this method fills, as {name: array over the radars}.
+        """
     def trajectory_at(self, time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
         """
         (t,) -> (t, 2) fitted drone east/north (frame time axis: radar 0's clock, or true time with a drone track).
         """
-    @property
-    def bias_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
     @property
     def chi2(self) -> float:
         ...
@@ -440,28 +508,10 @@ class BatchResult:
     def chi2_dof(self) -> float:
         ...
     @property
-    def clock_offset_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def clock_offset_std_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
     def clock_reference(self) -> int:
         ...
     @property
     def converged(self) -> bool:
-        ...
-    @property
-    def correction_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def crb_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def drift_chi2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def drift_dof(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
         ...
     @property
     def drone_height_m(self) -> float:
@@ -476,55 +526,10 @@ class BatchResult:
     def plot_status(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
         ...
     @property
-    def plots(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
-        ...
-    @property
-    def plots_used(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
-        ...
-    @property
-    def radar_chi2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def radar_chi2_dof(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def range_bias_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def range_bias_std_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def rejected_gate(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
-        ...
-    @property
-    def rejected_outside_track(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
-        ...
-    @property
-    def residual_rms_azimuth_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def residual_rms_range_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def radars(self) -> list[RadarCalibration]:
         ...
     @property
     def settled(self) -> bool:
-        ...
-    @property
-    def sigma_azimuth_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def sigma_estimated(self) -> typing.Annotated[numpy.typing.NDArray[numpy.bool], "[m, 1]"]:
-        ...
-    @property
-    def sigma_range_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def site_offset_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
-        ...
-    @property
-    def site_offset_std_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
-        ...
-    @property
-    def std_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
     @property
     def trajectory_control_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:

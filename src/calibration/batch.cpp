@@ -407,12 +407,12 @@ class Solver {
     res.plot_status = status_;
     res.drone_height_m = model_.mode == HeightMode::elevation ? kNaN : state_.height_m;
     res.drone_height_std_m = sd(cov, l.height);
-    res.radars.assign(nr_, BatchRadarResult{});
+    res.radars.assign(nr_, RadarCalibration{});
     std::vector<double> lev(nr_, 0.0);
     std::vector<std::vector<double>> zr(nr_), za(nr_);  // normalized residuals in time order
     for (const std::size_t n : order_) {
       const Plot& pl = plots_[n];
-      BatchRadarResult& r = res.radars[pl.radar];
+      RadarCalibration& r = res.radars[pl.radar];
       ++r.plots;
       if (status_[n] == PlotStatus::gate) ++r.rejected_gate;
       if (status_[n] == PlotStatus::outside_track) ++r.rejected_outside_track;
@@ -424,7 +424,7 @@ class Solver {
     }
     double chi2 = 0.0, dof = 0.0;
     for (int i = 0; i < nr_; ++i) {
-      BatchRadarResult& r = res.radars[i];
+      RadarCalibration& r = res.radars[i];
       const std::string name = radar_name(sites_, i);
       r.bias_rad = state_.bias_rad(i);
       r.correction_rad = -r.bias_rad;  // eq. (23)
@@ -455,18 +455,18 @@ class Solver {
       const double nrows = static_cast<double>(zr[i].size() + na);
       if (!zr[i].empty()) r.residual_rms_range_m = sigma_r_(i) * std::sqrt(srr / zr[i].size());
       if (na > 0) r.residual_rms_azimuth_rad = sigma_a_(i) * std::sqrt(saa / na);
-      r.chi2 = c2;
-      r.chi2_dof = std::max(nrows - lev[i], 1.0);
+      r.residual_chi2 = c2;
+      r.residual_chi2_dof = std::max(nrows - lev[i], 1.0);
       chi2 += c2;
-      dof += r.chi2_dof;
+      dof += r.residual_chi2_dof;
       drift_test(zr[i], za[i], r);
 
       std::ostringstream w;
       if (r.plots_used < kMinUsedPlots) {
         w << name << ": only " << r.plots_used
           << " plots fit the friend track; its bias is unreliable";
-      } else if (r.chi2 > chi2_upper_quantile(r.chi2_dof, opt_.warn_probability)) {
-        w << name << ": residuals exceed the noise model (chi2 " << r.chi2 << " on " << r.chi2_dof
+      } else if (r.residual_chi2 > chi2_upper_quantile(r.residual_chi2_dof, opt_.warn_probability)) {
+        w << name << ": residuals exceed the noise model (chi2 " << r.residual_chi2 << " on " << r.residual_chi2_dof
           << " dof)";
       } else if (r.drift_dof > 0 &&
                  r.drift_chi2 > chi2_upper_quantile(r.drift_dof, opt_.warn_probability)) {
@@ -497,7 +497,7 @@ class Solver {
   // Means of the normalized residuals over time segments: a radar that moved, or whose bias or
   // clock changed, shifts them; under the noise model each scaled mean is N(0, 1).
   void drift_test(const std::vector<double>& zr, const std::vector<double>& za,
-                  BatchRadarResult& r) const {
+                  RadarCalibration& r) const {
     const int n = static_cast<int>(zr.size());
     const int segments = std::min(opt_.consistency_segments, n / 20);
     if (segments < 2) return;

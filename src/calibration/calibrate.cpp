@@ -249,8 +249,8 @@ void calibrate_tracks(const std::vector<RadarSite>& sites, const std::vector<Tra
   out.epoch_iterations.clear();
   out.drone_en_m.clear();
   out.epoch_bias_rad.clear();
-  out.range_residual_rms_m.setZero(static_cast<Eigen::Index>(n));
-  out.radar_epochs.setZero(static_cast<Eigen::Index>(n));
+  out.radars.assign(n, RadarCalibration{});
+  for (RadarCalibration& r : out.radars) r.residual_rms_range_m = 0.0;  // sums until eq. (12)
   const auto ni = static_cast<Eigen::Index>(n);
   ws.site_en.resize(2, ni);
   ws.north_offset_rad.resize(ni);
@@ -299,25 +299,21 @@ void calibrate_tracks(const std::vector<RadarSite>& sites, const std::vector<Tra
     for (Eigen::Index q = 0; q < k; ++q) {
       const auto i = static_cast<std::size_t>(ws.in_epoch[std::size_t(q)]);
       out.epoch_bias_rad[row + i] = ws.delta_rad[q];
-      out.range_residual_rms_m[Eigen::Index(i)] += ws.range_residual_m[q] * ws.range_residual_m[q];
-      ++out.radar_epochs[Eigen::Index(i)];
+      out.radars[i].residual_rms_range_m += ws.range_residual_m[q] * ws.range_residual_m[q];
+      ++out.radars[i].epochs_used;
     }
   }
 
   // eq. (12) wrap-safe, eq. (23), and the spread of the per-epoch errors.
-  out.bias_rad.resize(ni);
-  out.correction_rad.resize(ni);
-  out.std_rad.resize(ni);
-  out.residual_rms_rad.resize(ni);
   for (std::size_t i = 0; i < n; ++i) {
-    const auto e = static_cast<Eigen::Index>(i);
+    RadarCalibration& r = out.radars[i];
     ws.scratch.clear();
     for (std::size_t row = i; row < out.epoch_bias_rad.size(); row += n)
       if (!std::isnan(out.epoch_bias_rad[row])) ws.scratch.push_back(out.epoch_bias_rad[row]);
     const double m = static_cast<double>(ws.scratch.size());
     if (ws.scratch.empty()) {
-      out.bias_rad[e] = out.correction_rad[e] = out.std_rad[e] = kNaN;
-      out.residual_rms_rad[e] = out.range_residual_rms_m[e] = kNaN;
+      r.bias_rad = r.correction_rad = r.std_rad = kNaN;
+      r.residual_rms_azimuth_rad = r.residual_rms_range_m = kNaN;
       out.warnings.push_back("radar " + radar_label(sites, i) +
                              ": no epoch; not calibrated (bias NaN)");
       continue;
@@ -325,15 +321,15 @@ void calibrate_tracks(const std::vector<RadarSite>& sites, const std::vector<Tra
     const double bias = circular_mean(ws.scratch.begin(), ws.scratch.end());
     double ss = 0.0;
     for (const double d : ws.scratch) ss += wrap_angle(d - bias) * wrap_angle(d - bias);
-    out.bias_rad[e] = bias;
-    out.correction_rad[e] = -bias;
-    out.residual_rms_rad[e] = std::sqrt(ss / m);
+    r.bias_rad = bias;
+    r.correction_rad = -bias;
+    r.residual_rms_azimuth_rad = std::sqrt(ss / m);
     // Treats the epochs as independent (adjacent epochs can share an interpolated plot).
-    out.std_rad[e] = m >= 2 ? std::sqrt(ss / (m - 1.0) / m) : kNaN;
-    out.range_residual_rms_m[e] = std::sqrt(out.range_residual_rms_m[e] / m);
-    if (out.radar_epochs[e] < options.min_epochs)
+    r.std_rad = m >= 2 ? std::sqrt(ss / (m - 1.0) / m) : kNaN;
+    r.residual_rms_range_m = std::sqrt(r.residual_rms_range_m / m);
+    if (r.epochs_used < options.min_epochs)
       out.warnings.push_back("radar " + radar_label(sites, i) + ": only " +
-                             std::to_string(out.radar_epochs[e]) + " epochs (min_epochs " +
+                             std::to_string(r.epochs_used) + " epochs (min_epochs " +
                              std::to_string(options.min_epochs) + "); the correction is uncertain");
   }
   if (out.rejected_poor_geometry > 0) {

@@ -81,9 +81,10 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
 
     try {
       const CalibrationResult pc = calibrate(ff.sites, ff.plots, mc.calibration);
-      for (Eigen::Index i = 0; i < n; ++i)
-        if (std::isfinite(pc.correction_rad[i]))
-          res.paper_rad(run, i) = wrap_angle(sc.bias_rad[i] + pc.correction_rad[i]);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double c = pc.radars[std::size_t(i)].correction_rad;
+        if (std::isfinite(c)) res.paper_rad(run, i) = wrap_angle(sc.bias_rad[i] + c);
+      }
     } catch (const InvalidInput&) {  // no common epoch: no correction (NaN)
     }
 
@@ -95,7 +96,7 @@ FaultMonteCarloResult fault_montecarlo(const Layout& layout, const FaultMonteCar
     try {
       const BatchResult br = calibrate_batch(o.batch_knows_noise ? noisy : sites, ff.plots, bo);
       for (Eigen::Index i = 0; i < n; ++i) {
-        const BatchRadarResult& r = br.radars[i];
+        const RadarCalibration& r = br.radars[i];
         res.batch_rad(run, i) = wrap_angle(sc.bias_rad[i] + r.correction_rad);
         res.batch_std_rad(run, i) = r.std_rad;
         if (bo.estimate_clock_offset)

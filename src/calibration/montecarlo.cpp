@@ -131,9 +131,8 @@ MonteCarloResult montecarlo(const Layout& layout, const MonteCarloOptions& optio
       calibrate_tracks(layout.sites, tracks, options.calibration, ws, cal);
       for (Eigen::Index i = 0; i < n; ++i) {
         res.before_rad(run, i) = sc.bias_rad[i];
-        res.after_rad(run, i) = std::isfinite(cal.correction_rad[i])
-                                    ? wrap_angle(sc.bias_rad[i] + cal.correction_rad[i])
-                                    : kNaN;
+        const double c = cal.radars[std::size_t(i)].correction_rad;
+        res.after_rad(run, i) = std::isfinite(c) ? wrap_angle(sc.bias_rad[i] + c) : kNaN;
         res.sigma_range_m(run, i) = sc.sigma_range_m[i];
         res.sigma_azimuth_rad(run, i) = sc.sigma_azimuth_rad[i];
         res.scan_rate_hz(run, i) = sc.scan_rate_hz[i];

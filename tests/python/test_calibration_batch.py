@@ -35,18 +35,18 @@ def test_binding_recovers_biases_and_clock_offsets_within_their_errors():
     o = _core.BatchOptions()
     o.estimate_clock_offset = True
     r = _core.calibrate_batch(enu, np.zeros(3), f["time_s"], f["radar"], f["range_m"], f["azimuth_rad"], None,
-                              sigma_r, sigma_a, o)
-    err = np.remainder(np.asarray(r.bias_rad) - np.asarray(flight.scenario.bias_rad) + np.pi, 2 * np.pi) - np.pi
-    assert np.all(np.abs(err) < 4 * np.asarray(r.std_rad)), (np.rad2deg(err), np.rad2deg(r.std_rad))
+                              sigma_r, sigma_a, o).radar_columns()
+    err = np.remainder(r["bias_rad"] - np.asarray(flight.scenario.bias_rad) + np.pi, 2 * np.pi) - np.pi
+    assert np.all(np.abs(err) < 4 * r["std_rad"]), (np.rad2deg(err), np.rad2deg(r["std_rad"]))
     # Clock offsets relative to radar 0, each within 4 of its standard errors.
-    clock_err = np.asarray(r.clock_offset_s) - (offsets - offsets[0])
+    clock_err = r["clock_offset_s"] - (offsets - offsets[0])
     assert clock_err[0] == 0.0
-    assert np.all(np.abs(clock_err[1:]) < 4 * np.asarray(r.clock_offset_std_s)[1:]), clock_err
+    assert np.all(np.abs(clock_err[1:]) < 4 * r["clock_offset_std_s"][1:]), clock_err
     # The standard errors are the bound: at the estimate, and at the truth (_core.batch_crb).
-    np.testing.assert_allclose(r.std_rad, r.crb_rad, rtol=0.05)
+    np.testing.assert_allclose(r["std_rad"], r["crb_rad"], rtol=0.05)
     t = np.arange(0.0, layout.duration_s + 0.5, 0.5)
     bound = _core.batch_crb(enu, np.zeros(3), sigma_r, sigma_a, f["true_time_s"], f["radar"], t, layout.drone_enu_at(t), o)
-    np.testing.assert_allclose(r.std_rad, bound["bias_rad"], rtol=0.05)
+    np.testing.assert_allclose(r["std_rad"], bound["bias_rad"], rtol=0.05)
 
 
 def test_python_api_names_radars_and_counts_plots(tmp_path):
@@ -90,8 +90,7 @@ def test_calibrate_defaults_to_batch_and_writes_std_and_crb(run_cli, tmp_path):
         assert r["radar"] == t["radar"]
         assert {"bias_deg", "correction_deg", "std_deg", "crb_deg", "clock_offset_s", "clock_offset_std_s",
                 "range_bias_m", "range_bias_std_m", "sigma_range_m", "sigma_azimuth_deg", "sigma_estimated", "plots",
-                "plots_used", "rejected"} <= set(r)
-        assert set(r["rejected"]) == {"gate", "outside_track"}
+                "plots_used", "rejected_gate", "rejected_outside_track"} <= set(r)
         assert r["correction_deg"] == pytest.approx(-r["bias_deg"])
         assert r["std_deg"] == pytest.approx(r["crb_deg"], rel=0.05)
         assert abs(r["bias_deg"] - t["bias_deg"]) < 4 * r["std_deg"], (r, t)
@@ -110,9 +109,9 @@ def test_paper_method_keeps_its_schema_and_shares_the_common_keys(run_cli, tmp_p
         run_cli("calibrate", sites, plots, "--method", method, "-o", tmp_path / f"{method}.json", check=True)
         docs[method] = json.loads((tmp_path / f"{method}.json").read_text())
     assert set(docs["paper"]) == {"radars", "method", "epochs", "warnings"} and docs["paper"]["method"] == "paper"
-    common = {"radar", "bias_deg", "correction_deg", "std_deg", "crb_deg", "residual_rms_deg"}
+    common = {"radar", "bias_deg", "correction_deg", "std_deg", "residual_rms_azimuth_deg", "residual_rms_range_m"}
     for p, b in zip(docs["paper"]["radars"], docs["batch"]["radars"]):
-        assert set(p) == common | {"epochs"} and p["crb_deg"] is None
+        assert set(p) == common | {"epochs_used"}
         assert common <= set(b) and b["crb_deg"] > 0
         assert abs(p["bias_deg"] - b["bias_deg"]) < 4 * math.hypot(p["std_deg"], b["std_deg"])
 
@@ -266,9 +265,9 @@ def test_site_prior_covers_surveyed_site_errors(run_cli, tmp_path):
         assert b["std_deg"] > a["std_deg"]
         err = b["bias_deg"] - truth["radars"][i]["bias_deg"]
         assert abs(err) < 4 * b["std_deg"], (i, err, b["std_deg"])
-        for k, axis in enumerate(("site_offset_east_m", "site_offset_north_m")):
-            assert abs(b[axis] - offset[i, k]) < 4 * b["site_offset_std_m"][k], (i, axis, b[axis])
-        assert a["site_offset_east_m"] is None
+        for k, axis in enumerate(("east", "north")):
+            assert abs(b["site_offset_m"][k] - offset[i, k]) < 4 * b["site_offset_std_m"][k], (i, axis, b["site_offset_m"])
+        assert a["site_offset_m"] == [None, None]
 
 
 @pytest.mark.parametrize("args,field", [

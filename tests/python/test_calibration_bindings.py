@@ -83,11 +83,11 @@ def test_noisy_flight_within_3_sigma_of_sigma_over_sqrt_m(seed):
     r = calibrate(sites, plots, drone_height_m=sc.layout.height_m)
     d_min = np.min(data["true_range_m"])
     sigma_eff = math.hypot(math.radians(sigma_a), 2 * sigma_r / d_min)
-    bound = 3 * sigma_eff / np.sqrt(r.radar_epochs)
+    bound = 3 * sigma_eff / np.sqrt(r.epochs_used)
     err = np.abs(_wrap(r.bias_rad - sc.bias_rad))
     assert np.all(err < bound), (np.rad2deg(err), np.rad2deg(bound))
     # The reported standard error estimates the same quantity.
-    np.testing.assert_allclose(r.std_rad, math.radians(sigma_a) / np.sqrt(r.radar_epochs), rtol=0.15)
+    np.testing.assert_allclose(r.std_rad, math.radians(sigma_a) / np.sqrt(r.epochs_used), rtol=0.15)
 
 
 @pytest.mark.parametrize("name,seed", [("triangle", 21), ("square", 22)])

@@ -79,8 +79,8 @@ def test_calibrate_prints_and_writes_corrections(run_cli, flight_dir, tmp_path):
     assert doc["method"] == "paper" and doc["epochs"] > 100 and isinstance(doc["warnings"], list)
     truth = json.loads((flight_dir / "truth.json").read_text())
     for r, t in zip(doc["radars"], truth["radars"]):
-        assert set(r) == {"radar", "bias_deg", "correction_deg", "std_deg", "crb_deg", "epochs", "residual_rms_deg"}
-        assert r["crb_deg"] is None
+        assert set(r) == {"radar", "bias_deg", "correction_deg", "std_deg", "epochs_used", "residual_rms_azimuth_deg",
+                          "residual_rms_range_m"}
         assert r["radar"] == t["radar"]
         assert r["correction_deg"] == pytest.approx(-r["bias_deg"])
         # Assumed 5 deg elevation (paper default), noise: well inside 0.5 deg of the truth.
@@ -358,7 +358,7 @@ def test_radar_without_plots_is_reported_not_guessed(run_cli, tmp_path):
     lines = _lines(tmp_path / "plots.csv")
     _write(tmp_path / "plots.csv", [l for l in lines if ",R3," not in l])  # noqa: E741
     truth = json.loads((tmp_path / "truth.json").read_text())
-    for method, count in (("paper", "epochs"), ("batch", "plots_used")):
+    for method, count in (("paper", "epochs_used"), ("batch", "plots_used")):
         out = tmp_path / f"{method}.json"
         proc = run_cli("calibrate", tmp_path / "sites.csv", tmp_path / "plots.csv", "-o", out, "--plot",
                        tmp_path / f"{method}.png", "--method", method, check=True)

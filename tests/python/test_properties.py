@@ -104,13 +104,13 @@ def _flight(seed: int):
 def _paper(enu, d):
     r = _core.calibrate(enu, np.zeros(len(enu)), d["time_s"], d["radar"].astype(np.int64), d["range_m"],
                         d["azimuth_rad"])
-    return np.asarray(r.correction_rad)
+    return r.radar_columns()["correction_rad"]
 
 
 def _batch(enu, d):
     r = _core.calibrate_batch(enu, np.zeros(len(enu)), d["time_s"], d["radar"].astype(np.int64), d["range_m"],
                               d["azimuth_rad"])
-    return np.array([x.correction_rad for x in r.radars]) if hasattr(r, "radars") else np.asarray(r.correction_rad)
+    return np.array([x.correction_rad for x in r.radars])
 
 
 @pytest.fixture(scope="module")

@@ -69,37 +69,12 @@ struct BatchOptions {
   int max_outer_iterations = 4;  // noise re-estimation, gating and motion-prior reweighting passes
 };
 
-struct BatchRadarResult {
-  double bias_rad = 0.0;        // delta: measured = true + bias
-  double correction_rad = 0.0;  // c = -delta (eq. (23))
-  double std_rad = kNaN;        // standard error from the normal matrix
-  double crb_rad = kNaN;       // Cramer-Rao bound of the bias at the estimate
-  double clock_offset_s = 0.0;  // true time = radar time + clock offset
-  double clock_offset_std_s = kNaN;
-  double range_bias_m = 0.0;  // measured range = true range + range bias
-  double range_bias_std_m = kNaN;
-  Eigen::Vector2d site_offset_m = Eigen::Vector2d::Zero();  // true site = reported + offset (e, n)
-  Eigen::Vector2d site_offset_std_m = Eigen::Vector2d::Constant(kNaN);
-  double sigma_range_m = kNaN;  // noise used: given by the site or estimated from residuals
-  double sigma_azimuth_rad = kNaN;
-  bool sigma_estimated = false;
-  int plots = 0;  // plots of this radar in the input
-  int plots_used = 0;
-  int rejected_gate = 0;           // residual beyond gate_sigma: false plot or another target
-  int rejected_outside_track = 0;  // no friend track at that time
-  double residual_rms_range_m = kNaN;
-  double residual_rms_azimuth_rad = kNaN;
-  double chi2 = kNaN;  // sum of squared normalized residuals of the used plots
-  double chi2_dof = kNaN;
-  double drift_chi2 = kNaN;  // segment means of the normalized residuals (radar moved?)
-  int drift_dof = 0;
-};
 
 // Per-plot outcome, in input order.
 enum class PlotStatus : int { used = 0, gate = 1, outside_track = 2 };
 
 struct BatchResult {
-  std::vector<BatchRadarResult> radars;
+  std::vector<RadarCalibration> radars;  // the batch solve's fields filled
   SplineTrajectory trajectory;
   double drone_height_m = kNaN;
   double drone_height_std_m = kNaN;

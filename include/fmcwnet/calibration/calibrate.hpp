@@ -43,13 +43,7 @@ struct CalibrationOptions {
 void validate(const CalibrationOptions& options, int radars);
 
 struct CalibrationResult {
-  // Per radar (n).
-  Eigen::VectorXd bias_rad;              // eq. (12): circular mean of the per-epoch errors
-  Eigen::VectorXd correction_rad;        // eq. (23): c = -bias
-  Eigen::VectorXd std_rad;               // standard error: circular spread / sqrt(epochs)
-  Eigen::VectorXi radar_epochs;          // epochs that used the radar
-  Eigen::VectorXd residual_rms_rad;      // RMS of wrap(per-epoch error - bias)
-  Eigen::VectorXd range_residual_rms_m;  // RMS horizontal-range residual at the solutions
+  std::vector<RadarCalibration> radars;  // per radar (n): the paper's fields filled
   int epochs = 0;                        // accepted epochs
   int rejected_poor_geometry = 0;        // HDOP > max_hdop
   int rejected_diverged = 0;  // iteration cap, non-finite, or farther than the data allow

@@ -20,7 +20,8 @@ import numpy as np
 from .. import _core
 from ..errors import InputError
 from .._core import wrap_angle
-from .report import TRUTH_HEAD, deg_or_none, deg_text, num, table, truth_cells
+from .per_radar import PerRadar
+from .report import TRUTH_HEAD, deg_text, num, table, truth_cells
 from .io import DroneTrack, Plots, Sites
 from .solve import check_drone_height, in_files
 
@@ -91,12 +92,6 @@ def make_batch_options(sites: Sites, *, fit: Optional[Sequence[str]] = None,
     return o
 
 
-# The fields of BatchCalibration taken from _core.BatchResult as they are bound (arrays).
-_AS_BOUND = ("site_offset_std_m", "sigma_range_m", "sigma_azimuth_rad", "sigma_estimated", "plots", "plots_used",
-             "rejected_gate", "rejected_outside_track", "residual_rms_range_m", "residual_rms_azimuth_rad",
-             "radar_chi2", "radar_chi2_dof", "drift_chi2", "drift_dof", "plot_status")
-
-
 def _height_mode(o: "_core.BatchOptions") -> str:
     if o.estimate_height:
         return "estimated"
@@ -104,8 +99,9 @@ def _height_mode(o: "_core.BatchOptions") -> str:
 
 
 @dataclass
-class BatchCalibration:
-    """Result of :func:`calibrate_batch`, per radar in site order (SI units).
+class BatchCalibration(PerRadar):
+    """Result of :func:`calibrate_batch`, per radar in site order (SI units): the batch solve's
+    columns of :class:`~fmcwnet.calibration.per_radar.PerRadar`.
 
     ``bias_rad`` (measured = true + bias, eq. 3), ``correction_rad = -bias_rad`` (eq. 23), its
     standard error ``std_rad`` (normal matrix) and Cramer-Rao bound ``crb_rad``; NaN for a radar
@@ -113,34 +109,12 @@ class BatchCalibration:
     radar time + offset; unless a drone track was given, relative to ``clock_reference``, the
     first radar with 10 or more plots) and ``range_bias_m`` with their standard errors (NaN when
     not fitted);
-    the noise used (``sigma_*``, ``sigma_estimated``: from the residuals); plot counts.
-    ``drone_height_m`` is in the sites' vertical datum (NaN in the assumed-elevation mode).
+    the noise used (``sigma_*``, ``sigma_estimated``: from the residuals); plot counts;
+    ``site_offset_m`` (n, 2) true - reported site, east/north (NaN when not fitted).
+    ``drone_height_m`` is in the sites' vertical datum (NaN in the assumed-elevation mode);
+    ``plot_status`` per input plot: PLOT_USED, PLOT_GATE, PLOT_OUTSIDE_TRACK.
     """
 
-    radar: List[str]
-    bias_rad: np.ndarray
-    correction_rad: np.ndarray
-    std_rad: np.ndarray
-    crb_rad: np.ndarray
-    clock_offset_s: np.ndarray
-    clock_offset_std_s: np.ndarray
-    range_bias_m: np.ndarray
-    range_bias_std_m: np.ndarray
-    site_offset_m: np.ndarray  # (n, 2) true - reported site, east/north; NaN when not fitted
-    site_offset_std_m: np.ndarray  # (n, 2)
-    sigma_range_m: np.ndarray
-    sigma_azimuth_rad: np.ndarray
-    sigma_estimated: np.ndarray
-    plots: np.ndarray
-    plots_used: np.ndarray
-    rejected_gate: np.ndarray
-    rejected_outside_track: np.ndarray
-    residual_rms_range_m: np.ndarray
-    residual_rms_azimuth_rad: np.ndarray
-    radar_chi2: np.ndarray
-    radar_chi2_dof: np.ndarray
-    drift_chi2: np.ndarray
-    drift_dof: np.ndarray
     drone_height_m: float
     drone_height_std_m: float
     height_mode: str  # "estimated", "fixed" or "assumed elevation"
@@ -148,7 +122,7 @@ class BatchCalibration:
     chi2_dof: float
     fit: Tuple[str, ...]
     clock_reference: Optional[str]  # "drone track", a radar id, or None (clocks not fitted)
-    plot_status: np.ndarray  # per input plot: PLOT_USED, PLOT_GATE, PLOT_OUTSIDE_TRACK
+    plot_status: np.ndarray
     warnings: List[str]
     converged: bool = True
     method: str = METHOD
@@ -158,26 +132,7 @@ class BatchCalibration:
 
     def to_dict(self) -> Dict[str, Any]:
         """The corrections.json payload (degrees for angles; ``null`` where not available)."""
-        radars = []
-        for i, r in enumerate(self.radar):
-            radars.append({
-                "radar": r, "bias_deg": deg_or_none(self.bias_rad[i]),
-                "correction_deg": deg_or_none(self.correction_rad[i]), "std_deg": deg_or_none(self.std_rad[i]),
-                "crb_deg": deg_or_none(self.crb_rad[i]),
-                "clock_offset_s": num(self.clock_offset_s[i]),
-                "clock_offset_std_s": num(self.clock_offset_std_s[i]),
-                "range_bias_m": num(self.range_bias_m[i]), "range_bias_std_m": num(self.range_bias_std_m[i]),
-                "site_offset_east_m": num(self.site_offset_m[i, 0]),
-                "site_offset_north_m": num(self.site_offset_m[i, 1]),
-                "site_offset_std_m": [num(x) for x in self.site_offset_std_m[i]],
-                "sigma_range_m": num(self.sigma_range_m[i]),
-                "sigma_azimuth_deg": deg_or_none(self.sigma_azimuth_rad[i]),
-                "sigma_estimated": bool(self.sigma_estimated[i]), "plots": int(self.plots[i]),
-                "plots_used": int(self.plots_used[i]),
-                "rejected": {"gate": int(self.rejected_gate[i]), "outside_track": int(self.rejected_outside_track[i])},
-                "residual_rms_deg": deg_or_none(self.residual_rms_azimuth_rad[i]),
-                "residual_rms_range_m": num(self.residual_rms_range_m[i])})
-        return {"radars": radars, "method": self.method, "fit": list(self.fit), "clock_reference": self.clock_reference,
+        return {"radars": self.radar_records(), "method": self.method, "fit": list(self.fit), "clock_reference": self.clock_reference,
                 "height": self.height_mode, "drone_height_m": num(self.drone_height_m),
                 "drone_height_std_m": num(self.drone_height_std_m), "chi2": num(self.chi2),
                 "chi2_dof": num(self.chi2_dof), "warnings": list(self.warnings)}
@@ -294,11 +249,18 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
                                   options, **track, radar_ids=list(sites.radar))
     except InputError as exc:
         raise in_files(exc, sites, plots, drone_track) from None
-    used = np.asarray(r.plots_used) > 0
-
-    def per_radar(values: Any) -> np.ndarray:  # NaN for a radar that no plot calibrates
-        return np.where(used, np.asarray(values, dtype=float), np.nan)
-
+    columns = dict(r.radar_columns())
+    nan = np.full(len(sites), np.nan)
+    used = columns["plots_used"] > 0
+    for name in ("bias_rad", "correction_rad", "std_rad", "crb_rad", "clock_offset_s", "clock_offset_std_s",
+                 "range_bias_m", "range_bias_std_m"):  # NaN for a radar that no plot calibrates
+        columns[name] = np.where(used, columns[name], np.nan)
+    if not options.estimate_clock_offset:
+        columns["clock_offset_s"] = nan
+    if not options.estimate_range_bias:
+        columns["range_bias_m"] = nan
+    if not options.site_sigma_m > 0:
+        columns["site_offset_m"] = np.full((len(sites), 2), np.nan)
     fitted = tuple(t for t, on in zip(FIT_TERMS, (options.estimate_clock_offset, options.estimate_range_bias)) if on)
     clock_reference = None
     if options.estimate_clock_offset:
@@ -310,17 +272,9 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
         warnings.append(RANGE_BIAS_EQ5_WARNING)
     height = float(r.drone_height_m) - offset if mode != "assumed elevation" else math.nan
     return BatchCalibration(
-        radar=list(sites.radar), bias_rad=per_radar(r.bias_rad), correction_rad=per_radar(r.correction_rad),
-        std_rad=per_radar(r.std_rad), crb_rad=per_radar(r.crb_rad),
-        clock_offset_s=per_radar(r.clock_offset_s) if options.estimate_clock_offset else np.full(len(sites), np.nan),
-        clock_offset_std_s=per_radar(r.clock_offset_std_s),
-        range_bias_m=per_radar(r.range_bias_m) if options.estimate_range_bias else np.full(len(sites), np.nan),
-        range_bias_std_m=per_radar(r.range_bias_std_m),
-        site_offset_m=np.asarray(r.site_offset_m) if options.site_sigma_m > 0 else np.full((len(sites), 2), np.nan),
-        **{name: np.asarray(getattr(r, name)) for name in _AS_BOUND},
+        radar=list(sites.radar), columns=columns, plot_status=np.asarray(r.plot_status),
         drone_height_m=height, drone_height_std_m=float(r.drone_height_std_m),
         height_mode=mode, chi2=float(r.chi2), chi2_dof=float(r.chi2_dof), fit=fitted, clock_reference=clock_reference,
         warnings=warnings,
         converged=bool(r.converged), core=r, up_offset_m=offset,
         assumed_elevation_rad=options.assumed_elevation_rad if mode == "assumed elevation" else math.nan)
-

@@ -15,7 +15,8 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from .report import TRUTH_HEAD, deg_or_none, deg_text, table, truth_cells
+from .per_radar import PerRadar
+from .report import TRUTH_HEAD, deg_text, table, truth_cells
 from .io import Plots, Sites
 
 __all__ = ["Calibration", "calibrate", "apply_corrections", "make_options"]
@@ -43,23 +44,18 @@ def make_options(*, assumed_elevation_rad: Optional[float] = None, drone_height_
 
 
 @dataclass
-class Calibration:
-    """Result of :func:`calibrate`, per radar in site order (SI units).
+class Calibration(PerRadar):
+    """Result of :func:`calibrate`, per radar in site order (SI units): the paper's columns of
+    :class:`~fmcwnet.calibration.per_radar.PerRadar`.
 
     ``bias_rad`` is the constant azimuth error of eq. (12) (measured = true + bias, eq. 3);
     ``correction_rad = -bias_rad`` (eq. 23) is added to measured azimuths (eq. 24). ``std_rad``
-    is its standard error, ``radar_epochs`` the epochs that used each radar, ``residual_rms_rad``
-    the RMS spread of the per-epoch errors about the bias. Per epoch: ``epoch_time_s``,
-    ``drone_en_m`` (m, 2) the estimated drone east/north (eq. 22), ``epoch_bias_rad`` (m, n).
+    is its standard error, ``epochs_used`` the epochs that used each radar,
+    ``residual_rms_azimuth_rad`` the RMS spread of the per-epoch errors about the bias. Per epoch:
+    ``epoch_time_s``, ``drone_en_m`` (m, 2) the estimated drone east/north (eq. 22),
+    ``epoch_bias_rad`` (m, n).
     """
 
-    radar: List[str]
-    bias_rad: np.ndarray
-    correction_rad: np.ndarray
-    std_rad: np.ndarray
-    radar_epochs: np.ndarray
-    residual_rms_rad: np.ndarray
-    range_residual_rms_m: np.ndarray
     epochs: int
     warnings: List[str]
     epoch_time_s: np.ndarray
@@ -72,16 +68,9 @@ class Calibration:
     core: Any = field(default=None, repr=False)  # the _core.CalibrationResult
 
     def to_dict(self) -> Dict[str, Any]:
-        """The corrections.json payload (degrees; ``null`` for a radar without epochs).
-        ``crb_deg`` is always ``null`` (the batch method's key; this method has no bound)."""
-        radars = []
-        for i, r in enumerate(self.radar):
-            radars.append({"radar": r, "bias_deg": deg_or_none(self.bias_rad[i]),
-                           "correction_deg": deg_or_none(self.correction_rad[i]),
-                           "std_deg": deg_or_none(self.std_rad[i]), "crb_deg": None,
-                           "epochs": int(self.radar_epochs[i]),
-                           "residual_rms_deg": deg_or_none(self.residual_rms_rad[i])})
-        return {"radars": radars, "method": self.method, "epochs": int(self.epochs), "warnings": list(self.warnings)}
+        """The corrections.json payload (degrees; ``null`` for a radar without epochs)."""
+        return {"radars": self.radar_records(), "method": self.method, "epochs": int(self.epochs),
+                "warnings": list(self.warnings)}
 
     def format_table(self, true_bias_rad: Optional[np.ndarray] = None) -> str:
         """The table of corrections; with ``true_bias_rad`` also the truth and the error left."""
@@ -91,7 +80,8 @@ class Calibration:
         rows = []
         for i, r in enumerate(self.radar):
             row = [r, deg_text(self.bias_rad[i], 4, "+"), deg_text(self.correction_rad[i], 4, "+"),
-                   deg_text(self.std_rad[i], 4), str(int(self.radar_epochs[i])), deg_text(self.residual_rms_rad[i], 3)]
+                   deg_text(self.std_rad[i], 4), str(int(self.epochs_used[i])),
+                   deg_text(self.residual_rms_azimuth_rad[i], 3)]
             if true_bias_rad is not None:
                 row += truth_cells(self.bias_rad[i], self.std_rad[i], true_bias_rad[i])
             rows.append(row)
@@ -185,13 +175,8 @@ def calibrate(sites: Sites, plots: Plots, *, options: Optional["_core.Calibratio
     except InputError as exc:
         raise in_files(exc, sites, plots) from None
     n = len(sites)
-    warnings = list(r.warnings)
-    return Calibration(radar=list(sites.radar), bias_rad=np.asarray(r.bias_rad),
-                       correction_rad=np.asarray(r.correction_rad), std_rad=np.asarray(r.std_rad),
-                       radar_epochs=np.asarray(r.radar_epochs),
-                       residual_rms_rad=np.asarray(r.residual_rms_rad),
-                       range_residual_rms_m=np.asarray(r.range_residual_rms_m), epochs=int(r.epochs),
-                       warnings=warnings, epoch_time_s=np.asarray(r.epoch_time_s),
+    return Calibration(radar=list(sites.radar), columns=dict(r.radar_columns()), epochs=int(r.epochs),
+                       warnings=list(r.warnings), epoch_time_s=np.asarray(r.epoch_time_s),
                        drone_en_m=np.asarray(r.drone_en_m).reshape(-1, 2),
                        epoch_bias_rad=np.asarray(r.epoch_bias_rad).reshape(-1, n),
                        epoch_iterations=np.asarray(r.epoch_iterations),

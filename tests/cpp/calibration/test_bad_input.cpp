@@ -126,11 +126,11 @@ TEST(BadInput, RadarWithoutEpochsIsNaNWithAWarning) {
   fc::CalibrationOptions o;
   o.min_radars = 2;
   const fc::CalibrationResult r = fc::calibrate(g.sites, two, o);
-  EXPECT_TRUE(std::isnan(r.bias_rad[2]));
-  EXPECT_EQ(r.radar_epochs[2], 0);
+  EXPECT_TRUE(std::isnan(r.radars[2].bias_rad));
+  EXPECT_EQ(r.radars[2].epochs_used, 0);
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings[0].find("radar R3: no epoch"), std::string::npos) << r.warnings[0];
-  EXPECT_TRUE(std::isfinite(r.bias_rad[0]));
+  EXPECT_TRUE(std::isfinite(r.radars[0].bias_rad));
 }
 
 TEST(BadInput, ApplyCorrections) {

@@ -179,10 +179,10 @@ TEST(Calibrate, NoiseFreeSynchronousPlotsGiveExactBiases) {
     EXPECT_GE(r.epochs, 639);
     EXPECT_TRUE(r.warnings.empty());
     for (Eigen::Index i = 0; i < bias.size(); ++i) {
-      EXPECT_NEAR(r.bias_rad[i], bias[i], 1e-9) << layout << " radar " << i;
-      EXPECT_NEAR(r.correction_rad[i], -bias[i], 1e-9);
-      EXPECT_LT(r.residual_rms_rad[i], 1e-9);
-      EXPECT_LT(r.range_residual_rms_m[i], 1e-6);
+      EXPECT_NEAR(r.radars[std::size_t(i)].bias_rad, bias[i], 1e-9) << layout << " radar " << i;
+      EXPECT_NEAR(r.radars[std::size_t(i)].correction_rad, -bias[i], 1e-9);
+      EXPECT_LT(r.radars[std::size_t(i)].residual_rms_azimuth_rad, 1e-9);
+      EXPECT_LT(r.radars[std::size_t(i)].residual_rms_range_m, 1e-6);
     }
   }
 }
@@ -196,7 +196,7 @@ TEST(Calibrate, NoiseFreeInterpolationErrorIsSmall) {
   s.scan_phase_s << 0.37, 0.11, 0.52;
   const fc::SimulatedFlight f = fc::simulate_flight(s, 5);
   const fc::CalibrationResult r = fc::calibrate(s.layout.sites, f.plots, exact_options());
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.bias_rad[i], s.bias_rad[i], 1e-3);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.radars[std::size_t(i)].bias_rad, s.bias_rad[i], 1e-3);
   for (const int ref : r.epoch_reference_radar) EXPECT_EQ(ref, 0);  // the 0.5 Hz radar
   EXPECT_NEAR(r.epochs, 335, 1);
 }
@@ -237,10 +237,10 @@ TEST(Calibrate, NoisyErrorWithinThreeSigmaOfTheDerivedStandardError) {
       ASSERT_GE(m, 639);
       for (Eigen::Index i = 0; i < n; ++i) {
         const double sigma = std::sqrt(var[i]) / m;
-        EXPECT_LT(std::abs(wrap_angle(r.bias_rad[i] - s.bias_rad[i])), 3.0 * sigma)
+        EXPECT_LT(std::abs(wrap_angle(r.radars[std::size_t(i)].bias_rad - s.bias_rad[i])), 3.0 * sigma)
             << layout << " seed " << seed << " radar " << i;
         // The reported standard error estimates the same sigma.
-        EXPECT_NEAR(r.std_rad[i], sigma, 0.15 * sigma);
+        EXPECT_NEAR(r.radars[std::size_t(i)].std_rad, sigma, 0.15 * sigma);
       }
     }
   }
@@ -258,7 +258,7 @@ TEST(Calibrate, RowOrderDoesNotMatter) {
   const fc::CalibrationResult a = fc::calibrate(s.layout.sites, f.plots);
   const fc::CalibrationResult b = fc::calibrate(s.layout.sites, shuffled);
   EXPECT_EQ(a.epochs, b.epochs);
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(a.bias_rad[i], b.bias_rad[i]);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(a.radars[std::size_t(i)].bias_rad, b.radars[std::size_t(i)].bias_rad);
 }
 
 // A route south of every radar: all azimuths cross +-180 deg, and the biases push them across;
@@ -286,7 +286,7 @@ TEST(Calibrate, AzimuthsAcrossPlusMinus180) {
     const fc::CalibrationResult r = fc::calibrate(s.layout.sites, f.plots, exact_options());
     EXPECT_GT(r.epochs, 100);  // the 0.5 Hz radar over 380 s, part of it beyond 2.5 km
     for (int i = 0; i < 3; ++i)  // interpolation error only (see the test above)
-      EXPECT_NEAR(wrap_angle(r.bias_rad[i] - s.bias_rad[i]), 0.0, 1e-3) << b << " radar " << i;
+      EXPECT_NEAR(wrap_angle(r.radars[std::size_t(i)].bias_rad - s.bias_rad[i]), 0.0, 1e-3) << b << " radar " << i;
   }
 }
 
@@ -300,7 +300,7 @@ TEST(Calibrate, BiasesNearPlusMinus180) {
     const fc::CalibrationResult r = fc::calibrate(s.layout.sites, f.plots, exact_options());
     EXPECT_GE(r.epochs, 600) << b;
     for (int i = 0; i < 3; ++i)
-      EXPECT_NEAR(wrap_angle(r.bias_rad[i] - s.bias_rad[i]), 0.0, deg_to_rad(0.1)) << b;
+      EXPECT_NEAR(wrap_angle(r.radars[std::size_t(i)].bias_rad - s.bias_rad[i]), 0.0, deg_to_rad(0.1)) << b;
   }
 }
 
@@ -342,7 +342,7 @@ TEST(Calibrate, TwoRadars) {
   o.min_radars = 2;
   const fc::CalibrationResult r = fc::calibrate(s.layout.sites, f.plots, o);
   EXPECT_GT(r.epochs, 600);
-  for (int i = 0; i < 2; ++i) EXPECT_NEAR(r.bias_rad[i], s.bias_rad[i], 1e-9);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(r.radars[std::size_t(i)].bias_rad, s.bias_rad[i], 1e-9);
 }
 
 // Rejected epochs are counted and reported, never averaged in.

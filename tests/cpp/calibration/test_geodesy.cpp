@@ -174,9 +174,9 @@ TEST(Geodesy, WideNetworkCalibratesWithConvergence) {
   for (auto& s : sites) s.north_offset_rad = 0.0;
   const fc::CalibrationResult r0 = fc::calibrate(sites, plots, o);
   for (int i = 0; i < 4; ++i) {
-    EXPECT_GE(r.radar_epochs[i], 100) << i;
-    EXPECT_NEAR(r.bias_rad[i], bias[i], 2e-5) << "radar " << i;
-    worst_without = std::max(worst_without, std::abs(r0.bias_rad[i] - bias[i]));
+    EXPECT_GE(r.radars[std::size_t(i)].epochs_used, 100) << i;
+    EXPECT_NEAR(r.radars[std::size_t(i)].bias_rad, bias[i], 2e-5) << "radar " << i;
+    worst_without = std::max(worst_without, std::abs(r0.radars[std::size_t(i)].bias_rad - bias[i]));
   }
   EXPECT_GT(worst_without, 1e-3);
   std::set<int> references(r.epoch_reference_radar.begin(), r.epoch_reference_radar.end());

@@ -44,7 +44,7 @@ TEST(BatchRecovery, NoiseFreeRecoversEveryParameterExactly) {
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
   EXPECT_NEAR(r.drone_height_m, ff.drone_height_m, 1e-4);
   for (int i = 0; i < 4; ++i) {
-    const fc::BatchRadarResult& x = r.radars[i];
+    const fc::RadarCalibration& x = r.radars[i];
     EXPECT_NEAR(x.bias_rad, sc.bias_rad[i], 1e-8) << "radar " << i;
     EXPECT_NEAR(x.correction_rad, -sc.bias_rad[i], 1e-8);
     EXPECT_NEAR(x.clock_offset_s, ff.clock_offset_s(i) - ff.clock_offset_s(0), 1e-6)
@@ -62,7 +62,7 @@ TEST(BatchRecovery, ClockOffsetsAndRangeBiasesWithinTheirStandardErrors) {
       fc::calibrate_batch(ff.sites, ff.plots, estimate_all());  // noise unknown
   ASSERT_TRUE(r.converged);
   for (int i = 0; i < 4; ++i) {
-    const fc::BatchRadarResult& x = r.radars[i];
+    const fc::RadarCalibration& x = r.radars[i];
     EXPECT_TRUE(x.sigma_estimated);
     // Standard errors within a factor of the physics: sigma_azimuth / sqrt(plots) for the bias.
     EXPECT_GT(x.std_rad, 0.8 * deg_to_rad(1.0) / std::sqrt(x.plots_used));
@@ -99,7 +99,7 @@ TEST(BatchRecovery, SitePriorCoversSiteErrors) {
   const fc::BatchResult b = fc::calibrate_batch(sites, ff.plots, prior);
   ASSERT_TRUE(b.converged);
   for (int i = 0; i < 4; ++i) {
-    const fc::BatchRadarResult& x = b.radars[i];
+    const fc::RadarCalibration& x = b.radars[i];
     EXPECT_GT(x.std_rad, a.radars[i].std_rad) << "radar " << i;  // the site uncertainty counts
     EXPECT_LT(std::abs(x.bias_rad - sc.bias_rad[i]), 3.0 * x.std_rad) << "radar " << i;
     const Eigen::Vector2d truth = (layout.sites[i].enu_m - ff.sites[i].enu_m).head<2>();
@@ -132,7 +132,7 @@ TEST(BatchRecovery, DroneTrackGivesAbsoluteClockOffsets) {
   const fc::BatchResult r = fc::calibrate_batch(ff.sites, ff.plots, estimate_all(), gnss);
   ASSERT_TRUE(r.converged);
   for (int i = 0; i < 3; ++i) {
-    const fc::BatchRadarResult& x = r.radars[i];
+    const fc::RadarCalibration& x = r.radars[i];
     EXPECT_LT(std::abs(x.bias_rad - sc.bias_rad[i]), 3.0 * x.std_rad) << "radar " << i;
     EXPECT_LT(std::abs(x.clock_offset_s - ff.clock_offset_s(i)), 3.0 * x.clock_offset_std_s)
         << "radar " << i;

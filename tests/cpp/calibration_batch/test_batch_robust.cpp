@@ -69,7 +69,7 @@ TEST(BatchRobust, OutliersJumpsAndASecondTargetDoNotMoveTheResult) {
   const fc::BatchResult dirty = fc::calibrate_batch(layout.sites, log);
   int gate = 0, outside = 0;
   for (int i = 0; i < 4; ++i) {
-    const fc::BatchRadarResult &a = clean.radars[i], &b = dirty.radars[i];
+    const fc::RadarCalibration &a = clean.radars[i], &b = dirty.radars[i];
     EXPECT_LT(std::abs(b.bias_rad - a.bias_rad), a.std_rad) << "radar " << i;
     EXPECT_LT(std::abs(b.bias_rad - sc.bias_rad[i]), 3.0 * a.std_rad) << "radar " << i;
     gate += b.rejected_gate;
