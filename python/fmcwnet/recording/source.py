@@ -8,6 +8,7 @@ bounded by one frame whatever the length of the recording.
 
 from __future__ import annotations
 
+import abc
 import json
 import math
 import os
@@ -28,7 +29,7 @@ PathLike = Union[str, os.PathLike]
 _SITE_KEYS = (("lat_deg", "lon_deg", "height_m"), ("east_m", "north_m", "up_m"))
 
 
-class FrameSource:
+class FrameSource(abc.ABC):
     """One radar's frame stream. Subclasses set the attributes in ``__init__`` and implement
     :meth:`_read` (frame ``i`` as stored) and :meth:`close`.
 
@@ -50,11 +51,13 @@ class FrameSource:
     def __len__(self) -> int:
         return int(self.time_s.size)
 
-    def _read(self, index: int) -> np.ndarray:  # pragma: no cover - interface
-        raise NotImplementedError
+    @abc.abstractmethod
+    def _read(self, index: int) -> np.ndarray:
+        """Frame ``index`` as stored."""
 
-    def close(self) -> None:  # pragma: no cover - interface
-        pass
+    @abc.abstractmethod
+    def close(self) -> None:
+        """Release the file."""
 
     def raw_frame(self, index: int) -> np.ndarray:
         """Frame ``index`` as stored (complex64 (L, P, N) or int16 (L, P, N, 2))."""
