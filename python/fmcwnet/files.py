@@ -23,13 +23,15 @@ MAX_CSV_FIELD = 1 << 20  # characters in one CSV cell
 csv.field_size_limit(MAX_CSV_FIELD)
 
 
-def _open_text(path: PathLike):
+def open_input(path: PathLike, *, binary: bool = False, expected: str = "a file"):
+    """One of the user's input files opened for reading (text: UTF-8, BOM dropped); InputError
+    naming it when it cannot be opened."""
     try:
-        return open(path, newline="", encoding="utf-8-sig")
+        return open(path, "rb") if binary else open(path, newline="", encoding="utf-8-sig")
     except FileNotFoundError:
         raise InputError("file not found", source=path) from None
     except IsADirectoryError:
-        raise InputError("is a directory, expected a file", source=path) from None
+        raise InputError(f"is a directory, expected {expected}", source=path) from None
     except OSError as exc:
         raise InputError(f"cannot read ({exc.strerror})", source=path) from None
 
@@ -53,7 +55,7 @@ def read_csv_columns(
     with the closest known name (a typo in an optional column would otherwise be ignored).
     Returns ``{name: np.ndarray | list[str]}`` plus ``"_rows"`` (file row numbers).
     """
-    with _open_text(path) as fh:
+    with open_input(path) as fh:
         try:
             return _read_csv(fh, path, numeric, text, optional_numeric, alternatives, known)
         except UnicodeDecodeError as exc:
@@ -181,7 +183,7 @@ def _json_constant(path: PathLike):
 def read_json(path: PathLike) -> Any:
     """Read a strict JSON file (no NaN/Infinity, integers within int64, finite numbers); errors
     name the file and the line."""
-    with _open_text(path) as fh:
+    with open_input(path) as fh:
         text = _read_all(fh, path)
     if not text.strip():
         raise InputError("empty file", source=path)

@@ -14,6 +14,7 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
+from ..files import open_input
 from .detector import DETECTION_DTYPE, Detector, FrameDetections
 from .maps import fft_maps, music_maps
 from .radar import Radar
@@ -72,27 +73,20 @@ def _check_npy_header(path: Union[str, os.PathLike]) -> None:
     import tokenize
 
     fmt = np.lib.format
-    try:
-        with open(os.fspath(path), "rb") as fh:
-            try:
-                version = fmt.read_magic(fh)
-                if version == (1, 0):
-                    shape, _, dtype = fmt.read_array_header_1_0(fh)
-                elif version == (2, 0):
-                    shape, _, dtype = fmt.read_array_header_2_0(fh)
-                else:
-                    raise InputError(f"unsupported .npy format version {version[0]}.{version[1]}", source=path)
-            except (ValueError, SyntaxError, TypeError, EOFError, OverflowError, tokenize.TokenError) as exc:
-                raise InputError(f"not a readable .npy array (bad header: {' '.join(str(exc).split())[:200]})",
-                                 source=path) from None
-            offset = fh.tell()
-            size = os.fstat(fh.fileno()).st_size
-    except FileNotFoundError:
-        raise InputError("file not found", source=path) from None
-    except IsADirectoryError:
-        raise InputError("is a directory, expected a .npy file", source=path) from None
-    except OSError as exc:
-        raise InputError(f"cannot read ({exc.strerror})", source=path) from None
+    with open_input(os.fspath(path), binary=True, expected="a .npy file") as fh:
+        try:
+            version = fmt.read_magic(fh)
+            if version == (1, 0):
+                shape, _, dtype = fmt.read_array_header_1_0(fh)
+            elif version == (2, 0):
+                shape, _, dtype = fmt.read_array_header_2_0(fh)
+            else:
+                raise InputError(f"unsupported .npy format version {version[0]}.{version[1]}", source=path)
+        except (ValueError, SyntaxError, TypeError, EOFError, OverflowError, tokenize.TokenError) as exc:
+            raise InputError(f"not a readable .npy array (bad header: {' '.join(str(exc).split())[:200]})",
+                             source=path) from None
+        offset = fh.tell()
+        size = os.fstat(fh.fileno()).st_size
     if dtype.hasobject:
         raise InputError("not a readable .npy array: it holds Python objects (a pickle), expected a complex array",
                          source=path)
