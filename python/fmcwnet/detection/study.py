@@ -34,8 +34,19 @@ METHODS: Tuple[Tuple[str, str, Optional[str]], ...] = (
 )
 
 
+class _Hits:
+    """The share of trials that found the target (``hits`` / ``trials``, 0 without trials)."""
+
+    trials: int
+    hits: int
+
+    @property
+    def hit_fraction(self) -> float:
+        return self.hits / self.trials if self.trials else 0.0
+
+
 @dataclass
-class StudyPoint:
+class StudyPoint(_Hits):
     """One method at one SNR (per sample per element, dB). RMSEs over the hits; CRB standard deviations."""
 
     method: str
@@ -49,10 +60,6 @@ class StudyPoint:
     crb_velocity_mps: float
     crb_azimuth_deg: float
     seconds_per_frame: float
-
-    @property
-    def hit_fraction(self) -> float:
-        return self.hits / self.trials if self.trials else 0.0
 
 
 def accuracy_study(radar: Radar, snrs_db: Sequence[float], trials: int, *, seed: int = 1,
@@ -110,7 +117,7 @@ def accuracy_study(radar: Radar, snrs_db: Sequence[float], trials: int, *, seed:
 
 
 @dataclass
-class VelocityPoint:
+class VelocityPoint(_Hits):
     """One method at one radial velocity: bias and RMSE over the hits, in SI units and in units of each
     frame's own CRB (frame start, the radar's model), and the hit fraction."""
 
@@ -131,10 +138,6 @@ class VelocityPoint:
     crb_range_m: float
     crb_velocity_mps: float
     crb_azimuth_deg: float
-
-    @property
-    def hit_fraction(self) -> float:
-        return self.hits / self.trials if self.trials else 0.0
 
 
 def velocity_study(radar: Radar, velocities: Sequence[float], trials: int, *, snr_db: float = -15.0,
