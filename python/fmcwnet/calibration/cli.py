@@ -23,6 +23,7 @@ import math
 import sys
 from pathlib import Path
 
+from ..arguments import add_command
 from ..errors import InputError
 from ..limits import check_seed
 from ..outputs import check_distinct, check_output, check_output_dir
@@ -32,9 +33,7 @@ __all__ = ["register"]
 
 def register(sub: "argparse._SubParsersAction") -> None:
     """Add this concept's subcommands to the ``fmcwnet`` parser."""
-    p = sub.add_parser("calibrate", help="north calibration of a radar network from a friend-drone flight",
-                       description="Estimate each radar's constant azimuth error from plots of a friend drone "
-                                   "(Nowak et al. 2019) and print the corrections.")
+    p = add_command(sub, "calibrate", _calibrate, "north calibration of a radar network from a friend-drone flight")
     p.add_argument("sites", metavar="SITES.csv", help="radar,lat_deg,lon_deg,height_m or radar,east_m,north_m,up_m")
     p.add_argument("plots", metavar="PLOTS.csv", help="time_s,radar,range_m,azimuth_deg[,elevation_deg]")
     p.add_argument("-o", "--output", metavar="corrections.json", help="write the corrections here")
@@ -60,21 +59,13 @@ def register(sub: "argparse._SubParsersAction") -> None:
                    help="known drone height in the sites' vertical datum (ellipsoidal for lat/lon sites, "
                         "the up coordinate for ENU sites)")
     p.add_argument("--truth", metavar="truth.json", help="a simulated flight's truth: print the estimate against it")
-    p.set_defaults(func=_calibrate)
 
-    p = sub.add_parser("simulate-flight", help="simulate a calibration flight (plots in the real-data format)",
-                       description="Simulate a friend-drone calibration flight over a radar layout (Nowak et al. "
-                                   "2019, section 3); write sites.csv, plots.csv and truth.json.")
+    p = add_command(sub, "simulate-flight", _simulate_flight, "simulate a calibration flight (plots in the real-data format)")
     _add_study(p, "a built-in layout or a layout JSON file",
                "Monte Carlo run N: the same settings and noise as run N of `fmcwnet montecarlo` (default 1)")
     p.add_argument("-o", "--output", required=True, metavar="DIR")
-    p.set_defaults(func=_simulate_flight)
 
-    p = sub.add_parser("montecarlo", help="the paper's Monte Carlo study (Tables 1-2, Figures 8-14)",
-                       description="Many simulated calibrations with noise, scan rates and initial errors drawn as "
-                                   "in Nowak et al. 2019, section 3; prints Tables 1 and 2. With --faults: the "
-                                   "realistic-fault study, paper's method and batch solve side by side on the same "
-                                   "runs (docs/calibration-batch.md).")
+    p = add_command(sub, "montecarlo", _montecarlo, "the paper's Monte Carlo study (Tables 1-2, Figures 8-14)")
     _add_study(p, "a built-in layout (or a layout JSON file)", "the study's seed: run r draws from Rng(N, r) (default 1)")
     p.add_argument("--faults", metavar="realistic|none|LIST",
                    help="fault study: 'realistic' (all), 'none' (the paper's error model) or a comma list of "
@@ -87,13 +78,8 @@ def register(sub: "argparse._SubParsersAction") -> None:
                    help="runs per chunk (default: one chunk here, 64 chunks with --dask)")
     _add_dask(p, "the chunks")
     p.add_argument("-o", "--output", metavar="DIR", help="write summary.json and the figures here")
-    p.set_defaults(func=_montecarlo)
 
-    p = sub.add_parser("plan-route", help="plan the calibration route with the best worst-radar accuracy",
-                       description="Choose a calibration route minimizing the worst radar's bias Cramer-Rao bound "
-                                   "for a flight length, within the common coverage and without low radial speed "
-                                   "(Nowak 2019, section 3 criteria); print the accuracy per radar, the flight time "
-                                   "and the flight time to a target accuracy (docs/route-planning.md).")
+    p = add_command(sub, "plan-route", _plan_route, "plan the calibration route with the best worst-radar accuracy")
     p.add_argument("--sites", required=True, metavar="SITES.csv",
                    help="as for calibrate; optional columns sigma_range_m,sigma_azimuth_deg: each radar's noise")
     p.add_argument("--max-length-m", type=float, default=6700.0, metavar="L",
@@ -123,7 +109,6 @@ def register(sub: "argparse._SubParsersAction") -> None:
                    help="also plan the shortest flights reaching the target at 1 sigma and for 99 %% (slower)")
     p.add_argument("-o", "--output", metavar="DIR", help="write route.csv, route_plan.json and route.png here")
     _add_dask(p, "the sweep")
-    p.set_defaults(func=_plan_route)
 
 
 def _add_study(p: argparse.ArgumentParser, layout_help: str, seed_help: str) -> None:
@@ -140,6 +125,8 @@ def _add_dask(p: argparse.ArgumentParser, what: str) -> None:
 
 
 def _calibrate(args: argparse.Namespace) -> int:
+    """Estimate each radar's constant azimuth error from plots of a friend drone (Nowak et al. 2019)
+    and print the corrections."""
     from .flight import read_truth
     from .batch_solve import calibrate_batch, parse_fit
     from .io import read_drone_track, read_plots, read_sites, write_json
@@ -183,6 +170,8 @@ def _calibrate(args: argparse.Namespace) -> int:
 
 
 def _simulate_flight(args: argparse.Namespace) -> int:
+    """Simulate a friend-drone calibration flight over a radar layout (Nowak et al. 2019, section
+    3); write sites.csv, plots.csv and truth.json."""
     from .flight import FLIGHT_FILES, simulate_flight, write_flight
 
     check_seed(args.seed)
@@ -210,6 +199,9 @@ def _check_dask_timeout(args: argparse.Namespace) -> None:
 
 
 def _montecarlo(args: argparse.Namespace) -> int:
+    """Many simulated calibrations with noise, scan rates and initial errors drawn as in Nowak et
+    al. 2019, section 3; prints Tables 1 and 2. With --faults: the realistic-fault study, paper's
+    method and batch solve side by side on the same runs (docs/calibration-batch.md)."""
     from .. import _core
     from ..executors import executor_for
     from .io import write_json
@@ -258,6 +250,10 @@ def _montecarlo(args: argparse.Namespace) -> int:
 
 
 def _plan_route(args: argparse.Namespace) -> int:
+    """Choose a calibration route minimizing the worst radar's bias Cramer-Rao bound for a flight
+    length, within the common coverage and without low radial speed (Nowak 2019, section 3
+    criteria); print the accuracy per radar, the flight time and the flight time to a target
+    accuracy (docs/route-planning.md)."""
     from ..executors import executor_for
     from .batch_solve import parse_fit
     from .io import read_sites

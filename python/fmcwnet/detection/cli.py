@@ -12,6 +12,7 @@ from typing import List
 
 import numpy as np
 
+from ..arguments import add_command, add_scene, add_seed
 from ..errors import InputError
 from ..limits import check_seed
 from ..outputs import atomic_write, check_distinct, check_output, write_json
@@ -26,32 +27,24 @@ DEFAULT_TARGET_SNR_DB = 20.0
 
 def register(sub: "argparse._SubParsersAction") -> None:
     """Add ``detect`` and ``simulate-frame`` to the ``fmcwnet`` parser."""
-    p = sub.add_parser("detect", help="detect drones in one frame of beat samples (MUSIC or FFT + CFAR)",
-                       description="Detect targets in CUBE.npy, an (L, P, N) complex64/complex128 array of "
-                                   "beat samples [rx][chirp][sample], with the radar of RADAR.json.")
+    p = add_command(sub, "detect", _detect, "detect drones in one frame of beat samples (MUSIC or FFT + CFAR)")
     p.add_argument("cube", metavar="CUBE.npy", help="frame of beat samples, shape (rx, chirps, samples)")
     p.add_argument("--radar", required=True, metavar="RADAR.json", help="waveform and estimator settings")
     p.add_argument("--method", choices=METHODS, default="music",
                    help="music: smoothed 3D MUSIC in the radar's mode (default); fft: FFT + CFAR chain")
     p.add_argument("-o", "--output", metavar="detections.json", help="write the detections as JSON")
     p.add_argument("--plot", metavar="maps.png", help="draw range-Doppler and range-azimuth maps")
-    p.set_defaults(func=_detect)
 
-    s = sub.add_parser("simulate-frame", help="simulate one frame of beat samples (targets, clutter, noise)",
-                       description="Simulate the beat samples of one frame for the radar of RADAR.json: point "
-                                   "targets and stationary clutter in unit-power white noise.")
+    s = add_command(sub, "simulate-frame", _simulate, "simulate one frame of beat samples (targets, clutter, noise)")
     s.add_argument("--radar", required=True, metavar="RADAR.json", help="waveform (estimator part unused)")
-    s.add_argument("--target", action="append", default=[], metavar="R_M,AZ_DEG,V_MPS[,SNR_DB]",
-                   help="a target: range (m), azimuth (deg, + toward element 0), radial velocity (m/s, + "
-                        f"receding), SNR per sample per element (dB, default {DEFAULT_TARGET_SNR_DB:g}); repeat")
-    s.add_argument("--clutter", action="append", default=[], metavar="R_M,...",
-                   help=f"ranges (m) of stationary returns at boresight, {CLUTTER_SNR_DB:g} dB SNR each")
-    s.add_argument("--seed", type=int, default=1, help="random seed (phases and noise), default 1")
+    add_scene(s, DEFAULT_TARGET_SNR_DB, CLUTTER_SNR_DB)
+    add_seed(s, "random seed (phases and noise), default 1")
     s.add_argument("-o", "--output", required=True, metavar="CUBE.npy", help="the frame, complex64 (L, P, N)")
-    s.set_defaults(func=_simulate)
 
 
 def _detect(args: argparse.Namespace) -> int:
+    """Detect targets in CUBE.npy, an (L, P, N) complex64/complex128 array of beat samples
+    [rx][chirp][sample], with the radar of RADAR.json."""
     inputs = [args.cube, args.radar]
     check_distinct([("-o", args.output), ("--plot", args.plot)])
     if args.output is not None:  # every output refused before the work, writing nothing
@@ -73,6 +66,8 @@ def _detect(args: argparse.Namespace) -> int:
 
 
 def _simulate(args: argparse.Namespace) -> int:
+    """Simulate the beat samples of one frame for the radar of RADAR.json: point targets and
+    stationary clutter in unit-power white noise."""
     # np.save appends .npy to a name without it: the guard checks the file really written.
     out = check_output(args.output, [args.radar], field="-o", suffix=".npy")
     radar = load_radar(args.radar)

@@ -8,6 +8,7 @@ import os
 import time
 from pathlib import Path
 
+from ..arguments import add_command
 from ..errors import InputError
 
 __all__ = ["register"]
@@ -16,10 +17,7 @@ DEFAULT_RADAR = os.path.join("data", "radars", "network.json")
 
 
 def register(sub: "argparse._SubParsersAction") -> None:
-    p = sub.add_parser("simulate-network", help="simulate every radar's recording of a network (HDF5, int16)",
-                       description="Per radar DIR/<radar>.h5 (12-bit ADC as int16) with the friend drone on the "
-                                   "layout's route, intruders, clutter and noise; DIR/sites.csv, DIR/truth.json, "
-                                   "DIR/friend_gnss.csv (docs/network.md).")
+    p = add_command(sub, "simulate-network", _simulate_network, "simulate every radar's recording of a network (HDF5, int16)")
     p.add_argument("--layout", required=True, metavar="L", help="triangle|square|LAYOUT.json")
     p.add_argument("--duration-s", type=float, metavar="T", help="recording length (default: the friend's route)")
     p.add_argument("--frame-period-s", type=float, default=0.5, metavar="P", help="frame period (default 0.5)")
@@ -28,13 +26,8 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("--radar", default=DEFAULT_RADAR, metavar="RADAR.json",
                    help=f"every radar's preset (default {DEFAULT_RADAR}, relative to the repository)")
     p.add_argument("-o", "--output", required=True, metavar="DIR")
-    p.set_defaults(func=_simulate_network)
 
-    p = sub.add_parser("network", help="recordings -> plots -> calibration -> one fused air picture",
-                       description="Detect-stream every radar of DIR (in parallel), identify the friend drone's "
-                                   "plots, batch-calibrate, apply the corrections and fuse every plot with Stone "
-                                   "Soup. Writes OUT/plots.csv, corrections.json, tracks.csv, tracks.geojson, "
-                                   "map.png (docs/network.md).")
+    p = add_command(sub, "network", _network, "recordings -> plots -> calibration -> one fused air picture")
     p.add_argument("directory", metavar="DIR", help="sites.csv (with heading_deg) and <radar>.h5 per radar")
     p.add_argument("-o", "--output", required=True, metavar="OUT")
     p.add_argument("--drone-track", metavar="GNSS.csv", help="the friend drone's own GNSS log (time_s + the sites' "
@@ -42,10 +35,12 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("--method", choices=("music", "fft"), default="music", help="detector (default music)")
     p.add_argument("--dask", metavar="ADDRESS", help="run the radars on the Dask scheduler at ADDRESS (fmcwnet[dask])")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
-    p.set_defaults(func=_network)
 
 
 def _simulate_network(args: argparse.Namespace) -> int:
+    """Per radar DIR/<radar>.h5 (12-bit ADC as int16) with the friend drone on the layout's route,
+    intruders, clutter and noise; DIR/sites.csv, DIR/truth.json, DIR/friend_gnss.csv
+    (docs/network.md)."""
     from concurrent.futures import ProcessPoolExecutor
 
     from ..detection.radar import load_radar
@@ -76,6 +71,9 @@ def _simulate_network(args: argparse.Namespace) -> int:
 
 
 def _network(args: argparse.Namespace) -> int:
+    """Detect-stream every radar of DIR (in parallel), identify the friend drone's plots, batch-
+    calibrate, apply the corrections and fuse every plot with Stone Soup. Writes OUT/plots.csv,
+    corrections.json, tracks.csv, tracks.geojson, map.png (docs/network.md)."""
     from concurrent.futures import ProcessPoolExecutor
 
     from ..executors import executor_for

@@ -10,6 +10,7 @@ import argparse
 from ..detection.api import Target
 from ..detection.cli import CLUTTER_SNR_DB, DEFAULT_TARGET_SNR_DB, _parse_ranges, _parse_target
 from ..detection.radar import load_radar
+from ..arguments import add_command, add_scene, add_seed
 from ..errors import InputError
 from ..outputs import check_output
 
@@ -18,28 +19,18 @@ __all__ = ["register"]
 
 def register(sub: "argparse._SubParsersAction") -> None:
     """Add ``simulate-recording`` and ``import-capture`` to the ``fmcwnet`` parser."""
-    s = sub.add_parser("simulate-recording", help="simulate a recording of moving targets (HDF5)",
-                       description="Simulate a radar's frame stream: point targets moving at their radial velocity "
-                                   "(range at each frame's start), stationary clutter, white noise; write an HDF5 "
-                                   "recording.")
+    s = add_command(sub, "simulate-recording", _simulate_recording, "simulate a recording of moving targets (HDF5)")
     s.add_argument("--radar", required=True, metavar="RADAR.json", help="waveform (and estimator settings)")
-    s.add_argument("--target", action="append", default=[], metavar="R_M,AZ_DEG,V_MPS[,SNR_DB]",
-                   help="a target at t = 0: range (m), azimuth (deg, + toward element 0), radial velocity (m/s, + "
-                        f"receding), SNR per sample per element (dB, default {DEFAULT_TARGET_SNR_DB:g}); repeat")
-    s.add_argument("--clutter", action="append", default=[], metavar="R_M,...",
-                   help=f"ranges (m) of stationary returns at boresight, {CLUTTER_SNR_DB:g} dB SNR each")
+    add_scene(s, DEFAULT_TARGET_SNR_DB, CLUTTER_SNR_DB, " at t = 0")
     s.add_argument("--frames", type=int, required=True, help="number of frames")
     s.add_argument("--frame-period-s", type=float, required=True, help="time from one frame start to the next (s)")
     s.add_argument("--radar-id", default="radar", help="the radar's id in the network (default 'radar')")
     s.add_argument("--heading-deg", type=float, help="boresight azimuth from north (deg), stored in the recording")
-    s.add_argument("--seed", type=int, default=1, help="random seed (phases and noise), default 1")
+    add_seed(s, "random seed (phases and noise), default 1")
     s.add_argument("--progress", action="store_true", help="show a progress bar")
     s.add_argument("-o", "--output", required=True, metavar="REC.h5", help="the recording (HDF5)")
-    s.set_defaults(func=_simulate_recording)
 
-    c = sub.add_parser("import-capture", help="convert a raw radar capture (TI DCA1000) into an HDF5 recording",
-                       description="Read a raw capture frame by frame and write it as an int16 HDF5 recording with "
-                                   "its RADAR.json, clock and radar id (docs/formats.md).")
+    c = add_command(sub, "import-capture", _import_capture, "convert a raw radar capture (TI DCA1000) into an HDF5 recording")
     c.add_argument("capture", metavar="adc_data.bin", help="the raw capture")
     c.add_argument("--format", required=True, choices=["ti-dca1000", "raw-int16"], help="capture format")
     src = c.add_mutually_exclusive_group(required=True)
@@ -52,10 +43,11 @@ def register(sub: "argparse._SubParsersAction") -> None:
     c.add_argument("--drop-partial-frame", action="store_true", help="ignore a last, incomplete frame")
     c.add_argument("--progress", action="store_true", help="show a progress bar")
     c.add_argument("-o", "--output", required=True, metavar="REC.h5", help="the recording (HDF5, int16)")
-    c.set_defaults(func=_import_capture)
 
 
 def _simulate_recording(args: argparse.Namespace) -> int:
+    """Simulate a radar's frame stream: point targets moving at their radial velocity (range at each
+    frame's start), stationary clutter, white noise; write an HDF5 recording."""
     from .simulate import simulate_recording
 
     radar = load_radar(args.radar)
@@ -82,6 +74,8 @@ def _simulate_recording(args: argparse.Namespace) -> int:
 
 
 def _import_capture(args: argparse.Namespace) -> int:
+    """Read a raw capture frame by frame and write it as an int16 HDF5 recording with its
+    RADAR.json, clock and radar id (docs/formats.md)."""
     from . import open as open_recording
     from .hdf5 import Writer
     from .ti import radar_from_mmwave, read_mmwave_cfg

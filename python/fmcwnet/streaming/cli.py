@@ -12,6 +12,7 @@ import sys
 from typing import Dict, Optional, Tuple
 
 from ..detection.api import METHODS
+from ..arguments import add_command
 from ..errors import InputError
 from ..files import read_csv_columns
 from ..outputs import check_distinct, check_output
@@ -21,10 +22,7 @@ __all__ = ["register", "heading_from_sites", "site_row"]
 
 def register(sub: "argparse._SubParsersAction") -> None:
     """Add ``detect-stream`` to the ``fmcwnet`` parser."""
-    p = sub.add_parser("detect-stream", help="detect and track over a recording, write plots (CSV, ASTERIX)",
-                       description="Run the detector on every frame of a recording, track per radar, and write one "
-                                   "plot per confirmed track per frame: time_s,radar,range_m,azimuth_deg,"
-                                   "radial_velocity_mps,power_db,track_id (azimuth from north).")
+    p = add_command(sub, "detect-stream", _detect_stream, "detect and track over a recording, write plots (CSV, ASTERIX)")
     p.add_argument("recording", metavar="REC.h5", help="the recording (HDF5, or another format with --format)")
     p.add_argument("--radar", metavar="RADAR.json", help="override the recording's radar (or supply one)")
     p.add_argument("--sites", metavar="SITES.csv", help="take heading_deg from this file's row for the radar")
@@ -40,7 +38,6 @@ def register(sub: "argparse._SubParsersAction") -> None:
                                                           "CAT034 north markers (SAC/SIC: --sac/--sic or SITES.csv)")
     p.add_argument("--sac", type=int, help="ASTERIX system area code (default: sac column of SITES.csv)")
     p.add_argument("--sic", type=int, help="ASTERIX system identification code (default: sic column of SITES.csv)")
-    p.set_defaults(func=_detect_stream)
 
 
 # Other SITES.csv columns (docs/calibration.md, docs/network.md): allowed, not used here.
@@ -86,6 +83,9 @@ def _asterix_codes(args: argparse.Namespace, radar_id: str) -> Tuple[int, int]:
 
 
 def _detect_stream(args: argparse.Namespace) -> int:
+    """Run the detector on every frame of a recording, track per radar, and write one plot per
+    confirmed track per frame:
+    time_s,radar,range_m,azimuth_deg,radial_velocity_mps,power_db,track_id (azimuth from north)."""
     from .. import recording
     from ..detection.radar import load_radar
     from .plots import PlotWriter
