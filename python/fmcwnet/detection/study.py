@@ -34,6 +34,25 @@ METHODS: Tuple[Tuple[str, str, Optional[str]], ...] = (
 )
 
 
+class _Association:
+    """The detection that is the simulated target: the nearest in (range, velocity) cells, if within
+    half the smoothing subarray's cell in both."""
+
+    def __init__(self, radar: Radar):
+        w = radar.waveform
+        self.res_r, self.res_v = w.range_resolution_m, w.velocity_resolution_mps
+        l1, l2, _ = radar.estimator.subarray
+        self.gate_r = 0.5 * self.res_r * w.samples_per_chirp / l1
+        self.gate_v = 0.5 * self.res_v * w.chirps_per_frame / l2
+
+    def __call__(self, found: np.ndarray, truth: Target) -> Optional[Tuple[int, np.ndarray, np.ndarray]]:
+        """(index, range errors, velocity errors) of the hit, or None."""
+        dr = found["range_m"] - truth.range_m
+        dv = found["radial_velocity_mps"] - truth.radial_velocity_mps
+        i = int(np.argmin((dr / self.res_r) ** 2 + (dv / self.res_v) ** 2))
+        return (i, dr, dv) if abs(dr[i]) <= self.gate_r and abs(dv[i]) <= self.gate_v else None
+
+
 class _Hits:
     """The share of trials that found the target (``hits`` / ``trials``, 0 without trials)."""
 
@@ -69,9 +88,7 @@ def accuracy_study(radar: Radar, snrs_db: Sequence[float], trials: int, *, seed:
     """Run the sweep; trial t at SNR index s uses simulator seed ``seed * 1_000_003 + s * 10_007 + t``."""
     w = radar.waveform
     res_r, res_v = w.range_resolution_m, w.velocity_resolution_mps
-    l1, l2, _ = radar.estimator.subarray
-    gate_r = 0.5 * res_r * w.samples_per_chirp / l1
-    gate_v = 0.5 * res_v * w.chirps_per_frame / l2
+    associate = _Association(radar)
     sin_step = w.wavelength_m / (w.elements * w.spacing_m)  # one DFT cell across the array, in sin(phi)
     points: List[StudyPoint] = []
     for s, snr in enumerate(snrs_db):
@@ -91,10 +108,9 @@ def accuracy_study(radar: Radar, snrs_db: Sequence[float], trials: int, *, seed:
                 elapsed[name] += time.perf_counter() - t0
                 if len(found) == 0:
                     continue
-                dr = found["range_m"] - truth.range_m
-                dv = found["radial_velocity_mps"] - truth.radial_velocity_mps
-                i = int(np.argmin((dr / res_r) ** 2 + (dv / res_v) ** 2))
-                if abs(dr[i]) <= gate_r and abs(dv[i]) <= gate_v:
+                hit = associate(found, truth)
+                if hit is not None:
+                    i, dr, dv = hit
                     errors[name].append((dr[i], dv[i], found["azimuth_deg"][i] - math.degrees(truth.azimuth_rad)))
         bound = _core.crb(w, _core.Detection(range_m=base.range_m, azimuth_rad=base.azimuth_rad,
                                              radial_velocity_mps=base.radial_velocity_mps), snr)
@@ -152,10 +168,8 @@ def velocity_study(radar: Radar, velocities: Sequence[float], trials: int, *, sn
     ``seed * 1_000_003 + k * 10_007 + t``. Association and gate as in :func:`accuracy_study`.
     """
     w = radar.waveform
-    res_r, res_v = w.range_resolution_m, w.velocity_resolution_mps
-    l1, l2, _ = radar.estimator.subarray
-    gate_r = 0.5 * res_r * w.samples_per_chirp / l1
-    gate_v = 0.5 * res_v * w.chirps_per_frame / l2
+    res_r = w.range_resolution_m
+    associate = _Association(radar)
     sin_step = w.wavelength_m / (w.elements * w.spacing_m)
     points: List[VelocityPoint] = []
     for k, v in enumerate(velocities):
@@ -174,10 +188,9 @@ def velocity_study(radar: Radar, velocities: Sequence[float], trials: int, *, sn
                 found = detect(cube, radar, method, mode=mode, threads=threads).detections
                 if len(found) == 0:
                     continue
-                dr = found["range_m"] - truth.range_m
-                dv = found["radial_velocity_mps"] - truth.radial_velocity_mps
-                i = int(np.argmin((dr / res_r) ** 2 + (dv / res_v) ** 2))
-                if abs(dr[i]) <= gate_r and abs(dv[i]) <= gate_v:
+                hit = associate(found, truth)
+                if hit is not None:
+                    i, dr, dv = hit
                     da = math.radians(found["azimuth_deg"][i]) - truth.azimuth_rad
                     errors[name].append((dr[i], dv[i], math.degrees(da), dr[i] / bound.range_m,
                                          dv[i] / bound.velocity_mps, da / bound.azimuth_rad, bound.range_m,
