@@ -35,47 +35,23 @@ target_compile_options(fmcwnet_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<B
 # The public API: exactly these headers are installed (and nothing else under include/ may exist:
 # the public_headers_listed test checks it). Internal headers live beside their sources in src/
 # (#include "<concept>/name.hpp", on the library's PRIVATE include path).
-set(FMCWNET_PUBLIC_HEADERS
-    include/fmcwnet/calibration.hpp
-    include/fmcwnet/calibration/batch.hpp
-    include/fmcwnet/calibration/batch_spline.hpp
-    include/fmcwnet/calibration/calibrate.hpp
-    include/fmcwnet/calibration/checks.hpp
-    include/fmcwnet/calibration/epoch_solver.hpp
-    include/fmcwnet/calibration/faults.hpp
-    include/fmcwnet/calibration/faults_montecarlo.hpp
-    include/fmcwnet/calibration/geodesy.hpp
-    include/fmcwnet/calibration/layout.hpp
-    include/fmcwnet/calibration/montecarlo.hpp
-    include/fmcwnet/calibration/simulate.hpp
-    include/fmcwnet/calibration/types.hpp
-    include/fmcwnet/core.hpp
-    include/fmcwnet/core/angles.hpp
-    include/fmcwnet/core/error.hpp
-    include/fmcwnet/core/limits.hpp
-    include/fmcwnet/core/random.hpp
-    include/fmcwnet/core/version.hpp
-    include/fmcwnet/detection.hpp
-    include/fmcwnet/detection/autocorrelation.hpp
-    include/fmcwnet/detection/cfar.hpp
-    include/fmcwnet/detection/clutter.hpp
-    include/fmcwnet/detection/crb.hpp
-    include/fmcwnet/detection/cube.hpp
-    include/fmcwnet/detection/detector.hpp
-    include/fmcwnet/detection/fft_chain.hpp
-    include/fmcwnet/detection/music.hpp
-    include/fmcwnet/detection/music_spectrum.hpp
-    include/fmcwnet/detection/range_doppler.hpp
-    include/fmcwnet/detection/refine.hpp
-    include/fmcwnet/detection/simulation.hpp
-    include/fmcwnet/detection/subspace.hpp
-    include/fmcwnet/detection/tone_map.hpp
-    include/fmcwnet/detection/waveform.hpp
-    include/fmcwnet/detection/zoom.hpp
-    include/fmcwnet/fmcwnet.hpp
-    include/fmcwnet/tracking.hpp
-    include/fmcwnet/tracking/assignment.hpp
-    include/fmcwnet/tracking/tracker.hpp)
+# Per concept: its umbrella header include/fmcwnet/<concept>.hpp and these include/fmcwnet/<concept>/
+# headers; plus include/fmcwnet/fmcwnet.hpp, the umbrella of all.
+set(FMCWNET_API_calibration
+    batch batch_spline calibrate checks epoch_solver faults faults_montecarlo geodesy layout
+    montecarlo simulate types)
+set(FMCWNET_API_core angles error limits random version)
+set(FMCWNET_API_detection
+    autocorrelation cfar clutter crb cube detector fft_chain music music_spectrum range_doppler refine
+    simulation subspace tone_map waveform zoom)
+set(FMCWNET_API_tracking assignment tracker)
+set(FMCWNET_PUBLIC_HEADERS include/fmcwnet/fmcwnet.hpp)
+foreach(concept calibration core detection tracking)
+  list(APPEND FMCWNET_PUBLIC_HEADERS include/fmcwnet/${concept}.hpp)
+  foreach(name ${FMCWNET_API_${concept}})
+    list(APPEND FMCWNET_PUBLIC_HEADERS include/fmcwnet/${concept}/${name}.hpp)
+  endforeach()
+endforeach()
 
 # The version header, generated from project(... VERSION ...) above (the one place it is written).
 set(FMCWNET_GENERATED_INCLUDE_DIR "${PROJECT_BINARY_DIR}/generated/include")

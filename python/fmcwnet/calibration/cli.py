@@ -30,6 +30,21 @@ from ..outputs import check_distinct, check_output, check_output_dir
 
 __all__ = ["register"]
 
+# plan-route's numeric settings: flag, default (None: the planner's), metavar, help.
+_ROUTE_SETTINGS = (
+    ("--max-length-m", 6700.0, "L", "flight length (default 6700: the paper's 11 min 10 s at 10 m/s)"),
+    ("--speed-mps", 10.0, "V", "drone speed (default 10)"),
+    ("--height-m", 20.0, "H", "drone height above the mean site height (default 20, the paper's)"),
+    ("--detection-range-m", 2500.0, "R", "slant detection range of every radar (default 2500)"),
+    ("--sigma-range-m", None, "S", "range noise where the sites give none (default 1.2, the paper's worst)"),
+    ("--sigma-azimuth-deg", None, "S", "azimuth noise where the sites give none (default 1.4, the paper's worst)"),
+    ("--scan-rate-hz", None, "F", "scan rate of every radar (default 0.5, the paper's slowest)"),
+    ("--target-deg", 0.1, "D", "target for the worst radar's 1-sigma bias bound (default 0.1)"),
+    ("--min-radial-speed-mps", 2.5, "V", "lowest |radial speed| toward any radar outside the turns (default 2.5)"),
+    ("--min-distance-m", 100.0, "D", "closest approach (default 100)"),
+    ("--turn-window-s", 5.0, "S", "radial speed not checked this long around a turn (default 5)"),
+)
+
 
 def register(sub: "argparse._SubParsersAction") -> None:
     """Add this concept's subcommands to the ``fmcwnet`` parser."""
@@ -82,26 +97,8 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p = add_command(sub, "plan-route", _plan_route, "plan the calibration route with the best worst-radar accuracy")
     p.add_argument("--sites", required=True, metavar="SITES.csv",
                    help="as for calibrate; optional columns sigma_range_m,sigma_azimuth_deg: each radar's noise")
-    p.add_argument("--max-length-m", type=float, default=6700.0, metavar="L",
-                   help="flight length (default 6700: the paper's 11 min 10 s at 10 m/s)")
-    p.add_argument("--speed-mps", type=float, default=10.0, metavar="V", help="drone speed (default 10)")
-    p.add_argument("--height-m", type=float, default=20.0, metavar="H",
-                   help="drone height above the mean site height (default 20, the paper's)")
-    p.add_argument("--detection-range-m", type=float, default=2500.0, metavar="R",
-                   help="slant detection range of every radar (default 2500)")
-    p.add_argument("--sigma-range-m", type=float, metavar="S",
-                   help="range noise where the sites give none (default 1.2, the paper's worst)")
-    p.add_argument("--sigma-azimuth-deg", type=float, metavar="S",
-                   help="azimuth noise where the sites give none (default 1.4, the paper's worst)")
-    p.add_argument("--scan-rate-hz", type=float, metavar="F",
-                   help="scan rate of every radar (default 0.5, the paper's slowest)")
-    p.add_argument("--target-deg", type=float, default=0.1, metavar="D",
-                   help="target for the worst radar's 1-sigma bias bound (default 0.1)")
-    p.add_argument("--min-radial-speed-mps", type=float, default=2.5, metavar="V",
-                   help="lowest |radial speed| toward any radar outside the turns (default 2.5)")
-    p.add_argument("--min-distance-m", type=float, default=100.0, metavar="D", help="closest approach (default 100)")
-    p.add_argument("--turn-window-s", type=float, default=5.0, metavar="S",
-                   help="radial speed not checked this long around a turn (default 5)")
+    for flag, default, metavar, help in _ROUTE_SETTINGS:
+        p.add_argument(flag, type=float, default=default, metavar=metavar, help=help)
     p.add_argument("--fit", default="clock,range-bias", metavar="clock,range-bias|none",
                    help="optional unknowns of the batch model in the bound (default both)")
     p.add_argument("--compare", metavar="ROUTE", help="a route to compare: triangle|square|FILE.json|WAYPOINTS.csv")
