@@ -10,6 +10,7 @@
 #include <fmcwnet/core/error.hpp>
 #include <fmcwnet/detection/autocorrelation.hpp>
 #include <fmcwnet/detection/music.hpp>
+#include <fmcwnet/detection/range_doppler.hpp>
 #include <fmcwnet/detection/simulation.hpp>
 #include <fmcwnet/detection/subspace.hpp>
 #include <fmcwnet/detection/waveform.hpp>
@@ -18,6 +19,7 @@
 
 #include <cmath>
 #include <complex>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -382,6 +384,20 @@ void bind_detection(py::module_& m) {
       .def_readonly("matrix", &AutocorrelationResult::R)
       .def_readonly("snapshots", &AutocorrelationResult::snapshots)
       .def_readonly("effective_snapshots", &AutocorrelationResult::effective_snapshots);
+
+  m.def(
+      "check_cube",
+      [](const py::object& cube, const std::optional<Waveform>& waveform) {
+        with_cube(cube, [&](auto v) {
+          if (waveform)
+            check_cube(v, *waveform, "detect");
+          else
+            require_finite(v);
+        });
+      },
+      py::arg("cube"), py::arg("waveform") = py::none(),
+      "The detectors' cube rule (range_doppler.hpp check_cube): a complex64/complex128 (L, P, N) "
+      "array of finite samples, with the waveform's shape when one is given; fmcwnet.InputError.");
 
   m.def(
       "autocorrelation",

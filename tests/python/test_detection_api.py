@@ -155,7 +155,7 @@ def test_bad_cube(radar, name, cube, text):
 def test_non_finite_sample(radar, frame, value):
     cube = frame.copy()
     cube[1, 7, 33] = value
-    with pytest.raises(InputError, match=r"non-finite sample at \[1, 7, 33\]"):
+    with pytest.raises(InputError, match=r"sample \(1, 7, 33\) is not finite"):
         detect(cube, radar, "fft")
 
 

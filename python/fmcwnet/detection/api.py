@@ -26,27 +26,13 @@ METHODS = ("music", "fft")
 
 
 def check_cube(cube: Any, radar: Optional[Radar] = None, *, source: Optional[str] = None) -> np.ndarray:
-    """Return ``cube`` as a C-contiguous complex array after checking rank, dtype, finiteness and
-    (given ``radar``) the shape (rx, chirps_per_frame, samples_per_chirp); InputError otherwise."""
-    if not isinstance(cube, np.ndarray):
-        raise InputError(f"must be a numpy array, got {type(cube).__name__}", source=source, field="cube")
-    if cube.ndim != 3:
-        raise InputError(f"must have rank 3 (L, P, N) = (rx, chirps, samples), got shape {cube.shape}",
-                         source=source, field="cube")
-    if cube.dtype not in (np.complex64, np.complex128):
-        raise InputError(f"dtype must be complex64 or complex128 (I + jQ), got {cube.dtype}", source=source,
-                         field="cube")
-    if radar is not None:
-        w = radar.waveform
-        want = (w.elements, w.chirps_per_frame, w.samples_per_chirp)
-        if cube.shape != want:
-            raise InputError(f"shape {cube.shape} does not match the waveform (tx x rx, chirps_per_frame, "
-                             f"samples_per_chirp) = {want}", source=source, field="cube")
-    finite = np.isfinite(cube)
-    if not finite.all():
-        l, p, n = np.argwhere(~finite)[0]
-        raise InputError(f"non-finite sample at [{l}, {p}, {n}] ({np.count_nonzero(~finite)} in all)",
-                         source=source, field="cube")
+    """Return ``cube`` as a C-contiguous complex array after the core's cube rule
+    (``_core.check_cube``: rank, dtype, finiteness and, given ``radar``, the shape (rx,
+    chirps_per_frame, samples_per_chirp)); InputError naming ``source`` and the field otherwise."""
+    try:
+        _core.check_cube(cube, None if radar is None else radar.waveform)
+    except InputError as exc:
+        raise InputError(exc.reason, source=source, field="cube") from None
     return np.ascontiguousarray(cube)
 
 
