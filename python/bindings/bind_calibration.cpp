@@ -143,13 +143,9 @@ void bind_calibration(py::module_& m) {
            ", std_rad=" + std::to_string(r.std_rad) + ")";
   });
 
-  py::class_<fc::CalibrationResult>(m, "CalibrationResult",
-                                    "Per-radar corrections and per-epoch data of one flight.")
-      .def_readonly("radars", &fc::CalibrationResult::radars)
-      .def(
-          "radar_columns",
-          [](const fc::CalibrationResult& r) { return columns_of(r.radars, paper_radar_fields()); },
-          "The fields of `radars` this method fills, as {name: array over the radars}.")
+  py::class_<fc::CalibrationResult> result(
+      m, "CalibrationResult", "Per-radar corrections and per-epoch data of one flight.");
+  def_radars(result, paper_radar_fields())
       .def_readonly("epochs", &fc::CalibrationResult::epochs)
       .def_readonly("rejected_poor_geometry", &fc::CalibrationResult::rejected_poor_geometry)
       .def_readonly("rejected_diverged", &fc::CalibrationResult::rejected_diverged)

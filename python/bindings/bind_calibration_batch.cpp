@@ -106,12 +106,9 @@ void bind_options(py::module_& m) {
 }
 
 void bind_result(py::module_& m) {
-  py::class_<fc::BatchResult>(m, "BatchResult", "Per-radar estimates of one batch calibration.")
-      .def_readonly("radars", &fc::BatchResult::radars)
-      .def(
-          "radar_columns",
-          [](const fc::BatchResult& r) { return columns_of(r.radars, batch_radar_fields()); },
-          "The fields of `radars` this method fills, as {name: array over the radars}.")
+  py::class_<fc::BatchResult> result(m, "BatchResult",
+                                     "Per-radar estimates of one batch calibration.");
+  def_radars(result, batch_radar_fields())
       .def_readonly("drone_height_m", &fc::BatchResult::drone_height_m)
       .def_readonly("drone_height_std_m", &fc::BatchResult::drone_height_std_m)
       .def_property_readonly("plot_status",

@@ -89,6 +89,17 @@ py::dict columns_of(const std::vector<S>& items, const Table& table) {
   return d;
 }
 
+// A calibration result's per-radar part: `radars` (the records) and `radar_columns()` (the fields
+// of `table`, the ones its method fills, as arrays over the radars).
+template <typename R, typename Table>
+py::class_<R>& def_radars(py::class_<R>& cls, const Table& table) {
+  cls.def_readonly("radars", &R::radars);
+  cls.def(
+      "radar_columns", [table](const R& r) { return columns_of(r.radars, table); },
+      "The fields of `radars` this method fills, as {name: array over the radars}.");
+  return cls;
+}
+
 // def_readonly for every field of the table.
 template <typename S, typename Table>
 void def_fields(py::class_<S>& cls, const Table& table) {
