@@ -158,9 +158,10 @@ void bind_calibration(py::module_& m) {
       .def_property_readonly(
           "epoch_iterations",
           [](const fc::CalibrationResult& r) { return to_i64(r.epoch_iterations); })
-      .def_property_readonly(
-          "drone_en_m",
-          [](const fc::CalibrationResult& r) { return array_of(r.drone_en_m, {r.epochs, 2}); })
+      .def_property_readonly("drone_en_m",
+                             [](const fc::CalibrationResult& r) {
+                               return array_of(r.drone_en_m, {r.epochs, 2});
+                             })
       .def_property_readonly("epoch_bias_rad", [](const fc::CalibrationResult& r) {
         return array_of(r.epoch_bias_rad, {r.epochs, Eigen::Index(r.radars.size())});
       });

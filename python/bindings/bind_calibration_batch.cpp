@@ -188,10 +188,11 @@ void bind_montecarlo(py::module_& m) {
                              [](const fc::FaultMonteCarloResult& r) {
                                return VecI64(r.false_plots_rejected.cast<std::int64_t>());
                              })
-      .def("summary", [](const fc::FaultMonteCarloResult& r) { return list_of(fc::summarize(r)); },
-           "Per radar, for 'paper' and 'batch': mean, std, rmse, p99 (99th percentile of |error|), "
-           "worst, worse_fraction, max_worsening_rad, failed_runs; and the batch RMSE over the RMS "
-           "bound.");
+      .def(
+          "summary", [](const fc::FaultMonteCarloResult& r) { return list_of(fc::summarize(r)); },
+          "Per radar, for 'paper' and 'batch': mean, std, rmse, p99 (99th percentile of |error|), "
+          "worst, worse_fraction, max_worsening_rad, failed_runs; and the batch RMSE over the RMS "
+          "bound.");
 
   m.def(
       "fault_summary",

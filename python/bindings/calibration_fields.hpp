@@ -23,8 +23,8 @@ namespace fmcwnet::python {
 // and as per-radar columns of each method's result (radar_columns()).
 inline auto common_radar_fields() {
   using S = calibration::RadarCalibration;
-  return std::make_tuple(field("bias_rad", &S::bias_rad), field("correction_rad", &S::correction_rad),
-                         field("std_rad", &S::std_rad),
+  return std::make_tuple(field("bias_rad", &S::bias_rad),
+                         field("correction_rad", &S::correction_rad), field("std_rad", &S::std_rad),
                          field("residual_rms_azimuth_rad", &S::residual_rms_azimuth_rad),
                          field("residual_rms_range_m", &S::residual_rms_range_m));
 }
@@ -72,8 +72,9 @@ py::object column_of(const std::vector<S>& items, M S::*member) {
       for (py::ssize_t k = 0; k < 2; ++k) v(i, k) = (items[std::size_t(i)].*member)[k];
     return std::move(a);
   } else {
-    using Out = std::conditional_t<std::is_same_v<M, bool>, bool,
-                                   std::conditional_t<std::is_same_v<M, int>, std::int64_t, double>>;
+    using Out =
+        std::conditional_t<std::is_same_v<M, bool>, bool,
+                           std::conditional_t<std::is_same_v<M, int>, std::int64_t, double>>;
     py::array_t<Out> a(n);
     auto v = a.template mutable_unchecked<1>();
     for (py::ssize_t i = 0; i < n; ++i) v(i) = static_cast<Out>(items[std::size_t(i)].*member);

@@ -465,9 +465,10 @@ class Solver {
       if (r.plots_used < kMinUsedPlots) {
         w << name << ": only " << r.plots_used
           << " plots fit the friend track; its bias is unreliable";
-      } else if (r.residual_chi2 > chi2_upper_quantile(r.residual_chi2_dof, opt_.warn_probability)) {
-        w << name << ": residuals exceed the noise model (chi2 " << r.residual_chi2 << " on " << r.residual_chi2_dof
-          << " dof)";
+      } else if (r.residual_chi2 >
+                 chi2_upper_quantile(r.residual_chi2_dof, opt_.warn_probability)) {
+        w << name << ": residuals exceed the noise model (chi2 " << r.residual_chi2 << " on "
+          << r.residual_chi2_dof << " dof)";
       } else if (r.drift_dof > 0 &&
                  r.drift_chi2 > chi2_upper_quantile(r.drift_dof, opt_.warn_probability)) {
         w << name << ": residuals drift during the flight (segment chi2 " << r.drift_chi2 << " on "
@@ -546,7 +547,7 @@ BatchResult calibrate_batch(const std::vector<RadarSite>& sites, const std::vect
 }
 
 BatchCrb batch_crb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
-               const DroneTrack& truth, const BatchOptions& options, const DroneTrack& gnss) {
+                   const DroneTrack& truth, const BatchOptions& options, const DroneTrack& gnss) {
   validate(sites, plots, options, gnss, false);
   FMCWNET_REQUIRE(truth.time_s.size() >= 2 && truth.enu_m.rows() == truth.time_s.size() &&
                       truth.time_s.allFinite() && truth.enu_m.allFinite(),

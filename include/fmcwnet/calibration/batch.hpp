@@ -69,7 +69,6 @@ struct BatchOptions {
   int max_outer_iterations = 4;  // noise re-estimation, gating and motion-prior reweighting passes
 };
 
-
 // Per-plot outcome, in input order.
 enum class PlotStatus : int { used = 0, gate = 1, outside_track = 2 };
 
@@ -114,7 +113,7 @@ struct BatchCrb {
 // with each site's sigma_range_m and sigma_azimuth_rad (required). Same unknowns and motion prior
 // as calibrate_batch with `options`; `gnss` adds the drone-track prior.
 BatchCrb batch_crb(const std::vector<RadarSite>& sites, const std::vector<Plot>& plots,
-               const DroneTrack& truth, const BatchOptions& options = {},
-               const DroneTrack& gnss = {});
+                   const DroneTrack& truth, const BatchOptions& options = {},
+                   const DroneTrack& gnss = {});
 
 }  // namespace fmcwnet::calibration

@@ -49,7 +49,7 @@ struct FaultMonteCarloResult {
   // bias + correction) for each method; NaN where a method produced no correction.
   RunMatrix before_rad, paper_rad, batch_rad;
   RunMatrix batch_std_rad;  // the batch solve's own standard errors
-  RunMatrix crb_rad;       // the batch model's bound at the truth (NaN without compute_crb)
+  RunMatrix crb_rad;        // the batch model's bound at the truth (NaN without compute_crb)
   RunMatrix sigma_range_m, sigma_azimuth_rad, scan_rate_hz;  // drawn per run
   RunMatrix clock_offset_s, range_bias_m;                    // drawn faults (0 when off)
   RunMatrix batch_clock_error_s;  // estimated - true, relative to radar 0 without a drone track
@@ -76,8 +76,8 @@ struct MethodErrorStats {
 struct FaultRadarSummary {
   MethodErrorStats paper, batch;
   int compared_runs = 0;         // runs with a correction from both methods
-  double crb_rms_rad = kNaN;    // sqrt(mean(crb^2)) over the compared runs with a bound
-  double rmse_over_crb = kNaN;  // batch RMSE / crb_rms_rad over those same runs
+  double crb_rms_rad = kNaN;     // sqrt(mean(crb^2)) over the compared runs with a bound
+  double rmse_over_crb = kNaN;   // batch RMSE / crb_rms_rad over those same runs
 };
 std::vector<FaultRadarSummary> summarize(const FaultMonteCarloResult& result);
 

@@ -41,9 +41,10 @@ struct Plot {
 struct RadarCalibration {
   double bias_rad = kNaN;        // measured = true + bias (eq. (3)); eq. (12) for the paper
   double correction_rad = kNaN;  // c = -bias (eq. (23))
-  double std_rad = kNaN;         // standard error (paper: spread / sqrt(epochs); batch: normal matrix)
-  double residual_rms_azimuth_rad = kNaN;  // paper: of wrap(per-epoch error - bias); batch: of plots
-  double residual_rms_range_m = kNaN;      // paper: at the epoch solutions; batch: of plots
+  double std_rad = kNaN;  // standard error (paper: spread / sqrt(epochs); batch: normal matrix)
+  double residual_rms_azimuth_rad =
+      kNaN;                            // paper: of wrap(per-epoch error - bias); batch: of plots
+  double residual_rms_range_m = kNaN;  // paper: at the epoch solutions; batch: of plots
   // The paper's method.
   int epochs_used = 0;  // epochs that used the radar
   // The batch solve.

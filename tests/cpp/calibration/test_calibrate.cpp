@@ -237,7 +237,8 @@ TEST(Calibrate, NoisyErrorWithinThreeSigmaOfTheDerivedStandardError) {
       ASSERT_GE(m, 639);
       for (Eigen::Index i = 0; i < n; ++i) {
         const double sigma = std::sqrt(var[i]) / m;
-        EXPECT_LT(std::abs(wrap_angle(r.radars[std::size_t(i)].bias_rad - s.bias_rad[i])), 3.0 * sigma)
+        EXPECT_LT(std::abs(wrap_angle(r.radars[std::size_t(i)].bias_rad - s.bias_rad[i])),
+                  3.0 * sigma)
             << layout << " seed " << seed << " radar " << i;
         // The reported standard error estimates the same sigma.
         EXPECT_NEAR(r.radars[std::size_t(i)].std_rad, sigma, 0.15 * sigma);
@@ -258,7 +259,8 @@ TEST(Calibrate, RowOrderDoesNotMatter) {
   const fc::CalibrationResult a = fc::calibrate(s.layout.sites, f.plots);
   const fc::CalibrationResult b = fc::calibrate(s.layout.sites, shuffled);
   EXPECT_EQ(a.epochs, b.epochs);
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(a.radars[std::size_t(i)].bias_rad, b.radars[std::size_t(i)].bias_rad);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_EQ(a.radars[std::size_t(i)].bias_rad, b.radars[std::size_t(i)].bias_rad);
 }
 
 // A route south of every radar: all azimuths cross +-180 deg, and the biases push them across;
@@ -286,7 +288,8 @@ TEST(Calibrate, AzimuthsAcrossPlusMinus180) {
     const fc::CalibrationResult r = fc::calibrate(s.layout.sites, f.plots, exact_options());
     EXPECT_GT(r.epochs, 100);  // the 0.5 Hz radar over 380 s, part of it beyond 2.5 km
     for (int i = 0; i < 3; ++i)  // interpolation error only (see the test above)
-      EXPECT_NEAR(wrap_angle(r.radars[std::size_t(i)].bias_rad - s.bias_rad[i]), 0.0, 1e-3) << b << " radar " << i;
+      EXPECT_NEAR(wrap_angle(r.radars[std::size_t(i)].bias_rad - s.bias_rad[i]), 0.0, 1e-3)
+          << b << " radar " << i;
   }
 }
 
@@ -300,7 +303,9 @@ TEST(Calibrate, BiasesNearPlusMinus180) {
     const fc::CalibrationResult r = fc::calibrate(s.layout.sites, f.plots, exact_options());
     EXPECT_GE(r.epochs, 600) << b;
     for (int i = 0; i < 3; ++i)
-      EXPECT_NEAR(wrap_angle(r.radars[std::size_t(i)].bias_rad - s.bias_rad[i]), 0.0, deg_to_rad(0.1)) << b;
+      EXPECT_NEAR(wrap_angle(r.radars[std::size_t(i)].bias_rad - s.bias_rad[i]), 0.0,
+                  deg_to_rad(0.1))
+          << b;
   }
 }
 

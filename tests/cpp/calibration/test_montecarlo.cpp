@@ -51,8 +51,8 @@ TEST(MonteCarlo, OneRunAsAFlightIsThatRun) {
     const fc::CalibrationResult cal = fc::calibrate(layout.sites, flight.plots, o.calibration);
     EXPECT_EQ(cal.epochs, mc.epochs[r]);
     for (Eigen::Index i = 0; i < sc.bias_rad.size(); ++i)
-      EXPECT_NEAR(fmcwnet::wrap_angle(sc.bias_rad[i] + cal.radars[std::size_t(i)].correction_rad), mc.after_rad(r, i),
-                  1e-12);
+      EXPECT_NEAR(fmcwnet::wrap_angle(sc.bias_rad[i] + cal.radars[std::size_t(i)].correction_rad),
+                  mc.after_rad(r, i), 1e-12);
   }
 }
 
