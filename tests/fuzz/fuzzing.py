@@ -4,8 +4,9 @@ A target is a function ``read(path)`` over one input file. The contract under te
 README's: bad input raises :class:`fmcwnet.InputError` (one line) -- anything else (another
 exception, a crash, a hang, a multi-line message) is a finding. ``main(read, suffix)`` runs the
 target under atheris (libFuzzer flags on the command line, e.g. ``-max_total_time=600``);
-``replay(read, suffix, paths)`` runs it over saved inputs (the seed corpus and past findings),
-which is what tests/python/test_fuzz_corpora.py does in the default suite.
+``replay(read, suffix, paths)`` runs it over saved inputs (the seed corpus and past findings);
+``python fuzzing.py TARGET`` does that for one target (tests/python/test_fuzz_corpora.py runs it
+in a child process with a time limit, so a hang in native code fails the test instead of the suite).
 """
 
 from __future__ import annotations
@@ -51,6 +52,11 @@ def replay(read: Reader, suffix: str, paths: Iterable[Path]) -> int:
     return count
 
 
+def saved_inputs(target: str) -> list:
+    """The seed corpus and the past findings of ``target``."""
+    return [p for d in (SEEDS / target, FINDINGS / target) if d.is_dir() for p in sorted(d.iterdir())]
+
+
 def main(read: Reader, suffix: str) -> None:
     """Fuzz ``read`` with atheris; the Python package is instrumented for coverage."""
     import atheris
@@ -77,3 +83,12 @@ def instrumented() -> None:
 def target_name(file: str) -> str:
     """``fuzz_sites.py`` -> ``sites``."""
     return Path(file).stem[len("fuzz_"):]
+
+
+if __name__ == "__main__":  # replay one target's saved inputs: python fuzzing.py TARGET
+    import importlib
+
+    name = sys.argv[1]
+    module = importlib.import_module(f"fuzz_{name}")
+    files = saved_inputs(name)
+    print(replay(module.read, module.SUFFIX, files), "of", len(files))

@@ -208,6 +208,16 @@ def test_scan_rate_that_would_hang_plan_route(flight, run_cli, assert_one_line_e
     assert_one_line_error(proc, "--scan-rate-hz")
 
 
+def test_damaged_hdf5_heap_that_would_hang_libhdf5(tmp_path, run_cli, assert_one_line_error):
+    # a fuzzer's mutation: a global heap object of size 0, on which libhdf5's decode loops forever
+    src = Path(__file__).resolve().parents[1] / "fuzz" / "findings" / "recording" / "global_heap_object_size_zero.h5"
+    rec = tmp_path / "rec.h5"
+    rec.write_bytes(src.read_bytes())
+    proc = run_cli("detect-stream", rec, "-o", tmp_path / "plots.csv", timeout=60)
+    assert_one_line_error(proc, "rec.h5", "global heap")
+    assert not (tmp_path / "plots.csv").exists()
+
+
 def test_music_work_is_bounded_in_the_core():
     w = _core.Waveform()
     with pytest.raises(InputError) as err:  # refused where the options are made or used, never run

@@ -37,6 +37,21 @@ def test_hdf5_round_trip_is_bit_exact(tmp_path, radar):
     assert np.array_equal(np.stack([c for _, c in got]), frames)
     with h5py.File(path, "r") as f:  # one frame per chunk: frame-by-frame reads touch one chunk each
         assert f["frames"].chunks == (1,) + frames.shape[1:]
+        # text attributes are fixed-length UTF-8: no variable-length value, so no global heap to decode
+        assert not any(f.attrs.get_id(name).dtype.hasobject for name in f.attrs)
+    assert b"GCOL" not in path.read_bytes()
+
+
+def test_legacy_variable_length_text_attributes_still_read(tmp_path, radar):
+    path = recording.write(tmp_path / "rec.h5", radar, _frames(radar, 2), [0.0, 0.1], radar_id="r1")
+    with h5py.File(path, "r+") as f:  # as recordings were written before: variable-length strings
+        for name in ("radar_id", "radar_json"):
+            text = f.attrs[name].decode()
+            del f.attrs[name]
+            f.attrs[name] = text
+    assert b"GCOL" in path.read_bytes()
+    with recording.open(path) as rec:
+        assert (rec.radar_id, len(rec)) == ("r1", 2)
 
 
 def test_int16_recording_keeps_adc_counts(tmp_path, radar):

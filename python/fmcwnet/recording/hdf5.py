@@ -17,6 +17,7 @@ import numpy as np
 from ..detection.radar import Radar, radar_from_dict
 from ..errors import InputError
 from ..atomic_output import AtomicOutput
+from .hdf5_heap import check_global_heaps
 from .source import (FrameSource, Reader, check_frame_shape, check_heading, check_site, check_times, read_magic,
                      register_reader)
 
@@ -41,6 +42,7 @@ class Hdf5Recording(FrameSource):
     def __init__(self, path: PathLike, *, radar: Optional[Radar] = None) -> None:
         h5py = _h5py()
         self.source = os.fspath(path)
+        self._heaps_checked = False
         try:
             self._file = h5py.File(self.source, "r")
         except FileNotFoundError:
@@ -64,10 +66,10 @@ class Hdf5Recording(FrameSource):
         for name in ("radar_json", "radar_id"):
             if name not in f.attrs:
                 raise InputError("missing attribute", source=src, field=name)
-        self.radar_id = _text_attr(f.attrs["radar_id"], src, "radar_id")
+        self.radar_id = _text_attr(self._attr("radar_id"), src, "radar_id")
         if not self.radar_id.strip():
             raise InputError("must not be empty", source=src, field="radar_id")
-        text = _text_attr(f.attrs["radar_json"], src, "radar_json")
+        text = _text_attr(self._attr("radar_json"), src, "radar_json")
         try:
             doc = json.loads(text)
         except json.JSONDecodeError as exc:
@@ -77,9 +79,21 @@ class Hdf5Recording(FrameSource):
         self._frames = f["frames"]
         self.dtype = check_frame_shape(self._frames.shape, self._frames.dtype, self.radar, src, "/frames")
         ds = f["time_s"]
-        self.time_s = check_times(ds[()], self._frames.shape[0], src, "/time_s")
-        self.site = check_site(_text_attr(f.attrs["site"], src, "site"), src) if "site" in f.attrs else None
-        self.heading_deg = check_heading(f.attrs["heading_deg"], src) if "heading_deg" in f.attrs else None
+        frames = self._frames.shape[0]
+        if ds.shape != (frames,) or ds.dtype.kind not in "iuf":  # checked before reading: no vlen, no size
+            raise InputError(f"must be ({frames},) numbers, one time per frame, got {ds.dtype} {ds.shape}",
+                             source=src, field="/time_s")
+        self.time_s = check_times(ds[()], frames, src, "/time_s")
+        self.site = check_site(_text_attr(self._attr("site"), src, "site"), src) if "site" in f.attrs else None
+        self.heading_deg = check_heading(self._attr("heading_deg"), src) if "heading_deg" in f.attrs else None
+
+    def _attr(self, name: str) -> Any:
+        """An attribute's value; a variable-length one only once the file's global heaps are checked
+        (libhdf5's decode of a damaged heap never ends: hdf5_heap.py)."""
+        if self._file.attrs.get_id(name).dtype.hasobject and not self._heaps_checked:
+            check_global_heaps(self.source, self.source)
+            self._heaps_checked = True
+        return self._file.attrs[name]
 
     def _read(self, index: int) -> np.ndarray:
         try:
@@ -101,6 +115,13 @@ def _text_attr(value: Any, source: str, field: str) -> str:
     if isinstance(value, str):
         return value
     raise InputError(f"must be text, got {type(value).__name__}", source=source, field=field)
+
+
+def _text_attr_write(f: Any, name: str, text: str) -> None:
+    """Text as a fixed-length UTF-8 string: no variable-length value, so no global heap in our files."""
+    data = text.encode("utf-8")
+    f.attrs.create(name, np.array(data, dtype=f"S{max(len(data), 1)}"),
+                   dtype=_h5py().string_dtype("utf-8", max(len(data), 1)))
 
 
 class Writer(AtomicOutput):
@@ -135,11 +156,11 @@ class Writer(AtomicOutput):
         try:
             self._file = h5py.File(self.tmp_path, "w")
             f = self._file
-            f.attrs["radar_json"] = json.dumps(radar.to_dict(), indent=2)
-            f.attrs["radar_id"] = radar_id
+            _text_attr_write(f, "radar_json", json.dumps(radar.to_dict(), indent=2))
+            _text_attr_write(f, "radar_id", radar_id)
             f.attrs["format_version"] = FORMAT_VERSION
             if site is not None:
-                f.attrs["site"] = json.dumps(site)
+                _text_attr_write(f, "site", json.dumps(site))
             if heading is not None:
                 f.attrs["heading_deg"] = heading
             self._frames = f.create_dataset("frames", shape=(0,) + self._shape, maxshape=(None,) + self._shape,
