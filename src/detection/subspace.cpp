@@ -105,11 +105,16 @@ HermitianEigensystem::HermitianEigensystem(const Eigen::MatrixXcd& R) {
   tri_.compute(R);
   diag_ = tri_.diagonal();
   sub_ = tri_.subDiagonal();
+  // Eigen's tridiagonal QR deflates on (sub / eps)^2 <= |d_i| + |d_i+1|, which is not scale
+  // invariant: compute() scales to a unit maximum first, computeFromTridiagonal does not, so this
+  // does (a cube scaled by 1e-20 gave other eigenvalues, model orders and detections).
+  double scale = std::max(diag_.cwiseAbs().maxCoeff(), sub_.size() ? sub_.cwiseAbs().maxCoeff() : 0.0);
+  if (!(scale > 0.0)) scale = 1.0;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
-  es.computeFromTridiagonal(diag_, sub_, Eigen::EigenvaluesOnly);  // ascending
+  es.computeFromTridiagonal(diag_ / scale, sub_ / scale, Eigen::EigenvaluesOnly);  // ascending
   FMCWNET_REQUIRE(es.info() == Eigen::Success,
                   "hermitian_eig: the eigen-decomposition did not converge");
-  values_ = es.eigenvalues().reverse();
+  values_ = es.eigenvalues().reverse() * scale;
 }
 
 Eigen::MatrixXcd HermitianEigensystem::leading_vectors(int count) const {

@@ -70,3 +70,22 @@ def test_bad_input_names_the_field(radar, frame):
     bad[1, 2, 3] = np.nan
     with pytest.raises(InputError, match=r"\(1, 2, 3\)"):
         detector.process(bad)
+
+
+@pytest.mark.parametrize("method", ["music", "zoom", "fft"])
+def test_detections_do_not_depend_on_the_cube_scale(radar, method):
+    # Scaling the cube scales signal and noise alike: every threshold is relative, so the same
+    # drones at the same place, their power shifted by 20 log10(scale). (An absolute deflation test in
+    # the tridiagonal eigen-solver once gave a cube scaled by 1e-20 other model orders and a
+    # spurious detection.)
+    cube = simulate_frame(radar, [Target(130.0, math.radians(-15.0), -6.5, 20.0),
+                                  Target(80.0, math.radians(10.0), 4.2, 20.0)], seed=3, dtype=np.complex128)
+    detector = Detector(radar, threads=1, method=method)
+    base = detector.process(cube).detections
+    assert len(base) == 2
+    for scale in (1e-20, 1e20):
+        got = detector.process(cube * scale).detections
+        assert len(got) == len(base), scale
+        for name in ("range_m", "azimuth_deg", "radial_velocity_mps"):  # rounding, far below the CRB
+            np.testing.assert_allclose(got[name], base[name], rtol=0, atol=1e-6, err_msg=f"{name} at {scale}")
+        np.testing.assert_allclose(got["power_db"], base["power_db"] + 20.0 * math.log10(scale), atol=1e-6)

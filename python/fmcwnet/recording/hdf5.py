@@ -47,11 +47,16 @@ class Hdf5Recording(FrameSource):
             self._file = h5py.File(self.source, "r")
         except FileNotFoundError:
             raise InputError("file not found", source=self.source) from None
-        except (OSError, ValueError) as exc:
-            raise InputError(f"not a readable HDF5 recording (truncated or damaged? {' '.join(str(exc).split())})",
-                             source=self.source) from None
+        except (OSError, KeyError, ValueError, RuntimeError, TypeError) as exc:
+            raise _damaged(exc, self.source) from None
         try:
             self._load(radar)
+        except InputError:
+            self._file.close()
+            raise
+        except (OSError, KeyError, ValueError, RuntimeError, TypeError) as exc:  # libhdf5 on damaged metadata
+            self._file.close()
+            raise _damaged(exc, self.source) from None
         except BaseException:
             self._file.close()
             raise
@@ -98,12 +103,18 @@ class Hdf5Recording(FrameSource):
     def _read(self, index: int) -> np.ndarray:
         try:
             return self._frames[index]
-        except (OSError, ValueError, RuntimeError) as exc:
-            raise InputError(f"cannot read frame {index} (truncated or damaged? {' '.join(str(exc).split())})",
-                             source=self.source, field="/frames") from None
+        except (OSError, KeyError, ValueError, RuntimeError, TypeError) as exc:
+            raise _damaged(exc, self.source, "/frames", f"cannot read frame {index}") from None
 
     def close(self) -> None:
         self._file.close()
+
+
+def _damaged(exc: BaseException, source: str, field: Optional[str] = None,
+             what: str = "not a readable HDF5 recording") -> InputError:
+    """libhdf5's complaint about a damaged file as one line naming the file."""
+    reason = " ".join(str(exc).split()) or type(exc).__name__
+    return InputError(f"{what} (truncated or damaged? {reason})", source=source, field=field)
 
 
 def _text_attr(value: Any, source: str, field: str) -> str:
