@@ -255,7 +255,17 @@ def test_paper_method_with_two_radars_warns(tmp_path, flight, run_cli):
     proc = run_cli("calibrate", sites, plots, "--method", "paper", "-o", tmp_path / "c.json")
     assert proc.returncode == 0, proc.stderr
     assert "no redundancy" in proc.stderr
-    assert any("no redundancy" in w for w in json.loads((tmp_path / "c.json").read_text())["warnings"])
+    warnings = json.loads((tmp_path / "c.json").read_text())["warnings"]
+    assert any("no redundancy" in w for w in warnings)
+    # the batch solve's drone height moves the biases by several of the paper's standard errors
+    assert "disagrees with the drone height the batch solve estimates" in proc.stderr
+    assert any("disagrees with the drone height" in w for w in warnings)
+
+
+def test_paper_method_elevation_checked_quietly_where_it_holds(flight, run_cli):
+    proc = run_cli("calibrate", flight / "sites.csv", flight / "plots.csv", "--method", "paper")
+    assert proc.returncode == 0, proc.stderr
+    assert "warning" not in proc.stderr  # three radars spread out: the assumed 5 deg moves no bias
 
 
 def test_huge_target_snr_is_refused(tmp_path, run_cli, assert_one_line_error):

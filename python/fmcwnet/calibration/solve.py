@@ -18,7 +18,7 @@ from ..errors import InputError
 from .report import TRUTH_HEAD, deg_or_none, deg_text, table, truth_cells
 from .io import Plots, Sites
 
-__all__ = ["Calibration", "calibrate", "apply_corrections", "make_options"]
+__all__ = ["Calibration", "calibrate", "apply_corrections", "assumed_elevation_warning", "make_options"]
 
 METHOD = "paper"
 
@@ -162,14 +162,16 @@ def check_drone_height(sites: Sites, plots: Plots, drone_height_m: float) -> Non
 
 
 def calibrate(sites: Sites, plots: Plots, *, options: Optional["_core.CalibrationOptions"] = None,
-              assumed_elevation_rad: Optional[float] = None, drone_height_m: Optional[float] = None) -> Calibration:
+              assumed_elevation_rad: Optional[float] = None, drone_height_m: Optional[float] = None,
+              check_elevation: bool = True) -> Calibration:
     """Calibrate the network of ``sites`` from the friend drone's ``plots`` (the paper's method).
 
     ``assumed_elevation_rad`` (default 5 deg) is used for plots without a measured elevation;
     ``drone_height_m`` (in the sites' vertical datum: ellipsoidal height for geodetic sites, the
     up coordinate for ENU sites; :func:`check_drone_height`) replaces elevations by the exact
     geometry. Raises :class:`~fmcwnet.InputError` naming the plots file (and row) on bad input or
-    when no epoch is common to enough radars.
+    when no epoch is common to enough radars. With ``check_elevation`` (the default) an assumed
+    elevation is checked against the batch solve's drone height (:func:`assumed_elevation_warning`).
     """
     if options is None:
         options = make_options(assumed_elevation_rad=assumed_elevation_rad, drone_height_m=drone_height_m,
@@ -186,6 +188,11 @@ def calibrate(sites: Sites, plots: Plots, *, options: Optional["_core.Calibratio
         raise in_files(exc, sites, plots) from None
     n = len(sites)
     warnings = list(r.warnings)
+    if check_elevation and not math.isfinite(options.drone_height_m) and np.isnan(plots.elevation_rad).any():
+        w = assumed_elevation_warning(sites, plots, np.asarray(r.bias_rad), np.asarray(r.std_rad),
+                                      options.assumed_elevation_rad)
+        if w is not None:
+            warnings.append(w)
     return Calibration(radar=list(sites.radar), bias_rad=np.asarray(r.bias_rad),
                        correction_rad=np.asarray(r.correction_rad), std_rad=np.asarray(r.std_rad),
                        radar_epochs=np.asarray(r.radar_epochs),
@@ -197,6 +204,42 @@ def calibrate(sites: Sites, plots: Plots, *, options: Optional["_core.Calibratio
                        epoch_iterations=np.asarray(r.epoch_iterations),
                        rejected_poor_geometry=int(r.rejected_poor_geometry),
                        rejected_diverged=int(r.rejected_diverged), core=r)
+
+
+# The assumed elevation is refuted when the drone height the batch solve estimates moves a
+# radar's bias by more than this many of the paper's own standard errors.
+ELEVATION_TOLERANCE_STD = 1.0
+
+
+def assumed_elevation_warning(sites: Sites, plots: Plots, bias_rad: np.ndarray, std_rad: np.ndarray,
+                              elevation_rad: float) -> Optional[str]:
+    """The paper's eq. (5) assumes one elevation for plots without one. The batch solve estimates
+    the drone's height from every plot; the paper's method rerun with that height (exact geometry)
+    shows what the assumption did to the biases. A move of more than ELEVATION_TOLERANCE_STD of the
+    radar's standard error is a warning, as is a height the batch solve cannot estimate."""
+    from .batch_solve import calibrate_batch
+
+    assumed = f"the assumed elevation {math.degrees(elevation_rad):g} deg"
+    try:
+        batch = calibrate_batch(sites, plots)
+    except InputError as exc:
+        return f"{assumed} could not be checked: the batch solve failed ({exc.reason})"
+    height, height_std = batch.drone_height_m, batch.drone_height_std_m
+    if not (math.isfinite(height) and math.isfinite(height_std)):
+        return f"{assumed} could not be checked: the batch solve cannot estimate the drone height"
+    try:
+        exact = calibrate(sites, plots, drone_height_m=height, check_elevation=False)
+    except InputError as exc:
+        return f"{assumed} could not be checked at the estimated drone height {height:.1f} m ({exc.reason})"
+    moved = np.abs(np.asarray(_core.wrap_angle(bias_rad - exact.bias_rad)))
+    ratio = moved / std_rad
+    if not np.isfinite(ratio).any() or np.nanmax(ratio) <= ELEVATION_TOLERANCE_STD:
+        return None
+    i = int(np.nanargmax(ratio))
+    return (f"{assumed} disagrees with the drone height the batch solve estimates ({height:.1f} +- "
+            f"{height_std:.1f} m): at that height radar {sites.radar[i]}'s bias moves by "
+            f"{math.degrees(moved[i]):.3g} deg, {ratio[i]:.1f} standard errors (give --drone-height-m "
+            f"{height:.1f} or use the batch method)")
 
 
 def apply_corrections(plots: Plots, calibration: Calibration) -> np.ndarray:
