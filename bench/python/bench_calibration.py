@@ -51,7 +51,7 @@ def main() -> int:
                   range_m=np.asarray(data["range_m"]), azimuth_rad=np.asarray(data["azimuth_rad"]),
                   elevation_rad=np.full(np.asarray(data["time_s"]).size, np.nan))
 
-    result = calibrate(sites, plots)
+    result = calibrate(sites, plots, check_elevation=False)  # the method alone: no batch check
     members = np.isfinite(result.epoch_bias_rad)
 
     def reference():
@@ -60,7 +60,7 @@ def main() -> int:
 
     ref = reference()
     diff = np.abs(np.remainder(ref.bias_rad - result.bias_rad + math.pi, 2 * math.pi) - math.pi)
-    t_core = best_of(lambda: calibrate(sites, plots), args.repeats)
+    t_core = best_of(lambda: calibrate(sites, plots, check_elevation=False), args.repeats)
     t_ref = best_of(reference, args.reference_repeats)
 
     print(f"layout {layout.name}: {n} radars, {plots.time_s.size} plots, {result.epochs} epochs, "
