@@ -332,6 +332,17 @@ void bind_calibration(py::module_& m) {
       "2e-2h), and the bias limit: {sigma_range_set_m, sigma_azimuth_set_rad, scan_rate_set_hz, "
       "max_bias_rad}.");
   m.def(
+      "check_study",
+      [](const LayoutArg& layout, int runs, int threads) {
+        fc::MonteCarloOptions o;
+        o.runs = runs;
+        o.threads = threads;
+        fc::validate(o, static_cast<int>(layout_of(layout).sites.size()));
+      },
+      py::arg("layout"), py::arg("runs"), py::arg("threads") = 0,
+      "The core's checks of a whole study's counts (every chunk together: the runs' memory "
+      "budget, threads), before any work; InputError naming the field.");
+  m.def(
       "run_settings",
       [](const LayoutArg& layout, std::uint64_t run, std::uint64_t seed) {
         fc::MonteCarloOptions o;

@@ -114,6 +114,10 @@ def test_unwritable_output_folder_is_refused_before_the_work(tmp_path, flight, r
 @pytest.mark.parametrize("args, field", [
     (("montecarlo", "--layout", "triangle", "--runs", "3000000000"), "runs"),
     (("montecarlo", "--layout", "triangle", "--runs", "2000000000"), "runs"),
+    # each chunk within the budget, their sum (30 GB of per-run results) not: refused before any chunk
+    (("montecarlo", "--layout", "triangle", "--runs", "200000000", "--chunk-runs", "100000"), "--runs"),
+    (("montecarlo", "--layout", "square", "--faults", "realistic", "--runs", "200000000", "--chunk-runs", "1000"),
+     "--runs"),
     (("montecarlo", "--layout", "triangle", "--runs", "10", "--seed", "99999999999999999999"), "seed"),
     (("montecarlo", "--layout", "triangle", "--runs", "10", "--threads", "99999999999"), "threads"),
     (("simulate-flight", "--layout", "triangle", "--seed", "99999999999999999999", "-o", "OUT"), "--seed"),

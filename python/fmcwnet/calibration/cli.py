@@ -214,7 +214,7 @@ def _montecarlo(args: argparse.Namespace) -> int:
     from ..executors import executor_for
     from .io import write_json
     from .fault_figures import FAULT_FIGURE
-    from .montecarlo import check_chunking, layout_data, montecarlo_report, paper_study
+    from .montecarlo import check_chunking, check_study_budget, layout_data, montecarlo_report, paper_study
     from .plotting import MONTECARLO_FIGURES
 
     runs = args.runs if args.runs is not None else FAULT_RUNS if args.faults is not None else PAPER_RUNS
@@ -227,6 +227,7 @@ def _montecarlo(args: argparse.Namespace) -> int:
         except InputError as exc:
             raise InputError(exc.reason, field="--faults") from None
     layout = layout_data(args.layout)  # checks the layout before connecting anywhere
+    check_study_budget(layout, runs)  # every chunk together, before a cluster is asked
     out = Path(args.output) if args.output else None
     if out is not None:  # refuse the outputs before the study, writing nothing
         names = ("summary.json", FAULT_FIGURE) if args.faults is not None else ("summary.json", *MONTECARLO_FIGURES)

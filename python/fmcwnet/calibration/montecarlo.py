@@ -156,6 +156,17 @@ def check_chunking(runs: Optional[int], *, seed: int, threads: Optional[int], ch
                              field=f"{name} ({CHUNK_FLAGS[name]})")
 
 
+def check_study_budget(data: LayoutData, runs: int) -> None:
+    """The core's budget of the whole study (the sum over chunks, which are each within it alone),
+    before any chunk runs: the flag named."""
+    try:
+        _core.check_study(_core.Layout(*data), runs)
+    except InputError as exc:
+        if exc.field in CHUNK_FLAGS:
+            raise InputError(exc.reason, field=f"{exc.field} ({CHUNK_FLAGS[exc.field]})") from None
+        raise
+
+
 def run_chunked(worker: Callable[..., Dict[str, np.ndarray]], data: LayoutData, runs: int, *,
                 seed: int, threads: Optional[int], chunk_runs: Optional[int],
                 executor: Optional[concurrent.futures.Executor], extra: Tuple[Any, ...] = (),
@@ -165,6 +176,7 @@ def run_chunked(worker: Callable[..., Dict[str, np.ndarray]], data: LayoutData, 
     in run order and the wall time. Defaults: locally one chunk on all cores (``threads`` 0); on
     an executor :data:`DEFAULT_CHUNKS` chunks of ``threads`` 1 (the executor is the parallelism)."""
     check_chunking(runs, seed=seed, threads=threads, chunk_runs=chunk_runs)
+    check_study_budget(data, runs)
     if threads is None:
         threads = 0 if executor is None else 1
     show = sys.stderr.isatty() if progress is None else progress
