@@ -256,7 +256,7 @@ def _hist(ax, values: np.ndarray, bins, xlabel: str, title: str) -> None:
     counts, edges = np.histogram(values, bins=bins)
     ax.stairs(counts, edges, fill=True, color="C0")
     ax.set_xlim(edges[0], edges[-1])
-    ax.set_title(f"{title} ({values.size} runs)", fontsize=8)
+    ax.set_title(f"{title} ({values.size} runs)", fontsize=8, y=1.0, pad=3)  # y given: no title-position search over the ticks
     ax.set_xlabel(xlabel, fontsize=8)
     ax.tick_params(labelsize=7)
     ax.locator_params(axis="x", nbins=5)
