@@ -54,6 +54,6 @@ def read(path: str) -> object:
 
 
 if __name__ == "__main__":
-    fuzzing.instrumented()
+    fuzzing.instrumented("asterix", "asterix.base", "asterix.generated")  # coverage inside libasterix too
     import fmcwnet.asterix  # noqa: F401  (libasterix's import is not the first input's time)
     fuzzing.main(read, SUFFIX)

@@ -68,11 +68,14 @@ def main(read: Reader, suffix: str) -> None:
     atheris.Fuzz()
 
 
-def instrumented() -> None:
-    """Import fmcwnet under atheris' coverage instrumentation (call before importing readers)."""
+def instrumented(*libraries: str) -> None:
+    """Import fmcwnet (and the pure-Python ``libraries`` a target parses with, e.g. libasterix)
+    under atheris' coverage instrumentation (call before importing readers)."""
     import atheris
 
-    with atheris.instrument_imports(include=["fmcwnet"]):
+    with atheris.instrument_imports(include=["fmcwnet", *libraries]):
+        for name in libraries:
+            __import__(name)
         import fmcwnet  # noqa: F401
         import fmcwnet.calibration.flight  # noqa: F401
         import fmcwnet.calibration.io  # noqa: F401

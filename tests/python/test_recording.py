@@ -117,9 +117,17 @@ def _damage(path, how):
             doc = json.loads(f.attrs["radar_json"])
             doc["waveform"]["rx"] = 0
             f.attrs["radar_json"] = json.dumps(doc)
+        elif how == "extent":  # a billion frames declared in a small file (chunks never written)
+            f["frames"].resize(10**9, axis=0)
+            f["time_s"].resize(10**9, axis=0)
+        elif how == "time type":
+            del f["time_s"]
+            f["time_s"] = np.array([b"0", b"1", b"2", b"3"], dtype=h5py.string_dtype())
 
 
 @pytest.mark.parametrize("how, message", [
+    ("extent", "time_s.*memory budget"),
+    ("time type", "time_s.*numbers"),
     ("times", "time_s.*must increase: frame 2"),
     ("attribute", "radar_json.*missing attribute"),
     ("shape", "frames.*must have shape"),

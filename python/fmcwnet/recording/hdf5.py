@@ -14,6 +14,7 @@ from typing import Any, Iterable, Mapping, Optional, Union
 
 import numpy as np
 
+from .. import _core
 from ..detection.radar import Radar, radar_from_dict
 from ..errors import InputError
 from ..atomic_output import AtomicOutput
@@ -88,6 +89,9 @@ class Hdf5Recording(FrameSource):
         if ds.shape != (frames,) or ds.dtype.kind not in "iuf":  # checked before reading: no vlen, no size
             raise InputError(f"must be ({frames},) numbers, one time per frame, got {ds.dtype} {ds.shape}",
                              source=src, field="/time_s")
+        if 8 * frames > _core.MEMORY_BUDGET_BYTES:  # the times are read whole
+            raise InputError(f"{frames} frames: their times need {8 * frames / 2**30:.3g} GiB, more than the memory "
+                             f"budget of {_core.MEMORY_BUDGET_BYTES / 2**30:g} GiB", source=src, field="/time_s")
         self.time_s = check_times(ds[()], frames, src, "/time_s")
         self.site = check_site(_text_attr(self._attr("site"), src, "site"), src) if "site" in f.attrs else None
         self.heading_deg = check_heading(self._attr("heading_deg"), src) if "heading_deg" in f.attrs else None
