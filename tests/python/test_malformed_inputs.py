@@ -213,12 +213,13 @@ def test_scan_rate_that_would_hang_plan_route(flight, run_cli, assert_one_line_e
 
 
 def test_damaged_hdf5_heap_that_would_hang_libhdf5(tmp_path, run_cli, assert_one_line_error):
-    # a fuzzer's mutation: a global heap object of size 0, on which libhdf5's decode loops forever
+    # a fuzzer's mutation: a global heap object of size 0, on which libhdf5's decode loops forever;
+    # the attribute's type is read, its value never
     src = Path(__file__).resolve().parents[1] / "fuzz" / "findings" / "recording" / "global_heap_object_size_zero.h5"
     rec = tmp_path / "rec.h5"
     rec.write_bytes(src.read_bytes())
     proc = run_cli("detect-stream", rec, "-o", tmp_path / "plots.csv", timeout=60)
-    assert_one_line_error(proc, "rec.h5", "global heap")
+    assert_one_line_error(proc, "rec.h5", "variable-length")
     assert not (tmp_path / "plots.csv").exists()
 
 

@@ -42,16 +42,15 @@ def test_hdf5_round_trip_is_bit_exact(tmp_path, radar):
     assert b"GCOL" not in path.read_bytes()
 
 
-def test_legacy_variable_length_text_attributes_still_read(tmp_path, radar):
+def test_variable_length_attributes_are_refused_unread(tmp_path, radar):
     path = recording.write(tmp_path / "rec.h5", radar, _frames(radar, 2), [0.0, 0.1], radar_id="r1")
-    with h5py.File(path, "r+") as f:  # as recordings were written before: variable-length strings
-        for name in ("radar_id", "radar_json"):
-            text = f.attrs[name].decode()
-            del f.attrs[name]
-            f.attrs[name] = text
-    assert b"GCOL" in path.read_bytes()
-    with recording.open(path) as rec:
-        assert (rec.radar_id, len(rec)) == ("r1", 2)
+    with h5py.File(path, "r+") as f:  # as recordings were written before: a variable-length string
+        text = f.attrs["radar_id"].decode()
+        del f.attrs["radar_id"]
+        f.attrs["radar_id"] = text
+    with pytest.raises(InputError, match="variable-length") as err:  # libhdf5 reads those without bounds
+        recording.open(path)
+    assert err.value.field == "radar_id"
 
 
 def test_int16_recording_keeps_adc_counts(tmp_path, radar):
@@ -116,7 +115,7 @@ def _damage(path, how):
         elif how == "radar":
             doc = json.loads(f.attrs["radar_json"])
             doc["waveform"]["rx"] = 0
-            f.attrs["radar_json"] = json.dumps(doc)
+            f.attrs["radar_json"] = np.bytes_(json.dumps(doc).encode())  # fixed-length, as the writer's
         elif how == "extent":  # a billion frames declared in a small file (chunks never written)
             f["frames"].resize(10**9, axis=0)
             f["time_s"].resize(10**9, axis=0)

@@ -18,7 +18,6 @@ from .. import _core
 from ..detection.radar import Radar, radar_from_dict
 from ..errors import InputError
 from ..atomic_output import AtomicOutput
-from .hdf5_heap import check_global_heaps
 from .source import (FrameSource, Reader, check_frame_shape, check_heading, check_site, check_times, read_magic,
                      register_reader)
 
@@ -43,7 +42,6 @@ class Hdf5Recording(FrameSource):
     def __init__(self, path: PathLike, *, radar: Optional[Radar] = None) -> None:
         h5py = _h5py()
         self.source = os.fspath(path)
-        self._heaps_checked = False
         try:
             self._file = h5py.File(self.source, "r")
         except FileNotFoundError:
@@ -97,11 +95,14 @@ class Hdf5Recording(FrameSource):
         self.heading_deg = check_heading(self._attr("heading_deg"), src) if "heading_deg" in f.attrs else None
 
     def _attr(self, name: str) -> Any:
-        """An attribute's value; a variable-length one only once the file's global heaps are checked
-        (libhdf5's decode of a damaged heap never ends: hdf5_heap.py)."""
-        if self._file.attrs.get_id(name).dtype.hasobject and not self._heaps_checked:
-            check_global_heaps(self.source, self.source)
-            self._heaps_checked = True
+        """An attribute's value, its type checked first (from the object header, reading no value):
+        a variable-length value is refused unread. libhdf5 reads one from a global heap without
+        bounds: a damaged heap object of size 0 loops forever, a damaged heap ID allocates its
+        length (up to 4 GiB) before anything is checked. Recordings store text as fixed-length UTF-8."""
+        if self._file.attrs.get_id(name).dtype.hasobject:
+            raise InputError("a variable-length value, which libhdf5 reads without bounds (recordings store text "
+                             "as fixed-length UTF-8: a recording written before that must be written again)",
+                             source=self.source, field=name)
         return self._file.attrs[name]
 
     def _read(self, index: int) -> np.ndarray:

@@ -14,6 +14,7 @@ the SDK's azimuth array: elements ``lambda / 2`` apart at the carrier, transmitt
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,6 +45,8 @@ _FIELDS = {
     "channelCfg": ("rxChannelEn", "txChannelEn", "cascading"),
     "adcCfg": ("numADCBits", "adcOutputFmt"),
 }
+MAX_CHIRP_CONFIGS = 512  # the mmWave front end's chirp configuration table (chirpCfg / frameCfg indices)
+_CHIRP_INDICES = ("startIdx", "endIdx", "chirpStartIdx", "chirpEndIdx")
 _REQUIRED = ("profileCfg", "chirpCfg", "frameCfg", "channelCfg")
 
 
@@ -112,6 +115,12 @@ def read_mmwave_cfg(path: PathLike) -> MmwaveConfig:
             except ValueError:
                 raise InputError(f"not a number: {value!r}", source=src, row=number,
                                  field=f"{words[0]}.{name}") from None
+            if not math.isfinite(parsed[name]):
+                raise InputError(f"must be finite, got {value!r}", source=src, row=number, field=f"{words[0]}.{name}")
+            if name in _CHIRP_INDICES and not (parsed[name] == int(parsed[name]) and
+                                               0 <= parsed[name] < MAX_CHIRP_CONFIGS):
+                raise InputError(f"must be a chirp index in [0, {MAX_CHIRP_CONFIGS - 1}], got {value}", source=src,
+                                 row=number, field=f"{words[0]}.{name}")
         found.setdefault(words[0], []).append((number, parsed))
     for cmd in _REQUIRED:
         if cmd not in found:
@@ -166,6 +175,9 @@ def read_mmwave_cfg(path: PathLike) -> MmwaveConfig:
             raise InputError("only 16-bit ADC output (numADCBits 2) is read", source=src, row=arow,
                              field="adcCfg.numADCBits")
         complex_output = fmt != 0
+    if not p["digOutSampleRate"] > 0:
+        raise InputError(f"must be positive, got {p['digOutSampleRate']:g}", source=src, row=prow,
+                         field="profileCfg.digOutSampleRate")
     us = 1e-6
     cfg = MmwaveConfig(start_freq_hz=p["startFreq"] * 1e9, idle_time_s=p["idleTime"] * us,
                        adc_start_time_s=p["adcStartTime"] * us, ramp_end_time_s=p["rampEndTime"] * us,
