@@ -14,6 +14,7 @@ from typing import Any, Iterable, Mapping, Optional, Union
 
 import numpy as np
 
+from .. import _core
 from ..detection.radar import Radar, radar_from_dict
 from ..errors import InputError
 from ..atomic_output import AtomicOutput
@@ -45,11 +46,16 @@ class Hdf5Recording(FrameSource):
             self._file = h5py.File(self.source, "r")
         except FileNotFoundError:
             raise InputError("file not found", source=self.source) from None
-        except (OSError, ValueError) as exc:
-            raise InputError(f"not a readable HDF5 recording (truncated or damaged? {' '.join(str(exc).split())})",
-                             source=self.source) from None
+        except (OSError, KeyError, ValueError, RuntimeError, TypeError) as exc:
+            raise _damaged(exc, self.source) from None
         try:
             self._load(radar)
+        except InputError:
+            self._file.close()
+            raise
+        except (OSError, KeyError, ValueError, RuntimeError, TypeError) as exc:  # libhdf5 on damaged metadata
+            self._file.close()
+            raise _damaged(exc, self.source) from None
         except BaseException:
             self._file.close()
             raise
@@ -64,10 +70,10 @@ class Hdf5Recording(FrameSource):
         for name in ("radar_json", "radar_id"):
             if name not in f.attrs:
                 raise InputError("missing attribute", source=src, field=name)
-        self.radar_id = _text_attr(f.attrs["radar_id"], src, "radar_id")
+        self.radar_id = _text_attr(self._attr("radar_id"), src, "radar_id")
         if not self.radar_id.strip():
             raise InputError("must not be empty", source=src, field="radar_id")
-        text = _text_attr(f.attrs["radar_json"], src, "radar_json")
+        text = _text_attr(self._attr("radar_json"), src, "radar_json")
         try:
             doc = json.loads(text)
         except json.JSONDecodeError as exc:
@@ -77,19 +83,43 @@ class Hdf5Recording(FrameSource):
         self._frames = f["frames"]
         self.dtype = check_frame_shape(self._frames.shape, self._frames.dtype, self.radar, src, "/frames")
         ds = f["time_s"]
-        self.time_s = check_times(ds[()], self._frames.shape[0], src, "/time_s")
-        self.site = check_site(_text_attr(f.attrs["site"], src, "site"), src) if "site" in f.attrs else None
-        self.heading_deg = check_heading(f.attrs["heading_deg"], src) if "heading_deg" in f.attrs else None
+        frames = self._frames.shape[0]
+        if ds.shape != (frames,) or ds.dtype.kind not in "iuf":  # checked before reading: no vlen, no size
+            raise InputError(f"must be ({frames},) numbers, one time per frame, got {ds.dtype} {ds.shape}",
+                             source=src, field="/time_s")
+        if 8 * frames > _core.MEMORY_BUDGET_BYTES:  # the times are read whole
+            raise InputError(f"{frames} frames: their times need {8 * frames / 2**30:.3g} GiB, more than the memory "
+                             f"budget of {_core.MEMORY_BUDGET_BYTES / 2**30:g} GiB", source=src, field="/time_s")
+        self.time_s = check_times(ds[()], frames, src, "/time_s")
+        self.site = check_site(_text_attr(self._attr("site"), src, "site"), src) if "site" in f.attrs else None
+        self.heading_deg = check_heading(self._attr("heading_deg"), src) if "heading_deg" in f.attrs else None
+
+    def _attr(self, name: str) -> Any:
+        """An attribute's value, its type checked first (from the object header, reading no value):
+        a variable-length value is refused unread. libhdf5 reads one from a global heap without
+        bounds: a damaged heap object of size 0 loops forever, a damaged heap ID allocates its
+        length (up to 4 GiB) before anything is checked. Recordings store text as fixed-length UTF-8."""
+        if self._file.attrs.get_id(name).dtype.hasobject:
+            raise InputError("a variable-length value, which libhdf5 reads without bounds (recordings store text "
+                             "as fixed-length UTF-8: a recording written before that must be written again)",
+                             source=self.source, field=name)
+        return self._file.attrs[name]
 
     def _read(self, index: int) -> np.ndarray:
         try:
             return self._frames[index]
-        except (OSError, ValueError, RuntimeError) as exc:
-            raise InputError(f"cannot read frame {index} (truncated or damaged? {' '.join(str(exc).split())})",
-                             source=self.source, field="/frames") from None
+        except (OSError, KeyError, ValueError, RuntimeError, TypeError) as exc:
+            raise _damaged(exc, self.source, "/frames", f"cannot read frame {index}") from None
 
     def close(self) -> None:
         self._file.close()
+
+
+def _damaged(exc: BaseException, source: str, field: Optional[str] = None,
+             what: str = "not a readable HDF5 recording") -> InputError:
+    """libhdf5's complaint about a damaged file as one line naming the file."""
+    reason = " ".join(str(exc).split()) or type(exc).__name__
+    return InputError(f"{what} (truncated or damaged? {reason})", source=source, field=field)
 
 
 def _text_attr(value: Any, source: str, field: str) -> str:
@@ -101,6 +131,13 @@ def _text_attr(value: Any, source: str, field: str) -> str:
     if isinstance(value, str):
         return value
     raise InputError(f"must be text, got {type(value).__name__}", source=source, field=field)
+
+
+def _text_attr_write(f: Any, name: str, text: str) -> None:
+    """Text as a fixed-length UTF-8 string: no variable-length value, so no global heap in our files."""
+    data = text.encode("utf-8")
+    f.attrs.create(name, np.array(data, dtype=f"S{max(len(data), 1)}"),
+                   dtype=_h5py().string_dtype("utf-8", max(len(data), 1)))
 
 
 class Writer(AtomicOutput):
@@ -135,11 +172,11 @@ class Writer(AtomicOutput):
         try:
             self._file = h5py.File(self.tmp_path, "w")
             f = self._file
-            f.attrs["radar_json"] = json.dumps(radar.to_dict(), indent=2)
-            f.attrs["radar_id"] = radar_id
+            _text_attr_write(f, "radar_json", json.dumps(radar.to_dict(), indent=2))
+            _text_attr_write(f, "radar_id", radar_id)
             f.attrs["format_version"] = FORMAT_VERSION
             if site is not None:
-                f.attrs["site"] = json.dumps(site)
+                _text_attr_write(f, "site", json.dumps(site))
             if heading is not None:
                 f.attrs["heading_deg"] = heading
             self._frames = f.create_dataset("frames", shape=(0,) + self._shape, maxshape=(None,) + self._shape,
