@@ -114,6 +114,10 @@ def test_unwritable_output_folder_is_refused_before_the_work(tmp_path, flight, r
 @pytest.mark.parametrize("args, field", [
     (("montecarlo", "--layout", "triangle", "--runs", "3000000000"), "runs"),
     (("montecarlo", "--layout", "triangle", "--runs", "2000000000"), "runs"),
+    # each chunk within the budget, their sum (30 GB of per-run results) not: refused before any chunk
+    (("montecarlo", "--layout", "triangle", "--runs", "200000000", "--chunk-runs", "100000"), "--runs"),
+    (("montecarlo", "--layout", "square", "--faults", "realistic", "--runs", "200000000", "--chunk-runs", "1000"),
+     "--runs"),
     (("montecarlo", "--layout", "triangle", "--runs", "10", "--seed", "99999999999999999999"), "seed"),
     (("montecarlo", "--layout", "triangle", "--runs", "10", "--threads", "99999999999"), "threads"),
     (("simulate-flight", "--layout", "triangle", "--seed", "99999999999999999999", "-o", "OUT"), "--seed"),
@@ -208,6 +212,17 @@ def test_scan_rate_that_would_hang_plan_route(flight, run_cli, assert_one_line_e
     assert_one_line_error(proc, "--scan-rate-hz")
 
 
+def test_damaged_hdf5_heap_that_would_hang_libhdf5(tmp_path, run_cli, assert_one_line_error):
+    # a fuzzer's mutation: a global heap object of size 0, on which libhdf5's decode loops forever;
+    # the attribute's type is read, its value never
+    src = Path(__file__).resolve().parents[1] / "fuzz" / "findings" / "recording" / "global_heap_object_size_zero.h5"
+    rec = tmp_path / "rec.h5"
+    rec.write_bytes(src.read_bytes())
+    proc = run_cli("detect-stream", rec, "-o", tmp_path / "plots.csv", timeout=60)
+    assert_one_line_error(proc, "rec.h5", "variable-length")
+    assert not (tmp_path / "plots.csv").exists()
+
+
 def test_music_work_is_bounded_in_the_core():
     w = _core.Waveform()
     with pytest.raises(InputError) as err:  # refused where the options are made or used, never run
@@ -245,7 +260,17 @@ def test_paper_method_with_two_radars_warns(tmp_path, flight, run_cli):
     proc = run_cli("calibrate", sites, plots, "--method", "paper", "-o", tmp_path / "c.json")
     assert proc.returncode == 0, proc.stderr
     assert "no redundancy" in proc.stderr
-    assert any("no redundancy" in w for w in json.loads((tmp_path / "c.json").read_text())["warnings"])
+    warnings = json.loads((tmp_path / "c.json").read_text())["warnings"]
+    assert any("no redundancy" in w for w in warnings)
+    # the batch solve's drone height moves the biases by several of the paper's standard errors
+    assert "disagrees with the drone height the batch solve estimates" in proc.stderr
+    assert any("disagrees with the drone height" in w for w in warnings)
+
+
+def test_paper_method_elevation_checked_quietly_where_it_holds(flight, run_cli):
+    proc = run_cli("calibrate", flight / "sites.csv", flight / "plots.csv", "--method", "paper")
+    assert proc.returncode == 0, proc.stderr
+    assert "warning" not in proc.stderr  # three radars spread out: the assumed 5 deg moves no bias
 
 
 def test_huge_target_snr_is_refused(tmp_path, run_cli, assert_one_line_error):

@@ -233,7 +233,7 @@ def batch_report_figure(path: PathLike, sites, calibration, plots, truth: Option
 
     x = np.arange(n)
     ax_std.bar(x - 0.2, np.rad2deg(calibration.std_rad), 0.4, color="C0", label="std (normal matrix)")
-    ax_std.bar(x + 0.2, np.rad2deg(calibration.crlb_rad), 0.4, color="0.6", label="CRLB")
+    ax_std.bar(x + 0.2, np.rad2deg(calibration.crb_rad), 0.4, color="0.6", label="CRB")
     if truth is not None:
         err = np.abs(np.rad2deg(wrap_angle(calibration.bias_rad - truth["bias_rad"])))
         ax_std.plot(x, err, "kD", ms=5, label="|error| (truth)")
@@ -256,7 +256,7 @@ def _hist(ax, values: np.ndarray, bins, xlabel: str, title: str) -> None:
     counts, edges = np.histogram(values, bins=bins)
     ax.stairs(counts, edges, fill=True, color="C0")
     ax.set_xlim(edges[0], edges[-1])
-    ax.set_title(f"{title} ({values.size} runs)", fontsize=8)
+    ax.set_title(f"{title} ({values.size} runs)", fontsize=8, y=1.0, pad=3)  # y given: no title-position search over the ticks
     ax.set_xlabel(xlabel, fontsize=8)
     ax.tick_params(labelsize=7)
     ax.locator_params(axis="x", nbins=5)
