@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MAX_PLOTS', 'MEMORY_BUDGET_BYTES', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SignalModel', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_plots', 'check_route', 'check_sites', 'check_study', 'choi2018_waveform', 'crb', 'crlb', 'doppler_hz', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'paper_sensor_sets', 'parse_faults', 'range_doppler_map', 'refine', 'require_plots', 'run_settings', 'simulate_flight', 'simulate_frame', 'simulate_run', 'solve_assignment', 'wrap_angle']
+__all__: list[str] = ['AutocorrelationResult', 'BatchOptions', 'BatchResult', 'CalibrationOptions', 'CalibrationResult', 'CfarOptions', 'CfarPeak', 'CrbResult', 'Detection', 'DetectionResult', 'Detector', 'FaultMonteCarloResult', 'FaultOptions', 'FftOptions', 'FlightScenario', 'Layout', 'MAX_PLOTS', 'MEMORY_BUDGET_BYTES', 'MonteCarloResult', 'MusicOptions', 'MusicSpectrum', 'RadarCalibration', 'RangeDopplerMap', 'RangeDopplerOptions', 'RefineOptions', 'RefineResult', 'Scatterer', 'SignalModel', 'SimulationOptions', 'SimulationResult', 'TrackReport', 'Tracker', 'TrackerOptions', 'Waveform', 'ZoomOptions', 'apply_corrections', 'apply_faults', 'autocorrelation', 'batch_crb', 'builtin_layout', 'builtin_layout_names', 'calibrate', 'calibrate_batch', 'cfar', 'check_cube', 'check_plots', 'check_route', 'check_sites', 'check_study', 'choi2018_waveform', 'crb', 'doppler_hz', 'enu_to_geodetic', 'fault_montecarlo', 'fault_names', 'fault_summary', 'geodetic_to_enu', 'model_order', 'montecarlo', 'montecarlo_summary', 'music_spectrum', 'paper_sensor_sets', 'parse_faults', 'range_doppler_map', 'refine', 'require_plots', 'run_settings', 'simulate_flight', 'simulate_frame', 'simulate_run', 'solve_assignment', 'wrap_angle']
 class CalibrationOptions:
     """
     Options of the paper's per-epoch method (Nowak 2019).
@@ -79,16 +79,92 @@ class CalibrationOptions:
     @min_radars.setter
     def min_radars(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
+class RadarCalibration:
+    """
+    One radar's answer of either method (CalibrationResult.radars, BatchResult.radars); the fields the other method does not fill keep their defaults (NaN, 0).
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def bias_rad(self) -> float:
+        ...
+    @property
+    def clock_offset_s(self) -> float:
+        ...
+    @property
+    def clock_offset_std_s(self) -> float:
+        ...
+    @property
+    def correction_rad(self) -> float:
+        ...
+    @property
+    def crb_rad(self) -> float:
+        ...
+    @property
+    def drift_chi2(self) -> float:
+        ...
+    @property
+    def drift_dof(self) -> int:
+        ...
+    @property
+    def epochs_used(self) -> int:
+        ...
+    @property
+    def plots(self) -> int:
+        ...
+    @property
+    def plots_used(self) -> int:
+        ...
+    @property
+    def range_bias_m(self) -> float:
+        ...
+    @property
+    def range_bias_std_m(self) -> float:
+        ...
+    @property
+    def rejected_gate(self) -> int:
+        ...
+    @property
+    def rejected_outside_track(self) -> int:
+        ...
+    @property
+    def residual_chi2(self) -> float:
+        ...
+    @property
+    def residual_chi2_dof(self) -> float:
+        ...
+    @property
+    def residual_rms_azimuth_rad(self) -> float:
+        ...
+    @property
+    def residual_rms_range_m(self) -> float:
+        ...
+    @property
+    def sigma_azimuth_rad(self) -> float:
+        ...
+    @property
+    def sigma_estimated(self) -> bool:
+        ...
+    @property
+    def sigma_range_m(self) -> float:
+        ...
+    @property
+    def site_offset_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        ...
+    @property
+    def site_offset_std_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        ...
+    @property
+    def std_rad(self) -> float:
+        ...
 class CalibrationResult:
     """
     Per-radar corrections and per-epoch data of one flight.
     """
-    @property
-    def bias_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def correction_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
+    def radar_columns(self) -> dict:
+        """
+        The fields of `radars` this method fills, as {name: array over the radars}.
+        """
     @property
     def drone_en_m(self) -> numpy.typing.NDArray[numpy.float64]:
         ...
@@ -108,22 +184,13 @@ class CalibrationResult:
     def epochs(self) -> int:
         ...
     @property
-    def radar_epochs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
-        ...
-    @property
-    def range_residual_rms_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def radars(self) -> list[RadarCalibration]:
         ...
     @property
     def rejected_diverged(self) -> int:
         ...
     @property
     def rejected_poor_geometry(self) -> int:
-        ...
-    @property
-    def residual_rms_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def std_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
     @property
     def warnings(self) -> list[str]:
@@ -424,15 +491,16 @@ class FaultOptions:
         ...
 class BatchResult:
     """
-    Per-radar estimates of one batch calibration (arrays of n).
+    Per-radar estimates of one batch calibration.
     """
+    def radar_columns(self) -> dict:
+        """
+        The fields of `radars` this method fills, as {name: array over the radars}.
+        """
     def trajectory_at(self, time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
         """
         (t,) -> (t, 2) fitted drone east/north (frame time axis: radar 0's clock, or true time with a drone track).
         """
-    @property
-    def bias_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
     @property
     def chi2(self) -> float:
         ...
@@ -440,28 +508,10 @@ class BatchResult:
     def chi2_dof(self) -> float:
         ...
     @property
-    def clock_offset_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def clock_offset_std_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
     def clock_reference(self) -> int:
         ...
     @property
     def converged(self) -> bool:
-        ...
-    @property
-    def correction_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def crlb_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def drift_chi2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def drift_dof(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
         ...
     @property
     def drone_height_m(self) -> float:
@@ -476,55 +526,10 @@ class BatchResult:
     def plot_status(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
         ...
     @property
-    def plots(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
-        ...
-    @property
-    def plots_used(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
-        ...
-    @property
-    def radar_chi2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def radar_chi2_dof(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def range_bias_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def range_bias_std_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def rejected_gate(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
-        ...
-    @property
-    def rejected_outside_track(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
-        ...
-    @property
-    def residual_rms_azimuth_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def residual_rms_range_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def radars(self) -> list[RadarCalibration]:
         ...
     @property
     def settled(self) -> bool:
-        ...
-    @property
-    def sigma_azimuth_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def sigma_estimated(self) -> typing.Annotated[numpy.typing.NDArray[numpy.bool], "[m, 1]"]:
-        ...
-    @property
-    def sigma_range_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @property
-    def site_offset_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
-        ...
-    @property
-    def site_offset_std_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
-        ...
-    @property
-    def std_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
     @property
     def trajectory_control_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
@@ -577,7 +582,7 @@ class FaultMonteCarloResult:
     def clock_offset_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
     @property
-    def crlb_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    def crb_rad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
     @property
     def drone_height_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
@@ -1461,6 +1466,10 @@ def autocorrelation(cube: typing.Any, subarray: tuple[typing.SupportsInt | typin
     """
     Smoothed 3D autocorrelation, eqs. (16)-(17) normalized by M (autocorrelation.hpp).
     """
+def batch_crb(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], truth_time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], truth_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], options: BatchOptions | None = None, track_time_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, track_enu_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None) -> dict:
+    """
+    Cramer-Rao lower bounds (standard deviations) of the batch model for plots at the given (true) times and radars along the true track: {'bias_rad', 'clock_offset_s', 'range_bias_m' (NaN where not estimated), 'drone_height_m'}.
+    """
 def builtin_layout(name: str) -> Layout:
     """
     'triangle' or 'square' (identical to data/layouts/<name>.json).
@@ -1478,6 +1487,10 @@ def calibrate_batch(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.floa
 def cfar(map: RangeDopplerMap, options: CfarOptions = ...) -> dict:
     """
     CFAR on a RangeDopplerMap: {'detected': bool (P_fft, N_fft), 'threshold': (P_fft, N_fft) (0 outside the valid range bins), 'peaks': [CfarPeak] one per cluster, strongest first}.
+    """
+def check_cube(cube: typing.Any, waveform: Waveform | None = None) -> None:
+    """
+    The detectors' cube rule (range_doppler.hpp check_cube): a complex64/complex128 (L, P, N) array of finite samples, with the waveform's shape when one is given; fmcwnet.InputError.
     """
 def check_plots(sites: typing.SupportsInt | typing.SupportsIndex, time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], elevation_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> None:
     """
@@ -1503,10 +1516,6 @@ def crb(waveform: Waveform, target: Detection, snr_db: typing.SupportsFloat | ty
     """
     CRB of one target's range, radial velocity and azimuth at the frame start under waveform.model; snr_db per sample and element (|a|^2 / noise).
     """
-def crlb(site_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], north_offset_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_range_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], sigma_azimuth_rad: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], radar: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], truth_time_s: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], truth_enu_m: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], options: BatchOptions | None = None, track_time_s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None, track_enu_m: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"] | None = None) -> dict:
-    """
-    Cramer-Rao lower bounds (standard deviations) of the batch model for plots at the given (true) times and radars along the true track: {'bias_rad', 'clock_offset_s', 'range_bias_m' (NaN where not estimated), 'drone_height_m'}.
-    """
 def doppler_hz(waveform: Waveform, radial_velocity_mps: typing.SupportsFloat | typing.SupportsIndex, range_m: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """
     The motion model's Doppler frequency 2 v f_D / c (f_D: the mean instantaneous frequency of the echo under waveform.model); a slot started dt later (TDM-MIMO) sees the phase advanced by 2 pi doppler_hz dt.
@@ -1515,7 +1524,7 @@ def enu_to_geodetic(origin_lat_deg: typing.SupportsFloat | typing.SupportsIndex,
     """
     The inverse of geodetic_to_enu: (p, 3) ENU points of the frame centred on the origin -> (p, 3) rows lat_deg, lon_deg, height_m (GeographicLib LocalCartesian::Reverse).
     """
-def fault_montecarlo(layout: Layout | str, runs: typing.SupportsInt | typing.SupportsIndex = 1000, seed: typing.SupportsInt | typing.SupportsIndex = 1, threads: typing.SupportsInt | typing.SupportsIndex = 0, faults: FaultOptions | str = 'realistic', batch_options: BatchOptions | None = None, calibration_options: CalibrationOptions | None = None, first_run: typing.SupportsInt | typing.SupportsIndex = 0, fit_fault_unknowns: bool = True, batch_knows_noise: bool = False, compute_crlb: bool = True) -> FaultMonteCarloResult:
+def fault_montecarlo(layout: Layout | str, runs: typing.SupportsInt | typing.SupportsIndex = 1000, seed: typing.SupportsInt | typing.SupportsIndex = 1, threads: typing.SupportsInt | typing.SupportsIndex = 0, faults: FaultOptions | str = 'realistic', batch_options: BatchOptions | None = None, calibration_options: CalibrationOptions | None = None, first_run: typing.SupportsInt | typing.SupportsIndex = 0, fit_fault_unknowns: bool = True, batch_knows_noise: bool = False, compute_crb: bool = True) -> FaultMonteCarloResult:
     """
     The paper's section 3 study with faults, solved by the paper's method and the batch solve on the same runs (runs first_run .. first_run + runs - 1; chunks concatenate to the same numbers).
     """
@@ -1523,7 +1532,7 @@ def fault_names(faults: FaultOptions) -> str:
     """
     The enabled faults, comma-separated ('none').
     """
-def fault_summary(before_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], paper_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], batch_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], crlb_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> list:
+def fault_summary(before_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], paper_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], batch_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], crb_rad: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> list:
     """
     FaultMonteCarloResult.summary() of per-run arrays (runs, n), e.g. chunks of one study concatenated in run order: the same C++ statistics.
     """
