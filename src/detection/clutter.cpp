@@ -37,10 +37,15 @@ double low_frequency_fraction(const Eigen::VectorXcd& v, double band) {
 }  // namespace
 
 void remove_chirp_mean(std::complex<double>* data, int L, int P, int N) {
+  std::vector<double> mean(2 * static_cast<std::size_t>(N));  // re, im per sample: row by row
   for (int l = 0; l < L; ++l) {
-    Eigen::Map<RowMat> Y(data + static_cast<std::size_t>(l) * P * N, P, N);
-    const Eigen::RowVectorXcd mean = Y.colwise().mean();
-    Y.rowwise() -= mean;
+    double* plane = reinterpret_cast<double*>(data + static_cast<std::size_t>(l) * P * N);
+    std::fill(mean.begin(), mean.end(), 0.0);
+    for (int p = 0; p < P; ++p)
+      for (int i = 0; i < 2 * N; ++i) mean[i] += plane[static_cast<std::size_t>(p) * 2 * N + i];
+    for (double& m : mean) m /= P;
+    for (int p = 0; p < P; ++p)
+      for (int i = 0; i < 2 * N; ++i) plane[static_cast<std::size_t>(p) * 2 * N + i] -= mean[i];
   }
 }
 

@@ -177,9 +177,16 @@ void range_doppler_map(CubeView<T> cube, const Waveform& w, const RangeDopplerOp
     // fftshift along Doppler: row m <- FFT bin (m - P_fft/2) mod P_fft.
     std::rotate(base, base + static_cast<std::size_t>(Pf - Pf / 2) * Nf, base + plane);
   });
-  map.power.assign(plane, 0.0);
-  for (int l = 0; l < L; ++l)
-    for (std::size_t i = 0; i < plane; ++i) map.power[i] += std::norm(map.spectrum[l * plane + i]);
+  map.power.resize(plane);
+  const double* spectrum = reinterpret_cast<const double*>(map.spectrum.data());
+  for (std::size_t i = 0; i < plane; ++i) {  // |X|^2 summed over the elements, in element order
+    double s = 0.0;
+    for (int l = 0; l < L; ++l) {
+      const double* x = spectrum + 2 * (l * plane + i);
+      s += x[0] * x[0] + x[1] * x[1];
+    }
+    map.power[i] = s;
+  }
 }
 
 FractionalCell interpolate_peak(const RangeDopplerMap& map, int m, int k) {

@@ -146,8 +146,7 @@ class ToneFitter {
       : size_{N, P, L},
         projected_(projected),
         migration_(projected ? 0.0 : migration),
-        threads_(threads),
-        r(static_cast<std::size_t>(L) * P * N) {}
+        threads_(threads) {}
 
   // The migration rate of a sinusoid at w; 0 for one fitted without the term.
   double kappa(const Freq& w, bool migrating) const { return migrating ? migration_ * w[1] : 0.0; }
@@ -295,11 +294,42 @@ class ToneFitter {
     return mo;
   }
 
+  // The moments at w of the sinusoid t (without the migration term) as add() writes it, in closed
+  // form: a_t e^{j w_t.c} prod_axes sum_x x^q e^{j (w_t - w) x}, the slow-time factor projected.
+  Moments tone_moments(const Tone& t, const Freq& w, int order) const {
+    std::array<cd, 3> F[3];
+    for (int ax = 0; ax < 3; ++ax) {
+      F[ax] = axis_sums(ax, t.w[ax] - w[ax]);
+      const cd phase = std::polar(1.0, t.w[ax] * centre(ax));
+      for (cd& v : F[ax]) v *= phase;
+    }
+    if (projected_) {  // P u: minus the chirp mean D_t / P of the slow-time factor
+      const int P = size_[1];
+      cd D(0.0);
+      for (int p = 0; p < P; ++p) D += std::polar(1.0, t.w[1] * p);
+      const std::array<cd, 3> S = axis_sums(1, -w[1]);
+      for (int q = 0; q < 3; ++q) F[1][q] -= D / static_cast<double>(P) * S[q];
+    }
+    Moments mo;
+    for (int a = 0; a <= order; ++a)
+      for (int b = 0; a + b <= order; ++b)
+        for (int c = 0; a + b + c <= order; ++c) mo.M[a][b][c] = t.a * F[0][a] * F[1][b] * F[2][c];
+    return mo;
+  }
+
   // The periodogram at w; with `demigrated`, of demigrated_ (the residual with the migration term
-  // of demigrated_kappa_ removed) instead of the residual.
-  Eval evaluate(const Freq& w, bool derivatives, bool demigrated = false) const {
-    const Moments mo = demigrated ? moments_of(demigrated_, w, derivatives ? 2 : 0, 0.0)
-                                  : moments(w, derivatives ? 2 : 0, false);
+  // of demigrated_kappa_ removed) instead of the residual; with `restored`, of the residual plus
+  // that sinusoid (added in closed form: the residual is not touched).
+  Eval evaluate(const Freq& w, bool derivatives, bool demigrated = false,
+                const Tone* restored = nullptr) const {
+    const int order = derivatives ? 2 : 0;
+    Moments mo = demigrated ? moments_of(demigrated_, w, order, 0.0) : moments(w, order, false);
+    if (restored) {
+      const Moments t = tone_moments(*restored, w, order);
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          for (int c = 0; c < 3; ++c) mo.M[a][b][c] += t.M[a][b][c];
+    }
     const auto& M = mo.M;
     Eval e;
     const std::array<double, 3> g = model_norm(w[1]);
@@ -397,10 +427,11 @@ class ToneFitter {
   // The migration rate is held at its value at the start (it moves with w_d by far less than the
   // tolerance within one call; the next RELAX sweep starts from the new w_d), so the residual is
   // de-migrated once per call instead of once per evaluation.
-  Eval maximize(Freq& w, int iterations, double tol_bins, bool migrating) {
+  Eval maximize(Freq& w, int iterations, double tol_bins, bool migrating,
+                const Tone* restored = nullptr) {
     const bool demigrated = kappa(w, migrating) != 0.0;
     if (demigrated) demigrate(kappa(w, migrating));
-    Eval e = evaluate(w, true, demigrated);
+    Eval e = evaluate(w, true, demigrated, restored);
     std::vector<int> axes;
     for (int i = 0; i < 3; ++i)
       if (size_[i] >= 2) axes.push_back(i);
@@ -440,7 +471,7 @@ class ToneFitter {
       for (int halving = 0; halving < 30 && !accepted; ++halving, step *= 0.5) {
         trial = w;
         for (int a = 0; a < k; ++a) trial[axes[a]] += step(a);
-        et = evaluate(trial, true, demigrated);
+        et = evaluate(trial, true, demigrated, restored);
         accepted = et.f >= e.f;
       }
       if (!accepted) break;
@@ -648,7 +679,7 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
   }
   const int L = cube.L, P = cube.P, N = cube.N;
   ToneFitter fit(L, P, N, o.remove_chirp_mean, migration_per_doppler(wf), o.threads);
-  for (std::size_t i = 0; i < cube.size(); ++i) fit.r[i] = cd(cube.data[i]);
+  fit.r.assign(cube.data, cube.data + cube.size());  // as double, without a zero fill first
   // Section 6.1 mean removal; the model is projected to match.
   if (o.remove_chirp_mean) remove_chirp_mean(fit.r.data(), L, P, N);
 
@@ -666,19 +697,32 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
   };
   double residual = fit.residual_norm();
   auto refine_one = [&](Fit& f) {
-    if (f.fitted) fit.add(f.w, f.a, f.migrating);  // back into the residual
     // The migration term only where another fit overlaps (within 2 bins): a lone sinusoid's fit is
     // unbiased without it (docs/detection.md, "Signal model").
+    const bool was_migrating = f.migrating;
     f.migrating = false;
     for (const Fit& g : fits)
       if (&g != &f && bins_apart(tone(f), tone(g), N, P, L) < 2.0) f.migrating = true;
     const Freq old = f.w;
-    const Eval e = fit.maximize(f.w, o.newton_iterations, o.tolerance_bins, f.migrating);
-    f.a = e.y_raw / e.g;
+    const Tone previous{f.w, f.a, was_migrating};
+    // A fitted sinusoid without the migration term is put back in closed form while it is refitted
+    // (the residual is updated once, old and new together, and not at all when nothing changed);
+    // otherwise it is put back into the residual first.
+    const bool restore = f.fitted && !was_migrating && !f.migrating;
+    if (f.fitted && !restore) fit.add(&previous, 1);
+    const Eval e = fit.maximize(f.w, o.newton_iterations, o.tolerance_bins, f.migrating,
+                                restore ? &previous : nullptr);
+    const cd a = e.y_raw / e.g;
     f.g = e.g;
-    const Tone fitted{f.w, -f.a, f.migrating};
-    residual = fit.add(&fitted, 1, true);
     f.fitted = true;
+    // Converged where it was, with an amplitude change worth less than a negligible likelihood
+    // gain |da|^2 ||P u||^2 < kNegligibleNoisePowers s2: the residual stays as it is.
+    if (restore && f.w == old &&
+        std::norm(a - f.a) * e.g < kNegligibleNoisePowers * residual / fit.dof())
+      return 0.0;
+    f.a = a;
+    const Tone change[2] = {previous, {f.w, -f.a, f.migrating}};
+    residual = restore ? fit.add(change, 2, true) : fit.add(&change[1], 1, true);
     double moved = 0.0;
     for (int i = 0; i < 3; ++i)
       moved = std::max(moved, std::abs(f.w[i] - old[i]) * fit.size(i) / (2.0 * kPi));
@@ -690,9 +734,8 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
     fits.erase(fits.begin() + static_cast<std::ptrdiff_t>(i));
   };
   auto noise_power = [&] {
-    double s = 0.0;
-    for (const cd& x : fit.r) s += std::norm(x);
-    return std::max(s / std::max(fit.dof(), 1.0), std::numeric_limits<double>::min());
+    return std::max(fit.residual_norm() / std::max(fit.dof(), 1.0),
+                    std::numeric_limits<double>::min());
   };
   auto merge_one = [&] {  // drop the weaker of one pair that converged onto the same target
     for (std::size_t i = 0; i < fits.size(); ++i)
