@@ -8,7 +8,6 @@
 
 #include <cstdint>
 #include <optional>
-#include <type_traits>
 #include <string>
 #include <utility>
 #include <variant>
@@ -38,25 +37,6 @@ fc::DroneTrack make_track(const std::optional<Vec>& time_s, const std::optional<
   t.enu_m = *enu;
   return t;
 }
-
-// One per-radar field of BatchResult (a member of BatchRadarResult) as an array over the radars:
-// (n,) float64 / int64 / bool, or (n, 2) for the east/north pairs.
-template <typename M>
-auto per_radar(const fc::BatchResult& r, M fc::BatchRadarResult::*field) {
-  const auto n = static_cast<Eigen::Index>(r.radars.size());
-  if constexpr (std::is_same_v<M, Eigen::Vector2d>) {
-    RowsX2 v(n, 2);
-    for (Eigen::Index i = 0; i < n; ++i) v.row(i) = (r.radars[std::size_t(i)].*field).transpose();
-    return v;
-  } else {
-    using Out = std::conditional_t<std::is_same_v<M, bool>, bool,
-                                   std::conditional_t<std::is_same_v<M, int>, std::int64_t, double>>;
-    Eigen::Matrix<Out, Eigen::Dynamic, 1> v(n);
-    for (Eigen::Index i = 0; i < n; ++i) v[i] = static_cast<Out>(r.radars[std::size_t(i)].*field);
-    return v;
-  }
-}
-
 
 fc::FaultOptions faults_of(const std::variant<fc::FaultOptions, std::string>& faults) {
   return std::holds_alternative<std::string>(faults)
@@ -126,38 +106,10 @@ void bind_options(py::module_& m) {
 }
 
 void bind_result(py::module_& m) {
-  using R = fc::BatchRadarResult;
   py::class_<fc::BatchResult> result(m, "BatchResult",
-                                     "Per-radar estimates of one batch calibration (arrays of n).");
-  // The per-radar fields: BatchRadarResult's members under their own names (chi2 and chi2_dof of
-  // one radar as radar_chi2, radar_chi2_dof: BatchResult has its own).
-  const auto field = [&result](const char* name, auto member) {
-    result.def_property_readonly(name, [member](const fc::BatchResult& r) { return per_radar(r, member); });
-  };
-  field("bias_rad", &R::bias_rad);
-  field("correction_rad", &R::correction_rad);
-  field("std_rad", &R::std_rad);
-  field("crlb_rad", &R::crlb_rad);
-  field("clock_offset_s", &R::clock_offset_s);
-  field("clock_offset_std_s", &R::clock_offset_std_s);
-  field("range_bias_m", &R::range_bias_m);
-  field("range_bias_std_m", &R::range_bias_std_m);
-  field("site_offset_m", &R::site_offset_m);
-  field("site_offset_std_m", &R::site_offset_std_m);
-  field("sigma_range_m", &R::sigma_range_m);
-  field("sigma_azimuth_rad", &R::sigma_azimuth_rad);
-  field("sigma_estimated", &R::sigma_estimated);
-  field("plots", &R::plots);
-  field("plots_used", &R::plots_used);
-  field("rejected_gate", &R::rejected_gate);
-  field("rejected_outside_track", &R::rejected_outside_track);
-  field("residual_rms_range_m", &R::residual_rms_range_m);
-  field("residual_rms_azimuth_rad", &R::residual_rms_azimuth_rad);
-  field("radar_chi2", &R::chi2);
-  field("radar_chi2_dof", &R::chi2_dof);
-  field("drift_chi2", &R::drift_chi2);
-  field("drift_dof", &R::drift_dof);
-  result      .def_readonly("drone_height_m", &fc::BatchResult::drone_height_m)
+                                     "Per-radar estimates of one batch calibration.");
+  def_radars(result, batch_radar_fields())
+      .def_readonly("drone_height_m", &fc::BatchResult::drone_height_m)
       .def_readonly("drone_height_std_m", &fc::BatchResult::drone_height_std_m)
       .def_property_readonly("plot_status",
                              [](const fc::BatchResult& r) {
@@ -209,7 +161,7 @@ void bind_montecarlo(py::module_& m) {
       .def_readonly("paper_rad", &fc::FaultMonteCarloResult::paper_rad)
       .def_readonly("batch_rad", &fc::FaultMonteCarloResult::batch_rad)
       .def_readonly("batch_std_rad", &fc::FaultMonteCarloResult::batch_std_rad)
-      .def_readonly("crlb_rad", &fc::FaultMonteCarloResult::crlb_rad)
+      .def_readonly("crb_rad", &fc::FaultMonteCarloResult::crb_rad)
       .def_readonly("sigma_range_m", &fc::FaultMonteCarloResult::sigma_range_m)
       .def_readonly("sigma_azimuth_rad", &fc::FaultMonteCarloResult::sigma_azimuth_rad)
       .def_readonly("scan_rate_hz", &fc::FaultMonteCarloResult::scan_rate_hz)
@@ -236,22 +188,23 @@ void bind_montecarlo(py::module_& m) {
                              [](const fc::FaultMonteCarloResult& r) {
                                return VecI64(r.false_plots_rejected.cast<std::int64_t>());
                              })
-      .def("summary", [](const fc::FaultMonteCarloResult& r) { return list_of(fc::summarize(r)); },
-           "Per radar, for 'paper' and 'batch': mean, std, rmse, p99 (99th percentile of |error|), "
-           "worst, worse_fraction, max_worsening_rad, failed_runs; and the batch RMSE over the RMS "
-           "bound.");
+      .def(
+          "summary", [](const fc::FaultMonteCarloResult& r) { return list_of(fc::summarize(r)); },
+          "Per radar, for 'paper' and 'batch': mean, std, rmse, p99 (99th percentile of |error|), "
+          "worst, worse_fraction, max_worsening_rad, failed_runs; and the batch RMSE over the RMS "
+          "bound.");
 
   m.def(
       "fault_summary",
       [](const fc::RunMatrix& before, const fc::RunMatrix& paper, const fc::RunMatrix& batch,
-         const fc::RunMatrix& crlb) {
+         const fc::RunMatrix& crb) {
         fc::FaultMonteCarloResult r;
         r.before_rad = before;
         r.paper_rad = paper;
         r.batch_rad = batch;
-        r.crlb_rad = crlb;
+        r.crb_rad = crb;
         const std::pair<const char*, const fc::RunMatrix*> others[] = {
-            {"paper_rad", &paper}, {"batch_rad", &batch}, {"crlb_rad", &crlb}};
+            {"paper_rad", &paper}, {"batch_rad", &batch}, {"crb_rad", &crb}};
         for (const auto& [name, m] : others)
           FMCWNET_REQUIRE(m->rows() == before.rows() && m->cols() == before.cols(),
                           name << ": shape (" << m->rows() << ", " << m->cols()
@@ -259,7 +212,7 @@ void bind_montecarlo(py::module_& m) {
                                << before.cols() << ")");
         return list_of(fc::summarize(r));
       },
-      py::arg("before_rad"), py::arg("paper_rad"), py::arg("batch_rad"), py::arg("crlb_rad"),
+      py::arg("before_rad"), py::arg("paper_rad"), py::arg("batch_rad"), py::arg("crb_rad"),
       "FaultMonteCarloResult.summary() of per-run arrays (runs, n), e.g. chunks of one study "
       "concatenated in run order: the same C++ statistics.");
 
@@ -269,7 +222,7 @@ void bind_montecarlo(py::module_& m) {
          const std::variant<fc::FaultOptions, std::string>& faults,
          const std::optional<fc::BatchOptions>& batch,
          const std::optional<fc::CalibrationOptions>& calibration, int first_run,
-         bool fit_fault_unknowns, bool batch_knows_noise, bool compute_crlb) {
+         bool fit_fault_unknowns, bool batch_knows_noise, bool compute_crb) {
         const fc::Layout l = layout_of(layout);
         fc::FaultMonteCarloOptions o;
         o.paper.runs = runs;
@@ -281,7 +234,7 @@ void bind_montecarlo(py::module_& m) {
         o.paper.first_run = first_run;
         o.fit_fault_unknowns = fit_fault_unknowns;
         o.batch_knows_noise = batch_knows_noise;
-        o.compute_crlb = compute_crlb;
+        o.compute_crb = compute_crb;
         py::gil_scoped_release release;
         return fc::fault_montecarlo(l, o);
       },
@@ -289,7 +242,7 @@ void bind_montecarlo(py::module_& m) {
       py::arg("faults") = "realistic", py::arg("batch_options") = py::none(),
       py::arg("calibration_options") = py::none(), py::arg("first_run") = 0,
       py::arg("fit_fault_unknowns") = true, py::arg("batch_knows_noise") = false,
-      py::arg("compute_crlb") = true,
+      py::arg("compute_crb") = true,
       "The paper's section 3 study with faults, solved by the paper's method and the batch solve "
       "on the "
       "same runs (runs first_run .. first_run + runs - 1; chunks concatenate to the same "
@@ -333,7 +286,7 @@ void bind_calibration_batch(py::module_& m) {
       "input.");
 
   m.def(
-      "crlb",
+      "batch_crb",
       [](const Eigen::Ref<const RowsX3>& site_enu, const Eigen::Ref<const Vec>& north,
          const Eigen::Ref<const Vec>& sigma_range_m, const Eigen::Ref<const Vec>& sigma_azimuth_rad,
          const Eigen::Ref<const Vec>& time_s, const Eigen::Ref<const VecI64>& radar,
@@ -348,10 +301,10 @@ void bind_calibration_batch(py::module_& m) {
             make_track(Vec(truth_time_s), RowsX3(truth_enu_m), "true track");
         const fc::DroneTrack gnss = make_track(track_time_s, track_enu_m, "drone track");
         const fc::BatchOptions opt = options.value_or(fc::BatchOptions{});
-        fc::BatchCrlb c;
+        fc::BatchCrb c;
         {
           py::gil_scoped_release release;
-          c = fc::crlb(sites, plots, truth, opt, gnss);
+          c = fc::batch_crb(sites, plots, truth, opt, gnss);
         }
         py::dict d;
         d["bias_rad"] =

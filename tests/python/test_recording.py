@@ -37,6 +37,20 @@ def test_hdf5_round_trip_is_bit_exact(tmp_path, radar):
     assert np.array_equal(np.stack([c for _, c in got]), frames)
     with h5py.File(path, "r") as f:  # one frame per chunk: frame-by-frame reads touch one chunk each
         assert f["frames"].chunks == (1,) + frames.shape[1:]
+        # text attributes are fixed-length UTF-8: no variable-length value, so no global heap to decode
+        assert not any(f.attrs.get_id(name).dtype.hasobject for name in f.attrs)
+    assert b"GCOL" not in path.read_bytes()
+
+
+def test_variable_length_attributes_are_refused_unread(tmp_path, radar):
+    path = recording.write(tmp_path / "rec.h5", radar, _frames(radar, 2), [0.0, 0.1], radar_id="r1")
+    with h5py.File(path, "r+") as f:  # as recordings were written before: a variable-length string
+        text = f.attrs["radar_id"].decode()
+        del f.attrs["radar_id"]
+        f.attrs["radar_id"] = text
+    with pytest.raises(InputError, match="variable-length") as err:  # libhdf5 reads those without bounds
+        recording.open(path)
+    assert err.value.field == "radar_id"
 
 
 def test_int16_recording_keeps_adc_counts(tmp_path, radar):
@@ -101,10 +115,18 @@ def _damage(path, how):
         elif how == "radar":
             doc = json.loads(f.attrs["radar_json"])
             doc["waveform"]["rx"] = 0
-            f.attrs["radar_json"] = json.dumps(doc)
+            f.attrs["radar_json"] = np.bytes_(json.dumps(doc).encode())  # fixed-length, as the writer's
+        elif how == "extent":  # a billion frames declared in a small file (chunks never written)
+            f["frames"].resize(10**9, axis=0)
+            f["time_s"].resize(10**9, axis=0)
+        elif how == "time type":
+            del f["time_s"]
+            f["time_s"] = np.array([b"0", b"1", b"2", b"3"], dtype=h5py.string_dtype())
 
 
 @pytest.mark.parametrize("how, message", [
+    ("extent", "time_s.*memory budget"),
+    ("time type", "time_s.*numbers"),
     ("times", "time_s.*must increase: frame 2"),
     ("attribute", "radar_json.*missing attribute"),
     ("shape", "frames.*must have shape"),

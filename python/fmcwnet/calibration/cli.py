@@ -23,18 +23,32 @@ import math
 import sys
 from pathlib import Path
 
+from ..arguments import add_command
 from ..errors import InputError
 from ..limits import check_seed
 from ..outputs import check_distinct, check_output, check_output_dir
 
 __all__ = ["register"]
 
+# plan-route's numeric settings: flag, default (None: the planner's), metavar, help.
+_ROUTE_SETTINGS = (
+    ("--max-length-m", 6700.0, "L", "flight length (default 6700: the paper's 11 min 10 s at 10 m/s)"),
+    ("--speed-mps", 10.0, "V", "drone speed (default 10)"),
+    ("--height-m", 20.0, "H", "drone height above the mean site height (default 20, the paper's)"),
+    ("--detection-range-m", 2500.0, "R", "slant detection range of every radar (default 2500)"),
+    ("--sigma-range-m", None, "S", "range noise where the sites give none (default 1.2, the paper's worst)"),
+    ("--sigma-azimuth-deg", None, "S", "azimuth noise where the sites give none (default 1.4, the paper's worst)"),
+    ("--scan-rate-hz", None, "F", "scan rate of every radar (default 0.5, the paper's slowest)"),
+    ("--target-deg", 0.1, "D", "target for the worst radar's 1-sigma bias bound (default 0.1)"),
+    ("--min-radial-speed-mps", 2.5, "V", "lowest |radial speed| toward any radar outside the turns (default 2.5)"),
+    ("--min-distance-m", 100.0, "D", "closest approach (default 100)"),
+    ("--turn-window-s", 5.0, "S", "radial speed not checked this long around a turn (default 5)"),
+)
+
 
 def register(sub: "argparse._SubParsersAction") -> None:
     """Add this concept's subcommands to the ``fmcwnet`` parser."""
-    p = sub.add_parser("calibrate", help="north calibration of a radar network from a friend-drone flight",
-                       description="Estimate each radar's constant azimuth error from plots of a friend drone "
-                                   "(Nowak et al. 2019) and print the corrections.")
+    p = add_command(sub, "calibrate", _calibrate, "north calibration of a radar network from a friend-drone flight")
     p.add_argument("sites", metavar="SITES.csv", help="radar,lat_deg,lon_deg,height_m or radar,east_m,north_m,up_m")
     p.add_argument("plots", metavar="PLOTS.csv", help="time_s,radar,range_m,azimuth_deg[,elevation_deg]")
     p.add_argument("-o", "--output", metavar="corrections.json", help="write the corrections here")
@@ -51,7 +65,7 @@ def register(sub: "argparse._SubParsersAction") -> None:
                         "bias would absorb the elevation model's error)")
     p.add_argument("--site-sigma-m", metavar="S", type=float,
                    help="batch: the sites' east/north are known to S metres (e.g. 0.5 for SBAS); their offsets "
-                        "are fitted under that prior and std/CRLB include them (default 0: sites exact)")
+                        "are fitted under that prior and std/CRB include them (default 0: sites exact)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--assumed-elevation-deg", metavar="E", type=float,
                    help="elevation for plots without one, eq. (5) (paper: default 5, half the beam width; "
@@ -60,21 +74,13 @@ def register(sub: "argparse._SubParsersAction") -> None:
                    help="known drone height in the sites' vertical datum (ellipsoidal for lat/lon sites, "
                         "the up coordinate for ENU sites)")
     p.add_argument("--truth", metavar="truth.json", help="a simulated flight's truth: print the estimate against it")
-    p.set_defaults(func=_calibrate)
 
-    p = sub.add_parser("simulate-flight", help="simulate a calibration flight (plots in the real-data format)",
-                       description="Simulate a friend-drone calibration flight over a radar layout (Nowak et al. "
-                                   "2019, section 3); write sites.csv, plots.csv and truth.json.")
+    p = add_command(sub, "simulate-flight", _simulate_flight, "simulate a calibration flight (plots in the real-data format)")
     _add_study(p, "a built-in layout or a layout JSON file",
                "Monte Carlo run N: the same settings and noise as run N of `fmcwnet montecarlo` (default 1)")
     p.add_argument("-o", "--output", required=True, metavar="DIR")
-    p.set_defaults(func=_simulate_flight)
 
-    p = sub.add_parser("montecarlo", help="the paper's Monte Carlo study (Tables 1-2, Figures 8-14)",
-                       description="Many simulated calibrations with noise, scan rates and initial errors drawn as "
-                                   "in Nowak et al. 2019, section 3; prints Tables 1 and 2. With --faults: the "
-                                   "realistic-fault study, paper's method and batch solve side by side on the same "
-                                   "runs (docs/calibration-batch.md).")
+    p = add_command(sub, "montecarlo", _montecarlo, "the paper's Monte Carlo study (Tables 1-2, Figures 8-14)")
     _add_study(p, "a built-in layout (or a layout JSON file)", "the study's seed: run r draws from Rng(N, r) (default 1)")
     p.add_argument("--faults", metavar="realistic|none|LIST",
                    help="fault study: 'realistic' (all), 'none' (the paper's error model) or a comma list of "
@@ -87,35 +93,12 @@ def register(sub: "argparse._SubParsersAction") -> None:
                    help="runs per chunk (default: one chunk here, 64 chunks with --dask)")
     _add_dask(p, "the chunks")
     p.add_argument("-o", "--output", metavar="DIR", help="write summary.json and the figures here")
-    p.set_defaults(func=_montecarlo)
 
-    p = sub.add_parser("plan-route", help="plan the calibration route with the best worst-radar accuracy",
-                       description="Choose a calibration route minimizing the worst radar's bias Cramer-Rao bound "
-                                   "for a flight length, within the common coverage and without low radial speed "
-                                   "(Nowak 2019, section 3 criteria); print the accuracy per radar, the flight time "
-                                   "and the flight time to a target accuracy (docs/route-planning.md).")
+    p = add_command(sub, "plan-route", _plan_route, "plan the calibration route with the best worst-radar accuracy")
     p.add_argument("--sites", required=True, metavar="SITES.csv",
                    help="as for calibrate; optional columns sigma_range_m,sigma_azimuth_deg: each radar's noise")
-    p.add_argument("--max-length-m", type=float, default=6700.0, metavar="L",
-                   help="flight length (default 6700: the paper's 11 min 10 s at 10 m/s)")
-    p.add_argument("--speed-mps", type=float, default=10.0, metavar="V", help="drone speed (default 10)")
-    p.add_argument("--height-m", type=float, default=20.0, metavar="H",
-                   help="drone height above the mean site height (default 20, the paper's)")
-    p.add_argument("--detection-range-m", type=float, default=2500.0, metavar="R",
-                   help="slant detection range of every radar (default 2500)")
-    p.add_argument("--sigma-range-m", type=float, metavar="S",
-                   help="range noise where the sites give none (default 1.2, the paper's worst)")
-    p.add_argument("--sigma-azimuth-deg", type=float, metavar="S",
-                   help="azimuth noise where the sites give none (default 1.4, the paper's worst)")
-    p.add_argument("--scan-rate-hz", type=float, metavar="F",
-                   help="scan rate of every radar (default 0.5, the paper's slowest)")
-    p.add_argument("--target-deg", type=float, default=0.1, metavar="D",
-                   help="target for the worst radar's 1-sigma bias bound (default 0.1)")
-    p.add_argument("--min-radial-speed-mps", type=float, default=2.5, metavar="V",
-                   help="lowest |radial speed| toward any radar outside the turns (default 2.5)")
-    p.add_argument("--min-distance-m", type=float, default=100.0, metavar="D", help="closest approach (default 100)")
-    p.add_argument("--turn-window-s", type=float, default=5.0, metavar="S",
-                   help="radial speed not checked this long around a turn (default 5)")
+    for flag, default, metavar, help in _ROUTE_SETTINGS:
+        p.add_argument(flag, type=float, default=default, metavar=metavar, help=help)
     p.add_argument("--fit", default="clock,range-bias", metavar="clock,range-bias|none",
                    help="optional unknowns of the batch model in the bound (default both)")
     p.add_argument("--compare", metavar="ROUTE", help="a route to compare: triangle|square|FILE.json|WAYPOINTS.csv")
@@ -123,7 +106,6 @@ def register(sub: "argparse._SubParsersAction") -> None:
                    help="also plan the shortest flights reaching the target at 1 sigma and for 99 %% (slower)")
     p.add_argument("-o", "--output", metavar="DIR", help="write route.csv, route_plan.json and route.png here")
     _add_dask(p, "the sweep")
-    p.set_defaults(func=_plan_route)
 
 
 def _add_study(p: argparse.ArgumentParser, layout_help: str, seed_help: str) -> None:
@@ -140,6 +122,8 @@ def _add_dask(p: argparse.ArgumentParser, what: str) -> None:
 
 
 def _calibrate(args: argparse.Namespace) -> int:
+    """Estimate each radar's constant azimuth error from plots of a friend drone (Nowak et al. 2019)
+    and print the corrections."""
     from .flight import read_truth
     from .batch_solve import calibrate_batch, parse_fit
     from .io import read_drone_track, read_plots, read_sites, write_json
@@ -183,6 +167,8 @@ def _calibrate(args: argparse.Namespace) -> int:
 
 
 def _simulate_flight(args: argparse.Namespace) -> int:
+    """Simulate a friend-drone calibration flight over a radar layout (Nowak et al. 2019, section
+    3); write sites.csv, plots.csv and truth.json."""
     from .flight import FLIGHT_FILES, simulate_flight, write_flight
 
     check_seed(args.seed)
@@ -210,11 +196,14 @@ def _check_dask_timeout(args: argparse.Namespace) -> None:
 
 
 def _montecarlo(args: argparse.Namespace) -> int:
+    """Many simulated calibrations with noise, scan rates and initial errors drawn as in Nowak et
+    al. 2019, section 3; prints Tables 1 and 2. With --faults: the realistic-fault study, paper's
+    method and batch solve side by side on the same runs (docs/calibration-batch.md)."""
     from .. import _core
     from ..executors import executor_for
     from .io import write_json
     from .fault_figures import FAULT_FIGURE
-    from .montecarlo import check_chunking, layout_data, montecarlo_report, paper_study
+    from .montecarlo import check_chunking, check_study_budget, layout_data, montecarlo_report, paper_study
     from .plotting import MONTECARLO_FIGURES
 
     runs = args.runs if args.runs is not None else FAULT_RUNS if args.faults is not None else PAPER_RUNS
@@ -227,6 +216,7 @@ def _montecarlo(args: argparse.Namespace) -> int:
         except InputError as exc:
             raise InputError(exc.reason, field="--faults") from None
     layout = layout_data(args.layout)  # checks the layout before connecting anywhere
+    check_study_budget(layout, runs)  # every chunk together, before a cluster is asked
     out = Path(args.output) if args.output else None
     if out is not None:  # refuse the outputs before the study, writing nothing
         names = ("summary.json", FAULT_FIGURE) if args.faults is not None else ("summary.json", *MONTECARLO_FIGURES)
@@ -258,6 +248,10 @@ def _montecarlo(args: argparse.Namespace) -> int:
 
 
 def _plan_route(args: argparse.Namespace) -> int:
+    """Choose a calibration route minimizing the worst radar's bias Cramer-Rao bound for a flight
+    length, within the common coverage and without low radial speed (Nowak 2019, section 3
+    criteria); print the accuracy per radar, the flight time and the flight time to a target
+    accuracy (docs/route-planning.md)."""
     from ..executors import executor_for
     from .batch_solve import parse_fit
     from .io import read_sites
@@ -291,7 +285,7 @@ def _plan_route(args: argparse.Namespace) -> int:
             versus = f"; {short.compare.name} flown: {flown / 60:.1f} min"
         print(f"shortest planned flight for {args.target_deg:g} deg ({what}): {short.duration_s / 60:.1f} min "
               f"({short.route.length_m:.0f} m, {short.family}, worst bound "
-              f"{math.degrees(short.route.worst_crlb_rad):.4f} deg){versus}; its waypoints: --max-length-m "
+              f"{math.degrees(short.route.worst_crb_rad):.4f} deg){versus}; its waypoints: --max-length-m "
               f"{short.route.length_m:.0f}")
     if args.output:
         for p in write_route(args.output, plan, [args.sites, args.compare]):

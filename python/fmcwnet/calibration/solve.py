@@ -15,10 +15,11 @@ import numpy as np
 
 from .. import _core
 from ..errors import InputError
-from .report import TRUTH_HEAD, deg_or_none, deg_text, table, truth_cells
+from .per_radar import PerRadar
+from .report import TRUTH_HEAD, deg_text, table, truth_cells
 from .io import Plots, Sites
 
-__all__ = ["Calibration", "calibrate", "apply_corrections", "make_options"]
+__all__ = ["Calibration", "calibrate", "apply_corrections", "assumed_elevation_warning", "make_options"]
 
 METHOD = "paper"
 
@@ -43,23 +44,18 @@ def make_options(*, assumed_elevation_rad: Optional[float] = None, drone_height_
 
 
 @dataclass
-class Calibration:
-    """Result of :func:`calibrate`, per radar in site order (SI units).
+class Calibration(PerRadar):
+    """Result of :func:`calibrate`, per radar in site order (SI units): the paper's columns of
+    :class:`~fmcwnet.calibration.per_radar.PerRadar`.
 
     ``bias_rad`` is the constant azimuth error of eq. (12) (measured = true + bias, eq. 3);
     ``correction_rad = -bias_rad`` (eq. 23) is added to measured azimuths (eq. 24). ``std_rad``
-    is its standard error, ``radar_epochs`` the epochs that used each radar, ``residual_rms_rad``
-    the RMS spread of the per-epoch errors about the bias. Per epoch: ``epoch_time_s``,
-    ``drone_en_m`` (m, 2) the estimated drone east/north (eq. 22), ``epoch_bias_rad`` (m, n).
+    is its standard error, ``epochs_used`` the epochs that used each radar,
+    ``residual_rms_azimuth_rad`` the RMS spread of the per-epoch errors about the bias. Per epoch:
+    ``epoch_time_s``, ``drone_en_m`` (m, 2) the estimated drone east/north (eq. 22),
+    ``epoch_bias_rad`` (m, n).
     """
 
-    radar: List[str]
-    bias_rad: np.ndarray
-    correction_rad: np.ndarray
-    std_rad: np.ndarray
-    radar_epochs: np.ndarray
-    residual_rms_rad: np.ndarray
-    range_residual_rms_m: np.ndarray
     epochs: int
     warnings: List[str]
     epoch_time_s: np.ndarray
@@ -72,16 +68,9 @@ class Calibration:
     core: Any = field(default=None, repr=False)  # the _core.CalibrationResult
 
     def to_dict(self) -> Dict[str, Any]:
-        """The corrections.json payload (degrees; ``null`` for a radar without epochs).
-        ``crlb_deg`` is always ``null`` (the batch method's key; this method has no bound)."""
-        radars = []
-        for i, r in enumerate(self.radar):
-            radars.append({"radar": r, "bias_deg": deg_or_none(self.bias_rad[i]),
-                           "correction_deg": deg_or_none(self.correction_rad[i]),
-                           "std_deg": deg_or_none(self.std_rad[i]), "crlb_deg": None,
-                           "epochs": int(self.radar_epochs[i]),
-                           "residual_rms_deg": deg_or_none(self.residual_rms_rad[i])})
-        return {"radars": radars, "method": self.method, "epochs": int(self.epochs), "warnings": list(self.warnings)}
+        """The corrections.json payload (degrees; ``null`` for a radar without epochs)."""
+        return {"radars": self.radar_records(), "method": self.method, "epochs": int(self.epochs),
+                "warnings": list(self.warnings)}
 
     def format_table(self, true_bias_rad: Optional[np.ndarray] = None) -> str:
         """The table of corrections; with ``true_bias_rad`` also the truth and the error left."""
@@ -91,7 +80,8 @@ class Calibration:
         rows = []
         for i, r in enumerate(self.radar):
             row = [r, deg_text(self.bias_rad[i], 4, "+"), deg_text(self.correction_rad[i], 4, "+"),
-                   deg_text(self.std_rad[i], 4), str(int(self.radar_epochs[i])), deg_text(self.residual_rms_rad[i], 3)]
+                   deg_text(self.std_rad[i], 4), str(int(self.epochs_used[i])),
+                   deg_text(self.residual_rms_azimuth_rad[i], 3)]
             if true_bias_rad is not None:
                 row += truth_cells(self.bias_rad[i], self.std_rad[i], true_bias_rad[i])
             rows.append(row)
@@ -162,14 +152,16 @@ def check_drone_height(sites: Sites, plots: Plots, drone_height_m: float) -> Non
 
 
 def calibrate(sites: Sites, plots: Plots, *, options: Optional["_core.CalibrationOptions"] = None,
-              assumed_elevation_rad: Optional[float] = None, drone_height_m: Optional[float] = None) -> Calibration:
+              assumed_elevation_rad: Optional[float] = None, drone_height_m: Optional[float] = None,
+              check_elevation: bool = True) -> Calibration:
     """Calibrate the network of ``sites`` from the friend drone's ``plots`` (the paper's method).
 
     ``assumed_elevation_rad`` (default 5 deg) is used for plots without a measured elevation;
     ``drone_height_m`` (in the sites' vertical datum: ellipsoidal height for geodetic sites, the
     up coordinate for ENU sites; :func:`check_drone_height`) replaces elevations by the exact
     geometry. Raises :class:`~fmcwnet.InputError` naming the plots file (and row) on bad input or
-    when no epoch is common to enough radars.
+    when no epoch is common to enough radars. With ``check_elevation`` (the default) an assumed
+    elevation is checked against the batch solve's drone height (:func:`assumed_elevation_warning`).
     """
     if options is None:
         options = make_options(assumed_elevation_rad=assumed_elevation_rad, drone_height_m=drone_height_m,
@@ -185,18 +177,56 @@ def calibrate(sites: Sites, plots: Plots, *, options: Optional["_core.Calibratio
     except InputError as exc:
         raise in_files(exc, sites, plots) from None
     n = len(sites)
+    columns = dict(r.radar_columns())
     warnings = list(r.warnings)
-    return Calibration(radar=list(sites.radar), bias_rad=np.asarray(r.bias_rad),
-                       correction_rad=np.asarray(r.correction_rad), std_rad=np.asarray(r.std_rad),
-                       radar_epochs=np.asarray(r.radar_epochs),
-                       residual_rms_rad=np.asarray(r.residual_rms_rad),
-                       range_residual_rms_m=np.asarray(r.range_residual_rms_m), epochs=int(r.epochs),
+    if check_elevation and not math.isfinite(options.drone_height_m) and np.isnan(plots.elevation_rad).any():
+        w = assumed_elevation_warning(sites, plots, np.asarray(columns["bias_rad"]), np.asarray(columns["std_rad"]),
+                                      options.assumed_elevation_rad)
+        if w is not None:
+            warnings.append(w)
+    return Calibration(radar=list(sites.radar), columns=columns, epochs=int(r.epochs),
                        warnings=warnings, epoch_time_s=np.asarray(r.epoch_time_s),
                        drone_en_m=np.asarray(r.drone_en_m).reshape(-1, 2),
                        epoch_bias_rad=np.asarray(r.epoch_bias_rad).reshape(-1, n),
                        epoch_iterations=np.asarray(r.epoch_iterations),
                        rejected_poor_geometry=int(r.rejected_poor_geometry),
                        rejected_diverged=int(r.rejected_diverged), core=r)
+
+
+# The assumed elevation is refuted when the drone height the batch solve estimates moves a
+# radar's bias by more than this many of the paper's own standard errors.
+ELEVATION_TOLERANCE_STD = 1.0
+
+
+def assumed_elevation_warning(sites: Sites, plots: Plots, bias_rad: np.ndarray, std_rad: np.ndarray,
+                              elevation_rad: float) -> Optional[str]:
+    """The paper's eq. (5) assumes one elevation for plots without one. The batch solve estimates
+    the drone's height from every plot; the paper's method rerun with that height (exact geometry)
+    shows what the assumption did to the biases. A move of more than ELEVATION_TOLERANCE_STD of the
+    radar's standard error is a warning, as is a height the batch solve cannot estimate."""
+    from .batch_solve import calibrate_batch
+
+    assumed = f"the assumed elevation {math.degrees(elevation_rad):g} deg"
+    try:
+        batch = calibrate_batch(sites, plots)
+    except InputError as exc:
+        return f"{assumed} could not be checked: the batch solve failed ({exc.reason})"
+    height, height_std = batch.drone_height_m, batch.drone_height_std_m
+    if not (math.isfinite(height) and math.isfinite(height_std)):
+        return f"{assumed} could not be checked: the batch solve cannot estimate the drone height"
+    try:
+        exact = calibrate(sites, plots, drone_height_m=height, check_elevation=False)
+    except InputError as exc:
+        return f"{assumed} could not be checked at the estimated drone height {height:.1f} m ({exc.reason})"
+    moved = np.abs(np.asarray(_core.wrap_angle(bias_rad - exact.bias_rad)))
+    ratio = moved / std_rad
+    if not np.isfinite(ratio).any() or np.nanmax(ratio) <= ELEVATION_TOLERANCE_STD:
+        return None
+    i = int(np.nanargmax(ratio))
+    return (f"{assumed} disagrees with the drone height the batch solve estimates ({height:.1f} +- "
+            f"{height_std:.1f} m): at that height radar {sites.radar[i]}'s bias moves by "
+            f"{math.degrees(moved[i]):.3g} deg, {ratio[i]:.1f} standard errors (give --drone-height-m "
+            f"{height:.1f} or use the batch method)")
 
 
 def apply_corrections(plots: Plots, calibration: Calibration) -> np.ndarray:

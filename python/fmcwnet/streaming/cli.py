@@ -11,7 +11,8 @@ import math
 import sys
 from typing import Dict, Optional, Tuple
 
-from ..detection.api import METHODS
+from ..arguments import add_command
+from .frames import METHODS
 from ..errors import InputError
 from ..files import read_csv_columns
 from ..outputs import check_distinct, check_output
@@ -21,16 +22,14 @@ __all__ = ["register", "heading_from_sites", "site_row"]
 
 def register(sub: "argparse._SubParsersAction") -> None:
     """Add ``detect-stream`` to the ``fmcwnet`` parser."""
-    p = sub.add_parser("detect-stream", help="detect and track over a recording, write plots (CSV, ASTERIX)",
-                       description="Run the detector on every frame of a recording, track per radar, and write one "
-                                   "plot per confirmed track per frame: time_s,radar,range_m,azimuth_deg,"
-                                   "radial_velocity_mps,power_db,track_id (azimuth from north).")
+    p = add_command(sub, "detect-stream", _detect_stream, "detect and track over a recording, write plots (CSV, ASTERIX)")
     p.add_argument("recording", metavar="REC.h5", help="the recording (HDF5, or another format with --format)")
     p.add_argument("--radar", metavar="RADAR.json", help="override the recording's radar (or supply one)")
     p.add_argument("--sites", metavar="SITES.csv", help="take heading_deg from this file's row for the radar")
     p.add_argument("--heading-deg", type=float, help="boresight azimuth from north (deg), overrides the recording")
     p.add_argument("--format", help="recording format (default: by content)")
-    p.add_argument("--method", choices=METHODS, default="music", help="detector (default: the radar's MUSIC mode)")
+    p.add_argument("--method", choices=METHODS, default="music",
+                   help="detector: music = MUSIC in the radar's estimator.mode (default), zoom = zoom mode, fft")
     p.add_argument("--update-period-s", type=float, help="at most one plot per track per this period (s)")
     p.add_argument("--threads", type=int, default=0, help="detector threads (0 = all cores)")
     p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
@@ -40,7 +39,6 @@ def register(sub: "argparse._SubParsersAction") -> None:
                                                           "CAT034 north markers (SAC/SIC: --sac/--sic or SITES.csv)")
     p.add_argument("--sac", type=int, help="ASTERIX system area code (default: sac column of SITES.csv)")
     p.add_argument("--sic", type=int, help="ASTERIX system identification code (default: sic column of SITES.csv)")
-    p.set_defaults(func=_detect_stream)
 
 
 # Other SITES.csv columns (docs/calibration.md, docs/network.md): allowed, not used here.
@@ -86,6 +84,9 @@ def _asterix_codes(args: argparse.Namespace, radar_id: str) -> Tuple[int, int]:
 
 
 def _detect_stream(args: argparse.Namespace) -> int:
+    """Run the detector on every frame of a recording, track per radar, and write one plot per
+    confirmed track per frame:
+    time_s,radar,range_m,azimuth_deg,radial_velocity_mps,power_db,track_id (azimuth from north)."""
     from .. import recording
     from ..detection.radar import load_radar
     from .plots import PlotWriter
