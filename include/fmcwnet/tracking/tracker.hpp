@@ -14,18 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "fmcwnet/detection/cube.hpp"
 #include "fmcwnet/tracking/assignment.hpp"
 
 namespace fmcwnet::tracking {
 
 // One detection of one frame, in the radar's coordinates (azimuth from boresight, positive toward
-// element 0; range rate positive receding; docs/conventions.md).
-struct Measurement {
-  double range_m = 0.0;
-  double azimuth_rad = 0.0;
-  double radial_velocity_mps = 0.0;
-  double power_db = 0.0;
-};
+// element 0; range rate positive receding; docs/conventions.md): what the Detector returns.
+using Measurement = detection::Detection;
 
 struct TrackerOptions {
   // Measurement noise (1 sigma): at least the estimator's CRB at the weakest SNR to be tracked.
