@@ -45,10 +45,9 @@ const CubeF& reference_cube() {
   return cube;
 }
 
-MusicOptions reference_options(int threads) {
-  MusicOptions o;
-  o.subarray = {8, 8, 2};
-  o.grid = {512, 128, 64};
+MusicOptions reference_options(int threads) {  // the preset's estimator without clutter mitigation
+  MusicOptions o = choi2018_estimator();
+  o.clutter = ClutterMitigation::kNone;
   o.threads = threads;
   return o;
 }

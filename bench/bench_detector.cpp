@@ -65,8 +65,8 @@ Scene make_scene(const char* name) {
                 point_target(800.0, deg_to_rad(15.0), 2.5, -20.0),
                 point_target(1100.0, deg_to_rad(-4.0), -3.5, -20.0)};
     for (int k = 0; k < 32; ++k)  // an extended target: a walking group / a car, 2 m deep
-      o.clutter.push_back(point_target(150.0 + 2.0 * k / 31.0, deg_to_rad(-3.0 + 0.2 * k),
-                                       1.2 + 0.02 * k, -15.0));
+      o.clutter.push_back(
+          point_target(150.0 + 2.0 * k / 31.0, deg_to_rad(-3.0 + 0.2 * k), 1.2 + 0.02 * k, -15.0));
   }
   o.targets = s.drones;
   if (n == "dense") {  // the extended target moves: simulate it as targets, not clutter
@@ -97,11 +97,9 @@ const Scene& scene(const char* name) {  // each simulated on first use only
 enum class Estimator { kPresetJson, kSmallJson, kGrid128 };
 
 DetectorOptions options(DetectionMethod method, Estimator e, int threads) {
-  DetectorOptions o;  // data/radars/choi2018.json's estimator
+  DetectorOptions o;
   o.method = method;
-  o.estimator.subarray = {8, 8, 2};
-  o.estimator.grid = {512, 128, 64};
-  o.estimator.clutter = ClutterMitigation::kSubspace;
+  o.estimator = choi2018_estimator();
   if (e != Estimator::kPresetJson) o.estimator.clutter = ClutterMitigation::kNone;  // small.json
   if (e == Estimator::kGrid128) o.estimator.grid = {128, 64, 32};
   o.fft.map.remove_chirp_mean = o.estimator.clutter != ClutterMitigation::kNone;
@@ -164,12 +162,12 @@ void BM_Detector(benchmark::State& state, const char* scene_name, DetectionMetho
   accuracy(state, s, last);
 }
 
-#define FMCWNET_BENCH_DETECTOR(name, scene, method, estimator, frames)                \
-  BENCHMARK_CAPTURE(BM_Detector, name, scene, method, estimator)                      \
-      ->Arg(1)                                                                        \
-      ->Arg(2)                                                                        \
-      ->Iterations(frames)                                                            \
-      ->UseRealTime()                                                                 \
+#define FMCWNET_BENCH_DETECTOR(name, scene, method, estimator, frames) \
+  BENCHMARK_CAPTURE(BM_Detector, name, scene, method, estimator)       \
+      ->Arg(1)                                                         \
+      ->Arg(2)                                                         \
+      ->Iterations(frames)                                             \
+      ->UseRealTime()                                                  \
       ->Unit(benchmark::kMillisecond)
 
 FMCWNET_BENCH_DETECTOR(zoom_preset_json, "preset", DetectionMethod::kZoom, Estimator::kPresetJson,

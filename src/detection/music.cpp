@@ -121,6 +121,14 @@ MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions
   return r;
 }
 
+MusicOptions choi2018_estimator() {
+  MusicOptions o;
+  o.subarray = {8, 8, 2};
+  o.grid = {512, 128, 64};
+  o.clutter = ClutterMitigation::kSubspace;
+  return o;
+}
+
 void check_music_options(const Waveform& w, const MusicOptions& o) {
   w.validate();
   check_subarray(o.subarray, w.elements(), w.chirps_per_frame, w.samples_per_chirp, "estimator");
@@ -139,11 +147,12 @@ template <typename T>
 void check_music_input(CubeView<T> cube, const Waveform& w, const MusicOptions& o) {
   check_music_options(w, o);
   FMCWNET_REQUIRE(cube.data != nullptr, "cube is empty");
-  FMCWNET_REQUIRE(cube.L == w.elements() && cube.P == w.chirps_per_frame && cube.N == w.samples_per_chirp,
-                  "cube shape (" << cube.L << ", " << cube.P << ", " << cube.N
-                                 << ") does not match the waveform (rx, "
-                                 << "chirps_per_frame, samples_per_chirp) = (" << w.elements() << ", "
-                                 << w.chirps_per_frame << ", " << w.samples_per_chirp << ")");
+  FMCWNET_REQUIRE(
+      cube.L == w.elements() && cube.P == w.chirps_per_frame && cube.N == w.samples_per_chirp,
+      "cube shape (" << cube.L << ", " << cube.P << ", " << cube.N
+                     << ") does not match the waveform (rx, "
+                     << "chirps_per_frame, samples_per_chirp) = (" << w.elements() << ", "
+                     << w.chirps_per_frame << ", " << w.samples_per_chirp << ")");
   for (std::size_t i = 0; i < cube.size(); ++i)
     FMCWNET_REQUIRE(std::isfinite(cube.data[i].real()) && std::isfinite(cube.data[i].imag()),
                     "cube has a non-finite sample at flat index " << i);

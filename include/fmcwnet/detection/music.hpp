@@ -32,6 +32,10 @@ struct MusicOptions {
   int threads = 0;  // 0 = all cores (a Detector uses DetectorOptions::threads instead)
 };
 
+// The preset radar's estimator (data/radars/choi2018.json, Choi 2018 section 5): sub-array
+// (8, 8, 2), grid (512, 128, 64), MDL, subspace clutter mitigation.
+MusicOptions choi2018_estimator();
+
 // Original-cube normalized frequency of a window tone: nu = offset + scale * nu_window per axis.
 // A window mixed down by nu_c and decimated by D on an axis has offset nu_c, scale 1 / D.
 struct FrequencyMap {

@@ -45,9 +45,7 @@ TEST_P(PaperExperiment, DetectedWithinTheSubarrayResolution) {
   }
   const CubeF cube =
       cube_cast<float>(simulate_frame(w, o).cube);  // what a 12-bit front end delivers
-  MusicOptions mo;  // the preset estimator, data/radars/choi2018.json, in paper mode
-  mo.subarray = {8, 8, 2};
-  mo.grid = {512, 128, 64};
+  MusicOptions mo = choi2018_estimator();           // data/radars/choi2018.json, in paper mode
   mo.clutter = clutter ? ClutterMitigation::kSubspace : ClutterMitigation::kNone;
   const DetectionResult r = detect_music(cube.view(), w, mo);
 
