@@ -70,11 +70,28 @@ Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<T> cube, const Subarra
     return (static_cast<std::size_t>(l) * cube.P + p) * cube.N + n;
   };
   // sum_{t < n} u[t] conj(v[t]) for the rows starting at flat offsets iu, iv.
+  // One pass over the four rows, kLanes independent partial sums (vectorised without reassociation,
+  // added in lane order: the same sum on every thread count).
   auto row_dot = [&](std::size_t iu, std::size_t iv, int n) {
-    using A = Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>;
-    const A ur(&re[iu], n), ui(&im[iu], n), vr(&re[iv], n), vi(&im[iv], n);
-    return cd(static_cast<double>((ur * vr + ui * vi).sum()),
-              static_cast<double>((ui * vr - ur * vi).sum()));
+    constexpr int kLanes = 16;
+    const T *ur = &re[iu], *ui = &im[iu], *vr = &re[iv], *vi = &im[iv];
+    T sr[kLanes] = {}, si[kLanes] = {};
+    int t = 0;
+    for (; t + kLanes <= n; t += kLanes)
+      for (int j = 0; j < kLanes; ++j) {
+        sr[j] += ur[t + j] * vr[t + j] + ui[t + j] * vi[t + j];
+        si[j] += ui[t + j] * vr[t + j] - ur[t + j] * vi[t + j];
+      }
+    for (int j = 0; t < n; ++t, ++j) {
+      sr[j] += ur[t] * vr[t] + ui[t] * vi[t];
+      si[j] += ui[t] * vr[t] - ur[t] * vi[t];
+    }
+    double r = 0.0, i = 0.0;
+    for (int j = 0; j < kLanes; ++j) {
+      r += sr[j];
+      i += si[j];
+    }
+    return cd(r, i);
   };
   Eigen::MatrixXcd R = Eigen::MatrixXcd::Zero(m, m);
 
