@@ -56,11 +56,11 @@ def run_stream(rec: Path, out: Path, method: str, threads: int):
     return wall, after.ru_maxrss / 1024.0, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
-def accuracy(out: Path, radar):
+def accuracy(out: Path, radar, drones):
     with open(out, newline="") as fh:
         rows = list(csv.DictReader(fh))
     result = []
-    for d in DRONES:
+    for d in drones:
         ids, err = set(), []
         for r in rows:
             t = float(r["time_s"])
@@ -92,8 +92,11 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for frames in ([args.frames] if args.no_10x else [args.frames, 10 * args.frames]):
             rec, out = Path(tmp) / f"rec{frames}.h5", Path(tmp) / f"plots{frames}.csv"
+            # The longer run flies the same paths: velocities scaled so every drone stays in range.
+            slow = frames / args.frames
+            drones = [Target(d.range_m, d.azimuth_rad, d.radial_velocity_mps / slow, d.snr_db) for d in DRONES]
             t0 = time.perf_counter()
-            simulate_recording(rec, radar, DRONES, clutter=CLUTTER, frames=frames, frame_period_s=PERIOD_S, seed=1,
+            simulate_recording(rec, radar, drones, clutter=CLUTTER, frames=frames, frame_period_s=PERIOD_S, seed=1,
                                radar_id="r1", heading_deg=HEADING_DEG)
             sim_s = time.perf_counter() - t0
             wall, rss_mib, cpu = run_stream(rec, out, args.method, args.threads)
@@ -102,11 +105,15 @@ def main() -> int:
                   f"{sim_s:.0f} s): detect-stream {args.method} threads={args.threads}: {wall:.1f} s wall, "
                   f"{frames / wall:.1f} frames/s, {radar_s / wall:.2f}x real time, CPU {cpu:.1f} s, peak RSS "
                   f"{rss_mib:.0f} MiB; load {os.getloadavg()[0]:.2f}")
-            drones, tracks = accuracy(out, radar)
-            for i, (ids, n, rmse, crb) in enumerate(drones):
+            found, tracks = accuracy(out, radar, drones)
+            for i, (ids, n, rmse, crb) in enumerate(found):
                 print(f"  drone {i + 1}: {ids} track(s), {n} plots; RMSE range {rmse[0]:.4f} m (CRB {crb[0]:.4f}), "
                       f"azimuth {rmse[1]:.4f} deg (CRB {crb[1]:.4f}), velocity {rmse[2]:.4f} m/s (CRB {crb[2]:.4f})")
             print(f"  {tracks} confirmed tracks in all (2 drones + 2 stationary clutter returns expected)")
+            if slow > 1:
+                print(f"  (the memory run: its drones fly {slow:g}x slower, {abs(DRONES[0].radial_velocity_mps) / slow:g} "
+                      "m/s, within a Doppler cell of the stationary returns they cross, so its track and error "
+                      "figures are not the accuracy test: the first run is)")
     return 0
 
 
