@@ -318,7 +318,7 @@ class ToneFitter {
   }
 
   // The periodogram at w; with `demigrated`, of demigrated_ (the residual with the migration term
-  // of demigrated_kappa_ removed) instead of the residual; with `restored`, of the residual plus
+  // removed, demigrate()) instead of the residual; with `restored`, of the residual plus
   // that sinusoid (added in closed form: the residual is not touched).
   Eval evaluate(const Freq& w, bool derivatives, bool demigrated = false,
                 const Tone* restored = nullptr) const {
@@ -416,10 +416,6 @@ class ToneFitter {
     double s = 0.0;
     for (double v : row_norm_) s += v;
     return s;
-  }
-  void add(const Freq& w, cd a, bool migrating) {
-    const Tone t{w, a, migrating};
-    add(&t, 1);
   }
 
   // Damped Newton ascent of the log periodogram from w (axes with one sample stay fixed); the step
