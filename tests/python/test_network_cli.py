@@ -129,3 +129,13 @@ def test_network_on_dask_writes_the_same_outputs(simulated, tmp_path):
     for name in ("plots.csv", "corrections.json", "tracks.csv", "tracks.geojson"):
         assert (out / name).read_bytes() == (res / name).read_bytes(), name
     assert (out / "map.png").stat().st_size > 10000
+
+
+def test_network_in_zoom_mode_recovers_the_heading_errors(simulated, tmp_path):
+    sim, _, _ = simulated
+    out = tmp_path / "zoom"
+    _fmcwnet("network", sim, "-o", out, "--method", "zoom", "--no-progress")
+    truth = json.loads((sim / "truth.json").read_text())
+    corrections = json.loads((out / "corrections.json").read_text())
+    for r, t in zip(corrections["radars"], truth["radars"]):
+        assert abs(r["bias_deg"] - t["bias_deg"]) < 3 * r["std_deg"], (r, t)

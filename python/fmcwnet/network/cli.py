@@ -10,6 +10,7 @@ from pathlib import Path
 
 from ..arguments import add_command
 from ..errors import InputError
+from ..streaming.frames import METHODS
 
 __all__ = ["register"]
 
@@ -32,7 +33,8 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("-o", "--output", required=True, metavar="OUT")
     p.add_argument("--drone-track", metavar="GNSS.csv", help="the friend drone's own GNSS log (time_s + the sites' "
                                                              "coordinates): identifies its plots, absolute clocks")
-    p.add_argument("--method", choices=("music", "fft"), default="music", help="detector (default music)")
+    p.add_argument("--method", choices=METHODS, default="music",
+                   help="detector: music = MUSIC in each radar's estimator.mode (default), zoom = zoom mode, fft")
     p.add_argument("--dask", metavar="ADDRESS", help="run the radars on the Dask scheduler at ADDRESS (fmcwnet[dask])")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
 
