@@ -29,8 +29,8 @@ void check_zoom_options(const Waveform& w, const MusicOptions& e, const ZoomOpti
   FMCWNET_REQUIRE(o.max_model_order >= 1,
                   "zoom.max_model_order must be >= 1, got " << o.max_model_order);
   lowpass_length(1, o.stopband_db);  // zoom.stopband_db range
-  plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.elements(), e,
-            o);  // decimations, snapshot_ratio
+  // decimations, snapshot_ratio
+  plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.elements(), e, o);
   check_refine_options(o.refine);
 }
 
