@@ -1,9 +1,14 @@
 """The network study's summary table from known cases: heading errors against the truth, the
-after / bias-free ratio count, and a radar that never saw the friend counted as not within 3 std."""
+after / bias-free ratio count, and a radar that never saw the friend counted as not within 3 std;
+the study's layouts show the friend to every radar within the recording."""
 
 import math
+import os
+from pathlib import Path
 
-from fmcwnet.network.study import summarize
+import numpy as np
+
+from fmcwnet.network.study import DEFAULT_LAYOUTS, layout_spec, summarize
 
 
 def _case(layout, seed, radars, after, free):
@@ -32,3 +37,54 @@ def test_summary_table_from_known_cases():
     assert row[6] == "2/3"  # 1.2, 3.0, 1.25 after / bias-free
     assert row[8].startswith("2 / 2 / 2")  # false tracks per hour: 2 cases x 1 over 1 hour
     assert "| square | 1 | 120 | 60.0 | 0.10 | 19.9 | 1.50 |" in lines
+
+
+REPO = Path(__file__).resolve().parents[2]
+STUDY_S = 120.0  # the study's default recording
+WORST_BIAS_DEG = (-15.0, 0.0, 15.0)  # the paper's largest heading errors shift every sector by up to 15 deg
+
+
+def _friend_seen_fraction(layout):
+    """Per radar and heading error: the fraction of the study's 0.5 s samples at which the friend
+    is inside the radar's sector and instrumented range (what the simulator draws in its frames)."""
+    from fmcwnet.detection.radar import load_radar
+    from fmcwnet.network.scenario import draw_network, seen_by
+
+    w = load_radar(REPO / "data" / "radars" / "network.json").waveform
+    s = draw_network(layout, intruders=0, seed=1, duration_s=STUDY_S, waveform=w, fov_rad=2 * w.field_of_view_rad)
+    times = np.arange(0.0, STUDY_S + 1e-9, 0.5)
+    out = {}
+    for bias in WORST_BIAS_DEG:
+        s.bias_rad[:] = math.radians(bias)
+        out[bias] = [np.mean([any(t.id == "friend" for t in seen_by(s, i, float(tt), w)) for tt in times])
+                     for i in range(len(s.radar))]
+    return out
+
+
+def test_every_study_layout_shows_the_friend_to_every_radar_within_the_recording(monkeypatch):
+    monkeypatch.chdir(REPO)  # the study's layout names resolve from the repository root
+    layouts = DEFAULT_LAYOUTS.split(",")
+    assert layouts == ["triangle", "square-network"]
+    for name in layouts:
+        for bias, fractions in _friend_seen_fraction(layout_spec(name)).items():
+            assert min(fractions) >= 0.75, (name, bias, fractions)  # the triangle's worst: 0.77
+    # the planned square flight: every radar sees the friend all the time, whatever its heading error
+    assert all(min(f) == 1.0 for f in _friend_seen_fraction(layout_spec("square-network")).values())
+
+
+def test_the_square_route_does_not_fit_the_study():
+    # why the study flies square-network: the square's own 6.40 km route, in its first 120 s, is beyond
+    # R3's instrumented range three quarters of the time and out of R2's or R4's sector at a 15 deg error
+    seen = _friend_seen_fraction("square")
+    assert max(f[2] for f in seen.values()) <= 0.3  # R3
+    assert seen[-15.0][1] <= 0.15 and seen[15.0][3] <= 0.15  # R2, R4
+
+
+def test_layout_spec_resolves_the_repository_layouts(monkeypatch, tmp_path):
+    monkeypatch.chdir(REPO)
+    assert layout_spec("triangle") == "triangle"  # built-in
+    assert layout_spec("square-network") == os.path.join("data", "layouts", "square-network.json")
+    own = tmp_path / "mine.json"
+    own.write_text("{}")
+    assert layout_spec(os.fspath(own)) == os.fspath(own)  # a file as given
+    assert layout_spec("no-such-layout") == "no-such-layout"  # left for the loader's error

@@ -5,8 +5,16 @@ bias-free plots: measured = true + bias + noise, minus the true bias, with the t
 
     nice -n 10 .venv/bin/python -m fmcwnet.network.study -o out/study   # triangle and square, seeds 1-10, 120 s
 
+The square is ``square-network`` (data/layouts/square-network.json): the square's sites with a
+flight planned by ``plan-route`` for the network's sector radars and the study's 120 s; the square's
+own route (6.40 km, for omnidirectional 2.5 km radars) leaves some radars' range or sector for most
+of its first 120 s, so they would get no correction. The triangle's own route keeps the friend in
+every radar's sector and range for at least 77 % of its first 120 s at any heading error.
+A layout is a built-in name, a layout JSON, or the name of a file in data/layouts/.
+
 Cases run two at a time (``--workers``), one core each, so the per-case stage times are one
-core's; ``cases.json`` is rewritten after every case and ``summary.md`` holds the tables.
+core's; ``cases.json`` and ``summary.md`` (the tables) are rewritten after every case, so an
+interrupted study keeps the tables of the cases it finished.
 """
 
 from __future__ import annotations
@@ -23,9 +31,22 @@ from typing import Any, Dict, List, Sequence, Tuple
 
 import numpy as np
 
-__all__ = ["run_case", "main"]
+__all__ = ["run_case", "main", "layout_spec", "DEFAULT_LAYOUTS"]
 
 VARIANTS = ("before", "after", "bias-free")
+DEFAULT_LAYOUTS = "triangle,square-network"
+LAYOUTS_DIR = os.path.join("data", "layouts")  # from the repository root, like the default --radar
+
+
+def layout_spec(name: str) -> str:
+    """What :func:`~fmcwnet.network.simulate.simulate_network` takes for a study layout: a file or
+    a built-in name as given, else data/layouts/<name>.json (from the repository root) where it exists."""
+    from .. import _core
+
+    if Path(name).is_file() or name in _core.builtin_layout_names():
+        return name
+    candidate = os.path.join(LAYOUTS_DIR, f"{name}.json")
+    return candidate if os.path.isfile(candidate) else name
 
 
 def _truths(truth: Dict[str, Any]):
@@ -51,8 +72,8 @@ def run_case(layout: str, seed: int, duration_s: float, frame_period_s: float, r
 
     sim, out = work / "sim", work / "out"
     start = time.perf_counter()
-    simulate_network(layout, sim, load_radar(radar_path), duration_s=duration_s, frame_period_s=frame_period_s,
-                     intruders=2, seed=seed, executor=executor)
+    simulate_network(layout_spec(layout), sim, load_radar(radar_path), duration_s=duration_s,
+                     frame_period_s=frame_period_s, intruders=2, seed=seed, executor=executor)
     simulate_s = time.perf_counter() - start
     run = run_network(sim, out, drone_track=sim / "friend_gnss.csv", executor=executor, threads=threads, figure=False)
     truth = json.loads((sim / "truth.json").read_text())
@@ -135,7 +156,8 @@ def main(argv: Sequence[str] = None) -> int:
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
     p = argparse.ArgumentParser(prog="python -m fmcwnet.network.study", description=__doc__.splitlines()[0])
-    p.add_argument("--layouts", default="triangle,square")
+    p.add_argument("--layouts", default=DEFAULT_LAYOUTS,
+                   help=f"comma-separated layouts (default {DEFAULT_LAYOUTS}; names of data/layouts/*.json allowed)")
     p.add_argument("--seeds", default="1-10", help="e.g. 1-10 (default) or 1,4,7")
     p.add_argument("--duration-s", type=float, default=120.0)
     p.add_argument("--frame-period-s", type=float, default=0.5)
@@ -158,6 +180,7 @@ def main(argv: Sequence[str] = None) -> int:
             print(json.dumps({k: case[k] for k in ("layout", "seed", "after", "bias-free", "before")}),
                   file=sys.stderr, flush=True)
             (out / "cases.json").write_text(json.dumps(cases, indent=1))
+            (out / "summary.md").write_text(summarize(cases) + "\n")  # the cases so far
             print(f"{len(cases)}/{len(todo)} cases, {time.perf_counter() - start:.0f} s", file=sys.stderr, flush=True)
     table = summarize(cases)
     (out / "summary.md").write_text(table + "\n")
