@@ -119,6 +119,11 @@ def _damage(path, how):
         elif how == "extent":  # a billion frames declared in a small file (chunks never written)
             f["frames"].resize(10**9, axis=0)
             f["time_s"].resize(10**9, axis=0)
+        elif how == "chunks":  # one chunk of 1024 frames: every read would load 256 MiB
+            shape = f["frames"].shape
+            del f["frames"]
+            f.create_dataset("frames", shape=shape, maxshape=(None,) + shape[1:], chunks=(1024,) + shape[1:],
+                             dtype=np.complex64)
         elif how == "time type":
             del f["time_s"]
             f["time_s"] = np.array([b"0", b"1", b"2", b"3"], dtype=h5py.string_dtype())
@@ -126,6 +131,7 @@ def _damage(path, how):
 
 @pytest.mark.parametrize("how, message", [
     ("extent", "time_s.*memory budget"),
+    ("chunks", "frames.*a read may load"),
     ("time type", "time_s.*numbers"),
     ("times", "time_s.*must increase: frame 2"),
     ("attribute", "radar_json.*missing attribute"),

@@ -27,6 +27,10 @@ PathLike = Union[str, os.PathLike]
 HDF5_MAGIC = b"\x89HDF\r\n\x1a\n"
 FORMAT_VERSION = 1
 _TIME_CHUNK = 4096  # time stamps per chunk of /time_s
+# A read loads (and, when the dataset is compressed, decompresses) whole chunks: a chunk is at most
+# this large, and libhdf5's chunk cache holds one, so that streaming reads each chunk once with
+# bounded memory (the writer's chunks are one frame: 1.3 MiB for the preset's int16 frames).
+MAX_CHUNK_BYTES = 64 * 2**20
 
 
 def _h5py():
@@ -43,7 +47,7 @@ class Hdf5Recording(FrameSource):
         h5py = _h5py()
         self.source = os.fspath(path)
         try:
-            self._file = h5py.File(self.source, "r")
+            self._file = h5py.File(self.source, "r", rdcc_nbytes=MAX_CHUNK_BYTES)
         except FileNotFoundError:
             raise InputError("file not found", source=self.source) from None
         except (OSError, KeyError, ValueError, RuntimeError, TypeError) as exc:
@@ -82,6 +86,7 @@ class Hdf5Recording(FrameSource):
         self.radar = file_radar if radar is None else radar
         self._frames = f["frames"]
         self.dtype = check_frame_shape(self._frames.shape, self._frames.dtype, self.radar, src, "/frames")
+        _check_chunks(self._frames, src, "/frames")
         ds = f["time_s"]
         frames = self._frames.shape[0]
         if ds.shape != (frames,) or ds.dtype.kind not in "iuf":  # checked before reading: no vlen, no size
@@ -90,6 +95,7 @@ class Hdf5Recording(FrameSource):
         if 8 * frames > _core.MEMORY_BUDGET_BYTES:  # the times are read whole
             raise InputError(f"{frames} frames: their times need {8 * frames / 2**30:.3g} GiB, more than the memory "
                              f"budget of {_core.MEMORY_BUDGET_BYTES / 2**30:g} GiB", source=src, field="/time_s")
+        _check_chunks(ds, src, "/time_s")
         self.time_s = check_times(ds[()], frames, src, "/time_s")
         self.site = check_site(_text_attr(self._attr("site"), src, "site"), src) if "site" in f.attrs else None
         self.heading_deg = check_heading(self._attr("heading_deg"), src) if "heading_deg" in f.attrs else None
@@ -113,6 +119,17 @@ class Hdf5Recording(FrameSource):
 
     def close(self) -> None:
         self._file.close()
+
+
+def _check_chunks(ds: Any, source: str, field: str) -> None:
+    """The dataset's chunk size (from its creation properties: nothing read) within MAX_CHUNK_BYTES."""
+    if ds.chunks is None:
+        return
+    nbytes = ds.dtype.itemsize * int(np.prod(ds.chunks, dtype=np.float64))
+    if nbytes > MAX_CHUNK_BYTES:
+        raise InputError(f"chunks of shape {tuple(ds.chunks)} hold {nbytes / 2**20:.4g} MiB each, more than the "
+                         f"{MAX_CHUNK_BYTES / 2**20:g} MiB a read may load (recordings store one frame per chunk)",
+                         source=source, field=field)
 
 
 def _damaged(exc: BaseException, source: str, field: Optional[str] = None,
