@@ -20,9 +20,12 @@ cpp: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DFMCWNET_BUILD_PYTHON=OFF -DFMCWNET_NATIVE=ON $(CMAKE_ARGS)
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The extension for this machine (FMCWNET_NATIVE=ON, as make cpp); a wheel (pip install .) stays
+# portable (the option's default, OFF).
 python: deps
 	CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) $(PY) -m pip install -q --disable-pip-version-check \
-	  --no-build-isolation --no-deps $(if $(CMAKE_ARGS),--config-settings=cmake.args="$(CMAKE_ARGS)") .
+	  --no-build-isolation --no-deps --config-settings=cmake.define.FMCWNET_NATIVE=ON \
+	  $(if $(CMAKE_ARGS),--config-settings=cmake.args="$(CMAKE_ARGS)") .
 
 # python/fmcwnet/_core.pyi from the built extension (tests/python/test_stubs.py checks it is current).
 stubs: python

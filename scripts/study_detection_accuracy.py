@@ -9,7 +9,8 @@ same arguments give the same numbers. ``--quick`` runs a short sweep (a few SNRs
 (``--snr``, default -15 dB), target near min(600 m, half the maximum range) and 5 deg, on the exact de-chirp of a moving target (reference.dechirped_cube) and writes
 the bias and RMSE against the CRB to OUT/detection_bias_vs_velocity_<radar>.csv, .json and .md;
 ``--separable`` reads the same cubes with every model term off (what the estimators did before the
-moving-target model), suffix ``_separable``.
+moving-target model), suffix ``_separable``; ``--complex64`` rounds them to single precision first (the
+detectors' float path), suffix ``_complex64``.
 
     PYTHONPATH=build/<dir>/python python scripts/study_detection_accuracy.py [--quick] [--out DIR]
     python scripts/study_detection_accuracy.py --velocity --radar data/radars/choi2018.json --trials 40
@@ -45,6 +46,8 @@ def main() -> int:
     ap.add_argument("--out", default=str(REPO / "docs/figures"), help="output folder")
     ap.add_argument("--velocity", action="store_true", help="bias and RMSE/CRB against radial velocity")
     ap.add_argument("--separable", action="store_true", help="with --velocity: every model term off")
+    ap.add_argument("--complex64", action="store_true",
+                    help="with --velocity: frames rounded to complex64 (the float path), suffix _complex64")
     args = ap.parse_args()
 
     radar = load_radar(args.radar)
@@ -76,6 +79,8 @@ def velocity_main(radar, args) -> int:
     import math
 
     from fmcwnet.detection import Target, radar_from_dict
+    import numpy as np
+
     from fmcwnet.detection.study import velocity_study, velocity_table, write_csv
 
     if args.separable:
@@ -92,12 +97,15 @@ def velocity_main(radar, args) -> int:
     load = os.getloadavg()[0]
     base = Target(range_m=min(600.0, 0.5 * w.max_range_m), azimuth_rad=math.radians(5.0))
     points = velocity_study(radar, velocities, trials, snr_db=snr, seed=args.seed, threads=args.threads, base=base,
-                            progress=print)
+                            dtype=np.complex64 if args.complex64 else np.complex128, progress=print)
     elapsed = time.perf_counter() - t0
-    stem = out / f"detection_bias_vs_velocity_{Path(args.radar).stem}{'_separable' if args.separable else ''}"
+    suffix = ("_separable" if args.separable else "") + ("_complex64" if args.complex64 else "")
+    stem = out / f"detection_bias_vs_velocity_{Path(args.radar).stem}{suffix}"
     write_csv(str(stem.with_suffix(".csv")), points)
     doc = {"radar": radar.to_dict(), "radar_file": args.radar, "snr_db": snr, "trials": trials, "seed": args.seed,
-           "velocities_mps": velocities, "base_range_m": base.range_m, "base_azimuth_deg": 5.0, "seconds": elapsed, "load_average_1min_at_start": load,
+           "velocities_mps": velocities, "base_range_m": base.range_m, "base_azimuth_deg": 5.0,
+           "frames_dtype": "complex64" if args.complex64 else "complex128", "seconds": elapsed,
+           "load_average_1min_at_start": load,
            "points": [dict(asdict(p), hit_fraction=p.hit_fraction) for p in points]}
     stem.with_suffix(".json").write_text(json.dumps(doc, indent=1) + "\n")
     table = velocity_table(points)

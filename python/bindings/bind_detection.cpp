@@ -16,6 +16,7 @@
 #include <fmcwnet/detection/waveform.hpp>
 
 #include "cube_arg.hpp"
+#include "grid_arg.hpp"
 
 #include <cmath>
 #include <complex>
@@ -30,7 +31,6 @@ namespace fmcwnet::python {
 namespace {
 
 using namespace fmcwnet::detection;
-using Triple = std::tuple<int, int, int>;
 
 template <typename T>
 void require_finite(CubeView<T> c) {
@@ -56,13 +56,6 @@ Subarray subarray_of(const Triple& t) {
 }
 Triple triple_of(const Subarray& s) {
   return {s.L1, s.L2, s.L3};
-}
-Grid grid_of(const Triple& t) {
-  Grid g;
-  g.Q = std::get<0>(t);
-  g.G = std::get<1>(t);
-  g.W = std::get<2>(t);
-  return g;
 }
 
 std::string sampling_name(Sampling s) {
@@ -167,9 +160,10 @@ py::array_t<double> max_projection(const Spectrum& s, bool over_azimuth) {
 
 void bind_detection(py::module_& m) {
   // ---- waveform ----
-  py::class_<SignalModel>(m, "SignalModel",
-                          "Terms of the exact de-chirped phase the data hold (tone_map.hpp); all on "
-                          "by default, off only for data already compensated for a term.")
+  py::class_<SignalModel>(
+      m, "SignalModel",
+      "Terms of the exact de-chirped phase the data hold (tone_map.hpp); all on "
+      "by default, off only for data already compensated for a term.")
       .def(py::init([](bool coupling, bool migration, bool instantaneous) {
              return SignalModel{coupling, migration, instantaneous};
            }),
@@ -260,11 +254,13 @@ void bind_detection(py::module_& m) {
                ", rx=" + std::to_string(w.rx) + ")";
       });
   m.def("choi2018_waveform", &choi2018_waveform, "The paper's radar preset (docs/detection.md).");
-  m.def("doppler_hz", &doppler_hz, py::arg("waveform"), py::arg("radial_velocity_mps"),
-        py::arg("range_m"),
-        "The motion model's Doppler frequency 2 v f_D / c (f_D: the mean instantaneous frequency of "
-        "the echo under waveform.model); a slot started dt later (TDM-MIMO) sees the phase advanced by "
-        "2 pi doppler_hz dt.");
+  m.def(
+      "doppler_hz", &doppler_hz, py::arg("waveform"), py::arg("radial_velocity_mps"),
+      py::arg("range_m"),
+      "The motion model's Doppler frequency 2 v f_D / c (f_D: the mean instantaneous frequency of "
+      "the echo under waveform.model); a slot started dt later (TDM-MIMO) sees the phase advanced "
+      "by "
+      "2 pi doppler_hz dt.");
 
   // ---- simulation ----
   py::class_<Scatterer>(m, "Scatterer", "One point scatterer of the frame simulator (SI units).")
@@ -289,8 +285,8 @@ void bind_detection(py::module_& m) {
                                 "Frame simulator settings (simulation.hpp).")
       .def(py::init([](std::vector<Scatterer> targets, std::vector<Scatterer> clutter,
                        std::optional<double> leak, double leak_range, double drift,
-                       double noise_power, bool noise, int adc_bits,
-                       double full_scale, std::uint64_t seed) {
+                       double noise_power, bool noise, int adc_bits, double full_scale,
+                       std::uint64_t seed) {
              SimulationOptions o;
              o.targets = std::move(targets);
              o.clutter = std::move(clutter);
@@ -307,8 +303,8 @@ void bind_detection(py::module_& m) {
            py::arg("targets") = std::vector<Scatterer>{},
            py::arg("clutter") = std::vector<Scatterer>{}, py::arg("leakage_snr_db") = py::none(),
            py::arg("leakage_range_m") = 0.3, py::arg("leakage_drift_hz") = 0.0,
-           py::arg("noise_power") = 1.0, py::arg("noise") = true,
-           py::arg("adc_bits") = 0, py::arg("adc_full_scale") = 0.0, py::arg("seed") = 1)
+           py::arg("noise_power") = 1.0, py::arg("noise") = true, py::arg("adc_bits") = 0,
+           py::arg("adc_full_scale") = 0.0, py::arg("seed") = 1)
       .def_readwrite("targets", &SimulationOptions::targets)
       .def_readwrite("clutter", &SimulationOptions::clutter)
       .def_readwrite("leakage_snr_db", &SimulationOptions::leakage_snr_db)
@@ -358,10 +354,7 @@ void bind_detection(py::module_& m) {
             check_options(o);
           })
       .def_property(
-          "grid",
-          [](const MusicOptions& o) {
-            return Triple{o.grid.Q, o.grid.G, o.grid.W};
-          },
+          "grid", [](const MusicOptions& o) { return triple_of(o.grid); },
           [](MusicOptions& o, Triple t) {
             o.grid = grid_of(t);
             check_options(o);
@@ -515,7 +508,6 @@ void bind_detection(py::module_& m) {
         out["detections"] = dets;
         return out;
       });
-
 }
 
 }  // namespace fmcwnet::python

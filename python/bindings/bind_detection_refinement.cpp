@@ -14,6 +14,7 @@
 
 #include "array_out.hpp"
 #include "cube_arg.hpp"
+#include "grid_arg.hpp"
 
 #include <vector>
 
@@ -39,14 +40,12 @@ void bind_detection_refinement(py::module_& m) {
                             "Full-data likelihood refinement (Newton + cyclic RELAX).")
       .def(py::init([](int max_sweeps, int newton_iterations, double tolerance_bins,
                        bool remove_chirp_mean, double merge_bins, double min_snr_db, int threads) {
-             return RefineOptions{max_sweeps,        newton_iterations, tolerance_bins,
-                                  remove_chirp_mean, merge_bins,        min_snr_db,
-                                  threads};
+             return RefineOptions{max_sweeps, newton_iterations, tolerance_bins, remove_chirp_mean,
+                                  merge_bins, min_snr_db,        threads};
            }),
            py::arg("max_sweeps") = 50, py::arg("newton_iterations") = 20,
            py::arg("tolerance_bins") = 1e-6, py::arg("remove_chirp_mean") = false,
-           py::arg("merge_bins") = 0.25,
-           py::arg("min_snr_db") = 13.0, py::arg("threads") = 1)
+           py::arg("merge_bins") = 0.25, py::arg("min_snr_db") = 13.0, py::arg("threads") = 1)
       .def_readwrite("max_sweeps", &RefineOptions::max_sweeps)
       .def_readwrite("newton_iterations", &RefineOptions::newton_iterations)
       .def_readwrite("tolerance_bins", &RefineOptions::tolerance_bins)
@@ -98,6 +97,10 @@ void bind_detection_refinement(py::module_& m) {
                           "Zoom method settings (zoom.hpp); the windows' estimator is a "
                           "MusicOptions and the coarse stage an FftOptions (Detector).")
       .def(py::init<>())
+      .def_property(
+          "grid", [](const ZoomOptions& o) { return triple_of(o.grid); },
+          [](ZoomOptions& o, const Triple& t) { o.grid = grid_of(t); },
+          "The windows' MUSIC grid (Q, G, W); MusicOptions.grid is the paper's whole band.")
       .def_readwrite("range_decimation", &ZoomOptions::range_decimation)
       .def_readwrite("doppler_decimation", &ZoomOptions::doppler_decimation)
       .def_readwrite("snapshot_ratio", &ZoomOptions::snapshot_ratio)

@@ -1253,6 +1253,14 @@ class ZoomOptions:
     def doppler_decimation(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def grid(self) -> tuple[int, int, int]:
+        """
+        The windows' MUSIC grid (Q, G, W); MusicOptions.grid is the paper's whole band.
+        """
+    @grid.setter
+    def grid(self, arg1: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    @property
     def max_model_order(self) -> int:
         ...
     @max_model_order.setter

@@ -7,7 +7,8 @@
 
 namespace fmcwnet::detection {
 
-// data: [l][p][n], C order.
-void remove_chirp_mean(std::complex<double>* data, int L, int P, int N);
+// data: [l][p][n], C order; the means summed in double. T = float or double.
+template <typename T>
+void remove_chirp_mean(std::complex<T>* data, int L, int P, int N);
 
 }  // namespace fmcwnet::detection

@@ -28,6 +28,7 @@ void check_zoom_options(const Waveform& w, const MusicOptions& e, const ZoomOpti
                   "zoom.max_peaks_per_window must be >= 1, got " << o.max_peaks_per_window);
   FMCWNET_REQUIRE(o.max_model_order >= 1,
                   "zoom.max_model_order must be >= 1, got " << o.max_model_order);
+  check_music_grid(e.subarray, o.grid, "zoom");
   lowpass_length(1, o.stopband_db);  // zoom.stopband_db range
   // decimations, snapshot_ratio
   plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.elements(), e, o);
@@ -201,7 +202,7 @@ struct Detector::Impl {
       const ZoomWindow win = zoom_window(data, centre, plan.fast, plan.slow, o.stopband_db);
       MusicWindowOptions wo;
       wo.subarray = e.subarray;
-      wo.grid = e.grid;
+      wo.grid = o.grid;
       wo.grid.fast_centered = true;  // the window is mixed down to the object
       wo.model_order = e.model_order;
       wo.forward_backward = e.forward_backward;

@@ -19,22 +19,6 @@ cd dirichlet(double delta, int n) {
   return s;
 }
 
-void check_window(const Subarray& s, const Grid& grid, const char* where) {
-  check_grid(grid, where);
-  FMCWNET_REQUIRE(s.L1 > 1 || grid.Q == 1,
-                  where << ": grid.Q must be 1 when subarray.L1 is 1 (no range aperture)");
-  FMCWNET_REQUIRE(s.L2 > 1 || grid.G == 1,
-                  where << ": grid.G must be 1 when subarray.L2 is 1 (no Doppler aperture)");
-  FMCWNET_REQUIRE(s.L3 > 1 || grid.W == 1,
-                  where << ": grid.W must be 1 when subarray.L3 is 1 (no azimuth aperture)");
-  // The EVD of the (L1 L2 L3)^2 autocorrelation matrix costs (L1 L2 L3)^3: bounded here.
-  FMCWNET_REQUIRE_AT(double(s.L1) * double(s.L2) * double(s.L3) <= kMaxSubarraySamples, "estimator",
-                     InvalidInput::kNoIndex, "subarray",
-                     "L1 * L2 * L3 = " << double(s.L1) * double(s.L2) * double(s.L3)
-                                       << " exceeds the limit of " << kMaxSubarraySamples);
-  FMCWNET_REQUIRE(s.size() >= 2, where << ": the sub-array L1*L2*L3 must hold at least 2 samples");
-}
-
 template <typename T>
 Cube<T> copy_cube(CubeView<T> v) {
   Cube<T> c(v.L, v.P, v.N);
@@ -82,7 +66,7 @@ template <typename T>
 MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions& o) {
   FMCWNET_REQUIRE(cube.data != nullptr, "music_spectrum_peaks: empty cube");
   check_subarray(o.subarray, cube.L, cube.P, cube.N, "music_spectrum_peaks");
-  check_window(o.subarray, o.grid, "music_spectrum_peaks");
+  check_music_grid(o.subarray, o.grid, "music_spectrum_peaks");
   FMCWNET_REQUIRE(o.max_peaks >= 0,
                   "music_spectrum_peaks: max_peaks must be >= 0, got " << o.max_peaks);
 
@@ -121,6 +105,22 @@ MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions
   return r;
 }
 
+void check_music_grid(const Subarray& s, const Grid& grid, const char* where) {
+  check_grid(grid, where);
+  FMCWNET_REQUIRE(s.L1 > 1 || grid.Q == 1,
+                  where << ": grid.Q must be 1 when subarray.L1 is 1 (no range aperture)");
+  FMCWNET_REQUIRE(s.L2 > 1 || grid.G == 1,
+                  where << ": grid.G must be 1 when subarray.L2 is 1 (no Doppler aperture)");
+  FMCWNET_REQUIRE(s.L3 > 1 || grid.W == 1,
+                  where << ": grid.W must be 1 when subarray.L3 is 1 (no azimuth aperture)");
+  // The EVD of the (L1 L2 L3)^2 autocorrelation matrix costs (L1 L2 L3)^3: bounded here.
+  FMCWNET_REQUIRE_AT(double(s.L1) * double(s.L2) * double(s.L3) <= kMaxSubarraySamples, "estimator",
+                     InvalidInput::kNoIndex, "subarray",
+                     "L1 * L2 * L3 = " << double(s.L1) * double(s.L2) * double(s.L3)
+                                       << " exceeds the limit of " << kMaxSubarraySamples);
+  FMCWNET_REQUIRE(s.size() >= 2, where << ": the sub-array L1*L2*L3 must hold at least 2 samples");
+}
+
 MusicOptions choi2018_estimator() {
   MusicOptions o;
   o.subarray = {8, 8, 2};
@@ -132,7 +132,7 @@ MusicOptions choi2018_estimator() {
 void check_music_options(const Waveform& w, const MusicOptions& o) {
   w.validate();
   check_subarray(o.subarray, w.elements(), w.chirps_per_frame, w.samples_per_chirp, "estimator");
-  check_window(o.subarray, o.grid, "estimator");
+  check_music_grid(o.subarray, o.grid, "estimator");
   FMCWNET_REQUIRE(o.model_order.rule != OrderRule::kFixed ||
                       (o.model_order.fixed >= 1 && o.model_order.fixed < o.subarray.size()),
                   "estimator.model_order: a fixed K must be in [1, L1*L2*L3 - 1 = "

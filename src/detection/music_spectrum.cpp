@@ -5,11 +5,11 @@
 #include <cmath>
 #include <limits>
 
+#include "core/parallel.hpp"
+#include "detection/dft.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "fmcwnet/core/limits.hpp"
-#include "core/parallel.hpp"
-#include "detection/dft.hpp"
 
 namespace fmcwnet::detection {
 namespace {
@@ -45,7 +45,7 @@ void check_grid(const Grid& grid, const char* where) {
   FMCWNET_REQUIRE(grid.G >= 1, where << ": grid.G (Doppler) must be >= 1, got " << grid.G);
   FMCWNET_REQUIRE(grid.W >= 1, where << ": grid.W (azimuth) must be >= 1, got " << grid.W);
   const double points = double(grid.Q) * double(grid.G) * double(grid.W);
-  FMCWNET_REQUIRE_AT(points <= kMaxGridPoints, "estimator", InvalidInput::kNoIndex, "grid",
+  FMCWNET_REQUIRE_AT(points <= kMaxGridPoints, where, InvalidInput::kNoIndex, "grid",
                      points << " grid points (Q * G * W) exceed the limit of " << kMaxGridPoints);
 }
 

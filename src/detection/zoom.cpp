@@ -126,7 +126,10 @@ ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Dec
   FMCWNET_REQUIRE(
       static_cast<int>(ff.taps.size()) == fd.taps && static_cast<int>(sf.taps.size()) == sd.taps,
       "zoom_window: decimation plans do not match stopband_db");
-  // Fast time: (L, P, N) -> (L, P, N1).
+  // Fast time: (L, P, N) -> (L, P, N1), in the frame's precision T (float frames: float taps and
+  // sums, rounding 1e-4 below the window's own noise; the zoom accuracy study on complex64 frames,
+  // docs/detection-accuracy.md section 6, is the check).
+  std::vector<std::complex<T>> taps(ff.taps.begin(), ff.taps.end());
   std::vector<cd> tmp(static_cast<std::size_t>(L) * P * N1);
   for (int l = 0; l < L; ++l)
     for (int p = 0; p < P; ++p) {
@@ -134,11 +137,11 @@ ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Dec
       cd* out = &tmp[(static_cast<std::size_t>(l) * P + p) * N1];
       for (int m = 0; m < N1; ++m) {
         const T* x = reinterpret_cast<const T*>(row + static_cast<std::size_t>(m) * fd.factor);
-        const double* h = reinterpret_cast<const double*>(ff.taps.data());
+        const T* h = reinterpret_cast<const T*>(taps.data());
         // Real arithmetic (no NaN checks in the product), kLanes independent partial sums added
         // in lane order: the loop vectorises without reassociation.
         constexpr int kLanes = 8;
-        double sr[kLanes] = {}, si[kLanes] = {};
+        T sr[kLanes] = {}, si[kLanes] = {};
         int t = 0;
         for (; t + kLanes <= fd.taps; t += kLanes)
           for (int j = 0; j < kLanes; ++j) {
@@ -152,8 +155,8 @@ ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Dec
         }
         double re = 0.0, im = 0.0;
         for (int j = 0; j < kLanes; ++j) {
-          re += sr[j];
-          im += si[j];
+          re += static_cast<double>(sr[j]);
+          im += static_cast<double>(si[j]);
         }
         out[m] = cd(re, im) * ff.phase[m];
       }

@@ -7,7 +7,7 @@ import math
 import pytest
 
 from fmcwnet import InputError
-from fmcwnet.detection import FftConfig, load_radar, radar_from_dict
+from fmcwnet.detection import FftConfig, ZoomConfig, load_radar, radar_from_dict
 
 
 @pytest.fixture
@@ -42,6 +42,17 @@ def test_fft_section(small_doc):
     radar = radar_from_dict(doc)
     assert radar.fft == FftConfig(cfar="os", guard=(1, 1), train=(6, 3), pfa=1e-5, range_window="hamming")
     assert radar_from_dict(radar.to_dict()).fft == radar.fft
+
+
+def test_zoom_section(small_doc):
+    doc = copy.deepcopy(small_doc)
+    doc["zoom"] = {"grid": [64, 32, 16], "max_windows": 2, "stopband_db": 60.0}
+    radar = radar_from_dict(doc)
+    assert radar.zoom == ZoomConfig(grid=(64, 32, 16), max_windows=2, stopband_db=60.0)
+    assert radar_from_dict(radar.to_dict()).zoom == radar.zoom
+    options = radar.zoom.zoom_options()
+    assert (options.grid, options.max_windows, options.stopband_db) == ((64, 32, 16), 2, 60.0)
+    assert "zoom" not in radar_from_dict(small_doc).to_dict()  # defaults are not written
 
 
 def _set(doc, dotted, value):
@@ -96,6 +107,13 @@ BAD = [
     ("fft", {"pfa": 1.5}, "fft.pfa", "(0, 1)"),
     ("fft", {"train": [8]}, "fft.train", "list of 2 integers"),
     ("fft", {"max_detections": -1}, "fft.max_detections", ">= 0"),
+    ("zoom", {"windows": 4}, "zoom.windows", "did you mean 'max_windows'"),
+    ("zoom", {"grid": [128, 64]}, "zoom.grid", "list of 3 integers"),
+    ("zoom", {"grid": [1 << 12, 1 << 12, 1 << 8]}, "zoom.grid", "exceed the limit"),
+    ("zoom", {"max_windows": 0}, "zoom.max_windows", "must be in [1, "),
+    ("zoom", {"range_decimation": -1}, "zoom.range_decimation", "0 = automatic"),
+    ("zoom", {"range_decimation": 300}, "zoom.range_decimation", "fewer than the sub-array"),
+    ("zoom", {"stopband_db": 5.0}, "zoom.stopband_db", ""),
 ]
 
 

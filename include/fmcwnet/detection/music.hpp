@@ -95,6 +95,11 @@ template <typename T>
 MusicSpectrumResult music_frame_spectrum(CubeView<T> cube, const Waveform& waveform,
                                          const MusicOptions& options, bool direct = false);
 
+// Throws InvalidInput naming the field unless `grid` fits the sub-array (a grid size of 1 along
+// every axis without aperture) and the grid-point and sub-array limits; `where` is the section
+// ("estimator", "zoom").
+void check_music_grid(const Subarray& subarray, const Grid& grid, const char* where);
+
 // Throws InvalidInput naming the field (estimator.*): sub-array vs the waveform's cube, grid
 // sizes, model order vs L1 L2 L3, clutter mitigation vs chirps.
 void check_music_options(const Waveform& waveform, const MusicOptions& options);

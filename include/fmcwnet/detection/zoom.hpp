@@ -25,16 +25,21 @@
 
 namespace fmcwnet::detection {
 
-// The zoom method's own settings; the windows' estimator (sub-array, grid, model order,
+// The zoom method's own settings; the windows' estimator (sub-array, model order,
 // forward-backward, clutter) is the MusicOptions beside it and the coarse stage the FftOptions
 // (DetectorOptions, detector.hpp).
 struct ZoomOptions {
-  int range_decimation = 0;     // D along fast time; 0 = automatic (plan_zoom)
-  int doppler_decimation = 0;   // D along chirps; 0 = automatic
-  double snapshot_ratio = 2.0;  // automatic D: effective snapshots >= ratio * L1 L2 L3
-  double stopband_db = 50.0;    // Kaiser low-pass attenuation
-  int max_windows = 8;          // objects zoomed per frame, strongest first; the rest are counted
-                                // in DetectionResult::windows_dropped
+  // The windows' MUSIC grid (window tones, fast axis centred). A window's MUSIC only seeds the
+  // full-data refinement, which sets the precision: (128, 64, 32) samples the pseudo-spectrum of
+  // the (8, 8, 2) sub-array 16, 8 and 16 times per beamwidth (1 / L_i). MusicOptions::grid is the
+  // whole-band grid of the paper's method (kMusic), not used here.
+  Grid grid = {128, 64, 32};
+  int range_decimation = 0;      // D along fast time; 0 = automatic (plan_zoom)
+  int doppler_decimation = 0;    // D along chirps; 0 = automatic
+  double snapshot_ratio = 2.0;   // automatic D: effective snapshots >= ratio * L1 L2 L3
+  double stopband_db = 50.0;     // Kaiser low-pass attenuation
+  int max_windows = 8;           // objects zoomed per frame, strongest first; the rest are counted
+                                 // in DetectionResult::windows_dropped
   int max_peaks_per_window = 4;  // MUSIC peaks kept per window (strongest pseudo-spectrum first)
   int max_model_order = 8;       // K of a window's MUSIC is at most this (bounded cost per window)
   RefineOptions refine;          // final fit (remove_chirp_mean follows the rest)

@@ -15,10 +15,11 @@
 from .api import Target, check_cube, detect, load_cube, simulate_frame
 from .detector import DETECTION_DTYPE, Detector, FrameDetections
 from .fftconfig import FftConfig
+from .zoomconfig import ZoomConfig
 from .maps import DetectionMaps
 from .plotting import plot_detection_maps
 from .radar import Estimator, Radar, load_radar, radar_from_dict
 
 __all__ = ["DETECTION_DTYPE", "Detector", "FrameDetections", "Target", "check_cube", "detect", "load_cube", "simulate_frame",
-           "FftConfig", "DetectionMaps", "plot_detection_maps", "Estimator", "Radar", "load_radar",
+           "FftConfig", "ZoomConfig", "DetectionMaps", "plot_detection_maps", "Estimator", "Radar", "load_radar",
            "radar_from_dict"]

@@ -83,7 +83,7 @@ class Detector:
         est = radar.estimator
         try:
             self._detector = _core.Detector(radar.waveform, method, est.music_options(threads),
-                                            radar.fft.fft_options(est.clutter, threads), _core.ZoomOptions(),
+                                            radar.fft.fft_options(est.clutter, threads), radar.zoom.zoom_options(),
                                             threads)
         except ValueError as exc:
             raise InputError(str(exc), source=radar.source) from None

@@ -10,6 +10,7 @@ Layout (SI units, degrees only in names saying so)::
                    "clutter": "none" | "mean" | "subspace", "forward_backward": bool,
                    "mode": "paper" | "zoom"},
      "fft":       optional, the FFT + CFAR chain (see fmcwnet.detection.fftconfig),
+     "zoom":      optional, the zoom method: windows' grid, budget (see fmcwnet.detection.zoomconfig),
      "model":     optional, the beat-signal model of the data: {"range_doppler_coupling",
                   "range_migration", "instantaneous_frequency"}, each true or false, all true by
                   default (the physics of raw data; false only for data compensated for that term)}
@@ -33,6 +34,7 @@ from ..errors import InputError
 from ..files import did_you_mean, read_json
 from ..limits import INT_MAX
 from .fftconfig import FftConfig, fft_config_from_dict
+from .zoomconfig import ZoomConfig, zoom_config_from_dict
 
 __all__ = ["Estimator", "Radar", "load_radar", "radar_from_dict"]
 
@@ -79,6 +81,7 @@ class Radar:
     waveform: "_core.Waveform"
     estimator: Estimator = field(default_factory=Estimator)
     fft: FftConfig = field(default_factory=FftConfig)
+    zoom: ZoomConfig = field(default_factory=ZoomConfig)
     source: Optional[str] = None
 
     def to_dict(self) -> Dict[str, Any]:
@@ -100,6 +103,9 @@ class Radar:
         fft = self.fft.to_dict()
         if fft:
             doc["fft"] = fft
+        zoom = self.zoom.to_dict()
+        if zoom:
+            doc["zoom"] = zoom
         model = {k: getattr(w.model, k) for k in _MODEL_FIELDS if not getattr(w.model, k)}
         if model:
             doc["model"] = model
@@ -114,7 +120,7 @@ def load_radar(path: Union[str, os.PathLike]) -> Radar:
 def radar_from_dict(doc: Any, source: Optional[str] = None) -> Radar:
     """Validate a RADAR.json document (already parsed) and return a :class:`Radar`."""
     v = _Validator(source)
-    top = v.section(doc, "", ("waveform", "estimator"), ("fft", "model"))
+    top = v.section(doc, "", ("waveform", "estimator"), ("fft", "zoom", "model"))
     wf = v.section(top["waveform"], "waveform", tuple(_WAVEFORM_FIELDS), _WAVEFORM_OPTIONAL)
     values: Dict[str, Any] = {k: v.number(wf[k], f"waveform.{k}", kind) for k, kind in _WAVEFORM_FIELDS.items()}
     if "sampling" in wf:
@@ -146,7 +152,16 @@ def radar_from_dict(doc: Any, source: Optional[str] = None) -> Radar:
     )
     v.check_estimator(estimator, waveform)
     fft = fft_config_from_dict(top["fft"], v) if "fft" in top else FftConfig()
-    return Radar(waveform=waveform, estimator=estimator, fft=fft, source=source)
+    zoom = ZoomConfig()
+    if "zoom" in top:
+        zoom = zoom_config_from_dict(top["zoom"], v)
+        try:  # the core's checks of the zoom settings (DetectorOptions::validate), as the Detector runs them
+            _core.Detector(waveform, "zoom", estimator.music_options(1), fft.fft_options(estimator.clutter, 1),
+                           zoom.zoom_options(), 1)
+        except InputError as exc:
+            raise InputError(exc.reason, source=source, field=exc.field and _dotted(exc.source or "", exc.field)) \
+                from None
+    return Radar(waveform=waveform, estimator=estimator, fft=fft, zoom=zoom, source=source)
 
 
 # Field name -> "float" (positive, finite), "int" (>= 1) or "spacing" (>= 0, 0 = one wavelength).

@@ -159,6 +159,7 @@ class VelocityPoint(_Hits):
 def velocity_study(radar: Radar, velocities: Sequence[float], trials: int, *, snr_db: float = -15.0,
                    seed: int = 1, base: Target = Target(range_m=600.0, azimuth_rad=math.radians(5.0)),
                    methods: Sequence[Tuple[str, str, Optional[str]]] = METHODS, threads: int = 0,
+                   dtype: Any = np.complex128,
                    progress: Optional[Callable[[str], None]] = None) -> List[VelocityPoint]:
     """Bias and RMSE against the CRB over radial velocity, on the exact de-chirp of a moving target
     (:func:`fmcwnet.detection.reference.dechirped_cube`, independent of the core's simulator and model).
@@ -166,6 +167,8 @@ def velocity_study(radar: Radar, velocities: Sequence[float], trials: int, *, sn
     Trial t at velocity index k: range ``base.range_m`` + U(0, one range cell), sin(azimuth) within half
     a DFT cell of the base azimuth, the velocity exactly ``velocities[k]``; cube seed
     ``seed * 1_000_003 + k * 10_007 + t``. Association and gate as in :func:`accuracy_study`.
+    ``dtype`` complex64 rounds each cube to single precision (the detectors' float path, what a radar
+    host hands over) before it is detected.
     """
     w = radar.waveform
     res_r = w.range_resolution_m
@@ -183,7 +186,7 @@ def velocity_study(radar: Radar, velocities: Sequence[float], trials: int, *, sn
                            snr_db=snr_db)
             bound = _core.crb(w, _core.Detection(range_m=truth.range_m, azimuth_rad=truth.azimuth_rad,
                                                  radial_velocity_mps=truth.radial_velocity_mps), snr_db)
-            cube = dechirped_cube(w, [truth], seed=frame_seed)
+            cube = dechirped_cube(w, [truth], seed=frame_seed).astype(dtype, copy=False)
             for name, method, mode in methods:
                 found = detect(cube, radar, method, mode=mode, threads=threads).detections
                 if len(found) == 0:

@@ -78,8 +78,10 @@ TEST_P(EveryMethod, Int16PathEqualsFloatPath) {
   std::vector<std::int16_t> iq(2 * sim.data.size());
   CubeF as_float(sim.L, sim.P, sim.N);
   for (std::size_t i = 0; i < sim.data.size(); ++i) {
-    iq[2 * i] = static_cast<std::int16_t>(std::lround(std::clamp(80.0 * sim.data[i].real(), -2048.0, 2047.0)));
-    iq[2 * i + 1] = static_cast<std::int16_t>(std::lround(std::clamp(80.0 * sim.data[i].imag(), -2048.0, 2047.0)));
+    iq[2 * i] = static_cast<std::int16_t>(
+        std::lround(std::clamp(80.0 * sim.data[i].real(), -2048.0, 2047.0)));
+    iq[2 * i + 1] = static_cast<std::int16_t>(
+        std::lround(std::clamp(80.0 * sim.data[i].imag(), -2048.0, 2047.0)));
     as_float.data[i] = {static_cast<float>(iq[2 * i]), static_cast<float>(iq[2 * i + 1])};
   }
   Detector d(w, options_for(GetParam(), 2));
@@ -147,6 +149,12 @@ TEST(DetectorOptions, BadOptionsRejectedByTheConstructorNamingTheField) {
   o = good;
   o.estimator.model_order = {OrderRule::kFixed, 128};
   expect_named(o, "estimator.model_order");
+  o = good;
+  o.zoom.grid.G = 0;
+  expect_named(o, "zoom: grid.G");
+  o = good;
+  o.zoom.grid = {1 << 12, 1 << 12, 1 << 12};
+  expect_named(o, "grid points");
   o = good;
   o.zoom.max_windows = 0;
   expect_named(o, "zoom.max_windows");

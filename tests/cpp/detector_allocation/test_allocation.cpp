@@ -1,13 +1,15 @@
-// Heap allocations of Detector::process, counted through a replaced global operator new (this
-// executable only): none per frame for the FFT chain after the first frame; the MUSIC and zoom
-// methods' counts are measured and reported (they still allocate per frame: docs/detection.md).
+// Heap allocations of Detector::process, counted through the replaced C allocator entry points and
+// global operator new (this executable only): none per frame for the FFT chain after the first
+// frame; the MUSIC and zoom methods' counts are measured and reported (they still allocate per
+// frame: docs/detection.md).
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
-#include <string>
 #include <new>
+#include <string>
 #include <vector>
 
 #include "fmcwnet/detection/detector.hpp"
@@ -16,29 +18,88 @@
 namespace {
 std::atomic<long> allocations{0};
 std::atomic<bool> counting{false};
+void count() {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+}
 }  // namespace
 
+// Every heap allocation is counted where it reaches the C allocator: operator new (below) and
+// Eigen's and FFTW's allocations alike call malloc / posix_memalign. glibc's own entry points
+// (__libc_*) do the work. A sanitizer build keeps its allocator: there only operator new counts.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define FMCWNET_COUNT_IN_NEW 1
+#else
+#define FMCWNET_COUNT_IN_NEW 0
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void* malloc(std::size_t size) {
+  count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  count();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  count();
+  return __libc_realloc(p, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  count();
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) return ENOMEM;
+  *out = p;
+  return 0;
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  count();
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  count();
+  return __libc_memalign(alignment, size);
+}
+}
+#endif
+
 void* operator new(std::size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  if (FMCWNET_COUNT_IN_NEW) count();
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
 // The nothrow forms too (std::get_temporary_buffer uses them): every form allocates with malloc, so
 // every delete below may free (a sanitizer build checks the pairing).
 void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  if (FMCWNET_COUNT_IN_NEW) count();
   return std::malloc(size == 0 ? 1 : size);
 }
 void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept {
   return operator new(size, tag);
 }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace fmcwnet::detection {
 namespace {
@@ -77,6 +138,18 @@ double allocations_per_frame(DetectionMethod method, int threads) {
   return static_cast<double>(allocations.load()) / 100.0;
 }
 
+TEST(DetectorAllocations, TheCounterSeesOperatorNewAndTheCAllocator) {
+  allocations = 0;
+  counting = true;
+  std::vector<double>* v = new std::vector<double>(100);
+  void* p = std::malloc(64);
+  counting = false;
+  // new and the vector's storage; malloc too where the C allocator is counted (not under ASan)
+  EXPECT_GE(allocations.load(), FMCWNET_COUNT_IN_NEW ? 2 : 3);
+  std::free(p);
+  delete v;
+}
+
 TEST(DetectorAllocations, FftChainAllocatesNothingPerFrameAfterTheFirst) {
   EXPECT_EQ(allocations_per_frame(DetectionMethod::kFft, 1), 0.0);
   EXPECT_EQ(allocations_per_frame(DetectionMethod::kFft, 2), 0.0);
@@ -87,7 +160,8 @@ TEST(DetectorAllocations, MusicAndZoomCountsAreReported) {
   const double zoom = allocations_per_frame(DetectionMethod::kZoom, 2);
   RecordProperty("music_allocations_per_frame", std::to_string(music));
   RecordProperty("zoom_allocations_per_frame", std::to_string(zoom));
-  std::printf("allocations per frame: music %.1f, zoom %.1f (measured; not yet zero)\n", music, zoom);
+  std::printf("allocations per frame: music %.1f, zoom %.1f (measured; not yet zero)\n", music,
+              zoom);
 }
 
 }  // namespace
