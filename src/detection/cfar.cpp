@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <map>
@@ -10,9 +12,9 @@
 #include <tuple>
 #include <utility>
 
+#include "core/parallel.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
-#include "core/parallel.hpp"
 
 namespace fmcwnet::detection {
 namespace {
@@ -303,15 +305,17 @@ void cfar(const RangeDopplerMap& map, const CfarOptions& o, CfarWorkspace& ws, C
   }
   const std::vector<std::pair<double, int>>& per_k = ws.per_k;
 
-  res.detected.assign(map.power.size(), 0);
-  res.threshold.assign(map.power.size(), 0.0);
+  // Every cell of detected and threshold is written below (no clearing pass).
+  res.detected.resize(map.power.size());
+  res.threshold.resize(map.power.size());
   res.peaks.clear();
   if (o.kind == CfarKind::kCellAveraging) {
     // Summed-area sums: per row m, the Doppler sums over the whole extent |dm| <= E and over the
     // guard rows |dm| <= Gd (sliding along m, Doppler wraps), then their prefix sums along range:
     // the training sum of a cell is (outer rectangle) - (guard rectangle) in O(1).
-    ws.outer_prefix.assign(static_cast<std::size_t>(Pf) * (K + 1), 0.0);
-    ws.guard_prefix.assign(static_cast<std::size_t>(Pf) * (K + 1), 0.0);
+    const std::size_t stride = static_cast<std::size_t>(K) + 1;
+    ws.outer_prefix.resize(static_cast<std::size_t>(Pf) * stride);
+    ws.guard_prefix.resize(static_cast<std::size_t>(Pf) * stride);
     ws.outer_rows.assign(K, 0.0);
     ws.guard_rows.assign(K, 0.0);
     double* so = ws.outer_rows.data();
@@ -324,13 +328,13 @@ void cfar(const RangeDopplerMap& map, const CfarOptions& o, CfarWorkspace& ws, C
         if (guard) sg[k] += src[k];
       }
     }
+    // The row sums first (prefix[m][k + 1] = row sum at k), sliding along m ...
     for (int m = 0; m < Pf; ++m) {
-      double* po = &ws.outer_prefix[static_cast<std::size_t>(m) * (K + 1)];
-      double* pg = &ws.guard_prefix[static_cast<std::size_t>(m) * (K + 1)];
-      for (int k = 0; k < K; ++k) {
-        po[k + 1] = po[k] + so[k];
-        pg[k + 1] = pg[k] + sg[k];
-      }
+      double* po = &ws.outer_prefix[m * stride];
+      double* pg = &ws.guard_prefix[m * stride];
+      po[0] = pg[0] = 0.0;
+      std::copy(so, so + K, po + 1);
+      std::copy(sg, sg + K, pg + 1);
       if (m + 1 == Pf) break;
       const double* add_o = &map.power[static_cast<std::size_t>(wrap_m(m + g.E + 1)) * Nf];
       const double* sub_o = &map.power[static_cast<std::size_t>(wrap_m(m - g.E)) * Nf];
@@ -341,6 +345,24 @@ void cfar(const RangeDopplerMap& map, const CfarOptions& o, CfarWorkspace& ws, C
         sg[k] += add_g[k] - sub_g[k];
       }
     }
+    // ... then the prefix sums along range in place: a serial chain per row, so rows go in
+    // blocks of kRows interleaved (independent chains) and blocks in parallel; the additions of
+    // each row in range order, as one chain would make them.
+    constexpr int kRows = 4;
+    const std::size_t blocks = (static_cast<std::size_t>(Pf) + kRows - 1) / kRows;
+    parallel_for(2 * blocks, o.threads, [&](std::size_t job) {
+      double* table = job < blocks ? ws.outer_prefix.data() : ws.guard_prefix.data();
+      const int m0 = static_cast<int>((job % blocks) * kRows), rows = std::min(kRows, Pf - m0);
+      double* r[kRows];
+      for (int j = 0; j < kRows; ++j) r[j] = table + (m0 + std::min(j, rows - 1)) * stride;
+      if (rows == kRows) {
+        for (int k = 0; k < K; ++k)
+          for (int j = 0; j < kRows; ++j) r[j][k + 1] += r[j][k];
+      } else {
+        for (int j = 0; j < rows; ++j)
+          for (int k = 0; k < K; ++k) r[j][k + 1] += r[j][k];
+      }
+    });
   }
   parallel_for(static_cast<std::size_t>(Pf), o.threads, [&](std::size_t mi) {
     const int m = static_cast<int>(mi);
@@ -349,7 +371,11 @@ void cfar(const RangeDopplerMap& map, const CfarOptions& o, CfarWorkspace& ws, C
     double guess = 0.0;
     for (int k = 0; k < K; ++k) {
       const auto [alpha, M] = per_k[k];
-      if (M == 0) continue;
+      if (M == 0) {
+        res.threshold[row + k] = 0.0;
+        res.detected[row + k] = 0;
+        continue;
+      }
       const int a = std::min(R, k), b = std::min(R, K - 1 - k);
       double stat;
       if (o.kind == CfarKind::kCellAveraging) {
@@ -371,6 +397,8 @@ void cfar(const RangeDopplerMap& map, const CfarOptions& o, CfarWorkspace& ws, C
       res.threshold[row + k] = alpha * stat;
       res.detected[row + k] = map.power[row + k] > alpha * stat ? 1 : 0;
     }
+    std::fill(res.threshold.begin() + row + K, res.threshold.begin() + row + Nf, 0.0);
+    std::fill(res.detected.begin() + row + K, res.detected.begin() + row + Nf, 0);
   });
 
   // Clusters of 8-connected detected cells (Doppler wraps): one peak each.
@@ -380,6 +408,14 @@ void cfar(const RangeDopplerMap& map, const CfarOptions& o, CfarWorkspace& ws, C
   for (int m0 = 0; m0 < Pf; ++m0)
     for (int k0 = 0; k0 < K; ++k0) {
       const std::size_t i0 = static_cast<std::size_t>(m0) * Nf + k0;
+      if (k0 % 8 == 0 && k0 + 8 <= K) {  // most cells are not detected: 8 at a time
+        std::uint64_t any;
+        std::memcpy(&any, &res.detected[i0], sizeof any);
+        if (any == 0) {
+          k0 += 7;
+          continue;
+        }
+      }
       if (!res.detected[i0] || seen[i0]) continue;
       CfarPeak peak;
       peak.power = -1.0;

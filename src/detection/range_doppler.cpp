@@ -151,31 +151,37 @@ void range_doppler_map(CubeView<T> cube, const Waveform& w, const RangeDopplerOp
   }
 
   // Rows p < P of each element's plane: windowed, zero-padded samples of the cube, with the mean
-  // over chirps removed first (section 6.1) when asked.
+  // over chirps removed first (section 6.1) when asked; rows written in memory order. fftshift
+  // along Doppler (row m <- FFT bin (m - P_fft/2) mod P_fft) is the input times (-1)^p for an even
+  // P_fft (folded into the window's sign, exact), else a rotation of the rows.
   // Elements in parallel on the current pool (a Detector's own inside process()).
   map.spectrum.resize(static_cast<std::size_t>(L) * plane);
+  map.chirp_mean.resize(static_cast<std::size_t>(L) * N);
+  const bool modulate = Pf % 2 == 0;
   parallel_for(static_cast<std::size_t>(L), 0, [&](std::size_t element) {
     const int l = static_cast<int>(element);
     cd* base = &map.spectrum[l * plane];
-    for (int p = 0; p < P; ++p)  // the padding of each row
-      std::fill(base + static_cast<std::size_t>(p) * Nf + N,
-                base + static_cast<std::size_t>(p + 1) * Nf, cd(0.0));
-    for (int n = 0; n < N; ++n) {
-      cd mean(0.0);
-      if (o.remove_chirp_mean) {
-        for (int p = 0; p < P; ++p) mean += cd(cube(l, p, n));
-        mean /= static_cast<double>(P);
+    cd* mean = &map.chirp_mean[l * N];
+    std::fill(mean, mean + N, cd(0.0));
+    if (o.remove_chirp_mean) {
+      for (int p = 0; p < P; ++p) {
+        const std::complex<T>* x = &cube(l, p, 0);
+        for (int n = 0; n < N; ++n) mean[n] += cd(x[n]);
       }
-      const double wr = map.range_window[n];
-      for (int p = 0; p < P; ++p)
-        base[static_cast<std::size_t>(p) * Nf + n] =
-            (cd(cube(l, p, n)) - mean) * (map.doppler_window[p] * wr);
+      for (int n = 0; n < N; ++n) mean[n] /= static_cast<double>(P);
+    }
+    for (int p = 0; p < P; ++p) {
+      const std::complex<T>* x = &cube(l, p, 0);
+      cd* row = base + static_cast<std::size_t>(p) * Nf;
+      const double wd = modulate && p % 2 ? -map.doppler_window[p] : map.doppler_window[p];
+      for (int n = 0; n < N; ++n) row[n] = (cd(x[n]) - mean[n]) * (wd * map.range_window[n]);
+      std::fill(row + N, row + Nf, cd(0.0));
     }
     std::fill(base + static_cast<std::size_t>(P) * Nf, base + plane, cd(0.0));
     dft_batch(base, Nf, P, 1, Nf, DftDirection::kForward);   // range FFT of the P rows
     dft_batch(base, Pf, Nf, Nf, 1, DftDirection::kForward);  // Doppler FFT of the N_fft columns
-    // fftshift along Doppler: row m <- FFT bin (m - P_fft/2) mod P_fft.
-    std::rotate(base, base + static_cast<std::size_t>(Pf - Pf / 2) * Nf, base + plane);
+    if (!modulate)
+      std::rotate(base, base + static_cast<std::size_t>(Pf - Pf / 2) * Nf, base + plane);
   });
   map.power.resize(plane);
   const double* spectrum = reinterpret_cast<const double*>(map.spectrum.data());
