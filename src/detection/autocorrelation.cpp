@@ -20,7 +20,8 @@ namespace detail {
 // The kStructured evaluation: the sums sum_s y[s + a] conj(y[s + b]) (not / M), lower triangle
 // filled; products and fast-time sums in T, everything else accumulated in double.
 template <typename T>
-Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<T> cube, const Subarray& s, int threads);
+void structured_autocorrelation_sums(CubeView<T> cube, const Subarray& s, int threads,
+                                     Eigen::MatrixXcd& R);
 
 // Columns [first, first + count) of the snapshot matrix Y (column index runs n fastest, then p, l).
 template <typename T>
@@ -54,14 +55,22 @@ struct Index3 {
 
 // Entry (i, j), i >= j, of sum_s y[s + a] conj(y[s + b]) with a = index i, b = index j
 // (autocorrelation.hpp): box S = [0, S3) x [0, S2) x [0, S1), S_k = extent - L_k + 1.
+// Into R (resized; its storage reused). The split samples and the entry lists are the calling
+// thread's scratch, kept between calls (no allocation once sized).
 template <typename T>
-Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<T> cube, const Subarray& s, int threads) {
+void structured_autocorrelation_sums(CubeView<T> cube, const Subarray& s, int threads,
+                                     Eigen::MatrixXcd& R) {
   const int m = s.size();
   const int S3 = cube.L - s.L3 + 1, S2 = cube.P - s.L2 + 1, S1 = cube.N - s.L1 + 1;
   auto split = [&](int i) { return Index3{i / (s.L1 * s.L2), (i / s.L1) % s.L2, i % s.L1}; };
   auto index = [&](int a3, int a2, int a1) { return (a3 * s.L2 + a2) * s.L1 + a1; };
   // Real and imaginary parts apart, so the fast-time sums vectorize as plain real dot products.
-  std::vector<T> re(cube.size()), im(cube.size());
+  // (thread_local storage is named through references: the loop bodies below run on the pool's
+  // threads and must see the caller's.)
+  thread_local std::vector<T> re_store, im_store;
+  std::vector<T>&re = re_store, &im = im_store;
+  re.resize(cube.size());
+  im.resize(cube.size());
   for (std::size_t i = 0; i < cube.size(); ++i) {
     re[i] = cube.data[i].real();
     im[i] = cube.data[i].imag();
@@ -93,10 +102,13 @@ Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<T> cube, const Subarra
     }
     return cd(r, i);
   };
-  Eigen::MatrixXcd R = Eigen::MatrixXcd::Zero(m, m);
+  R.setZero(m, m);
+  thread_local std::vector<std::pair<int, int>> base_store, chirp_store, fast_store;
+  std::vector<std::pair<int, int>>&base = base_store, &chirp_chains = chirp_store,
+                             &fast_chains = fast_store;
 
   // 1. Full sums for min(a1, b1) = 0 and min(a2, b2) = 0.
-  std::vector<std::pair<int, int>> base;
+  base.clear();
   for (int i = 0; i < m; ++i)
     for (int j = 0; j <= i; ++j) {
       const Index3 a = split(i), b = split(j);
@@ -113,7 +125,7 @@ Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<T> cube, const Subarra
 
   // 2. Along chirps: R[a + e2, b + e2] = R[a, b] + (rows a2 + S2, b2 + S2) - (rows a2, b2) (0-based
   //    from the new entry: last rows minus the rows that left), for min(a1, b1) = 0.
-  std::vector<std::pair<int, int>> chirp_chains;
+  chirp_chains.clear();
   for (const auto& ij : base) {
     const Index3 a = split(ij.first), b = split(ij.second);
     if (std::min(a.a1, b.a1) == 0 && a.a2 + 1 < s.L2 && b.a2 + 1 < s.L2) chirp_chains.push_back(ij);
@@ -136,7 +148,7 @@ Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<T> cube, const Subarra
   // 3. Along fast time: R[a + e1, b + e1] = R[a, b] + samples (a1 + S1, b1 + S1) - samples (a1,
   // b1),
   //    summed over the (s3, s2) positions, from every entry with min(a1, b1) = 0.
-  std::vector<std::pair<int, int>> fast_chains;
+  fast_chains.clear();
   for (int i = 0; i < m; ++i)
     for (int j = 0; j <= i; ++j) {
       const Index3 a = split(i), b = split(j);
@@ -162,32 +174,40 @@ Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<T> cube, const Subarra
       R(index(a.a3, a.a2, a.a1), index(b.a3, b.a2, b.a1)) = value;
     }
   });
-  return R;
 }
 
-template Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<float>, const Subarray&, int);
-template Eigen::MatrixXcd structured_autocorrelation_sums(CubeView<double>, const Subarray&, int);
+template void structured_autocorrelation_sums(CubeView<float>, const Subarray&, int,
+                                              Eigen::MatrixXcd&);
+template void structured_autocorrelation_sums(CubeView<double>, const Subarray&, int,
+                                              Eigen::MatrixXcd&);
 
 }  // namespace detail
 
 template <typename T>
 AutocorrelationResult smoothed_autocorrelation(CubeView<T> cube, const AutocorrelationOptions& o) {
+  AutocorrelationResult r;
+  smoothed_autocorrelation(cube, o, r);
+  return r;
+}
+
+template <typename T>
+void smoothed_autocorrelation(CubeView<T> cube, const AutocorrelationOptions& o,
+                              AutocorrelationResult& r) {
   using MatT = Eigen::Matrix<std::complex<T>, Eigen::Dynamic, Eigen::Dynamic>;
   const Subarray& s = o.subarray;
   check_subarray(s, cube.L, cube.P, cube.N, "autocorrelation");
   FMCWNET_REQUIRE(cube.data != nullptr, "autocorrelation: empty cube");
   const int m = s.size();
-  AutocorrelationResult r;
   r.snapshots =
       static_cast<std::int64_t>(cube.N - s.L1 + 1) * (cube.P - s.L2 + 1) * (cube.L - s.L3 + 1);
 
   if (o.method == AutocorrelationMethod::kStructured) {
-    r.R = detail::structured_autocorrelation_sums(cube, s, o.threads);
+    detail::structured_autocorrelation_sums(cube, s, o.threads, r.R);
   } else {
     constexpr int kBlock = 2048;  // snapshot columns per Hermitian product (fixed: deterministic)
     constexpr int kWave = 16;     // blocks computed concurrently, then added in block order
     const std::int64_t blocks = (r.snapshots + kBlock - 1) / kBlock;
-    r.R = Eigen::MatrixXcd::Zero(m, m);
+    r.R.setZero(m, m);
     std::vector<Eigen::MatrixXcd> partial(kWave);
     for (std::int64_t wave = 0; wave < blocks; wave += kWave) {
       const std::size_t n_wave =
@@ -209,17 +229,27 @@ AutocorrelationResult smoothed_autocorrelation(CubeView<T> cube, const Autocorre
   r.R.diagonal() = r.R.diagonal().real().cast<std::complex<double>>();
   r.R /= static_cast<double>(r.snapshots);
   r.effective_snapshots = static_cast<double>(r.snapshots);
-  if (o.forward_backward) {  // J conj(R) J: reverse both indices (all three axes at once)
-    const Eigen::MatrixXcd back = r.R.conjugate().reverse();
-    r.R = 0.5 * (r.R + back);
+  if (o.forward_backward) {  // (R + J conj(R) J) / 2: J reverses both indices (all axes at once)
+    // in place, entry (i, j) with its mirror (m-1-i, m-1-j), each pair once
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i) {
+        const int mi = m - 1 - i, mj = m - 1 - j;
+        if (j * m + i > mj * m + mi) continue;  // the pair was done from its mirror
+        const std::complex<double> a = r.R(i, j), b = r.R(mi, mj);
+        r.R(i, j) = 0.5 * (a + std::conj(b));
+        r.R(mi, mj) = 0.5 * (b + std::conj(a));
+      }
     r.effective_snapshots *= 2.0;
   }
-  return r;
 }
 
 template AutocorrelationResult smoothed_autocorrelation(CubeView<float>,
                                                         const AutocorrelationOptions&);
 template AutocorrelationResult smoothed_autocorrelation(CubeView<double>,
                                                         const AutocorrelationOptions&);
+template void smoothed_autocorrelation(CubeView<float>, const AutocorrelationOptions&,
+                                       AutocorrelationResult&);
+template void smoothed_autocorrelation(CubeView<double>, const AutocorrelationOptions&,
+                                       AutocorrelationResult&);
 
 }  // namespace fmcwnet::detection

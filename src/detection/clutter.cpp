@@ -19,7 +19,7 @@ using cd = std::complex<double>;
 
 // Fraction of the energy of v (slow time, length P) within |nu| <= band (cycles per chirp), from a
 // 16x zero-padded DFT.
-double low_frequency_fraction(const Eigen::VectorXcd& v, double band) {
+double low_frequency_fraction(const Eigen::Ref<const Eigen::VectorXcd>& v, double band) {
   const int P = static_cast<int>(v.size()), n = 16 * P;
   double inside = 0.0, total = 0.0;
   for (int k = 0; k < n; ++k) {
@@ -37,7 +37,8 @@ double low_frequency_fraction(const Eigen::VectorXcd& v, double band) {
 
 template <typename T>
 void remove_chirp_mean(std::complex<T>* data, int L, int P, int N) {
-  std::vector<double> mean(2 * static_cast<std::size_t>(N));  // re, im per sample: row by row
+  thread_local std::vector<double> mean;  // re, im per sample: row by row (the thread's, kept)
+  mean.resize(2 * static_cast<std::size_t>(N));
   for (int l = 0; l < L; ++l) {
     T* plane = reinterpret_cast<T*>(data + static_cast<std::size_t>(l) * P * N);
     std::fill(mean.begin(), mean.end(), 0.0);
@@ -55,6 +56,13 @@ template void remove_chirp_mean(std::complex<double>*, int, int, int);
 
 template <typename T>
 ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& o) {
+  ClutterResult<T> r;
+  mitigate_clutter(cube, o, r);
+  return r;
+}
+
+template <typename T>
+void mitigate_clutter(CubeView<T> cube, const ClutterOptions& o, ClutterResult<T>& r) {
   FMCWNET_REQUIRE(cube.data != nullptr && cube.L >= 1 && cube.P >= 1 && cube.N >= 1,
                   "clutter: empty cube");
   FMCWNET_REQUIRE(
@@ -68,9 +76,11 @@ ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& o) {
   using ct = std::complex<T>;
   using RowMatT = Eigen::Matrix<ct, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   using MatT = Eigen::Matrix<ct, Eigen::Dynamic, Eigen::Dynamic>;
-  ClutterResult<T> r;
-  r.cube = Cube<T>(L, P, N);
-  std::copy(cube.data, cube.data + cube.size(), r.cube.data.begin());
+  r.cube.L = L;
+  r.cube.P = P;
+  r.cube.N = N;
+  r.cube.data.assign(cube.data, cube.data + cube.size());
+  r.subspace_rank = 0;
   auto block = [&](int l) {
     return Eigen::Map<RowMatT>(&r.cube.data[static_cast<std::size_t>(l) * P * N], P, N);
   };
@@ -83,47 +93,77 @@ ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& o) {
     // C = sum over (l, n) of x_{l,n} x_{l,n}^H: the lower triangle of fixed column chunks in
     // parallel (a chunk count independent of the threads: the same sum on any thread count).
     constexpr int kChunks = 8;
-    std::vector<MatT> partial(kChunks, MatT::Zero(P, P));
+    // The Gram sums, the EVD and the subspace: the calling thread's scratch, kept between calls
+    // (thread_local storage named through references: the loop bodies run on the pool's threads).
+    thread_local std::vector<MatT> partial_store(kChunks);
+    thread_local Eigen::MatrixXcd C_store;
+    thread_local HermitianEigensystem eig;
+    thread_local Eigen::MatrixXcd vectors;  // P x P: the leading ones in its first columns
+    thread_local std::vector<double> sorted;
+    thread_local std::vector<int> chosen;
+    thread_local MatT Vc_store;
+    std::vector<MatT>& partial = partial_store;
+    Eigen::MatrixXcd& C = C_store;
+    MatT& Vc = Vc_store;
+    // Products in column blocks of at most 4096 / P: Eigen packs its operands (P rows by the
+    // block) on the stack below 128 KiB and allocates above.
+    const int step = std::max(1, 4096 / P);
+    for (MatT& part : partial) part.setZero(P, P);
     parallel_for(kChunks, threads, [&](std::size_t c) {
       const int begin = static_cast<int>(c) * N / kChunks;
       const int end = static_cast<int>(c + 1) * N / kChunks;
       for (int l = 0; l < L; ++l)
-        partial[c].template selfadjointView<Eigen::Lower>().rankUpdate(
-            block(l).middleCols(begin, end - begin));
+        for (int c0 = begin; c0 < end; c0 += step)
+          partial[c].template selfadjointView<Eigen::Lower>().rankUpdate(
+              block(l).middleCols(c0, std::min(step, end - c0)));
     });
-    Eigen::MatrixXcd C = Eigen::MatrixXcd::Zero(P, P);
+    C.setZero(P, P);
     for (const MatT& part : partial) C += part.template cast<cd>();
-    C = C.selfadjointView<Eigen::Lower>();
+    C.template triangularView<Eigen::StrictlyUpper>() = C.adjoint();  // the full Hermitian C
     C /= static_cast<double>(L) * N;
-    const EigenDecomposition e = hermitian_eig(C);
-    std::vector<double> sorted(e.values.data(), e.values.data() + P);
+    // The eigenvalues (descending), and eigenvectors only for those above the noise (a): the
+    // subspace's candidates (HermitianEigensystem: its checks; storage reused frame to frame).
+    eig.compute(C);
+    auto value = [&](int i) { return eig.values()(i); };
+    sorted.resize(P);
+    for (int i = 0; i < P; ++i) sorted[i] = value(i);
     std::nth_element(sorted.begin(), sorted.begin() + P / 2, sorted.end());
     const double median = sorted[P / 2];
     const double edge =
         std::pow(1.0 + std::sqrt(static_cast<double>(P) / (static_cast<double>(L) * N)), 2);
     const double band = o.band_cycles > 0.0 ? o.band_cycles : 1.0 / P;
-    std::vector<int> chosen;
-    for (int i = 0; i < P; ++i)
-      if (e.values(i) > 2.0 * edge * median &&
-          low_frequency_fraction(e.vectors.col(i), band) >= 0.5)
-        chosen.push_back(i);
+    int above = 0;
+    while (above < P && value(above) > 2.0 * edge * median) ++above;
+    if (vectors.rows() != P) vectors.resize(P, P);
+    eig.leading_vectors(above, Eigen::Ref<Eigen::MatrixXcd>(vectors.leftCols(above)));
+    auto vector = [&](int i) { return vectors.col(i); };
+    chosen.clear();
+    for (int i = 0; i < above; ++i)
+      if (low_frequency_fraction(vector(i), band) >= 0.5) chosen.push_back(i);
     r.subspace_rank = static_cast<int>(chosen.size());
     if (!chosen.empty()) {
-      MatT Vc(P, r.subspace_rank);
-      for (int i = 0; i < r.subspace_rank; ++i) Vc.col(i) = e.vectors.col(chosen[i]).cast<ct>();
+      Vc.resize(P, r.subspace_rank);
+      for (int i = 0; i < r.subspace_rank; ++i) Vc.col(i) = vector(chosen[i]).template cast<ct>();
       parallel_for(static_cast<std::size_t>(L) * kChunks, threads, [&](std::size_t i) {
         const int l = static_cast<int>(i / kChunks), c = static_cast<int>(i % kChunks);
         const int begin = c * N / kChunks, end = (c + 1) * N / kChunks;
-        auto Y = block(l).middleCols(begin, end - begin);
-        const MatT coeff = Vc.adjoint() * Y;
-        Y -= Vc * coeff;  // P_c = I - Vc Vc^H
+        thread_local MatT coeff;  // the running thread's; column blocks as above
+        for (int c0 = begin; c0 < end; c0 += step) {
+          const int cols = std::min(step, end - c0);
+          auto Y = block(l).middleCols(c0, cols);
+          coeff.resize(r.subspace_rank, step);
+          auto co = coeff.leftCols(cols);
+          co.noalias() = Vc.adjoint() * Y;
+          Y.noalias() -= Vc * co;  // P_c = I - Vc Vc^H
+        }
       });
     }
   }
-  return r;
 }
 
 template ClutterResult<float> mitigate_clutter(CubeView<float>, const ClutterOptions&);
 template ClutterResult<double> mitigate_clutter(CubeView<double>, const ClutterOptions&);
+template void mitigate_clutter(CubeView<float>, const ClutterOptions&, ClutterResult<float>&);
+template void mitigate_clutter(CubeView<double>, const ClutterOptions&, ClutterResult<double>&);
 
 }  // namespace fmcwnet::detection

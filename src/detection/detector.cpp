@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <type_traits>
+#include <vector>
 
 #include "core/parallel.hpp"
 #include "fmcwnet/core/error.hpp"
@@ -78,6 +80,33 @@ struct Detector::Impl {
   CfarWorkspace cfar_workspace;
   CfarResult coarse;
   DetectionResult result;
+  // Per-frame intermediate products, kept (no allocation per frame once sized): the mitigated
+  // frame of each precision, the paper method's peaks, the zoom method's objects, window tones and
+  // initial targets, the refinement's result.
+  ClutterResult<float> clutter_f;
+  ClutterResult<double> clutter_d;
+  MusicPeaksResult peaks;
+  std::vector<std::size_t> objects;
+  std::vector<std::vector<NormalizedTone>> found;
+  std::vector<NormalizedTone> tones;
+  std::vector<Detection> initial;
+  RefineResult refined;
+
+  template <typename T>
+  ClutterResult<T>& clutter_scratch() {
+    if constexpr (std::is_same_v<T, float>)
+      return clutter_f;
+    else
+      return clutter_d;
+  }
+
+  // Strongest first, ties in order: a stable insertion sort (a few detections; std::stable_sort
+  // would take a temporary buffer).
+  static void sort_by_power(std::vector<Detection>& d) {
+    for (std::size_t i = 1; i < d.size(); ++i)
+      for (std::size_t j = i; j > 0 && d[j].power_db > d[j - 1].power_db; --j)
+        std::swap(d[j], d[j - 1]);
+  }
 
   Impl(const Waveform& w, const DetectorOptions& o) : waveform(w), options(o) {
     options.validate(waveform);
@@ -89,9 +118,23 @@ struct Detector::Impl {
     // this many.
     result.detections.reserve(kReservedDetections);
     coarse.peaks.reserve(kReservedDetections);
-    if (options.method == DetectionMethod::kZoom)
+    objects.reserve(kReservedDetections);
+    tones.reserve(kReservedDetections);
+    initial.reserve(kReservedDetections);
+    refined.detections.reserve(kReservedDetections);
+    refined.amplitudes.reserve(kReservedDetections);
+    refined.tones.reserve(kReservedDetections);
+    refined.snr_db.reserve(kReservedDetections);
+    if (options.method == DetectionMethod::kZoom) {
       plan = plan_zoom(w.samples_per_chirp, w.chirps_per_frame, w.elements(), options.estimator,
                        options.zoom);
+      found.resize(
+          std::min(static_cast<std::size_t>(options.zoom.max_windows), kReservedDetections));
+      // a window's peaks (at most its model order, below the sub-array size) or its coarse peak
+      const int peaks =
+          std::min(options.zoom.max_peaks_per_window, options.estimator.subarray.size());
+      for (auto& window : found) window.reserve(static_cast<std::size_t>(peaks) + 1);
+    }
   }
 
   template <typename T>
@@ -127,13 +170,12 @@ struct Detector::Impl {
     wo.forward_backward = o.forward_backward;
     wo.real_sampling = waveform.sampling == Sampling::kReal;
     wo.threads = o.threads;
-    MusicPeaksResult peaks;
     if (o.clutter == ClutterMitigation::kNone) {
-      peaks = music_spectrum_peaks(cube, wo);
+      music_spectrum_peaks(cube, wo, peaks);
     } else {
-      const Cube<T> clean =
-          mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0, o.threads}).cube;  // 6.1
-      peaks = music_spectrum_peaks(clean.view(), wo);
+      ClutterResult<T>& clean = clutter_scratch<T>();
+      mitigate_clutter(cube, ClutterOptions{o.clutter, 0.0, o.threads}, clean);  // 6.1
+      music_spectrum_peaks(clean.cube.view(), wo, peaks);
     }
     result.model_order = peaks.model_order;
     for (const MusicPeak& p : peaks.peaks) {
@@ -141,9 +183,7 @@ struct Detector::Impl {
       d.power_db = 10.0 * std::log10(std::max(std::norm(p.amplitude), 1e-300));
       result.detections.push_back(d);
     }
-    std::stable_sort(
-        result.detections.begin(), result.detections.end(),
-        [](const Detection& a, const Detection& b) { return a.power_db > b.power_db; });
+    sort_by_power(result.detections);
   }
 
   template <typename T>
@@ -165,10 +205,10 @@ struct Detector::Impl {
     const ZoomOptions& o = options.zoom;
 
     // Clutter mitigation of the whole frame (section 6.1), then the coarse range-Doppler CFAR.
-    Cube<T> mitigated;
+    ClutterResult<T>& mitigated = clutter_scratch<T>();
     if (e.clutter != ClutterMitigation::kNone)
-      mitigated = mitigate_clutter(cube, ClutterOptions{e.clutter, 0.0, e.threads}).cube;
-    const CubeView<T> data = e.clutter != ClutterMitigation::kNone ? mitigated.view() : cube;
+      mitigate_clutter(cube, ClutterOptions{e.clutter, 0.0, e.threads}, mitigated);
+    const CubeView<T> data = e.clutter != ClutterMitigation::kNone ? mitigated.cube.view() : cube;
     range_doppler_map(data, waveform, options.fft.map, map);
     cfar(map, options.fft.cfar, cfar_workspace, coarse);
 
@@ -176,7 +216,7 @@ struct Detector::Impl {
     // belong to that window (its MUSIC resolves them); one window per object.
     const Passband pass{(plan.fast.factor > 1 ? 0.25 / plan.fast.factor : 0.5) * map.range_bins,
                         (plan.slow.factor > 1 ? 0.25 / plan.slow.factor : 0.5) * map.doppler_bins};
-    std::vector<std::size_t> objects;  // index of each object's strongest peak
+    objects.clear();  // index of each object's strongest peak
     for (std::size_t i = 0; i < coarse.peaks.size(); ++i) {
       const CfarPeak& p = coarse.peaks[i];
       bool grouped = false;
@@ -194,12 +234,16 @@ struct Detector::Impl {
     result.windows_dropped = static_cast<int>(objects.size() - windows);
 
     // Per window: MUSIC, passband peaks (or the coarse peak when MUSIC keeps none).
-    std::vector<std::vector<NormalizedTone>> found(windows);
+    if (found.size() < windows) found.resize(windows);
+    for (std::size_t i = 0; i < windows; ++i) found[i].clear();
     parallel_for(windows, e.threads, [&](std::size_t i) {
       const CfarPeak& peak = coarse.peaks[objects[i]];
       const NormalizedTone centre{map.fast_cycles(peak.range_index),
                                   map.slow_cycles(peak.doppler_index), 0.0};
-      const ZoomWindow win = zoom_window(data, centre, plan.fast, plan.slow, o.stopband_db);
+      // The window and its MUSIC result: the running thread's, kept between windows and frames.
+      thread_local ZoomWindow win;
+      thread_local MusicPeaksResult r;
+      zoom_window(data, centre, plan.fast, plan.slow, o.stopband_db, win);
       MusicWindowOptions wo;
       wo.subarray = e.subarray;
       wo.grid = o.grid;
@@ -210,7 +254,7 @@ struct Detector::Impl {
       wo.max_peaks = o.max_peaks_per_window;
       wo.max_model_order = o.max_model_order;
       wo.threads = 1;  // windows run in parallel
-      const MusicPeaksResult r = music_spectrum_peaks(win.cube.view(), wo);
+      music_spectrum_peaks(win.cube.view(), wo, r);
       for (const MusicPeak& p : r.peaks)
         if (std::abs(p.window_tone.fast) <= win.fast_passband &&
             std::abs(p.window_tone.slow) <= win.slow_passband)
@@ -225,17 +269,18 @@ struct Detector::Impl {
     RefineOptions ro = o.refine;
     ro.remove_chirp_mean = ro.remove_chirp_mean || e.clutter != ClutterMitigation::kNone ||
                            options.fft.map.remove_chirp_mean;
-    std::vector<NormalizedTone> tones;
-    for (const auto& window : found)
-      for (const NormalizedTone& t : window) {
+    tones.clear();
+    for (std::size_t i = 0; i < windows; ++i)
+      for (const NormalizedTone& t : found[i]) {
         bool duplicate = false;
         for (const NormalizedTone& u : tones)
           duplicate |= bins_apart(t, u, cube.N, cube.P, cube.L) < ro.merge_bins;
         if (!duplicate) tones.push_back(t);
       }
-    std::vector<Detection> initial;
+    initial.clear();
     for (const NormalizedTone& t : tones) initial.push_back(target_of_tone(waveform, t));
-    result.detections = refine(data, waveform, initial, ro).detections;
+    refine(data, waveform, initial, ro, refined);
+    result.detections = refined.detections;
     result.model_order = static_cast<int>(result.detections.size());
   }
 };

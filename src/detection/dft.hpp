@@ -18,6 +18,12 @@ enum class DftDirection {
 void dft_batch(std::complex<double>* data, int n, int howmany, int stride, int dist,
                DftDirection dir);
 
+// Out of place, `in` to `out` (same layout, arrays apart; `in` may be overwritten): FFTW's in-place
+// plans of some lengths (2560 = 20 x 128) buffer through an allocation at every execution, its
+// out-of-place plans of the same algorithm do not (the same bits).
+void dft_batch(const std::complex<double>* in, std::complex<double>* out, int n, int howmany,
+               int stride, int dist, DftDirection dir);
+
 // In place: a contiguous row-major array of the given shape (rank 1 to 3), all axes transformed.
 void dft_nd(std::complex<double>* data, const std::vector<int>& shape, DftDirection dir);
 

@@ -28,18 +28,23 @@ Cube<T> copy_cube(CubeView<T> v) {
 
 }  // namespace
 
-template <typename T>
-std::vector<cd> tone_amplitudes(CubeView<T> cube, const std::vector<NormalizedTone>& tones) {
+namespace {
+
+// a = (A^H A)^+ A^H y into `out`. Matrices of up to kSmall tones have a fixed capacity (no heap);
+// more go through dynamic ones (the calling thread's, kept).
+template <typename Mat, typename Vec, typename T>
+void solve_tone_amplitudes(CubeView<T> cube, const std::vector<NormalizedTone>& tones, Mat& G,
+                           Vec& h, std::vector<cd>& out) {
   const int K = static_cast<int>(tones.size());
-  if (K == 0) return {};
-  Eigen::MatrixXcd G(K, K);  // A^H A from the separable Dirichlet kernels
-  Eigen::VectorXcd h(K);     // A^H y
+  G.resize(K, K);  // A^H A from the separable Dirichlet kernels
+  h.resize(K);     // A^H y
   for (int j = 0; j < K; ++j)
     for (int k = 0; k < K; ++k)
       G(j, k) = dirichlet(tones[k].fast - tones[j].fast, cube.N) *
                 dirichlet(tones[k].slow - tones[j].slow, cube.P) *
                 dirichlet(tones[k].spatial - tones[j].spatial, cube.L);
-  std::vector<cd> e(cube.N);
+  thread_local std::vector<cd> e;
+  e.resize(cube.N);
   for (int k = 0; k < K; ++k) {
     for (int n = 0; n < cube.N; ++n) e[n] = cis(-tones[k].fast * n);
     cd acc = 0.0;
@@ -57,13 +62,47 @@ std::vector<cd> tone_amplitudes(CubeView<T> cube, const std::vector<NormalizedTo
       }
     h(k) = acc;
   }
-  const Eigen::VectorXcd a =
-      G.completeOrthogonalDecomposition().solve(h);  // pseudo-inverse if collinear
-  return std::vector<cd>(a.data(), a.data() + K);
+  thread_local Eigen::CompleteOrthogonalDecomposition<Mat> cod;  // pseudo-inverse if collinear
+  cod.compute(G);
+  const Vec a = cod.solve(h);
+  out.assign(a.data(), a.data() + K);
+}
+
+template <typename T>
+void tone_amplitudes(CubeView<T> cube, const std::vector<NormalizedTone>& tones,
+                     std::vector<cd>& out) {
+  constexpr int kSmall = 8;
+  out.clear();
+  if (tones.empty()) return;
+  if (tones.size() <= kSmall) {
+    Eigen::Matrix<cd, Eigen::Dynamic, Eigen::Dynamic, 0, kSmall, kSmall> G;
+    Eigen::Matrix<cd, Eigen::Dynamic, 1, 0, kSmall, 1> h;
+    solve_tone_amplitudes(cube, tones, G, h, out);
+  } else {
+    thread_local Eigen::MatrixXcd G;
+    thread_local Eigen::VectorXcd h;
+    solve_tone_amplitudes(cube, tones, G, h, out);
+  }
+}
+
+}  // namespace
+
+template <typename T>
+std::vector<cd> tone_amplitudes(CubeView<T> cube, const std::vector<NormalizedTone>& tones) {
+  std::vector<cd> out;
+  tone_amplitudes(cube, tones, out);
+  return out;
 }
 
 template <typename T>
 MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions& o) {
+  MusicPeaksResult r;
+  music_spectrum_peaks(cube, o, r);
+  return r;
+}
+
+template <typename T>
+void music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions& o, MusicPeaksResult& r) {
   FMCWNET_REQUIRE(cube.data != nullptr, "music_spectrum_peaks: empty cube");
   check_subarray(o.subarray, cube.L, cube.P, cube.N, "music_spectrum_peaks");
   check_music_grid(o.subarray, o.grid, "music_spectrum_peaks");
@@ -74,25 +113,41 @@ MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions
   ao.subarray = o.subarray;
   ao.forward_backward = o.forward_backward;
   ao.threads = o.threads;
-  const AutocorrelationResult ac = smoothed_autocorrelation(cube, ao);  // eqs. (16)-(17)
-  const HermitianEigensystem eig(ac.R);                                 // eq. (18)
-  MusicPeaksResult r;
+  // The autocorrelation, its eigensystem and the subspace in the calling thread's scratch, kept
+  // between calls (a stream of frames or windows allocates nothing for them once sized).
+  thread_local AutocorrelationResult ac;
+  thread_local HermitianEigensystem eig;
+  thread_local Eigen::MatrixXcd subspace;  // m x m: Us is its leading K columns
+  thread_local std::vector<NormalizedTone> tones;
+  thread_local std::vector<SpectrumPeak> peaks;
+  thread_local std::vector<cd> amp;
+  smoothed_autocorrelation(cube, ao, ac);  // eqs. (16)-(17)
+  eig.compute(ac.R);                       // eq. (18)
+  r.peaks.clear();
+  // at most K < m peaks: room for every K, so that a stream of frames does not grow them
+  const std::size_t room = static_cast<std::size_t>(o.subarray.size());
+  r.peaks.reserve(room);
+  tones.reserve(room);
+  amp.reserve(room);
   r.eigenvalues = eig.values();
   r.effective_snapshots = ac.effective_snapshots;
   r.model_order = model_order(eig.values(), ac.effective_snapshots, o.model_order);
   if (o.max_model_order > 0) r.model_order = std::min(r.model_order, o.max_model_order);
-  if (r.model_order == 0) return r;
-  const Eigen::MatrixXcd Us = eig.leading_vectors(r.model_order);
+  if (r.model_order == 0) return;
+  const int m = o.subarray.size();
+  if (subspace.rows() != m) subspace.resize(m, m);
+  eig.leading_vectors(r.model_order,
+                      Eigen::Ref<Eigen::MatrixXcd>(subspace.leftCols(r.model_order)));
+  const SubspaceRef Us(subspace.leftCols(r.model_order));
   int count = o.real_sampling ? (r.model_order + 1) / 2 : r.model_order;  // I only: mirrored pairs
   if (o.max_peaks > 0) count = std::min(count, o.max_peaks);
   const int q_end = o.real_sampling && !o.grid.fast_centered ? (o.grid.Q + 1) / 2 : 0;
   // eqs. (20) corrected and (21): the K largest maxima, without storing the spectrum.
-  const std::vector<SpectrumPeak> peaks =
-      music_peaks(Us, o.subarray, o.grid, count, q_end, o.threads);
+  music_peaks(Us, o.subarray, o.grid, count, q_end, o.threads, peaks);
 
-  std::vector<NormalizedTone> tones;
+  tones.clear();
   for (const auto& p : peaks) tones.push_back(p.tone);
-  const std::vector<cd> amp = tone_amplitudes(cube, tones);
+  tone_amplitudes(cube, tones, amp);
   for (std::size_t i = 0; i < peaks.size(); ++i) {
     MusicPeak mp;
     mp.window_tone = peaks[i].tone;
@@ -102,7 +157,6 @@ MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions
         o.real_sampling ? 2.0 * amp[i] : amp[i];  // I = Re(a e^{j...}): half in each mirror
     r.peaks.push_back(mp);
   }
-  return r;
 }
 
 void check_music_grid(const Subarray& s, const Grid& grid, const char* where) {
@@ -182,11 +236,12 @@ MusicSpectrumResult music_frame_spectrum(CubeView<T> cube, const Waveform& w, co
   return r;
 }
 
-#define FMCWNET_MUSIC_INSTANTIATE(T)                                                         \
-  template std::vector<cd> tone_amplitudes(CubeView<T>, const std::vector<NormalizedTone>&); \
-  template MusicPeaksResult music_spectrum_peaks(CubeView<T>, const MusicWindowOptions&);    \
-  template void check_music_input(CubeView<T>, const Waveform&, const MusicOptions&);        \
-  template MusicSpectrumResult music_frame_spectrum(CubeView<T>, const Waveform&,            \
+#define FMCWNET_MUSIC_INSTANTIATE(T)                                                             \
+  template std::vector<cd> tone_amplitudes(CubeView<T>, const std::vector<NormalizedTone>&);     \
+  template MusicPeaksResult music_spectrum_peaks(CubeView<T>, const MusicWindowOptions&);        \
+  template void music_spectrum_peaks(CubeView<T>, const MusicWindowOptions&, MusicPeaksResult&); \
+  template void check_music_input(CubeView<T>, const Waveform&, const MusicOptions&);            \
+  template MusicSpectrumResult music_frame_spectrum(CubeView<T>, const Waveform&,                \
                                                     const MusicOptions&, bool);
 FMCWNET_MUSIC_INSTANTIATE(float)
 FMCWNET_MUSIC_INSTANTIATE(double)

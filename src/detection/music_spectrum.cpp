@@ -26,8 +26,7 @@ double pseudo_spectrum(double norm2, double signal) {
   return 1.0 / std::max(norm2 - signal, 1e-15 * norm2);
 }
 
-void check_inputs(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid,
-                  const char* where) {
+void check_inputs(const SubspaceRef& Us, const Subarray& s, const Grid& grid, const char* where) {
   FMCWNET_REQUIRE(s.L1 >= 1 && s.L2 >= 1 && s.L3 >= 1, where << ": sub-array sizes must be >= 1");
   check_grid(grid, where);
   FMCWNET_REQUIRE(Us.rows() == s.size(), where << ": Us has " << Us.rows()
@@ -55,16 +54,36 @@ namespace {
 // m3 >= 0 are carried (the sum is Hermitian in m3 after the fast-time and chirp transforms):
 // coefficients(q, B) gives B[g][k], k = 0 .. L3-1, and f(q, g, w) = Re B[g][0] +
 // 2 sum_{k >= 1} Re(B[g][k] exp(j 2 pi k w / W)).
+// Its tables live in the constructing thread's scratch (kept between calls: no allocation once
+// sized), so one kernel per thread at a time (music_spectrum and music_peaks make one each).
+struct SpectrumKernelScratch {
+  Eigen::MatrixXcd Pi;
+  std::vector<cd> c, lines, a1, tw;
+};
+
+SpectrumKernelScratch& spectrum_kernel_scratch() {
+  thread_local SpectrumKernelScratch scratch;
+  return scratch;
+}
+
 class SpectrumKernel {
  public:
-  SpectrumKernel(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid)
-      : s_(s), grid_(grid), n1_(2 * s.L1 - 1), n2_(2 * s.L2 - 1) {
+  SpectrumKernel(const SubspaceRef& Us, const Subarray& s, const Grid& grid)
+      : s_(s),
+        grid_(grid),
+        n1_(2 * s.L1 - 1),
+        n2_(2 * s.L2 - 1),
+        a1_(spectrum_kernel_scratch().a1),
+        tw_(spectrum_kernel_scratch().tw) {
     const int m = s.size();
     // c_m = sum_i Pi[i, i + m] over the 3D lag m = j - i (m3 >= 0), Pi = Us Us^H; stored
     // [m3][m2][m1], each times exp(j 2 pi m . nu_0) so that grid index 0 is the first grid
     // frequency.
-    const Eigen::MatrixXcd Pi = Us * Us.adjoint();
-    std::vector<cd> c(static_cast<std::size_t>(n1_) * n2_ * s.L3, cd(0.0));
+    Eigen::MatrixXcd& Pi = spectrum_kernel_scratch().Pi;
+    Pi.resize(m, m);
+    Pi.noalias() = Us * Us.adjoint();
+    std::vector<cd>& c = spectrum_kernel_scratch().c;
+    c.assign(static_cast<std::size_t>(n1_) * n2_ * s.L3, cd(0.0));
     for (int j = 0; j < m; ++j) {
       const int j1 = j % s.L1, j2 = (j / s.L1) % s.L2, j3 = j / (s.L1 * s.L2);
       for (int i = 0; i < m; ++i) {
@@ -82,12 +101,14 @@ class SpectrumKernel {
               cis(off1 * (k1 - s.L1 + 1) + off2 * (k2 - s.L2 + 1) + off3 * k3);
     // Fast time: one inverse DFT of length Q per (m3, m2) line -> A1[m3][m2][q].
     const int Q = grid.Q;
-    a1_.assign(static_cast<std::size_t>(s.L3) * n2_ * Q, cd(0.0));
+    std::vector<cd>& lines = spectrum_kernel_scratch().lines;
+    lines.assign(static_cast<std::size_t>(s.L3) * n2_ * Q, cd(0.0));
     for (int line = 0; line < s.L3 * n2_; ++line)
       for (int k1 = 0; k1 < n1_; ++k1)
-        a1_[static_cast<std::size_t>(line) * Q + wrap_index(k1 - s.L1 + 1, Q)] +=
+        lines[static_cast<std::size_t>(line) * Q + wrap_index(k1 - s.L1 + 1, Q)] +=
             c[static_cast<std::size_t>(line) * n1_ + k1];
-    dft_batch(a1_.data(), Q, s.L3 * n2_, 1, Q, DftDirection::kInverse);
+    a1_.resize(lines.size());
+    dft_batch(lines.data(), a1_.data(), Q, s.L3 * n2_, 1, Q, DftDirection::kInverse);
     tw_.resize(static_cast<std::size_t>(s.L3) * grid.W);
     for (int k = 0; k < s.L3; ++k)
       for (int w = 0; w < grid.W; ++w)
@@ -129,13 +150,12 @@ class SpectrumKernel {
   Subarray s_;
   Grid grid_;
   int n1_, n2_;  // lags along fast time and chirps
-  std::vector<cd> a1_, tw_;
+  std::vector<cd>&a1_, &tw_;
 };
 
 }  // namespace
 
-Spectrum music_spectrum(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid,
-                        int threads) {
+Spectrum music_spectrum(const SubspaceRef& Us, const Subarray& s, const Grid& grid, int threads) {
   check_inputs(Us, s, grid, "music_spectrum");
   const SpectrumKernel kernel(Us, s, grid);
   const double m = s.size();
@@ -152,7 +172,7 @@ Spectrum music_spectrum(const Eigen::MatrixXcd& Us, const Subarray& s, const Gri
   return out;
 }
 
-Spectrum music_spectrum_direct(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid,
+Spectrum music_spectrum_direct(const SubspaceRef& Us, const Subarray& s, const Grid& grid,
                                int threads) {
   check_inputs(Us, s, grid, "music_spectrum_direct");
   const int m = s.size();
@@ -177,15 +197,19 @@ Spectrum music_spectrum_direct(const Eigen::MatrixXcd& Us, const Subarray& s, co
   return out;
 }
 
-SignalPower signal_power(const Eigen::MatrixXcd& Us, const Subarray& s, const NormalizedTone& nu) {
+SignalPower signal_power(const SubspaceRef& Us, const Subarray& s, const NormalizedTone& nu) {
   const int m = s.size();
   FMCWNET_REQUIRE(Us.rows() == m, "signal_power: Us has " << Us.rows() << " rows, expected " << m);
-  Eigen::VectorXcd e(m);
-  Eigen::Matrix3Xd x(3, m);
+  // The steering vector and the element positions in scratch kept by the thread (no allocation
+  // per call once the sub-array size has been seen).
+  thread_local std::vector<cd> e;
+  thread_local std::vector<Eigen::Vector3d> x;
+  e.resize(static_cast<std::size_t>(m));
+  x.resize(static_cast<std::size_t>(m));
   for (int i = 0; i < m; ++i) {
     const int i1 = i % s.L1, i2 = (i / s.L1) % s.L2, i3 = i / (s.L1 * s.L2);
-    x.col(i) << i1, i2, i3;
-    e(i) = cis(nu.fast * i1 + nu.slow * i2 + nu.spatial * i3);
+    x[i] = Eigen::Vector3d(i1, i2, i3);
+    e[i] = cis(nu.fast * i1 + nu.slow * i2 + nu.spatial * i3);
   }
   SignalPower r;
   const double tpi = 2.0 * kPi;
@@ -194,10 +218,10 @@ SignalPower signal_power(const Eigen::MatrixXcd& Us, const Subarray& s, const No
     Eigen::Vector3cd db = Eigen::Vector3cd::Zero();
     Eigen::Matrix3cd ddb = Eigen::Matrix3cd::Zero();
     for (int i = 0; i < m; ++i) {
-      const cd wi = std::conj(Us(i, k)) * e(i);  // b = u^H a
+      const cd wi = std::conj(Us(i, k)) * e[i];  // b = u^H a
       b += wi;
-      db += wi * x.col(i).cast<cd>();
-      ddb += wi * (x.col(i) * x.col(i).transpose()).cast<cd>();
+      db += wi * x[i].cast<cd>();
+      ddb += wi * (x[i] * x[i].transpose()).cast<cd>();
     }
     db *= cd(0.0, tpi);  // d/dnu of exp(j 2 pi nu.x) = j 2 pi x exp(...)
     ddb *= -tpi * tpi;
@@ -215,27 +239,29 @@ namespace {
 
 // Damped Newton ascent of the signal power (descent of the noise projection) from a grid cell,
 // over the axes that have an aperture and a grid, kept within one cell of the start.
-NormalizedTone refine(const Eigen::MatrixXcd& Us, const Subarray& s, const Grid& grid,
+NormalizedTone refine(const SubspaceRef& Us, const Subarray& s, const Grid& grid,
                       NormalizedTone start) {
   const bool active[3] = {s.L1 > 1 && grid.Q > 1, s.L2 > 1 && grid.G > 1, s.L3 > 1 && grid.W > 1};
   const double cell[3] = {1.0 / grid.Q, 1.0 / grid.G, 1.0 / grid.W};
   Eigen::Vector3d x0(start.fast, start.slow, start.spatial), x = x0;
   auto tone = [](const Eigen::Vector3d& v) { return NormalizedTone{v(0), v(1), v(2)}; };
   SignalPower f = signal_power(Us, s, tone(x));
+  // At most 3 axes: fixed-capacity matrices (no heap).
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
+  int idx[3], n = 0;
+  for (int a = 0; a < 3; ++a)
+    if (active[a]) idx[n++] = a;
   for (int iter = 0; iter < 30; ++iter) {
-    std::vector<int> idx;
-    for (int a = 0; a < 3; ++a)
-      if (active[a]) idx.push_back(a);
-    if (idx.empty()) break;
-    const int n = static_cast<int>(idx.size());
-    Eigen::MatrixXd H(n, n);
-    Eigen::VectorXd g(n);
+    if (n == 0) break;
+    Mat H(n, n);
+    Vec g(n);
     for (int i = 0; i < n; ++i) {
       g(i) = f.gradient(idx[i]);
       for (int j = 0; j < n; ++j) H(i, j) = f.hessian(idx[i], idx[j]);
     }
-    Eigen::VectorXd step(n);
-    Eigen::LLT<Eigen::MatrixXd> llt(-H);  // concave here: Newton
+    Vec step(n);
+    Eigen::LLT<Mat> llt(-H);  // concave here: Newton
     if (llt.info() == Eigen::Success) {
       step = llt.solve(g);
     } else {  // not concave: a quarter cell uphill per axis
@@ -355,13 +381,18 @@ struct CoefficientSlab {
 // the `count` largest maxima of the grid, so skipping those cannot change the result (only the
 // work depends on the schedule).
 template <typename Slab>
-std::vector<Candidate> chunk_maxima(const Grid& grid, int q0, int q1, int count,
-                                    std::atomic<double>& shared, Slab&& slab) {
+void chunk_maxima(const Grid& grid, int q0, int q1, int count, std::size_t room,
+                  std::atomic<double>& shared, Slab&& slab, std::vector<Candidate>& found) {
   const int Q = grid.Q, G = grid.G, W = grid.W;
-  std::vector<int> gm(G), gp(G), wm(W), wp(W), hits(static_cast<std::size_t>(W) + 1);
+  thread_local std::vector<int> gm, gp, wm, wp, hits;  // the thread's scratch, kept
+  gm.resize(G), gp.resize(G), wm.resize(W), wp.resize(W),
+      hits.resize(static_cast<std::size_t>(W) + 1);
   for (int g = 0; g < G; ++g) gm[g] = wrap_index(g - 1, G), gp[g] = wrap_index(g + 1, G);
   for (int w = 0; w < W; ++w) wm[w] = wrap_index(w - 1, W), wp[w] = wrap_index(w + 1, W);
-  std::vector<Candidate> found;
+  found.clear();
+  // Kept to the best `count` (+ ties) once it holds `count`: `room` for the largest count a caller
+  // may ask (its subspace's dimension) and ties, so a stream of frames does not grow it.
+  found.reserve(room);
   double threshold = -std::numeric_limits<double>::infinity();
   const auto* prev = q0 > 0 ? &slab(q0 - 1) : nullptr;
   const auto* cur = &slab(q0);
@@ -413,33 +444,38 @@ std::vector<Candidate> chunk_maxima(const Grid& grid, int q0, int q1, int count,
     prev = cur;
     cur = next;
   }
-  return found;
 }
 
-// The `count` largest maxima over [0, q_stop), chunk by chunk in parallel; deterministic.
+// The `count` largest maxima over [0, q_stop), chunk by chunk in parallel; deterministic. Into
+// `all`; the per-chunk lists are the calling thread's scratch (kept: no allocation once sized).
 template <typename MakeSlab>
-std::vector<Candidate> grid_maxima(const Grid& grid, int q_stop, int count, int threads,
-                                   MakeSlab&& make_slab) {
+void grid_maxima(const Grid& grid, int q_stop, int count, int threads, int max_count,
+                 MakeSlab&& make_slab, std::vector<Candidate>& all) {
+  const std::size_t room = 2 * static_cast<std::size_t>(std::max(count, max_count)) + 8;
   constexpr int kChunk = 32;
   const int chunks = (q_stop + kChunk - 1) / kChunk;
-  std::vector<std::vector<Candidate>> per_chunk(static_cast<std::size_t>(chunks));
+  thread_local std::vector<std::vector<Candidate>> per_chunk;
+  if (per_chunk.size() < static_cast<std::size_t>(chunks)) per_chunk.resize(chunks);
   std::atomic<double> shared{-std::numeric_limits<double>::infinity()};
+  std::vector<std::vector<Candidate>>& lists = per_chunk;  // the pool's threads fill the caller's
   parallel_for(static_cast<std::size_t>(chunks), threads, [&](std::size_t c) {
     const int q0 = static_cast<int>(c) * kChunk, q1 = std::min(q_stop, q0 + kChunk);
-    per_chunk[c] = chunk_maxima(grid, q0, q1, count, shared, make_slab());
+    auto slab = make_slab();
+    chunk_maxima(grid, q0, q1, count, room, shared, slab, lists[c]);
   });
-  std::vector<Candidate> all;
-  for (const auto& v : per_chunk) all.insert(all.end(), v.begin(), v.end());
+  all.clear();
+  all.reserve(static_cast<std::size_t>(chunks) * room);
+  for (int c = 0; c < chunks; ++c) all.insert(all.end(), lists[c].begin(), lists[c].end());
   std::sort(all.begin(), all.end(), [](const Candidate& a, const Candidate& b) {
     return a.value != b.value ? a.value > b.value : a.index < b.index;
   });
   if (static_cast<int>(all.size()) > count) all.resize(static_cast<std::size_t>(count));
-  return all;
 }
 
-std::vector<SpectrumPeak> refine_all(const std::vector<Candidate>& cand, const Eigen::MatrixXcd& Us,
-                                     const Subarray& s, const Grid& grid) {
-  std::vector<SpectrumPeak> peaks;
+void refine_all(const std::vector<Candidate>& cand, const SubspaceRef& Us, const Subarray& s,
+                const Grid& grid, std::vector<SpectrumPeak>& peaks) {
+  peaks.clear();
+  peaks.reserve(static_cast<std::size_t>(Us.rows()));  // at most K < rows peaks: no growth
   for (const Candidate& c : cand) {
     SpectrumPeak p;
     p.w = static_cast<int>(c.index % grid.W);
@@ -449,9 +485,11 @@ std::vector<SpectrumPeak> refine_all(const std::vector<Candidate>& cand, const E
     p.value = pseudo_spectrum(s.size(), signal_power(Us, s, p.tone).value);
     peaks.push_back(p);
   }
-  std::stable_sort(peaks.begin(), peaks.end(),
-                   [](const SpectrumPeak& a, const SpectrumPeak& b) { return a.value > b.value; });
-  return peaks;
+  // Descending by value, ties in candidate order: a stable insertion sort (a handful of peaks; no
+  // temporary buffer as std::stable_sort would take).
+  for (std::size_t i = 1; i < peaks.size(); ++i)
+    for (std::size_t j = i; j > 0 && peaks[j].value > peaks[j - 1].value; --j)
+      std::swap(peaks[j], peaks[j - 1]);
 }
 
 int range_stop(const Grid& grid, int q_end) {
@@ -460,7 +498,7 @@ int range_stop(const Grid& grid, int q_end) {
 
 }  // namespace
 
-std::vector<SpectrumPeak> spectrum_peaks(const Spectrum& sp, const Eigen::MatrixXcd& Us,
+std::vector<SpectrumPeak> spectrum_peaks(const Spectrum& sp, const SubspaceRef& Us,
                                          const Subarray& s, int count, int q_end) {
   const Grid& grid = sp.grid;
   check_inputs(Us, s, grid, "spectrum_peaks");
@@ -468,52 +506,78 @@ std::vector<SpectrumPeak> spectrum_peaks(const Spectrum& sp, const Eigen::Matrix
                   "spectrum_peaks: spectrum size does not match its grid");
   if (count <= 0) return {};
   const std::size_t slab = static_cast<std::size_t>(grid.G) * grid.W;
-  const auto cand = grid_maxima(grid, range_stop(grid, q_end), count, 0, [&] {
-    return [&, ring = std::vector<ValueSlab>(3),
-            bounds = std::vector<double>(3 * static_cast<std::size_t>(grid.G))](
-               int q) mutable -> const ValueSlab& {
-      const std::size_t r = static_cast<std::size_t>(q % 3);
-      const double* v = &sp.values[static_cast<std::size_t>(q) * slab];
-      double* b = &bounds[r * grid.G];
-      for (int g = 0; g < grid.G; ++g)
-        b[g] = *std::max_element(v + g * grid.W, v + (g + 1) * grid.W);
-      ring[r] = ValueSlab{v, grid.W, b};
-      return ring[r];
-    };
-  });
-  return refine_all(cand, Us, s, grid);
+  thread_local std::vector<Candidate> cand;
+  grid_maxima(
+      grid, range_stop(grid, q_end), count, 0, static_cast<int>(Us.rows()),
+      [&] {
+        // The ring of the last three slabs: the running thread's scratch, kept.
+        thread_local std::vector<ValueSlab> ring_store(3);
+        thread_local std::vector<double> bound_store;
+        bound_store.resize(3 * static_cast<std::size_t>(grid.G));
+        return
+            [&, ring = ring_store.data(), bounds = bound_store.data()](int q) -> const ValueSlab& {
+              const std::size_t r = static_cast<std::size_t>(q % 3);
+              const double* v = &sp.values[static_cast<std::size_t>(q) * slab];
+              double* b = &bounds[r * grid.G];
+              for (int g = 0; g < grid.G; ++g)
+                b[g] = *std::max_element(v + g * grid.W, v + (g + 1) * grid.W);
+              ring[r] = ValueSlab{v, grid.W, b};
+              return ring[r];
+            };
+      },
+      cand);
+  std::vector<SpectrumPeak> peaks;
+  refine_all(cand, Us, s, grid, peaks);
+  return peaks;
 }
 
-std::vector<SpectrumPeak> music_peaks(const Eigen::MatrixXcd& Us, const Subarray& s,
-                                      const Grid& grid, int count, int q_end, int threads) {
+std::vector<SpectrumPeak> music_peaks(const SubspaceRef& Us, const Subarray& s, const Grid& grid,
+                                      int count, int q_end, int threads) {
+  std::vector<SpectrumPeak> peaks;
+  music_peaks(Us, s, grid, count, q_end, threads, peaks);
+  return peaks;
+}
+
+void music_peaks(const SubspaceRef& Us, const Subarray& s, const Grid& grid, int count, int q_end,
+                 int threads, std::vector<SpectrumPeak>& out) {
   check_inputs(Us, s, grid, "music_peaks");
-  if (count <= 0) return {};
+  out.clear();
+  if (count <= 0) return;
   const SpectrumKernel kernel(Us, s, grid);
   const std::size_t slab = static_cast<std::size_t>(grid.G) * s.L3;
   // Maxima of the pseudo-spectrum are maxima of the signal power f (P = 1 / (||a||^2 - f)).
-  const auto cand = grid_maxima(grid, range_stop(grid, q_end), count, threads, [&] {
-    return [&, coeff = std::vector<cd>(3 * slab), ring = std::vector<CoefficientSlab>(3),
-            bounds = std::vector<double>(3 * static_cast<std::size_t>(grid.G))](
-               int q) mutable -> const CoefficientSlab& {
-      const std::size_t r = static_cast<std::size_t>(q % 3);
-      cd* B = &coeff[r * slab];
-      kernel.coefficients(q, B);
-      double* bound = &bounds[r * grid.G];
-      for (int g = 0; g < grid.G; ++g) {
-        const cd* b = B + static_cast<std::size_t>(g) * s.L3;
-        bound[g] = b[0].real();
-        for (int k = 1; k < s.L3; ++k) bound[g] += 2.0 * std::abs(b[k]);
-        bound[g] += 1e-12 * std::abs(bound[g]);  // rounding margin: never below a grid value
-      }
-      ring[r].kernel = &kernel;
-      ring[r].B = B;
-      ring[r].W = grid.W;
-      ring[r].L3 = s.L3;
-      ring[r].bound = bound;
-      return ring[r];
-    };
-  });
-  return refine_all(cand, Us, s, grid);
+  thread_local std::vector<Candidate> cand;
+  grid_maxima(
+      grid, range_stop(grid, q_end), count, threads, static_cast<int>(Us.rows()),
+      [&] {
+        // The ring of the last three slabs' coefficients: the running thread's scratch, kept.
+        thread_local std::vector<CoefficientSlab> ring_store(3);
+        thread_local std::vector<cd> coeff_store;
+        thread_local std::vector<double> bound_store;
+        coeff_store.resize(3 * slab);
+        bound_store.resize(3 * static_cast<std::size_t>(grid.G));
+        return [&, coeff = coeff_store.data(), ring = ring_store.data(),
+                bounds = bound_store.data()](int q) -> const CoefficientSlab& {
+          const std::size_t r = static_cast<std::size_t>(q % 3);
+          cd* B = &coeff[r * slab];
+          kernel.coefficients(q, B);
+          double* bound = &bounds[r * grid.G];
+          for (int g = 0; g < grid.G; ++g) {
+            const cd* b = B + static_cast<std::size_t>(g) * s.L3;
+            bound[g] = b[0].real();
+            for (int k = 1; k < s.L3; ++k) bound[g] += 2.0 * std::abs(b[k]);
+            bound[g] += 1e-12 * std::abs(bound[g]);  // rounding margin: never below a grid value
+          }
+          ring[r].kernel = &kernel;
+          ring[r].B = B;
+          ring[r].W = grid.W;
+          ring[r].L3 = s.L3;
+          ring[r].bound = bound;
+          return ring[r];
+        };
+      },
+      cand);
+  refine_all(cand, Us, s, grid, out);
 }
 
 }  // namespace fmcwnet::detection

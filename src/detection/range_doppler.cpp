@@ -157,11 +157,13 @@ void range_doppler_map(CubeView<T> cube, const Waveform& w, const RangeDopplerOp
   // Elements in parallel on the current pool (a Detector's own inside process()).
   map.spectrum.resize(static_cast<std::size_t>(L) * plane);
   map.chirp_mean.resize(static_cast<std::size_t>(L) * N);
+  map.windowed.resize(static_cast<std::size_t>(L) * P * Nf);
   const bool modulate = Pf % 2 == 0;
   parallel_for(static_cast<std::size_t>(L), 0, [&](std::size_t element) {
     const int l = static_cast<int>(element);
     cd* base = &map.spectrum[l * plane];
     cd* mean = &map.chirp_mean[l * N];
+    cd* rows = &map.windowed[static_cast<std::size_t>(l) * P * Nf];
     std::fill(mean, mean + N, cd(0.0));
     if (o.remove_chirp_mean) {
       for (int p = 0; p < P; ++p) {
@@ -172,13 +174,14 @@ void range_doppler_map(CubeView<T> cube, const Waveform& w, const RangeDopplerOp
     }
     for (int p = 0; p < P; ++p) {
       const std::complex<T>* x = &cube(l, p, 0);
-      cd* row = base + static_cast<std::size_t>(p) * Nf;
+      cd* row = rows + static_cast<std::size_t>(p) * Nf;
       const double wd = modulate && p % 2 ? -map.doppler_window[p] : map.doppler_window[p];
       for (int n = 0; n < N; ++n) row[n] = (cd(x[n]) - mean[n]) * (wd * map.range_window[n]);
       std::fill(row + N, row + Nf, cd(0.0));
     }
     std::fill(base + static_cast<std::size_t>(P) * Nf, base + plane, cd(0.0));
-    dft_batch(base, Nf, P, 1, Nf, DftDirection::kForward);   // range FFT of the P rows
+    // range FFT of the P rows into the plane (out of place: dft.hpp)
+    dft_batch(rows, base, Nf, P, 1, Nf, DftDirection::kForward);
     dft_batch(base, Pf, Nf, Nf, 1, DftDirection::kForward);  // Doppler FFT of the N_fft columns
     if (!modulate)
       std::rotate(base, base + static_cast<std::size_t>(Pf - Pf / 2) * Nf, base + plane);

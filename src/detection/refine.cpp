@@ -140,13 +140,19 @@ double squared_norm(const double* x, std::size_t n) {
 // model: there the norm ||P u|| and its derivatives would need the term too, and without them a fit
 // started near zero Doppler ran into the degenerate w_d -> 0 (||P u|| -> 0); a single target needs
 // no term.
+//
+// reset() readies it for a cube of another frame; its buffers are kept (a stream of frames
+// allocates nothing here once the sizes have been seen).
 class ToneFitter {
  public:
-  ToneFitter(int L, int P, int N, bool projected, double migration, int threads)
-      : size_{N, P, L},
-        projected_(projected),
-        migration_(projected ? 0.0 : migration),
-        threads_(threads) {}
+  void reset(int L, int P, int N, bool projected, double migration, int threads) {
+    size_[0] = N;
+    size_[1] = P;
+    size_[2] = L;
+    projected_ = projected;
+    migration_ = projected ? 0.0 : migration;
+    threads_ = threads;
+  }
 
   // The migration rate of a sinusoid at w; 0 for one fitted without the term.
   double kappa(const Freq& w, bool migrating) const { return migrating ? migration_ * w[1] : 0.0; }
@@ -239,14 +245,17 @@ class ToneFitter {
   // The same sums over `data` with migration rate k.
   Moments moments_of(const std::vector<cd>& data, const Freq& w, int order, double k) const {
     const int N = size_[0], P = size_[1], L = size_[2];
-    std::vector<cd> en(N), fp(P), gl(L);
+    std::vector<cd>&en = scratch_en_, &fp = scratch_fp_, &gl = scratch_gl_;
+    en.resize(N), fp.resize(P), gl.resize(L);
     rotate_row(nullptr, N, -w[0], centre(0), en.data());
     for (int p = 0; p < P; ++p) fp[p] = std::polar(1.0, -w[1] * (p - centre(1)));
     for (int l = 0; l < L; ++l) gl[l] = std::polar(1.0, -w[2] * (l - centre(2)));
     // Stage 1 (fast time): moments sum_n x^a r e per row.
     const std::size_t rows = static_cast<std::size_t>(L) * P;
-    std::vector<std::array<cd, 3>> A(rows);
-    std::vector<double> xn(N);
+    std::vector<std::array<cd, 3>>& A = scratch_rows_;
+    std::vector<double>& xn = scratch_xn_;
+    A.resize(rows);
+    xn.resize(N);
     for (int n = 0; n < N; ++n) xn[n] = n - centre(0);
     parallel_for(static_cast<std::size_t>(P), threads_, [&](std::size_t p) {
       // Real arithmetic (std::complex products carry NaN checks that block the pipeline).
@@ -428,20 +437,22 @@ class ToneFitter {
     const bool demigrated = kappa(w, migrating) != 0.0;
     if (demigrated) demigrate(kappa(w, migrating));
     Eval e = evaluate(w, true, demigrated, restored);
-    std::vector<int> axes;
+    // At most 3 axes: fixed-capacity matrices (no heap).
+    using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+    using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
+    int axes[3], k = 0;
     for (int i = 0; i < 3; ++i)
-      if (size_[i] >= 2) axes.push_back(i);
-    const int k = static_cast<int>(axes.size());
+      if (size_[i] >= 2) axes[k++] = i;
     if (k == 0) return e;
     for (int it = 0; it < iterations; ++it) {
-      Eigen::MatrixXd H(k, k);
-      Eigen::VectorXd G(k);
+      Mat H(k, k);
+      Vec G(k);
       for (int a = 0; a < k; ++a) {
         G(a) = e.grad[axes[a]];
         for (int b = 0; b < k; ++b) H(a, b) = -e.hess[axes[a]][axes[b]];
       }
-      Eigen::LLT<Eigen::MatrixXd> llt(H);
-      Eigen::VectorXd step(k);
+      Eigen::LLT<Mat> llt(H);
+      Vec step(k);
       if (llt.info() == Eigen::Success) {
         step = llt.solve(G);
       } else {  // not concave here: gradient step scaled by a tone's curvature 2 var(x)
@@ -504,14 +515,18 @@ class ToneFitter {
     });
   }
 
-  int size_[3];
-  bool projected_;
+  int size_[3] = {1, 1, 1};
+  bool projected_ = false;
   // add(): per tone exp(j w_r n), a P exp(j w_d p), exp(j w_s l)
   std::vector<cd> tone_fast_, tone_slow_, tone_spatial_;
   std::vector<double> tone_kappa_, row_norm_;
   std::vector<cd> demigrated_;
-  double migration_;  // kappa / w_d
-  int threads_;
+  // moments_of(): per-axis phases, per-row moments, centred fast-time indices
+  mutable std::vector<cd> scratch_en_, scratch_fp_, scratch_gl_;
+  mutable std::vector<std::array<cd, 3>> scratch_rows_;
+  mutable std::vector<double> scratch_xn_;
+  double migration_ = 0.0;  // kappa / w_d
+  int threads_ = 1;
 
  public:
   std::vector<cd> r;  // residual [l][p][n]
@@ -541,15 +556,23 @@ struct Fit {
 // than the resolution.
 void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, double tol_bins) {
   const int K = static_cast<int>(fits.size());
-  std::vector<int> axes;
+  int axes[3], na = 0;
   for (int i = 0; i < 3; ++i)
-    if (fit.size(i) >= 2) axes.push_back(i);
-  const int na = static_cast<int>(axes.size()), per = na + 2, dim = K * per;
+    if (fit.size(i) >= 2) axes[na++] = i;
+  const int per = na + 2, dim = K * per;
+  // The calling thread's scratch, kept between calls (no allocation once the sizes were seen).
+  thread_local std::vector<Tone> change;
+  thread_local std::vector<cd> b, inner;
+  thread_local std::vector<std::array<std::array<cd, 3>, 3>> T;
+  thread_local std::vector<Fit> trial;
+  thread_local Eigen::VectorXd g, step;
+  thread_local Eigen::MatrixXd H, A;
+  thread_local Eigen::LDLT<Eigen::MatrixXd> ldlt;
   if (K < 2 || na == 0) return;
   auto phase_c = [&](const Freq& w) {
     return w[0] * fit.centre(0) + w[1] * fit.centre(1) + w[2] * fit.centre(2);
   };
-  std::vector<Tone> change;  // every fit with the migration term: the pairs here overlap
+  change.clear();  // every fit with the migration term: the pairs here overlap
   for (Fit& f : fits)
     if (!f.migrating) {
       change.push_back({f.w, f.a, false});
@@ -561,7 +584,7 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
   const int P = fit.size(1);
   double lambda = 1e-3;
   for (int it = 0; it < iterations; ++it) {
-    std::vector<cd> b(K), inner(K);  // inner: <u_k, r> at the current fits
+    b.resize(K), inner.resize(K);  // inner: <u_k, r> at the current fits
     for (int k = 0; k < K; ++k) b[k] = fits[k].a * std::polar(1.0, phase_c(fits[k].w));
     // Column j of target k: (coefficient, x-power axis or -1): j b v_{k,a} for w_a, v_k for Re b, j
     // v_k for Im b.
@@ -569,7 +592,7 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
       return s < na ? cd(0.0, 1.0) * b[k] : (s == na ? cd(1.0) : cd(0.0, 1.0));
     };
     auto power_axis = [&](int s) { return s < na ? axes[s] : -1; };
-    Eigen::VectorXd g(dim);
+    g.resize(dim);
     for (int k = 0; k < K; ++k) {
       const Moments mo = fit.moments(fits[k].w, 1, true);
       inner[k] = mo.M[0][0][0] * std::polar(1.0, -phase_c(fits[k].w));
@@ -581,10 +604,10 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
       }
     }
     // T_q(w) per target and axis (for the projected slow-time factor).
-    std::vector<std::array<std::array<cd, 3>, 3>> T(K);
+    T.resize(K);
     for (int k = 0; k < K; ++k)
       for (int ax = 0; ax < 3; ++ax) T[k][ax] = fit.axis_sums(ax, fits[k].w[ax]);
-    Eigen::MatrixXd H(dim, dim);
+    H.resize(dim, dim);
     for (int k = 0; k < K; ++k)
       for (int l = 0; l < K; ++l) {
         // F[ax][q1][q2] = <x^q1 u_k, x^q2 u_l> on axis ax.
@@ -608,10 +631,11 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
       }
     bool accepted = false;
     while (!accepted && lambda < 1e8) {
-      Eigen::MatrixXd A = H;
+      A = H;
       A.diagonal() *= 1.0 + lambda;
-      const Eigen::VectorXd step = A.ldlt().solve(g);
-      std::vector<Fit> trial = fits;
+      ldlt.compute(A);
+      step = ldlt.solve(g);
+      trial = fits;
       double moved = 0.0;
       for (int k = 0; k < K; ++k) {
         for (int s = 0; s < na; ++s) {
@@ -663,8 +687,8 @@ void check_refine_options(const RefineOptions& o) {
 }
 
 template <typename T>
-RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& initial,
-                    const RefineOptions& o) {
+void refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& initial,
+            const RefineOptions& o, RefineResult& res) {
   check_cube(cube, wf, "refine");
   check_refine_options(o);
   for (std::size_t i = 0; i < initial.size(); ++i) {
@@ -674,12 +698,17 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
                     "refine: initial[" << i << "] has a non-finite range, velocity or azimuth");
   }
   const int L = cube.L, P = cube.P, N = cube.N;
-  ToneFitter fit(L, P, N, o.remove_chirp_mean, migration_per_doppler(wf), o.threads);
+  // The fitter (the residual cube among its buffers) and the fit lists are the calling thread's,
+  // kept between calls.
+  thread_local ToneFitter fit;
+  thread_local std::vector<Fit> fits, members;
+  thread_local std::vector<int> group;
+  fit.reset(L, P, N, o.remove_chirp_mean, migration_per_doppler(wf), o.threads);
   fit.r.assign(cube.data, cube.data + cube.size());  // as double, without a zero fill first
   // Section 6.1 mean removal; the model is projected to match.
   if (o.remove_chirp_mean) remove_chirp_mean(fit.r.data(), L, P, N);
 
-  std::vector<Fit> fits;
+  fits.clear();
   for (const Detection& d : initial) {
     const NormalizedTone t = tone_of_target(wf, d);
     Fit f;
@@ -687,7 +716,12 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
            L > 1 ? 2.0 * kPi * t.spatial : 0.0};
     fits.push_back(f);
   }
-  RefineResult res;
+  res.detections.clear();
+  res.amplitudes.clear();
+  res.tones.clear();
+  res.snr_db.clear();
+  res.noise_power = 0.0;
+  res.sweeps = 0;
   auto tone = [](const Fit& f) {
     return NormalizedTone{f.w[0] / (2.0 * kPi), f.w[1] / (2.0 * kPi), f.w[2] / (2.0 * kPi)};
   };
@@ -780,7 +814,7 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
     }
     // The joint step per group of fits linked by close pairs (fits farther apart are converged by
     // RELAX): its cost grows with the group, not with the frame.
-    std::vector<int> group(fits.size());
+    group.resize(fits.size());
     for (std::size_t i = 0; i < fits.size(); ++i) group[i] = static_cast<int>(i);
     for (std::size_t i = 0; i < fits.size(); ++i)
       for (std::size_t j = i + 1; j < fits.size(); ++j)
@@ -790,7 +824,7 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
             if (g == from) g = to;
         }
     for (std::size_t i = 0; i < fits.size(); ++i) {
-      std::vector<Fit> members;
+      members.clear();
       for (std::size_t j = 0; j < fits.size(); ++j)
         if (group[j] == static_cast<int>(i)) members.push_back(fits[j]);
       if (members.size() < 2) continue;
@@ -803,8 +837,11 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
   }
   while (drop_weakest()) continue;
   res.noise_power = noise_power();
-  std::stable_sort(fits.begin(), fits.end(),
-                   [](const Fit& a, const Fit& b) { return std::norm(a.a) > std::norm(b.a); });
+  // Strongest first, ties in fit order: a stable insertion sort (a handful of fits; no temporary
+  // buffer as std::stable_sort would take).
+  for (std::size_t i = 1; i < fits.size(); ++i)
+    for (std::size_t j = i; j > 0 && std::norm(fits[j].a) > std::norm(fits[j - 1].a); --j)
+      std::swap(fits[j], fits[j - 1]);
   for (const Fit& f : fits) {
     auto centred = [](double c) { return c - std::floor(c + 0.5); };
     const double fast = f.w[0] / (2.0 * kPi);
@@ -820,6 +857,13 @@ RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Dete
     res.tones.push_back(t);
     res.snr_db.push_back(10.0 * std::log10(std::max(f.strength() / res.noise_power, 1e-300)));
   }
+}
+
+template <typename T>
+RefineResult refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& initial,
+                    const RefineOptions& o) {
+  RefineResult res;
+  refine(cube, wf, initial, o, res);
   return res;
 }
 
@@ -827,5 +871,9 @@ template RefineResult refine<float>(CubeView<float>, const Waveform&, const std:
                                     const RefineOptions&);
 template RefineResult refine<double>(CubeView<double>, const Waveform&,
                                      const std::vector<Detection>&, const RefineOptions&);
+template void refine<float>(CubeView<float>, const Waveform&, const std::vector<Detection>&,
+                            const RefineOptions&, RefineResult&);
+template void refine<double>(CubeView<double>, const Waveform&, const std::vector<Detection>&,
+                             const RefineOptions&, RefineResult&);
 
 }  // namespace fmcwnet::detection

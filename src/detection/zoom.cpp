@@ -15,15 +15,31 @@ using cd = std::complex<double>;
 struct MixedFilter {
   std::vector<cd> taps, phase;
 };
-MixedFilter mixed_filter(const std::vector<double>& h, const Decimation& d, double nu) {
-  MixedFilter f;
+void mixed_filter(const std::vector<double>& h, const Decimation& d, double nu, MixedFilter& f) {
+  f.taps.clear();
+  f.phase.clear();
   for (std::size_t t = 0; t < h.size(); ++t)
     f.taps.push_back(h[t] * std::polar(1.0, -2.0 * kPi * nu * double(t)));
   for (int m = 0; m < d.outputs; ++m) {
     const double c = nu * m * d.factor;
     f.phase.push_back(std::polar(1.0, -2.0 * kPi * (c - std::round(c))));
   }
-  return f;
+}
+
+// lowpass_taps(D, A), computed once per (D, A) a thread asks for (a window stream asks for the
+// same two filters frame after frame; the Bessel functions are not recomputed).
+const std::vector<double>& cached_lowpass_taps(int D, double A) {
+  struct Entry {
+    int D;
+    double A;
+    std::vector<double> h;
+  };
+  thread_local std::vector<Entry> cache;
+  for (const Entry& e : cache)
+    if (e.D == D && e.A == A) return e.h;
+  if (cache.size() >= 8) cache.erase(cache.begin());  // bounded: a few plans per thread
+  cache.push_back({D, A, lowpass_taps(D, A)});
+  return cache.back().h;
 }
 
 }  // namespace
@@ -114,6 +130,14 @@ ZoomPlan plan_zoom(int N, int P, int L, const MusicOptions& e, const ZoomOptions
 template <typename T>
 ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Decimation& fd,
                        const Decimation& sd, double A) {
+  ZoomWindow w;
+  zoom_window(cube, centre, fd, sd, A, w);
+  return w;
+}
+
+template <typename T>
+void zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Decimation& fd,
+                 const Decimation& sd, double A, ZoomWindow& w) {
   FMCWNET_REQUIRE(cube.data != nullptr, "zoom_window: empty cube");
   FMCWNET_REQUIRE(
       fd.outputs >= 1 && (fd.outputs - 1) * fd.factor + fd.taps <= cube.N,
@@ -121,16 +145,20 @@ ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Dec
   FMCWNET_REQUIRE(sd.outputs >= 1 && (sd.outputs - 1) * sd.factor + sd.taps <= cube.P,
                   "zoom_window: the chirp decimation does not fit the " << cube.P << " chirps");
   const int L = cube.L, P = cube.P, N1 = fd.outputs, P1 = sd.outputs;
-  const MixedFilter ff = mixed_filter(lowpass_taps(fd.factor, A), fd, centre.fast);
-  const MixedFilter sf = mixed_filter(lowpass_taps(sd.factor, A), sd, centre.slow);
+  // The filters and the intermediate (L, P, N1) array: the calling thread's scratch, kept.
+  thread_local MixedFilter ff, sf;
+  thread_local std::vector<std::complex<T>> taps;
+  thread_local std::vector<cd> tmp;
+  mixed_filter(cached_lowpass_taps(fd.factor, A), fd, centre.fast, ff);
+  mixed_filter(cached_lowpass_taps(sd.factor, A), sd, centre.slow, sf);
   FMCWNET_REQUIRE(
       static_cast<int>(ff.taps.size()) == fd.taps && static_cast<int>(sf.taps.size()) == sd.taps,
       "zoom_window: decimation plans do not match stopband_db");
   // Fast time: (L, P, N) -> (L, P, N1), in the frame's precision T (float frames: float taps and
   // sums, rounding 1e-4 below the window's own noise; the zoom accuracy study on complex64 frames,
   // docs/detection-accuracy.md section 6, is the check).
-  std::vector<std::complex<T>> taps(ff.taps.begin(), ff.taps.end());
-  std::vector<cd> tmp(static_cast<std::size_t>(L) * P * N1);
+  taps.assign(ff.taps.begin(), ff.taps.end());
+  tmp.resize(static_cast<std::size_t>(L) * P * N1);
   for (int l = 0; l < L; ++l)
     for (int p = 0; p < P; ++p) {
       const std::complex<T>* row = &cube(l, p, 0);
@@ -162,8 +190,10 @@ ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Dec
       }
     }
   // Chirps: (L, P, N1) -> (L, P1, N1).
-  ZoomWindow w;
-  w.cube = CubeD(L, P1, N1);
+  w.cube.L = L;
+  w.cube.P = P1;
+  w.cube.N = N1;
+  w.cube.data.assign(static_cast<std::size_t>(L) * P1 * N1, cd(0.0));
   for (int l = 0; l < L; ++l)
     for (int m = 0; m < P1; ++m) {
       cd* out = &w.cube(l, m, 0);
@@ -177,12 +207,13 @@ ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Dec
   w.map.scale = {1.0 / fd.factor, 1.0 / sd.factor, 1.0};
   w.fast_passband = fd.factor > 1 ? 0.25 : 0.5;
   w.slow_passband = sd.factor > 1 ? 0.25 : 0.5;
-  return w;
 }
 
 #define FMCWNET_ZOOM_INSTANTIATE(T)                                                      \
   template ZoomWindow zoom_window(CubeView<T>, const NormalizedTone&, const Decimation&, \
-                                  const Decimation&, double);
+                                  const Decimation&, double);                            \
+  template void zoom_window(CubeView<T>, const NormalizedTone&, const Decimation&,       \
+                            const Decimation&, double, ZoomWindow&);
 FMCWNET_ZOOM_INSTANTIATE(float)
 FMCWNET_ZOOM_INSTANTIATE(double)
 #undef FMCWNET_ZOOM_INSTANTIATE

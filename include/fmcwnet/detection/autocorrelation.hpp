@@ -63,5 +63,14 @@ extern template AutocorrelationResult smoothed_autocorrelation(CubeView<float>,
                                                                const AutocorrelationOptions&);
 extern template AutocorrelationResult smoothed_autocorrelation(CubeView<double>,
                                                                const AutocorrelationOptions&);
+// The same into `out`, reusing its storage: no allocation once `out` (and the calling thread's
+// scratch) has seen the sizes, for a host that calls it frame after frame.
+template <typename T>
+void smoothed_autocorrelation(CubeView<T> cube, const AutocorrelationOptions& o,
+                              AutocorrelationResult& out);
+extern template void smoothed_autocorrelation(CubeView<float>, const AutocorrelationOptions&,
+                                              AutocorrelationResult&);
+extern template void smoothed_autocorrelation(CubeView<double>, const AutocorrelationOptions&,
+                                              AutocorrelationResult&);
 
 }  // namespace fmcwnet::detection

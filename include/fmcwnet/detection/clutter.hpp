@@ -24,7 +24,7 @@ enum class ClutterMitigation { kNone, kMean, kSubspace };
 struct ClutterOptions {
   ClutterMitigation method = ClutterMitigation::kMean;
   double band_cycles =
-      0.0;  // clutter band half-width in cycles per chirp; 0 = 1/P (one Doppler cell)
+      0.0;          // clutter band half-width in cycles per chirp; 0 = 1/P (one Doppler cell)
   int threads = 1;  // for the subspace's Gram matrix and projection (0 = all cores)
 };
 
@@ -36,5 +36,9 @@ struct ClutterResult {
 
 template <typename T>
 ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& options);
+// The same into `out`, reusing its storage (with the calling thread's scratch, kept between calls:
+// no allocation once the sizes have been seen).
+template <typename T>
+void mitigate_clutter(CubeView<T> cube, const ClutterOptions& options, ClutterResult<T>& out);
 
 }  // namespace fmcwnet::detection

@@ -28,6 +28,17 @@
 //    plan at once. A host program that calls FFTW's planner itself from other threads must
 //    serialize its own planning with the library's: call fftw_make_planner_thread_safe() once at
 //    start-up (FFTW >= 3.3.5), or construct its Detectors before starting its own FFTW threads.
+//
+// Memory: no heap allocation per frame once the first frames have sized the scratch (counted in
+// tests/cpp/detector_allocation for every method, 1 and 2 threads, the preset with clutter
+// mitigation). The scratch lives in the Detector (its intermediate products) and, for the
+// estimator stages that run on the pool (zoom windows, autocorrelation, EVD, refinement), in the
+// threads that run them (thread_local, reused by every Detector on that thread, freed when the
+// thread ends): a host thread calling process() keeps a frame-sized residual and a window's
+// buffers after its Detector is gone. A pool thread that took no zoom window in the first frame
+// sizes its buffers in the first frame it does. Exceptions: a frame whose sizes exceed every one
+// before (more CFAR peaks than 256, a larger model order than seen), and the joint refinement of
+// targets closer than 2 bins, whose normal matrices follow the size of the group.
 
 #include <cstdint>
 #include <memory>

@@ -76,6 +76,11 @@ struct MusicPeaksResult {
 // Autocorrelation -> EVD -> K -> fast spectrum -> peaks (no clutter mitigation: do it first).
 template <typename T>
 MusicPeaksResult music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions& options);
+// The same into `out`, reusing its storage: with the calling thread's scratch (autocorrelation,
+// eigensystem, subspace, kept between calls) no allocation once the sizes have been seen.
+template <typename T>
+void music_spectrum_peaks(CubeView<T> cube, const MusicWindowOptions& options,
+                          MusicPeaksResult& out);
 
 // Least-squares amplitudes of tones on a whole cube: a = (A^H A)^-1 A^H y with
 // A[:, k] = exp(j 2 pi (fast_k n + slow_k p + spatial_k l)).

@@ -30,6 +30,10 @@
 
 namespace fmcwnet::detection {
 
+// The signal subspace Us ((L1 L2 L3) x K, orthonormal columns): a matrix or a block of one (the
+// leading columns of a kept buffer), without a copy.
+using SubspaceRef = Eigen::Ref<const Eigen::MatrixXcd>;
+
 struct Grid {
   int Q = 512;                 // fast time (range)
   int G = 128;                 // chirps (Doppler)
@@ -54,11 +58,11 @@ struct Spectrum {
 };
 
 // Us: (L1 L2 L3) x K orthonormal signal eigenvectors (K >= 0). threads 0 = all cores.
-Spectrum music_spectrum(const Eigen::MatrixXcd& Us, const Subarray& subarray, const Grid& grid,
+Spectrum music_spectrum(const SubspaceRef& Us, const Subarray& subarray, const Grid& grid,
                         int threads = 0);
 // The reference: steering vector by steering vector, ||a||^2 - sum_k |u_k^H a|^2 at every point.
-Spectrum music_spectrum_direct(const Eigen::MatrixXcd& Us, const Subarray& subarray,
-                               const Grid& grid, int threads = 0);
+Spectrum music_spectrum_direct(const SubspaceRef& Us, const Subarray& subarray, const Grid& grid,
+                               int threads = 0);
 
 // sum_k |u_k^H a(nu)|^2 and its gradient / Hessian in nu = (fast, slow, spatial) (cycles).
 struct SignalPower {
@@ -66,8 +70,7 @@ struct SignalPower {
   Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
   Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
 };
-SignalPower signal_power(const Eigen::MatrixXcd& Us, const Subarray& subarray,
-                         const NormalizedTone& nu);
+SignalPower signal_power(const SubspaceRef& Us, const Subarray& subarray, const NormalizedTone& nu);
 
 struct SpectrumPeak {
   int q = 0, g = 0, w = 0;  // grid cell of the local maximum
@@ -79,13 +82,17 @@ struct SpectrumPeak {
 // along range), strongest first, each refined off the grid by damped Newton steps on the
 // continuous pseudo-spectrum (kept within one grid cell of its maximum). Only range cells
 // q < q_end are searched (q_end <= 0: all; real sampling: Q / 2, the positive beat frequencies).
-std::vector<SpectrumPeak> spectrum_peaks(const Spectrum& spectrum, const Eigen::MatrixXcd& Us,
+std::vector<SpectrumPeak> spectrum_peaks(const Spectrum& spectrum, const SubspaceRef& Us,
                                          const Subarray& subarray, int count, int q_end = 0);
 
 // The same peaks as spectrum_peaks(music_spectrum(Us, subarray, grid), ...) without storing the
 // spectrum: range slabs are evaluated chunk by chunk (3 slabs live per thread) and searched on the
 // signal power sum_k |u_k^H a|^2 (same maxima, no division), deterministic on any thread count.
-std::vector<SpectrumPeak> music_peaks(const Eigen::MatrixXcd& Us, const Subarray& subarray,
+std::vector<SpectrumPeak> music_peaks(const SubspaceRef& Us, const Subarray& subarray,
                                       const Grid& grid, int count, int q_end = 0, int threads = 0);
+// The same into `out`, reusing its storage (with the threads' scratch, kept between calls: no
+// allocation once the sizes have been seen).
+void music_peaks(const SubspaceRef& Us, const Subarray& subarray, const Grid& grid, int count,
+                 int q_end, int threads, std::vector<SpectrumPeak>& out);
 
 }  // namespace fmcwnet::detection

@@ -35,6 +35,7 @@ struct RangeDopplerMap {
   double coherent_gain = 0.0;  // |spectrum| of a unit-amplitude tone on a bin centre
   double noise_gain = 0.0;     // E|spectrum|^2 per unit noise power per element
   std::vector<std::complex<double>> chirp_mean;  // scratch: [l][n] mean over chirps
+  std::vector<std::complex<double>> windowed;    // scratch: [l][p][n_fft] the windowed rows
 
   double power_at(int m, int k) const {
     return power[static_cast<std::size_t>(m) * range_bins + k];

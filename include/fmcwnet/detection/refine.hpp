@@ -49,5 +49,10 @@ void check_refine_options(const RefineOptions& options);
 template <typename T>
 RefineResult refine(CubeView<T> cube, const Waveform& waveform,
                     const std::vector<Detection>& initial, const RefineOptions& options = {});
+// The same into `out`, reusing its storage: with the calling thread's scratch (the residual cube
+// and the fit lists, kept between calls) no allocation once the sizes have been seen.
+template <typename T>
+void refine(CubeView<T> cube, const Waveform& waveform, const std::vector<Detection>& initial,
+            const RefineOptions& options, RefineResult& out);
 
 }  // namespace fmcwnet::detection

@@ -23,16 +23,31 @@ struct EigenDecomposition {
 // Eigen), and only the leading eigenvectors (the signal subspace needs K << m of them): inverse
 // iteration on T - lambda I (tridiagonal LU with partial pivoting), Gram-Schmidt within clusters of
 // close eigenvalues, back-transformed as Q v. Throws on non-finite input.
+//
+// Construct once and compute() frame after frame: the storage is reused (no allocation once the
+// size has been seen). Not thread-safe:
+// one object per thread.
 class HermitianEigensystem {
  public:
+  HermitianEigensystem() = default;
   explicit HermitianEigensystem(const Eigen::MatrixXcd& R);
-  const Eigen::VectorXd& values() const { return values_; }  // descending
-  Eigen::MatrixXcd leading_vectors(int count) const;         // the `count` leading, as columns
+  void compute(const Eigen::MatrixXcd& R);
+  const Eigen::VectorXd& values() const { return values_; }      // descending
+  Eigen::MatrixXcd leading_vectors(int count) const;             // the `count` leading, as columns
+  void leading_vectors(int count, Eigen::MatrixXcd& out) const;  // the same into `out`
+  // into a block of n rows and `count` columns (e.g. the leading columns of an n x n buffer)
+  void leading_vectors(int count, Eigen::Ref<Eigen::MatrixXcd> out) const;
 
  private:
-  Eigen::Tridiagonalization<Eigen::MatrixXcd> tri_;
-  Eigen::VectorXd diag_, sub_;  // T
+  Eigen::MatrixXcd packed_;  // Householder tridiagonalization of R, packed (Eigen's layout)
+  Eigen::VectorXcd hcoeffs_;
+  Eigen::VectorXd diag_, sub_;                // T
+  Eigen::VectorXd scaled_diag_, scaled_sub_;  // T at a unit maximum
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver_;
   Eigen::VectorXd values_;
+  mutable Eigen::MatrixXd vectors_;  // scratch of leading_vectors
+  mutable Eigen::VectorXd iterate_;
+  mutable Eigen::VectorXcd column_;
 };
 
 // The whole decomposition (Eigen::SelfAdjointEigenSolver), sorted descending.

@@ -81,5 +81,10 @@ struct ZoomWindow {
 template <typename T>
 ZoomWindow zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Decimation& fast,
                        const Decimation& slow, double stopband_db);
+// The same into `out`, reusing its storage (with the calling thread's scratch: no allocation once
+// the sizes have been seen).
+template <typename T>
+void zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Decimation& fast,
+                 const Decimation& slow, double stopband_db, ZoomWindow& out);
 
 }  // namespace fmcwnet::detection

@@ -1,7 +1,7 @@
 // Heap allocations of Detector::process, counted through the replaced C allocator entry points and
-// global operator new (this executable only): none per frame for the FFT chain after the first
-// frame; the MUSIC and zoom methods' counts are measured and reported (they still allocate per
-// frame: docs/detection.md).
+// global operator new (this executable only): none per frame, for every method, on 1 and 2
+// threads, once the first frames have sized the scratch (the Detector's own and its threads':
+// docs/detection.md, "Allocation").
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -104,7 +104,7 @@ void operator delete[](void* p, std::size_t) noexcept {
 namespace fmcwnet::detection {
 namespace {
 
-Waveform small_waveform() {  // N = 256, P = 32: the tests' small radar
+Waveform small_waveform() {  // N = 256, P = 32: the tests' small radar (no clutter mitigation)
   Waveform w = choi2018_waveform();
   w.samples_per_chirp = 256;
   w.chirp_s = 256 / w.sample_rate_hz;
@@ -113,29 +113,43 @@ Waveform small_waveform() {  // N = 256, P = 32: the tests' small radar
   return w;
 }
 
-// Allocations per frame over 100 frames (8 distinct frames cycled), after one warm-up frame.
-double allocations_per_frame(DetectionMethod method, int threads) {
-  const Waveform w = small_waveform();
+// Allocations per frame over `count` frames (8 distinct frames cycled) after the warm-up: frames
+// until one allocates nothing (the first sizes the Detector's scratch; a pool thread that took
+// no zoom window in it sizes its own in the next), at most 4.
+double allocations_per_frame(const Waveform& w, DetectorOptions o, int threads, int count) {
   std::vector<CubeF> frames;
   for (int f = 0; f < 8; ++f) {
-    SimulationOptions o;
-    o.targets = {point_target(40.0 + 0.1 * f, 0.1, 3.0, -5.0),
-                 point_target(130.0 - 0.1 * f, -0.15, -5.0, -5.0)};
-    o.seed = 10 + f;
-    frames.push_back(cube_cast<float>(simulate_frame(w, o).cube));
+    SimulationOptions so;
+    so.targets = {point_target(40.0 + 0.1 * f, 0.1, 3.0, -5.0),
+                  point_target(130.0 - 0.1 * f, -0.15, -5.0, -5.0)};
+    so.seed = 10 + f;
+    frames.push_back(cube_cast<float>(simulate_frame(w, so).cube));
   }
-  DetectorOptions o;
-  o.method = method;
   o.threads = threads;
-  o.estimator.grid = {128, 64, 32};
   Detector detector(w, o);
-  std::size_t found = detector.process(frames[0].view()).detections.size();
+  std::size_t found = 0;
+  for (int f = 0; f < 4; ++f) {
+    allocations = 0;
+    counting = true;
+    found += detector.process(frames[f % 8].view()).detections.size();
+    counting = false;
+    if (f > 0 && allocations.load() == 0) break;
+  }
+  EXPECT_EQ(allocations.load(), 0) << "still allocating after 4 warm-up frames";
+  found = 0;
   allocations = 0;
   counting = true;
-  for (int f = 0; f < 100; ++f) found += detector.process(frames[f % 8].view()).detections.size();
+  for (int f = 0; f < count; ++f) found += detector.process(frames[f % 8].view()).detections.size();
   counting = false;
-  EXPECT_GE(found, 2u * 101u);  // both targets every frame
-  return static_cast<double>(allocations.load()) / 100.0;
+  EXPECT_GE(found, 2u * count);  // both targets every frame
+  return static_cast<double>(allocations.load()) / count;
+}
+
+double small_radar(DetectionMethod method, int threads) {
+  DetectorOptions o;
+  o.method = method;
+  o.estimator.grid = {128, 64, 32};
+  return allocations_per_frame(small_waveform(), o, threads, 100);
 }
 
 TEST(DetectorAllocations, TheCounterSeesOperatorNewAndTheCAllocator) {
@@ -150,18 +164,30 @@ TEST(DetectorAllocations, TheCounterSeesOperatorNewAndTheCAllocator) {
   delete v;
 }
 
-TEST(DetectorAllocations, FftChainAllocatesNothingPerFrameAfterTheFirst) {
-  EXPECT_EQ(allocations_per_frame(DetectionMethod::kFft, 1), 0.0);
-  EXPECT_EQ(allocations_per_frame(DetectionMethod::kFft, 2), 0.0);
+TEST(DetectorAllocations, FftChainAllocatesNothingPerFrame) {
+  EXPECT_EQ(small_radar(DetectionMethod::kFft, 1), 0.0);
+  EXPECT_EQ(small_radar(DetectionMethod::kFft, 2), 0.0);
 }
 
-TEST(DetectorAllocations, MusicAndZoomCountsAreReported) {
-  const double music = allocations_per_frame(DetectionMethod::kMusic, 2);
-  const double zoom = allocations_per_frame(DetectionMethod::kZoom, 2);
-  RecordProperty("music_allocations_per_frame", std::to_string(music));
-  RecordProperty("zoom_allocations_per_frame", std::to_string(zoom));
-  std::printf("allocations per frame: music %.1f, zoom %.1f (measured; not yet zero)\n", music,
-              zoom);
+TEST(DetectorAllocations, PaperMethodAllocatesNothingPerFrame) {
+  EXPECT_EQ(small_radar(DetectionMethod::kMusic, 1), 0.0);
+  EXPECT_EQ(small_radar(DetectionMethod::kMusic, 2), 0.0);
+}
+
+TEST(DetectorAllocations, ZoomAllocatesNothingPerFrame) {
+  EXPECT_EQ(small_radar(DetectionMethod::kZoom, 1), 0.0);
+  EXPECT_EQ(small_radar(DetectionMethod::kZoom, 2), 0.0);
+}
+
+// The preset radar (N = 2560: FFTW's buffered in-place plans; subspace clutter mitigation: Eigen's
+// products above its stack limit), zoom, 20 frames (2560 x 64 x 2 each).
+TEST(DetectorAllocations, PresetZoomWithClutterMitigationAllocatesNothingPerFrame) {
+  DetectorOptions o;
+  o.method = DetectionMethod::kZoom;
+  o.estimator = choi2018_estimator();
+  o.fft.map.remove_chirp_mean = true;
+  ASSERT_EQ(o.estimator.clutter, ClutterMitigation::kSubspace);
+  EXPECT_EQ(allocations_per_frame(choi2018_waveform(), o, 2, 20), 0.0);
 }
 
 }  // namespace
