@@ -105,6 +105,31 @@ void BM_Cfar(benchmark::State& state, bool preset, CfarKind kind) {
   state.counters["peaks"] = static_cast<double>(peaks);
 }
 
+// The stages as a Detector runs them: the map's and CFAR's storage reused frame after frame (the
+// value forms above allocate and fault in their arrays on every call).
+void BM_RangeDopplerMapReused(benchmark::State& state, bool preset) {
+  const Config& c = config(preset);
+  RangeDopplerMap map;
+  range_doppler_map(c.cube.view(), c.waveform, RangeDopplerOptions{}, map);
+  for (auto _ : state) {
+    range_doppler_map(c.cube.view(), c.waveform, RangeDopplerOptions{}, map);
+    benchmark::DoNotOptimize(map.power.data());
+  }
+  frame_ratio(state, c);
+}
+
+void BM_CfarReused(benchmark::State& state, bool preset) {
+  const Config& c = config(preset);
+  const RangeDopplerMap map = range_doppler_map(c.cube.view(), c.waveform);
+  CfarOptions o;
+  o.threads = static_cast<int>(state.range(0));
+  CfarWorkspace ws;
+  CfarResult r;
+  cfar(map, o, ws, r);
+  for (auto _ : state) cfar(map, o, ws, r);
+  state.counters["peaks"] = static_cast<double>(r.peaks.size());
+}
+
 void BM_DetectFft(benchmark::State& state, bool preset) {
   const Config& c = config(preset);
   FftOptions o;
@@ -139,6 +164,14 @@ void BM_DetectZoom(benchmark::State& state, bool preset, bool separable = false)
 
 BENCHMARK_CAPTURE(BM_RangeDopplerMap, preset, true)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RangeDopplerMap, reference, false)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RangeDopplerMapReused, preset, true)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CfarReused, ca_preset, true)
+    ->Arg(1)
+    ->Arg(2)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Cfar, ca_preset, true, CfarKind::kCellAveraging)

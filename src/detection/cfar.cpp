@@ -355,12 +355,18 @@ void cfar(const RangeDopplerMap& map, const CfarOptions& o, CfarWorkspace& ws, C
       const int m0 = static_cast<int>((job % blocks) * kRows), rows = std::min(kRows, Pf - m0);
       double* r[kRows];
       for (int j = 0; j < kRows; ++j) r[j] = table + (m0 + std::min(j, rows - 1)) * stride;
+      // Running sums in registers (the rows may alias as far as the compiler knows): the same
+      // additions, r[k + 1] = r[k] + value, in the same order.
       if (rows == kRows) {
-        for (int k = 0; k < K; ++k)
-          for (int j = 0; j < kRows; ++j) r[j][k + 1] += r[j][k];
+        double sum[kRows];
+        for (int j = 0; j < kRows; ++j) sum[j] = r[j][0];
+        for (int k = 1; k <= K; ++k)
+          for (int j = 0; j < kRows; ++j) r[j][k] = sum[j] += r[j][k];
       } else {
-        for (int j = 0; j < rows; ++j)
-          for (int k = 0; k < K; ++k) r[j][k + 1] += r[j][k];
+        for (int j = 0; j < rows; ++j) {
+          double sum = r[j][0];
+          for (int k = 1; k <= K; ++k) r[j][k] = sum += r[j][k];
+        }
       }
     });
   }
