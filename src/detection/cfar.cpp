@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "core/parallel.hpp"
+#include "core/stable_sort.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
 
@@ -454,10 +455,9 @@ void cfar(const RangeDopplerMap& map, const CfarOptions& o, CfarWorkspace& ws, C
       peak.range_index = c.range_index;
       res.peaks.push_back(peak);
     }
-  // Strongest first, ties in scan order (a stable insertion sort: no temporary buffer).
-  for (std::size_t i = 1; i < res.peaks.size(); ++i)
-    for (std::size_t j = i; j > 0 && res.peaks[j].power > res.peaks[j - 1].power; --j)
-      std::swap(res.peaks[j], res.peaks[j - 1]);
+  // Strongest first, ties in scan order.
+  stable_sort_in_place(res.peaks,
+                       [](const CfarPeak& a, const CfarPeak& b) { return a.power > b.power; });
 }
 
 }  // namespace fmcwnet::detection

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/parallel.hpp"
+#include "core/stable_sort.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "fmcwnet/detection/cfar.hpp"
 #include "fmcwnet/detection/clutter.hpp"
@@ -100,14 +101,6 @@ struct Detector::Impl {
       return clutter_d;
   }
 
-  // Strongest first, ties in order: a stable insertion sort (a few detections; std::stable_sort
-  // would take a temporary buffer).
-  static void sort_by_power(std::vector<Detection>& d) {
-    for (std::size_t i = 1; i < d.size(); ++i)
-      for (std::size_t j = i; j > 0 && d[j].power_db > d[j - 1].power_db; --j)
-        std::swap(d[j], d[j - 1]);
-  }
-
   Impl(const Waveform& w, const DetectorOptions& o) : waveform(w), options(o) {
     options.validate(waveform);
     const int threads = resolve_threads(options.threads);
@@ -183,7 +176,9 @@ struct Detector::Impl {
       d.power_db = 10.0 * std::log10(std::max(std::norm(p.amplitude), 1e-300));
       result.detections.push_back(d);
     }
-    sort_by_power(result.detections);
+    stable_sort_in_place(result.detections, [](const Detection& a, const Detection& b) {
+      return a.power_db > b.power_db;  // strongest first, ties in order
+    });
   }
 
   template <typename T>

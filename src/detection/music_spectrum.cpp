@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/parallel.hpp"
+#include "core/stable_sort.hpp"
 #include "detection/dft.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
@@ -485,11 +486,9 @@ void refine_all(const std::vector<Candidate>& cand, const SubspaceRef& Us, const
     p.value = pseudo_spectrum(s.size(), signal_power(Us, s, p.tone).value);
     peaks.push_back(p);
   }
-  // Descending by value, ties in candidate order: a stable insertion sort (a handful of peaks; no
-  // temporary buffer as std::stable_sort would take).
-  for (std::size_t i = 1; i < peaks.size(); ++i)
-    for (std::size_t j = i; j > 0 && peaks[j].value > peaks[j - 1].value; --j)
-      std::swap(peaks[j], peaks[j - 1]);
+  // Descending by value, ties in candidate order.
+  stable_sort_in_place(
+      peaks, [](const SpectrumPeak& a, const SpectrumPeak& b) { return a.value > b.value; });
 }
 
 int range_stop(const Grid& grid, int q_end) {

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/parallel.hpp"
+#include "core/stable_sort.hpp"
 #include "detection/chirp_mean.hpp"
 #include "fmcwnet/core/angles.hpp"
 #include "fmcwnet/core/error.hpp"
@@ -837,11 +838,9 @@ void refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& 
   }
   while (drop_weakest()) continue;
   res.noise_power = noise_power();
-  // Strongest first, ties in fit order: a stable insertion sort (a handful of fits; no temporary
-  // buffer as std::stable_sort would take).
-  for (std::size_t i = 1; i < fits.size(); ++i)
-    for (std::size_t j = i; j > 0 && std::norm(fits[j].a) > std::norm(fits[j - 1].a); --j)
-      std::swap(fits[j], fits[j - 1]);
+  // Strongest first, ties in fit order.
+  stable_sort_in_place(fits,
+                       [](const Fit& a, const Fit& b) { return std::norm(a.a) > std::norm(b.a); });
   for (const Fit& f : fits) {
     auto centred = [](double c) { return c - std::floor(c + 0.5); };
     const double fast = f.w[0] / (2.0 * kPi);
