@@ -7,6 +7,7 @@
 // parallel_for issued while its pool is busy (from another host thread, or nested inside a loop
 // body) runs serially on the calling thread, which gives the same result.
 
+#include <algorithm>
 #include <cstddef>
 #include <exception>
 #include <memory>
@@ -38,12 +39,26 @@ class WorkerPool {
   template <typename F>
   void run(std::size_t n, int max_threads, F&& f) {
     using Fn = std::remove_reference_t<F>;
-    run_erased(n, max_threads, [](void* ctx, std::size_t i) { (*static_cast<Fn*>(ctx))(i); },
-               const_cast<void*>(static_cast<const void*>(&f)));
+    run_erased(
+        n, max_threads, [](void* ctx, std::size_t i) { (*static_cast<Fn*>(ctx))(i); },
+        const_cast<void*>(static_cast<const void*>(&f)), false);
+  }
+
+  // Calls f(t) once on each of `count` threads (count <= threads()): t = 0 on the calling thread,
+  // t = w + 1 on worker w, so that t names the same thread call after call. Serially f(0 ..
+  // count-1) on the calling thread where a loop would run serially (busy pool, nested).
+  template <typename F>
+  void run_each(int count, F&& f) {
+    using Fn = std::remove_reference_t<F>;
+    run_erased(
+        static_cast<std::size_t>(count), count,
+        [](void* ctx, std::size_t t) { (*static_cast<Fn*>(ctx))(t); },
+        const_cast<void*>(static_cast<const void*>(&f)), true);
   }
 
  private:
-  void run_erased(std::size_t n, int max_threads, void (*call)(void*, std::size_t), void* ctx);
+  void run_erased(std::size_t n, int max_threads, void (*call)(void*, std::size_t), void* ctx,
+                  bool each);
   struct State;
   std::unique_ptr<State> state_;
 };
@@ -73,6 +88,25 @@ void parallel_for(std::size_t n, int threads, F&& f) {
     return;
   }
   current_pool().run(n, threads, f);
+}
+
+// As parallel_for, with a fixed schedule: index i runs on thread i mod T (T = the threads taking
+// part, the caller first), the same thread frame after frame. For loops whose bodies keep
+// per-thread scratch (thread_local) sized by their first call: every thread taking part sizes it
+// in the first call, not whenever the dynamic schedule first hands it an index.
+template <typename F>
+void parallel_for_static(std::size_t n, int threads, F&& f) {
+  if (n == 0) return;
+  WorkerPool& pool = current_pool();
+  const int limit = threads > 0 ? std::min(threads, pool.threads()) : pool.threads();
+  const int T = static_cast<int>(std::min<std::size_t>(n, static_cast<std::size_t>(limit)));
+  if (T <= 1) {
+    for (std::size_t i = 0; i < n; ++i) f(i);
+    return;
+  }
+  pool.run_each(T, [&](std::size_t t) {
+    for (std::size_t i = t; i < n; i += static_cast<std::size_t>(T)) f(i);
+  });
 }
 
 }  // namespace fmcwnet

@@ -144,7 +144,7 @@ void mitigate_clutter(CubeView<T> cube, const ClutterOptions& o, ClutterResult<T
     if (!chosen.empty()) {
       Vc.resize(P, r.subspace_rank);
       for (int i = 0; i < r.subspace_rank; ++i) Vc.col(i) = vector(chosen[i]).template cast<ct>();
-      parallel_for(static_cast<std::size_t>(L) * kChunks, threads, [&](std::size_t i) {
+      parallel_for_static(static_cast<std::size_t>(L) * kChunks, threads, [&](std::size_t i) {
         const int l = static_cast<int>(i / kChunks), c = static_cast<int>(i % kChunks);
         const int begin = c * N / kChunks, end = (c + 1) * N / kChunks;
         thread_local MatT coeff;  // the running thread's; column blocks as above

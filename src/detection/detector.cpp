@@ -231,7 +231,10 @@ struct Detector::Impl {
     // Per window: MUSIC, passband peaks (or the coarse peak when MUSIC keeps none).
     if (found.size() < windows) found.resize(windows);
     for (std::size_t i = 0; i < windows; ++i) found[i].clear();
-    parallel_for(windows, e.threads, [&](std::size_t i) {
+    // A fixed schedule (window i on thread i mod T): each thread's window scratch is sized in the
+    // first frame with as many windows as threads, not when the dynamic schedule first gives it
+    // one.
+    parallel_for_static(windows, e.threads, [&](std::size_t i) {
       const CfarPeak& peak = coarse.peaks[objects[i]];
       const NormalizedTone centre{map.fast_cycles(peak.range_index),
                                   map.slow_cycles(peak.doppler_index), 0.0};

@@ -459,7 +459,7 @@ void grid_maxima(const Grid& grid, int q_stop, int count, int threads, int max_c
   if (per_chunk.size() < static_cast<std::size_t>(chunks)) per_chunk.resize(chunks);
   std::atomic<double> shared{-std::numeric_limits<double>::infinity()};
   std::vector<std::vector<Candidate>>& lists = per_chunk;  // the pool's threads fill the caller's
-  parallel_for(static_cast<std::size_t>(chunks), threads, [&](std::size_t c) {
+  parallel_for_static(static_cast<std::size_t>(chunks), threads, [&](std::size_t c) {
     const int q0 = static_cast<int>(c) * kChunk, q1 = std::min(q_stop, q0 + kChunk);
     auto slab = make_slab();
     chunk_maxima(grid, q0, q1, count, room, shared, slab, lists[c]);

@@ -144,6 +144,8 @@ double squared_norm(const double* x, std::size_t n) {
 //
 // reset() readies it for a cube of another frame; its buffers are kept (a stream of frames
 // allocates nothing here once the sizes have been seen).
+// Its passes over the rows run on a fixed schedule (parallel_for_static): their per-thread phasor
+// rows are sized in the first call on every thread.
 class ToneFitter {
  public:
   void reset(int L, int P, int N, bool projected, double migration, int threads) {
@@ -258,7 +260,7 @@ class ToneFitter {
     A.resize(rows);
     xn.resize(N);
     for (int n = 0; n < N; ++n) xn[n] = n - centre(0);
-    parallel_for(static_cast<std::size_t>(P), threads_, [&](std::size_t p) {
+    parallel_for_static(static_cast<std::size_t>(P), threads_, [&](std::size_t p) {
       // Real arithmetic (std::complex products carry NaN checks that block the pipeline).
       thread_local std::vector<cd> rotated;
       const double* e = reinterpret_cast<const double*>(en.data());
@@ -394,7 +396,7 @@ class ToneFitter {
         tone_spatial_[static_cast<std::size_t>(t) * L + l] = std::polar(1.0, tone.w[2] * l);
     }
     row_norm_.assign(static_cast<std::size_t>(L) * P, 0.0);
-    parallel_for(static_cast<std::size_t>(P), threads_, [&](std::size_t chirp) {
+    parallel_for_static(static_cast<std::size_t>(P), threads_, [&](std::size_t chirp) {
       const int p = static_cast<int>(chirp);
       thread_local std::vector<cd> rotated;
       for (int t = 0; t < count; ++t) {
@@ -499,7 +501,7 @@ class ToneFitter {
   void demigrate(double k) {
     const int N = size_[0], P = size_[1], L = size_[2];
     demigrated_.resize(r.size());
-    parallel_for(static_cast<std::size_t>(P), threads_, [&](std::size_t p) {
+    parallel_for_static(static_cast<std::size_t>(P), threads_, [&](std::size_t p) {
       thread_local std::vector<cd> phase;
       phase.resize(N);
       rotate_row(nullptr, N, -k * (static_cast<double>(p) - centre(1)), centre(0), phase.data());

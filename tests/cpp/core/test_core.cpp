@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <numeric>
+#include <thread>
 #include <vector>
 
 #include "core/parallel.hpp"
@@ -51,8 +52,8 @@ TEST(Random, NormalMomentsMatch) {
     s2 += x * x;
   }
   const double mean = s / n, var = s2 / n - mean * mean;
-  EXPECT_NEAR(mean, 0.0, 5.0 / std::sqrt(n));            // 5 sigma of the sample mean
-  EXPECT_NEAR(var, 1.0, 5.0 * std::sqrt(2.0 / n));       // 5 sigma of the sample variance
+  EXPECT_NEAR(mean, 0.0, 5.0 / std::sqrt(n));       // 5 sigma of the sample mean
+  EXPECT_NEAR(var, 1.0, 5.0 * std::sqrt(2.0 / n));  // 5 sigma of the sample variance
 }
 
 TEST(Parallel, ResultIndependentOfThreadCount) {
@@ -69,10 +70,32 @@ TEST(Parallel, ResultIndependentOfThreadCount) {
 }
 
 TEST(Parallel, RethrowsWorkerError) {
-  EXPECT_THROW(parallel_for(100, 2,
-                            [](std::size_t i) {
-                              FMCWNET_REQUIRE(i != 57, "row " << i << ": bad");
-                            }),
+  EXPECT_THROW(
+      parallel_for(100, 2, [](std::size_t i) { FMCWNET_REQUIRE(i != 57, "row " << i << ": bad"); }),
+      InvalidInput);
+}
+
+// parallel_for_static: every index once, index i on thread i mod T, the same threads call after
+// call (the caller takes t = 0), errors rethrown on the caller.
+TEST(Parallel, StaticScheduleRunsEachIndexOnItsThread) {
+  WorkerPool pool(2);
+  PoolScope scope(pool);
+  std::vector<std::thread::id> first(9), second(9);
+  std::vector<int> count(9, 0);
+  parallel_for_static(first.size(), 2, [&](std::size_t i) {
+    first[i] = std::this_thread::get_id();
+    ++count[i];
+  });
+  parallel_for_static(second.size(), 2,
+                      [&](std::size_t i) { second[i] = std::this_thread::get_id(); });
+  EXPECT_EQ(count, std::vector<int>(9, 1));
+  EXPECT_EQ(first, second);
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    EXPECT_EQ(first[i], first[i % 2]);
+    EXPECT_EQ(first[i] == std::this_thread::get_id(), i % 2 == 0) << i;
+  }
+  EXPECT_THROW(parallel_for_static(
+                   9, 2, [](std::size_t i) { FMCWNET_REQUIRE(i != 5, "row " << i << ": bad"); }),
                InvalidInput);
 }
 
