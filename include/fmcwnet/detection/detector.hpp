@@ -35,8 +35,9 @@
 // estimator stages that run on the pool (zoom windows, autocorrelation, EVD, refinement), in the
 // threads that run them (thread_local, reused by every Detector on that thread, freed when the
 // thread ends): a host thread calling process() keeps a frame-sized residual and a window's
-// buffers after its Detector is gone. A pool thread that took no zoom window in the first frame
-// sizes its buffers in the first frame it does. Exceptions: a frame whose sizes exceed every one
+// buffers after its Detector is gone. The loops that keep such scratch run on a fixed schedule
+// (window i on thread i mod T), so every pool thread sizes its scratch in the first frame with
+// as many windows as threads. Exceptions: a frame whose sizes exceed every one
 // before (more CFAR peaks than 256, a larger model order than seen), and the joint refinement of
 // targets closer than 2 bins, whose normal matrices follow the size of the group.
 
