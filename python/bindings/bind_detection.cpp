@@ -493,6 +493,7 @@ void bind_detection(py::module_& m) {
       .def_readwrite("detections", &DetectionResult::detections)
       .def_readwrite("objects", &DetectionResult::objects)
       .def_readwrite("windows_dropped", &DetectionResult::windows_dropped)
+      .def_readwrite("extended_fits", &DetectionResult::extended_fits)
       .def("to_dict", [](const DetectionResult& r) {
         py::list dets;
         for (const Detection& d : r.detections) {

@@ -39,20 +39,25 @@ void bind_detection_refinement(py::module_& m) {
   py::class_<RefineOptions>(m, "RefineOptions",
                             "Full-data likelihood refinement (Newton + cyclic RELAX).")
       .def(py::init([](int max_sweeps, int newton_iterations, double tolerance_bins,
-                       bool remove_chirp_mean, double merge_bins, double min_snr_db, int threads) {
-             return RefineOptions{max_sweeps, newton_iterations, tolerance_bins, remove_chirp_mean,
-                                  merge_bins, min_snr_db,        threads};
+                       bool remove_chirp_mean, double merge_bins, double min_snr_db, int threads,
+                       int max_joint_group, int extended_sweeps) {
+             return RefineOptions{max_sweeps,        newton_iterations, tolerance_bins,
+                                  remove_chirp_mean, merge_bins,        min_snr_db,
+                                  threads,           max_joint_group,   extended_sweeps};
            }),
            py::arg("max_sweeps") = 50, py::arg("newton_iterations") = 20,
            py::arg("tolerance_bins") = 1e-6, py::arg("remove_chirp_mean") = false,
-           py::arg("merge_bins") = 0.25, py::arg("min_snr_db") = 13.0, py::arg("threads") = 1)
+           py::arg("merge_bins") = 0.25, py::arg("min_snr_db") = 13.0, py::arg("threads") = 1,
+           py::arg("max_joint_group") = 3, py::arg("extended_sweeps") = 2)
       .def_readwrite("max_sweeps", &RefineOptions::max_sweeps)
       .def_readwrite("newton_iterations", &RefineOptions::newton_iterations)
       .def_readwrite("tolerance_bins", &RefineOptions::tolerance_bins)
       .def_readwrite("remove_chirp_mean", &RefineOptions::remove_chirp_mean)
       .def_readwrite("merge_bins", &RefineOptions::merge_bins)
       .def_readwrite("min_snr_db", &RefineOptions::min_snr_db)
-      .def_readwrite("threads", &RefineOptions::threads);
+      .def_readwrite("threads", &RefineOptions::threads)
+      .def_readwrite("max_joint_group", &RefineOptions::max_joint_group)
+      .def_readwrite("extended_sweeps", &RefineOptions::extended_sweeps);
   py::class_<RefineResult>(m, "RefineResult")
       .def_readonly("detections", &RefineResult::detections)
       .def_property_readonly("amplitudes",
@@ -73,7 +78,8 @@ void bind_detection_refinement(py::module_& m) {
                                                {static_cast<py::ssize_t>(r.snr_db.size())});
                              })
       .def_readonly("noise_power", &RefineResult::noise_power)
-      .def_readonly("sweeps", &RefineResult::sweeps);
+      .def_readonly("sweeps", &RefineResult::sweeps)
+      .def_readonly("extended_fits", &RefineResult::extended_fits);
   m.def(
       "refine",
       [](const py::object& cube, const Waveform& w, const std::vector<Detection>& initial,

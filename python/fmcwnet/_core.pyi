@@ -998,6 +998,12 @@ class DetectionResult:
     def detections(self, arg0: collections.abc.Sequence[Detection]) -> None:
         ...
     @property
+    def extended_fits(self) -> int:
+        ...
+    @extended_fits.setter
+    def extended_fits(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def model_order(self) -> int:
         ...
     @model_order.setter
@@ -1178,7 +1184,19 @@ class RefineOptions:
     Full-data likelihood refinement (Newton + cyclic RELAX).
     """
     remove_chirp_mean: bool
-    def __init__(self, max_sweeps: typing.SupportsInt | typing.SupportsIndex = 50, newton_iterations: typing.SupportsInt | typing.SupportsIndex = 20, tolerance_bins: typing.SupportsFloat | typing.SupportsIndex = 1e-06, remove_chirp_mean: bool = False, merge_bins: typing.SupportsFloat | typing.SupportsIndex = 0.25, min_snr_db: typing.SupportsFloat | typing.SupportsIndex = 13.0, threads: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
+    def __init__(self, max_sweeps: typing.SupportsInt | typing.SupportsIndex = 50, newton_iterations: typing.SupportsInt | typing.SupportsIndex = 20, tolerance_bins: typing.SupportsFloat | typing.SupportsIndex = 1e-06, remove_chirp_mean: bool = False, merge_bins: typing.SupportsFloat | typing.SupportsIndex = 0.25, min_snr_db: typing.SupportsFloat | typing.SupportsIndex = 13.0, threads: typing.SupportsInt | typing.SupportsIndex = 1, max_joint_group: typing.SupportsInt | typing.SupportsIndex = 3, extended_sweeps: typing.SupportsInt | typing.SupportsIndex = 2) -> None:
+        ...
+    @property
+    def extended_sweeps(self) -> int:
+        ...
+    @extended_sweeps.setter
+    def extended_sweeps(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_joint_group(self) -> int:
+        ...
+    @max_joint_group.setter
+    def max_joint_group(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def max_sweeps(self) -> int:
@@ -1222,6 +1240,9 @@ class RefineResult:
         ...
     @property
     def detections(self) -> list[Detection]:
+        ...
+    @property
+    def extended_fits(self) -> int:
         ...
     @property
     def noise_power(self) -> float:

@@ -136,7 +136,7 @@ struct Detector::Impl {
     std::optional<PoolScope> scope;
     if (pool) scope.emplace(*pool);
     result.detections.clear();
-    result.model_order = result.objects = result.windows_dropped = 0;
+    result.model_order = result.objects = result.windows_dropped = result.extended_fits = 0;
     switch (options.method) {
       case DetectionMethod::kMusic:
         music(frame);
@@ -279,6 +279,7 @@ struct Detector::Impl {
     for (const NormalizedTone& t : tones) initial.push_back(target_of_tone(waveform, t));
     refine(data, waveform, initial, ro, refined);
     result.detections = refined.detections;
+    result.extended_fits = refined.extended_fits;
     result.model_order = static_cast<int>(result.detections.size());
   }
 };

@@ -155,6 +155,11 @@ class ToneFitter {
     projected_ = projected;
     migration_ = projected ? 0.0 : migration;
     threads_ = threads;
+    // add() of an old and a new sinusoid together (a refit): sized before a frame first needs it.
+    tone_fast_.reserve(2 * static_cast<std::size_t>(N));
+    tone_slow_.reserve(2 * static_cast<std::size_t>(P));
+    tone_spatial_.reserve(2 * static_cast<std::size_t>(L));
+    tone_kappa_.reserve(2);
   }
 
   // The migration rate of a sinusoid at w; 0 for one fitted without the term.
@@ -263,9 +268,9 @@ class ToneFitter {
     parallel_for_static(static_cast<std::size_t>(P), threads_, [&](std::size_t p) {
       // Real arithmetic (std::complex products carry NaN checks that block the pipeline).
       thread_local std::vector<cd> rotated;
+      rotated.resize(N);  // sized in the first pass on every thread, migrating or not
       const double* e = reinterpret_cast<const double*>(en.data());
       if (k != 0.0) {  // this chirp's fast-time frequency w_r + kappa (p - p_c), for every element
-        rotated.resize(N);
         rotate_row(en.data(), N, -k * (static_cast<double>(p) - centre(1)), centre(0),
                    rotated.data());
         e = reinterpret_cast<const double*>(rotated.data());
@@ -399,11 +404,11 @@ class ToneFitter {
     parallel_for_static(static_cast<std::size_t>(P), threads_, [&](std::size_t chirp) {
       const int p = static_cast<int>(chirp);
       thread_local std::vector<cd> rotated;
+      rotated.resize(N);  // sized in the first pass on every thread, migrating or not
       for (int t = 0; t < count; ++t) {
         const cd* en = &tone_fast_[static_cast<std::size_t>(t) * N];
         const double* e = reinterpret_cast<const double*>(en);
         if (tone_kappa_[t] != 0.0) {  // this chirp's migration, for every element
-          rotated.resize(N);
           rotate_row(en, N, tone_kappa_[t] * (p - centre(1)), centre(0), rotated.data());
           e = reinterpret_cast<const double*>(rotated.data());
         }
@@ -548,8 +553,24 @@ struct Fit {
   double g = 0.0;
   bool fitted = false;
   bool migrating = false;  // subtracted with the migration term (fits near another one)
+  // RELAX bookkeeping: the step of its last refit and of the last change of its sinusoid in the
+  // residual, its refits, and whether it belongs to an extended target (a group of close fits
+  // larger than max_joint_group).
+  long refit_step = -1, change_step = 0;
+  int refits = 0;
+  bool extended = false;
   double strength() const { return std::norm(a) * g; }
 };
+
+// A fit is refitted in a sweep only where its own sinusoid or that of a fit within this many bins
+// (every axis) changed since its last refit: farther fits reach its periodogram through sidelobes
+// of the Dirichlet kernel below 1 / (pi kInfluenceBins), -34 dB, so a converged lone target is not
+// refitted sweep after sweep while the others converge.
+constexpr double kInfluenceBins = 16.0;
+constexpr std::size_t kReservedFits = 64;
+constexpr double kExtendedLinkBins = 4.0;  // fits linked within this many bins: one object
+constexpr double kSettledFraction =
+    0.01;  // of a fit's standard deviation: a move below it settles it
 
 // Joint Levenberg-Marquardt (Gauss-Newton) on all targets at once: frequencies and complex
 // amplitudes of r = y - sum_k b_k P u~_k (u~ with centred indices, b_k = a_k exp(j w_k.c)). The
@@ -687,6 +708,10 @@ void check_refine_options(const RefineOptions& o) {
                   "refine.merge_bins must be >= 0, got " << o.merge_bins);
   FMCWNET_REQUIRE(!std::isnan(o.min_snr_db), "refine.min_snr_db must not be NaN");
   FMCWNET_REQUIRE(o.threads >= 0, "refine.threads must be >= 0 (0 = all cores), got " << o.threads);
+  FMCWNET_REQUIRE(o.max_joint_group >= 0,
+                  "refine.max_joint_group must be >= 0 (0 = no limit), got " << o.max_joint_group);
+  FMCWNET_REQUIRE(o.extended_sweeps >= 1,
+                  "refine.extended_sweeps must be >= 1, got " << o.extended_sweeps);
 }
 
 template <typename T>
@@ -705,13 +730,16 @@ void refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& 
   // kept between calls.
   thread_local ToneFitter fit;
   thread_local std::vector<Fit> fits, members;
-  thread_local std::vector<int> group;
+  thread_local std::vector<int> group, group_size;
   fit.reset(L, P, N, o.remove_chirp_mean, migration_per_doppler(wf), o.threads);
   fit.r.assign(cube.data, cube.data + cube.size());  // as double, without a zero fill first
   // Section 6.1 mean removal; the model is projected to match.
   if (o.remove_chirp_mean) remove_chirp_mean(fit.r.data(), L, P, N);
 
   fits.clear();
+  // The group lists grow with the fits only in frames with more than kReservedFits of them.
+  group.reserve(std::max(initial.size(), kReservedFits));
+  group_size.reserve(std::max(initial.size(), kReservedFits));
   for (const Detection& d : initial) {
     const NormalizedTone t = tone_of_target(wf, d);
     Fit f;
@@ -725,11 +753,15 @@ void refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& 
   res.snr_db.clear();
   res.noise_power = 0.0;
   res.sweeps = 0;
+  res.extended_fits = 0;
   auto tone = [](const Fit& f) {
     return NormalizedTone{f.w[0] / (2.0 * kPi), f.w[1] / (2.0 * kPi), f.w[2] / (2.0 * kPi)};
   };
   double residual = fit.residual_norm();
+  long step = 0;  // refits so far (the RELAX bookkeeping's clock)
   auto refine_one = [&](Fit& f) {
+    f.refit_step = ++step;
+    ++f.refits;
     // The migration term only where another fit overlaps (within 2 bins): a lone sinusoid's fit is
     // unbiased without it (docs/detection.md, "Signal model").
     const bool was_migrating = f.migrating;
@@ -750,21 +782,31 @@ void refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& 
     f.fitted = true;
     // Converged where it was, with an amplitude change worth less than a negligible likelihood
     // gain |da|^2 ||P u||^2 < kNegligibleNoisePowers s2: the residual stays as it is.
-    if (restore && f.w == old &&
-        std::norm(a - f.a) * e.g < kNegligibleNoisePowers * residual / fit.dof())
-      return 0.0;
+    const bool amplitude_changed =
+        std::norm(a - f.a) * e.g >= kNegligibleNoisePowers * residual / fit.dof();
+    if (restore && f.w == old && !amplitude_changed) return 0.0;
     f.a = a;
     const Tone change[2] = {previous, {f.w, -f.a, f.migrating}};
     residual = restore ? fit.add(change, 2, true) : fit.add(&change[1], 1, true);
     double moved = 0.0;
     for (int i = 0; i < 3; ++i)
       moved = std::max(moved, std::abs(f.w[i] - old[i]) * fit.size(i) / (2.0 * kPi));
+    // Moved by more than a hundredth of its own standard deviation (a lone tone's CRB at its fitted
+    // integrated SNR rho, sqrt(6 / rho) / (2 pi) bins) or changed its amplitude by more than a
+    // negligible gain: it and the fits near it are refitted in the next sweep. Smaller moves (a far
+    // fit's sidelobes changing) leave it where it is, at a bias below 1 % of its spread.
+    const double rho = f.strength() / std::max(residual / fit.dof(), 1e-300);
+    const double settled =
+        std::max(o.tolerance_bins, kSettledFraction * std::sqrt(6.0 / rho) / (2.0 * kPi));
+    if (moved > settled || amplitude_changed) f.change_step = step;
     return moved;
   };
   auto drop = [&](std::size_t i) {
     const Tone back{fits[i].w, fits[i].a, fits[i].migrating};
     residual = fit.add(&back, 1, true);
     fits.erase(fits.begin() + static_cast<std::ptrdiff_t>(i));
+    ++step;
+    for (Fit& f : fits) f.change_step = step;  // the residual changed: every fit is refitted
   };
   auto noise_power = [&] {
     return std::max(fit.residual_norm() / std::max(fit.dof(), 1.0),
@@ -799,14 +841,53 @@ void refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& 
         if (bins_apart(tone(fits[i]), tone(fits[j]), N, P, L) < 2.0) return true;
     return false;
   };
+  // Groups of fits linked by pairs closer than `link_bins` on every axis: group[i] is the first fit
+  // of i's group, group_size[i] its size.
+  auto link_groups = [&](double link_bins) {
+    group.resize(fits.size());
+    group_size.assign(fits.size(), 0);
+    for (std::size_t i = 0; i < fits.size(); ++i) group[i] = static_cast<int>(i);
+    for (std::size_t i = 0; i < fits.size(); ++i)
+      for (std::size_t j = i + 1; j < fits.size(); ++j)
+        if (bins_apart(tone(fits[i]), tone(fits[j]), N, P, L) < link_bins) {
+          const int from = group[j], to = group[i];
+          for (int& g : group)
+            if (g == from) g = to;
+        }
+    for (std::size_t i = 0; i < fits.size(); ++i) ++group_size[static_cast<std::size_t>(group[i])];
+  };
+  // An extended target: a group of more than max_joint_group fits linked within
+  // kExtendedLinkBins (its scatterers spread over a few bins; RELAX converges slowly on a model
+  // that does not fit it).
+  auto mark_extended = [&] {
+    link_groups(kExtendedLinkBins);
+    for (std::size_t i = 0; i < fits.size(); ++i)
+      fits[i].extended = o.max_joint_group > 0 &&
+                         group_size[static_cast<std::size_t>(group[i])] > o.max_joint_group;
+  };
+  // Whether fit i is refitted in this sweep: it never was, or its own sinusoid or one within
+  // kInfluenceBins changed since its last refit; an extended target's fits at most extended_sweeps
+  // times.
+  auto wants_refit = [&](std::size_t i) {
+    const Fit& f = fits[i];
+    if (f.extended && f.refits >= o.extended_sweeps) return false;
+    if (f.refit_step < 0 || f.change_step >= f.refit_step) return true;
+    for (std::size_t j = 0; j < fits.size(); ++j)
+      if (j != i && fits[j].change_step > f.refit_step &&
+          bins_apart(tone(f), tone(fits[j]), N, P, L) < kInfluenceBins)
+        return true;
+    return false;
+  };
   // Rounds of: RELAX sweeps until nothing moves (after each sweep at most one merge or one drop,
   // then sweep again), the joint Gauss-Newton polish, and a last merge / drop check.
   for (std::size_t round = 0; round <= initial.size(); ++round) {
     for (int s = 0; s < o.max_sweeps && !fits.empty(); ++s) {
       ++res.sweeps;
+      mark_extended();
       double moved = 0.0;
       const double before = residual;
-      for (Fit& f : fits) moved = std::max(moved, refine_one(f));
+      for (std::size_t i = 0; i < fits.size(); ++i)
+        if (wants_refit(i)) moved = std::max(moved, refine_one(fits[i]));
       const bool negligible =
           s > 0 && before - residual < kNegligibleNoisePowers * residual / fit.dof();
       if (merge_one() || drop_weakest()) continue;
@@ -816,29 +897,29 @@ void refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& 
         break;
     }
     // The joint step per group of fits linked by close pairs (fits farther apart are converged by
-    // RELAX): its cost grows with the group, not with the frame.
-    group.resize(fits.size());
-    for (std::size_t i = 0; i < fits.size(); ++i) group[i] = static_cast<int>(i);
-    for (std::size_t i = 0; i < fits.size(); ++i)
-      for (std::size_t j = i + 1; j < fits.size(); ++j)
-        if (bins_apart(tone(fits[i]), tone(fits[j]), N, P, L) < 2.0) {
-          const int from = group[j], to = group[i];
-          for (int& g : group)
-            if (g == from) g = to;
-        }
+    // RELAX): its cost grows with the group, not with the frame; none for an extended target (its
+    // few sinusoids do not model it: the step would iterate to its limits).
+    mark_extended();
+    link_groups(2.0);
     for (std::size_t i = 0; i < fits.size(); ++i) {
+      if (group_size[i] < 2 || fits[i].extended) continue;
       members.clear();
       for (std::size_t j = 0; j < fits.size(); ++j)
         if (group[j] == static_cast<int>(i)) members.push_back(fits[j]);
-      if (members.size() < 2) continue;
       joint_refine(fit, members, 4 * o.newton_iterations, o.tolerance_bins);
+      ++step;
       for (std::size_t j = 0, m = 0; j < fits.size(); ++j)
-        if (group[j] == static_cast<int>(i)) fits[j] = members[m++];
+        if (group[j] == static_cast<int>(i)) {
+          fits[j] = members[m++];
+          fits[j].change_step = step;
+        }
       residual = fit.residual_norm();
     }
     if (!merge_one() && !drop_weakest()) break;
   }
   while (drop_weakest()) continue;
+  mark_extended();
+  for (const Fit& f : fits) res.extended_fits += f.extended;
   res.noise_power = noise_power();
   // Strongest first, ties in fit order.
   stable_sort_in_place(fits,

@@ -26,9 +26,12 @@ struct Cube {  // owning
   std::vector<std::complex<T>> data;
   Cube() = default;
   Cube(int l, int p, int n) : L(l), P(p), N(n), data(static_cast<std::size_t>(l) * p * n) {
-    FMCWNET_REQUIRE(l > 0 && p > 0 && n > 0, "cube shape must be positive, got (" << l << ", " << p << ", " << n << ")");
+    FMCWNET_REQUIRE(l > 0 && p > 0 && n > 0,
+                    "cube shape must be positive, got (" << l << ", " << p << ", " << n << ")");
   }
-  std::complex<T>& operator()(int l, int p, int n) { return data[(static_cast<std::size_t>(l) * P + p) * N + n]; }
+  std::complex<T>& operator()(int l, int p, int n) {
+    return data[(static_cast<std::size_t>(l) * P + p) * N + n];
+  }
   const std::complex<T>& operator()(int l, int p, int n) const {
     return data[(static_cast<std::size_t>(l) * P + p) * N + n];
   }
@@ -51,8 +54,9 @@ struct Detection {
 struct DetectionResult {
   int model_order = 0;                // K (MDL/AIC or given); the FFT chain: number of detections
   std::vector<Detection> detections;  // strongest first
-  int objects = 0;          // zoom: objects (grouped CFAR clusters) found in the frame
+  int objects = 0;                    // zoom: objects (grouped CFAR clusters) found in the frame
   int windows_dropped = 0;  // zoom: objects beyond max_windows, not zoomed (weakest first)
+  int extended_fits = 0;    // zoom: detections of extended targets (RefineOptions::max_joint_group)
 };
 
 }  // namespace fmcwnet::detection

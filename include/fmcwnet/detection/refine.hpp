@@ -31,6 +31,12 @@ struct RefineOptions {
   double merge_bins = 0.25;  // two fits closer than this on every axis (bins) are one target
   double min_snr_db = 13.0;  // drop fits with |a|^2 ||u||^2 / s2 below this (integrated SNR)
   int threads = 1;           // threads for the passes over the cube (0 = all cores)
+  // A group of more than this many fits linked by pairs within 4 bins (every axis) is an
+  // extended target (a car, a walking group: many scatterers fitted as a few sinusoids): no joint
+  // step, at most extended_sweeps RELAX refits per fit, counted in RefineResult::extended_fits
+  // (0: no limit, every group refined to convergence). A dense frame's cost stays bounded.
+  int max_joint_group = 3;
+  int extended_sweeps = 2;
 };
 
 struct RefineResult {
@@ -41,6 +47,7 @@ struct RefineResult {
   std::vector<double> snr_db;  // integrated SNR |a|^2 ||u||^2 / s2 of each
   double noise_power = 0.0;    // s2 estimated from the final residual
   int sweeps = 0;              // RELAX sweeps run
+  int extended_fits = 0;       // detections of extended targets (refined coarsely: max_joint_group)
 };
 
 // Throws InvalidInput naming the field (refine.*).

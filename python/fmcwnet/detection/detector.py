@@ -34,7 +34,8 @@ class FrameDetections:
     ``method`` is "music" or "fft" and ``mode`` "paper", "zoom" (MUSIC) or "cfar" (FFT);
     ``model_order`` is K (MDL/AIC or the given K for MUSIC, the number of detections for the zoom
     and FFT chains); ``objects`` and ``windows_dropped``: zoom only, the objects found and those
-    beyond the ``max_windows`` budget (not zoomed); ``maps`` holds the range-Doppler and
+    beyond the ``max_windows`` budget (not zoomed); ``extended_fits``: zoom only, detections of
+    extended targets (refined coarsely, ``RefineOptions.max_joint_group``); ``maps`` holds the range-Doppler and
     range-azimuth maps when :func:`fmcwnet.detection.detect` was asked for them.
     """
 
@@ -44,6 +45,7 @@ class FrameDetections:
     mode: str
     objects: int = 0
     windows_dropped: int = 0
+    extended_fits: int = 0
     maps: Optional[Any] = field(default=None)
 
     def __len__(self) -> int:
@@ -112,4 +114,4 @@ def frame_detections(result: Any, method: str) -> FrameDetections:
     label, mode = _LABELS[method]
     return FrameDetections(model_order=int(result.model_order), detections=table, method=label, mode=mode,
                            objects=int(result.objects),
-                           windows_dropped=int(result.windows_dropped))
+                           windows_dropped=int(result.windows_dropped), extended_fits=int(result.extended_fits))

@@ -1,6 +1,7 @@
 // The streaming Detector: bit-identical on 1 and 2 threads, a stream of frames gives exactly what
 // one-shot calls give, the int16 path equals the float path, the max_windows budget drops and
-// counts, bad options are rejected by the constructor with the field named.
+// counts, a dense frame's extended target is bounded and counted while its drones stay accurate,
+// bad options are rejected by the constructor with the field named.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -119,6 +120,51 @@ TEST(DetectorBudget, WindowsBeyondMaxWindowsAreDroppedAndCounted) {
         << d.range_m;
 }
 
+// A dense frame (bench_detector's "dense" scene): the preset radar, an extended target (32
+// scatterers over 2 m at 150 m, walking speed) and four drones at -20 dB. The extended target's
+// fits are counted and refined coarsely (RefineOptions::max_joint_group); the drones are found at
+// the accuracy of the unbounded refinement (max_joint_group = 0), within a few CRB standard
+// deviations of the truth.
+TEST(DetectorDenseScene, ExtendedTargetIsBoundedAndCountedDronesStayAccurate) {
+  const Waveform w = choi2018_waveform();
+  const std::vector<Scatterer> drones = {
+      target(300.0, 5.0, 4.0, -20.0), target(520.0, -12.0, -6.0, -20.0),
+      target(800.0, 15.0, 2.5, -20.0), target(1100.0, -4.0, -3.5, -20.0)};
+  std::vector<Scatterer> scene = drones;
+  for (int k = 0; k < 32; ++k)
+    scene.push_back(target(150.0 + 2.0 * k / 31.0, -3.0 + 0.2 * k, 1.2 + 0.02 * k, -15.0, 0.0));
+  const CubeD cube = simulate(w, scene, 2024).cube;
+  DetectorOptions o;
+  o.method = DetectionMethod::kZoom;
+  o.estimator = choi2018_estimator();
+  o.fft.map.remove_chirp_mean = true;
+  o.threads = 2;
+  const DetectionResult bounded = Detector(w, o).process(cube.view());
+  o.zoom.refine.max_joint_group = 0;  // no limit: every group refined to convergence
+  const DetectionResult unbounded = Detector(w, o).process(cube.view());
+  EXPECT_GT(bounded.extended_fits, 0);
+  EXPECT_EQ(unbounded.extended_fits, 0);
+  auto nearest = [](const DetectionResult& r, const Scatterer& t) {
+    const Detection* best = nullptr;
+    for (const Detection& d : r.detections)
+      if (!best || std::abs(d.range_m - t.range_m) < std::abs(best->range_m - t.range_m)) best = &d;
+    return best;
+  };
+  for (const Scatterer& t : drones) {
+    const CrbResult b = crb(w, testing::truth_of(t), t.snr_db);
+    const Detection* d = nearest(bounded, t);
+    const Detection* u = nearest(unbounded, t);
+    ASSERT_TRUE(d && u);
+    EXPECT_LT(std::abs(d->range_m - t.range_m), 4.0 * b.range_m) << t.range_m;
+    EXPECT_LT(std::abs(d->radial_velocity_mps - t.radial_velocity_mps), 4.0 * b.velocity_mps);
+    EXPECT_LT(std::abs(d->azimuth_rad - t.azimuth_rad), 4.0 * b.azimuth_rad);
+    // The drones' fits are the unbounded refinement's to a small fraction of their spread.
+    EXPECT_LT(std::abs(d->range_m - u->range_m), 0.1 * b.range_m);
+    EXPECT_LT(std::abs(d->radial_velocity_mps - u->radial_velocity_mps), 0.1 * b.velocity_mps);
+    EXPECT_LT(std::abs(d->azimuth_rad - u->azimuth_rad), 0.1 * b.azimuth_rad);
+  }
+}
+
 // The constructor's InvalidInput message names the field.
 std::string rejection(const Waveform& w, const DetectorOptions& o) {
   try {
@@ -170,6 +216,12 @@ TEST(DetectorOptions, BadOptionsRejectedByTheConstructorNamingTheField) {
   o = good;
   o.zoom.refine.max_sweeps = 0;
   expect_named(o, "refine.max_sweeps");
+  o = good;
+  o.zoom.refine.max_joint_group = -1;
+  expect_named(o, "refine.max_joint_group");
+  o = good;
+  o.zoom.refine.extended_sweeps = 0;
+  expect_named(o, "refine.extended_sweeps");
   o = good;
   o.fft.cfar.pfa = 1.5;
   expect_named(o, "cfar.pfa");
