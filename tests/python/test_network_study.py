@@ -1,6 +1,6 @@
 """The network study's summary table from known cases: heading errors against the truth, the
-after / bias-free ratio count, and a radar that never saw the friend counted as not within 3 std;
-the study's layouts show the friend to every radar within the recording."""
+friend-only and after / bias-free ratio counts, and a radar that never saw the friend counted as not
+within 3 std; the study's layouts show the friend to every radar within the recording."""
 
 import math
 import os
@@ -11,32 +11,36 @@ import numpy as np
 from fmcwnet.network.study import DEFAULT_LAYOUTS, layout_spec, summarize
 
 
-def _case(layout, seed, radars, after, free):
+def _case(layout, seed, radars, after, free, friend_only=None):
     variant = lambda rmse: {"intruder_rmse_m": rmse, "breaks": 0, "false_tracks": 1, "hours": 0.5,  # noqa: E731
                             "tracks": 3, "intruder_covered": {k: 1.0 for k in rmse}}
     return {"layout": layout, "seed": seed, "recording_s": 120.0,
-            "stages_s": {"detect+track": 60.0, "calibrate": 0.1, "fuse": 19.9},
-            "radars": [{"radar": f"R{i}", "bias_deg": b + e, "true_bias_deg": b, "std_deg": s, "z": e / s}
+            "stages_s": {"detect+track": 60.0, "calibrate": 0.1, "register": 10.0, "fuse": 9.9},
+            "radars": [{"radar": f"R{i}", "bias_deg": b + e, "true_bias_deg": b, "std_deg": s, "z": e / s,
+                        "registered_bias_deg": b + e / 4, "registered_std_deg": s / 2, "registered_z": e / s / 2}
                        for i, (b, e, s) in enumerate(radars)],
-            "before": variant({"intruder1": 14.0, "intruder2": 12.0}), "after": variant(after),
-            "bias-free": variant(free)}
+            "before": variant({"intruder1": 14.0, "intruder2": 12.0}), "friend-only": variant(friend_only or after),
+            "after": variant(after), "true-clocks": variant(free), "bias-free": variant(free)}
 
 
 def test_summary_table_from_known_cases():
     cases = [_case("square", 1, [(5.0, 0.1, 0.05), (-3.0, -0.31, 0.1), (2.0, math.nan, math.nan)],
-                   {"intruder1": 1.2, "intruder2": 3.0}, {"intruder1": 1.0, "intruder2": 1.0}),
+                   {"intruder1": 1.2, "intruder2": 3.0}, {"intruder1": 1.0, "intruder2": 1.0},
+                   {"intruder1": 1.6, "intruder2": 3.0}),
              _case("square", 2, [(1.0, 0.2, 0.1), (0.0, 0.0, 0.1), (4.0, 0.05, 0.1)],
                    {"intruder1": 0.5, "intruder2": math.nan}, {"intruder1": 0.4, "intruder2": 0.6})]
     lines = summarize(cases).splitlines()
     row = lines[2].split(" | ")
     assert row[0] == "| square" and row[1] == "2"
-    assert row[2] == "4/6"  # z: 2, -3.1, nan (never calibrated), 2, 0, 0.5
-    assert row[3] == "3.10"
+    # z friend: 2, -3.1, nan (never calibrated), 2, 0, 0.5; registered: half of each
+    assert row[2] == "4/6 / 5/6"
+    assert row[3] == "3.10 / 1.55"
     rms = math.sqrt((0.1 ** 2 + 0.31 ** 2 + 0.2 ** 2 + 0.0 + 0.05 ** 2) / 5)
-    assert row[4] == f"{rms:.3f} / 0.310"
-    assert row[6] == "2/3"  # 1.2, 3.0, 1.25 after / bias-free
-    assert row[8].startswith("2 / 2 / 2")  # false tracks per hour: 2 cases x 1 over 1 hour
-    assert "| square | 1 | 120 | 60.0 | 0.10 | 19.9 | 1.50 |" in lines
+    assert row[4] == f"{rms:.3f} / 0.310; {rms / 4:.3f} / {abs((-3.0 - 0.31 / 4) + 3.0):.3f}"
+    # friend-only 1.6, 3.0, 1.25; after 1.2, 3.0, 1.25 over bias-free; true-clocks = bias-free (4 finite)
+    assert row[6] == "1/3; 2/3; 4/4"
+    assert row[8].startswith("2 / 2 / 2 / 2 / 2")  # false tracks per hour: 2 cases x 1 over 1 hour
+    assert "| square | 1 | 120 | 60.0 | 0.10 | 10.0 | 9.9 | 1.50 |" in lines
 
 
 REPO = Path(__file__).resolve().parents[2]

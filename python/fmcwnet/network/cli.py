@@ -36,6 +36,8 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("--method", choices=METHODS, default="music",
                    help="detector: music = MUSIC in each radar's estimator.mode (default), zoom = zoom mode, fft")
     p.add_argument("--dask", metavar="ADDRESS", help="run the radars on the Dask scheduler at ADDRESS (fmcwnet[dask])")
+    p.add_argument("--no-registration", action="store_true",
+                   help="fuse with the friend calibration's norths alone (default: refined on the other targets)")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
 
 
@@ -81,15 +83,17 @@ def _network(args: argparse.Namespace) -> int:
     from ..executors import executor_for
     from .pipeline import run_network
 
+    kw = dict(drone_track=args.drone_track, method=args.method, progress=not args.no_progress,
+              register=not args.no_registration)
     with executor_for(args.dask) as dask:
         if dask is not None:
-            run = run_network(args.directory, args.output, drone_track=args.drone_track, executor=dask,
-                              method=args.method, progress=not args.no_progress)
+            run = run_network(args.directory, args.output, executor=dask, **kw)
         else:
             with ProcessPoolExecutor(max_workers=2) as pool:
-                run = run_network(args.directory, args.output, drone_track=args.drone_track, executor=pool,
-                                  method=args.method, progress=not args.no_progress)
+                run = run_network(args.directory, args.output, executor=pool, **kw)
     print(run.calibration.format_table())
+    if run.registration is not None:
+        print(run.registration.format_table())
     print(f"fused tracks: {run.before.tracks} before calibration, {run.after.tracks} after; "
           f"{int(run.friend.sum())} of {len(run.plots)} plots are the friend drone's")
     print(run.stage_table())

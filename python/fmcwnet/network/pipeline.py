@@ -25,7 +25,7 @@ __all__ = ["NetworkRun", "run_network", "read_plots_rows", "friend_plots", "OUTP
 
 PathLike = Union[str, os.PathLike]
 OUTPUTS = ("plots.csv", "corrections.json", "tracks.csv", "tracks.geojson", "map.png")
-CHAIN_STAGES = ("detect+track", "calibrate", "fuse")  # the real-time chain; the raw fusion only feeds the map
+CHAIN_STAGES = ("detect+track", "calibrate", "register", "fuse")  # the real-time chain; the raw fusion only feeds the map
 # |plot range - range to the GNSS position|: clock offsets up to 0.5 s at 10 m/s (5 m) plus GNSS noise. Wider
 # lets an intruder flying near the friend in range win a radar's vote (seen at 20 m in the study).
 FRIEND_RANGE_GATE_M = 8.0
@@ -64,6 +64,7 @@ class NetworkRun:
     plots: PlotTable
     friend: np.ndarray  # bool per plot
     calibration: Any
+    registration: Any  # a registration.Registration, or None (register=False)
     before: FusedTracks
     after: FusedTracks
     recording_s: float
@@ -142,10 +143,13 @@ def _fuse(sites: Sites, plots: PlotTable, corrections: Corrections, options: Fus
 
 def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional[PathLike] = None,
                 executor=None, method: str = "music", progress: bool = False, threads: Optional[int] = None,
-                fusion_options: Optional[FusionOptions] = None, figure: bool = True) -> NetworkRun:
+                fusion_options: Optional[FusionOptions] = None, figure: bool = True,
+                register: bool = True) -> NetworkRun:
     """The chain on ``directory`` (``sites.csv`` with ``heading_deg``, ``<radar>.h5`` per radar;
     ``truth.json`` drawn on the map when present); writes :data:`OUTPUTS` into ``out_dir``.
-    ``threads``: the detector's per radar (default: 1 on an executor, else every core)."""
+    ``threads``: the detector's per radar (default: 1 on an executor, else every core).
+    ``register``: refine the friend calibration's norths on the other targets
+    (:mod:`.registration`; the fused picture uses the combined norths)."""
     from ..calibration.batch_solve import calibrate_batch
     from ..streaming import write_plot_rows
 
@@ -185,18 +189,30 @@ def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional
     votes = np.zeros(len(plots), bool)
     votes[used] = True
     friend = _majority_by_track(plots, votes)
-    write_json(out / "corrections.json", calibration.to_dict(), [sites_path])
     stages["calibrate"] = time.perf_counter() - start
 
     options = fusion_options or FusionOptions()
+    corrections = Corrections.from_calibration(calibration)
+    registration = None
+    record = calibration.to_dict()
+    if register:
+        from .registration import register_on_targets
+
+        start = time.perf_counter()
+        registration = register_on_targets(sites, plots, friend, corrections, options, executor=executor)
+        corrections = registration.corrections
+        record["registration"] = registration.to_dict()
+        stages["register"] = time.perf_counter() - start
+    write_json(out / "corrections.json", record, [sites_path])
     start = time.perf_counter()
-    after = _fuse(sites, plots, Corrections.from_calibration(calibration), options, progress)
+    after = _fuse(sites, plots, corrections, options, progress)
     stages["fuse"] = time.perf_counter() - start
     start = time.perf_counter()
     before = _fuse(sites, plots, Corrections.none(len(sites)), options, progress)
     stages["fuse raw (map)"] = time.perf_counter() - start
     _write_tracks(out, after, sites)
-    run = NetworkRun(sites=sites, plots=plots, friend=friend, calibration=calibration, before=before, after=after,
+    run = NetworkRun(sites=sites, plots=plots, friend=friend, calibration=calibration, registration=registration,
+                     before=before, after=after,
                      recording_s=recording_s, options=options, stages=stages)
     if figure:
         from .mapping import network_map

@@ -1,7 +1,10 @@
 """The network study of docs/network.md: per layout and seed, simulate the network's recordings,
 run the whole chain, and score the fused picture against the truth three ways: the raw headings
 (before calibration), the chain's corrections (after), and the true corrections (= a tracker fed
-bias-free plots: measured = true + bias + noise, minus the true bias, with the true clocks).
+bias-free plots: measured = true + bias + noise, minus the true bias, with the true clocks), and
+the friend calibration's corrections alone (friend-only: without the registration on the other
+targets, :mod:`.registration`), and after's norths with the true clocks and no range biases
+(true-clocks: what the friend calibration's clock offsets and range biases leave in the picture).
 
     nice -n 10 .venv/bin/python -m fmcwnet.network.study -o out/study   # triangle and square, seeds 1-10, 120 s
 
@@ -33,7 +36,9 @@ import numpy as np
 
 __all__ = ["run_case", "main", "layout_spec", "DEFAULT_LAYOUTS"]
 
-VARIANTS = ("before", "after", "bias-free")
+# after = friend calibration + registration; true-clocks = after's norths with the true clock offsets
+# and no range biases (a diagnostic: what the friend calibration's clocks and range biases cost)
+VARIANTS = ("before", "friend-only", "after", "true-clocks", "bias-free")
 DEFAULT_LAYOUTS = "triangle,square-network"
 LAYOUTS_DIR = os.path.join("data", "layouts")  # from the repository root, like the default --radar
 
@@ -80,6 +85,10 @@ def run_case(layout: str, seed: int, duration_s: float, frame_period_s: float, r
     bias = np.radians([r["bias_deg"] for r in truth["radars"]])
     clock = np.asarray([r["clock_offset_s"] for r in truth["radars"]])
     exact = _fuse(run.sites, run.plots, Corrections(-bias, clock, np.zeros(len(bias))), run.options, False)
+    friend_only = _fuse(run.sites, run.plots, Corrections.from_calibration(run.calibration), run.options, False)
+    reg = run.registration.corrections
+    true_clocks = _fuse(run.sites, run.plots, Corrections(reg.correction_rad, clock, np.zeros(len(bias)),
+                                                          reg.correction_std_rad), run.options, False)
     friend, intruders = _truths(truth)
     case: Dict[str, Any] = {"layout": layout, "seed": seed, "duration_s": duration_s, "simulate_s": simulate_s,
                             "stages_s": dict(run.stages), "recording_s": run.recording_s}
@@ -87,7 +96,12 @@ def run_case(layout: str, seed: int, duration_s: float, frame_period_s: float, r
     case["radars"] = [{"radar": r, "bias_deg": math.degrees(cal.bias_rad[i]), "std_deg": math.degrees(cal.std_rad[i]),
                        "true_bias_deg": math.degrees(bias[i]),
                        "z": float((cal.bias_rad[i] - bias[i]) / cal.std_rad[i])} for i, r in enumerate(cal.radar)]
-    for name, tracks in zip(VARIANTS, (run.before, run.after, exact)):
+    for i, rec in enumerate(case["radars"]):  # the registered north (bias = -correction)
+        rec["registered_bias_deg"] = -math.degrees(reg.correction_rad[i])
+        rec["registered_std_deg"] = math.degrees(reg.correction_std_rad[i])
+        rec["registered_z"] = float((-reg.correction_rad[i] - bias[i]) / reg.correction_std_rad[i])
+        rec["targets_plots"] = int(run.registration.plots_used[i])
+    for name, tracks in zip(VARIANTS, (run.before, friend_only, run.after, true_clocks, exact)):
         s = score_tracks(tracks, [friend] + intruders)
         case[name] = {"intruder_rmse_m": {m.id: s.rmse_m[m.id] for m in intruders},
                       "intruder_covered": {m.id: s.covered[m.id] for m in intruders},
@@ -103,44 +117,63 @@ def _seeds(text: str) -> List[int]:
     return [int(x) for x in text.split(",")]
 
 
+def _within(mine: Sequence[Dict[str, Any]], variant: str) -> str:
+    """Intruder tracks of ``variant`` within 1.5x of the bias-free tracker's RMSE."""
+    ratios = [c[variant]["intruder_rmse_m"][k] / c["bias-free"]["intruder_rmse_m"][k] for c in mine
+              for k in c[variant]["intruder_rmse_m"]
+              if np.isfinite(c[variant]["intruder_rmse_m"][k]) and
+              np.isfinite(c["bias-free"]["intruder_rmse_m"][k])]
+    return f"{sum(r <= 1.5 for r in ratios)}/{len(ratios)}"
+
+
+def _north(mine: Sequence[Dict[str, Any]], z_key: str, bias_key: str) -> Tuple[str, str, str]:
+    """Radars within 3 std, max |z| and the heading error RMS / max of one estimate of the norths."""
+    z = np.array([r[z_key] for c in mine for r in c["radars"]])
+    err = np.array([r[bias_key] - r["true_bias_deg"] for c in mine for r in c["radars"]])
+    fit = np.isfinite(z)  # a radar that never saw the friend has no correction: not within 3 std
+    if not fit.any():
+        return f"0/{z.size}", "-", "-"
+    return (f"{int(np.sum(np.abs(z[fit]) < 3))}/{z.size}", f"{np.max(np.abs(z[fit])):.2f}",
+            f"{np.sqrt(np.mean(err[fit] ** 2)):.3f} / {np.max(np.abs(err[fit])):.3f}")
+
+
 def summarize(cases: Sequence[Dict[str, Any]]) -> str:
     """The markdown tables of docs/network.md."""
-    lines = ["| layout | seeds | radars within 3 std | max abs z | heading error RMS / max (deg) | "
-             "intruder RMSE before / after / bias-free (m) | intruder tracks after within 1.5x bias-free | "
-             "breaks per hour before / after / bias-free | false tracks per hour before / after / bias-free |",
+    lines = ["| layout | seeds | radars within 3 std friend / registered | max abs z friend / registered | "
+             "heading error RMS / max (deg) friend; registered | "
+             "intruder RMSE before / friend-only / after / true-clocks / bias-free (m) | "
+             "intruder tracks within 1.5x bias-free friend-only; after; true-clocks | "
+             "breaks per hour before / friend-only / after / true-clocks / bias-free | "
+             "false tracks per hour before / friend-only / after / true-clocks / bias-free |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for layout in sorted({c["layout"] for c in cases}):
         mine = [c for c in cases if c["layout"] == layout]
-        z = np.array([r["z"] for c in mine for r in c["radars"]])
-        err = np.array([r["bias_deg"] - r["true_bias_deg"] for c in mine for r in c["radars"]])
-        ratios = [c["after"]["intruder_rmse_m"][k] / c["bias-free"]["intruder_rmse_m"][k] for c in mine
-                  for k in c["after"]["intruder_rmse_m"]
-                  if np.isfinite(c["after"]["intruder_rmse_m"][k]) and np.isfinite(c["bias-free"]["intruder_rmse_m"][k])]
+        f_in, f_z, f_err = _north(mine, "z", "bias_deg")
+        r_in, r_z, r_err = _north(mine, "registered_z", "registered_bias_deg")
         cells = []
         for metric in ("rmse", "breaks", "false"):
             vals = []
             for v in VARIANTS:
                 if metric == "rmse":
                     e = np.array([x for c in mine for x in c[v]["intruder_rmse_m"].values() if np.isfinite(x)])
-                    vals.append(f"{np.sqrt(np.mean(e ** 2)):.1f}" if e.size else "-")
+                    vals.append(f"{np.sqrt(np.mean(e ** 2)):.2f}" if e.size else "-")
                 else:
                     key = "breaks" if metric == "breaks" else "false_tracks"
                     hours = sum(c[v]["hours"] for c in mine)
                     vals.append(f"{sum(c[v][key] for c in mine) / hours:.0f}" if hours else "-")
             cells.append(" / ".join(vals))
-        within = f"{sum(r <= 1.5 for r in ratios)}/{len(ratios)}"
-        fit = np.isfinite(z)  # a radar that never saw the friend has no correction: not within 3 std
-        worst = f"{np.max(np.abs(z[fit])):.2f}" if fit.any() else "-"
-        errors = f"{np.sqrt(np.mean(err[fit] ** 2)):.3f} / {np.max(np.abs(err[fit])):.3f}" if fit.any() else "-"
-        lines.append(f"| {layout} | {len(mine)} | {int(np.sum(np.abs(z[fit]) < 3))}/{z.size} | {worst} | {errors} | "
-                     f"{cells[0]} | {within} | " + " | ".join(cells[1:]) + " |")
-    lines += ["", "| layout | seed | recording s | detect+track s | calibrate s | fuse s | chain x real time |",
-              "| --- | --- | --- | --- | --- | --- | --- |"]
+        lines.append(f"| {layout} | {len(mine)} | {f_in} / {r_in} | {f_z} / {r_z} | {f_err}; {r_err} | "
+                     f"{cells[0]} | {_within(mine, 'friend-only')}; {_within(mine, 'after')}; {_within(mine, 'true-clocks')} | "
+                     + " | ".join(cells[1:])
+                     + " |")
+    lines += ["", "| layout | seed | recording s | detect+track s | calibrate s | register s | fuse s | "
+              "chain x real time |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for c in cases:
         st = c["stages_s"]
-        chain = st["detect+track"] + st["calibrate"] + st["fuse"]
+        chain = st["detect+track"] + st["calibrate"] + st.get("register", 0.0) + st["fuse"]
         lines.append(f"| {c['layout']} | {c['seed']} | {c['recording_s']:.0f} | {st['detect+track']:.1f} | "
-                     f"{st['calibrate']:.2f} | {st['fuse']:.1f} | {c['recording_s'] / chain:.2f} |")
+                     f"{st['calibrate']:.2f} | {st.get('register', 0.0):.1f} | {st['fuse']:.1f} | "
+                     f"{c['recording_s'] / chain:.2f} |")
     return "\n".join(lines)
 
 
