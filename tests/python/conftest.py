@@ -68,3 +68,33 @@ def assert_one_line_error():
         return err
 
     return check
+
+
+def network_plots(seed, noise_seed, duration_s, period_s, sigma_range_m, sigma_azimuth_deg, sigma_rate_mps):
+    """Plots of the simulated triangle (two intruders and the friend) as its sector radars see them: the
+    true geometry of :func:`fmcwnet.network.scenario.seen_by` plus Gaussian noise (not the detector).
+    Returns the scenario, the Sites and the plot columns (time_s, radar, range_m, azimuth_rad, rate, id)."""
+    import math
+
+    import numpy as np
+
+    from fmcwnet.calibration.io import Sites
+    from fmcwnet.detection.radar import load_radar
+    from fmcwnet.network.scenario import draw_network, seen_by
+
+    w = load_radar(DATA / "radars" / "network.json").waveform
+    s = draw_network("triangle", intruders=2, seed=seed, duration_s=duration_s, waveform=w,
+                     fov_rad=2 * w.field_of_view_rad)
+    rng = np.random.default_rng(noise_seed)
+    rows = []
+    for i in range(len(s.radar)):
+        for t_radar in np.arange(0.0, duration_s, period_s):
+            for seen in seen_by(s, i, t_radar + s.clock_offset_s[i], w):
+                az = s.heading_rad[i] + seen.phi_rad + math.radians(sigma_azimuth_deg) * rng.standard_normal()
+                rows.append((t_radar, i, seen.range_m + sigma_range_m * rng.standard_normal(), az,
+                             seen.radial_velocity_mps + sigma_rate_mps * rng.standard_normal(), seen.id))
+    plots = {k: np.array([r[j] for r in rows]) for j, k in enumerate(("time_s", "radar", "range_m", "azimuth_rad",
+                                                                      "rate", "id"))}
+    sites = Sites(radar=s.radar, enu_m=s.site_enu_m, north_offset_rad=np.zeros(3), sigma_range_m=np.full(3, np.nan),
+                  sigma_azimuth_rad=np.full(3, np.nan))
+    return s, sites, plots

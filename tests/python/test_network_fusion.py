@@ -8,12 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from fmcwnet.calibration.io import Sites
-from fmcwnet.detection.radar import load_radar
 from fmcwnet.network import Corrections, FusionOptions, TruthTrack, fuse, score_tracks
-from fmcwnet.network.scenario import draw_network, seen_by
 
-from conftest import DATA
+from conftest import network_plots
 
 SIGMA_RANGE_M, SIGMA_AZIMUTH_DEG, SIGMA_RATE_MPS = 1.0, 1.0, 0.3
 PERIOD_S = 0.5
@@ -22,22 +19,7 @@ DURATION_S = 90.0
 
 @pytest.fixture(scope="module")
 def network():
-    radar = load_radar(DATA / "radars" / "network.json")
-    w = radar.waveform
-    s = draw_network("triangle", intruders=2, seed=4, duration_s=DURATION_S, waveform=w,
-                     fov_rad=2 * w.field_of_view_rad)
-    rng = np.random.default_rng(9)
-    rows = []
-    for i in range(len(s.radar)):
-        for t_radar in np.arange(0.0, DURATION_S, PERIOD_S):
-            for seen in seen_by(s, i, t_radar + s.clock_offset_s[i], w):
-                az = s.heading_rad[i] + seen.phi_rad + math.radians(SIGMA_AZIMUTH_DEG) * rng.standard_normal()
-                rows.append((t_radar, i, seen.range_m + SIGMA_RANGE_M * rng.standard_normal(), az,
-                             seen.radial_velocity_mps + SIGMA_RATE_MPS * rng.standard_normal(), seen.id))
-    plots = {k: np.array([r[j] for r in rows]) for j, k in enumerate(("time_s", "radar", "range_m", "azimuth_rad",
-                                                                      "rate", "id"))}
-    sites = Sites(radar=s.radar, enu_m=s.site_enu_m, north_offset_rad=np.zeros(3), sigma_range_m=np.full(3, np.nan),
-                  sigma_azimuth_rad=np.full(3, np.nan))
+    s, sites, plots = network_plots(4, 9, DURATION_S, PERIOD_S, SIGMA_RANGE_M, SIGMA_AZIMUTH_DEG, SIGMA_RATE_MPS)
     truths = [TruthTrack(m.id, t, np.array([m.state(x)[0] for x in t]))
               for m in s.movers() for t in [np.arange(0.0, min(DURATION_S, m.end_s), 0.25)]]
     options = FusionOptions(sigma_range_m=SIGMA_RANGE_M, sigma_azimuth_rad=math.radians(SIGMA_AZIMUTH_DEG),

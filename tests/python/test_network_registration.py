@@ -9,13 +9,10 @@ import math
 import numpy as np
 import pytest
 
-from fmcwnet.calibration.io import Sites
-from fmcwnet.detection.radar import load_radar
 from fmcwnet.network import Corrections, FusionOptions, RegistrationOptions, register_on_targets
 from fmcwnet.network.pipeline import PlotTable
-from fmcwnet.network.scenario import draw_network, seen_by
 
-from conftest import DATA
+from conftest import network_plots
 
 SIGMA_RANGE_M, SIGMA_AZIMUTH_DEG, SIGMA_RATE_MPS = 0.5, 0.5, 0.3
 FRIEND_STD_DEG = 0.3  # the friend calibration's standard error (0.05-0.3 deg in the network study)
@@ -25,24 +22,12 @@ DURATION_S = 90.0
 
 @pytest.fixture(scope="module")
 def network():
-    radar = load_radar(DATA / "radars" / "network.json")
-    w = radar.waveform
-    s = draw_network("triangle", intruders=2, seed=4, duration_s=DURATION_S, waveform=w,
-                     fov_rad=2 * w.field_of_view_rad)
-    rng = np.random.default_rng(11)
-    rows = []
-    for i in range(len(s.radar)):
-        for t_radar in np.arange(0.0, DURATION_S, PERIOD_S):
-            for seen in seen_by(s, i, t_radar + s.clock_offset_s[i], w):
-                az = s.heading_rad[i] + seen.phi_rad + math.radians(SIGMA_AZIMUTH_DEG) * rng.standard_normal()
-                rows.append((t_radar, i, seen.range_m + SIGMA_RANGE_M * rng.standard_normal(), az,
-                             seen.radial_velocity_mps + SIGMA_RATE_MPS * rng.standard_normal(), seen.id == "friend"))
-    col = lambda j: np.array([r[j] for r in rows])  # noqa: E731
-    plots = PlotTable(time_s=col(0), radar=col(1).astype(np.int64), range_m=col(2), azimuth_rad=col(3),
-                      radial_velocity_mps=col(4), power_db=np.zeros(len(rows)), track_id=np.zeros(len(rows), np.int64))
-    friend = col(5).astype(bool)
-    sites = Sites(radar=s.radar, enu_m=s.site_enu_m, north_offset_rad=np.zeros(3), sigma_range_m=np.full(3, np.nan),
-                  sigma_azimuth_rad=np.full(3, np.nan))
+    s, sites, p = network_plots(4, 11, DURATION_S, PERIOD_S, SIGMA_RANGE_M, SIGMA_AZIMUTH_DEG, SIGMA_RATE_MPS)
+    n = len(p["time_s"])
+    plots = PlotTable(time_s=p["time_s"], radar=p["radar"].astype(np.int64), range_m=p["range_m"],
+                      azimuth_rad=p["azimuth_rad"], radial_velocity_mps=p["rate"], power_db=np.zeros(n),
+                      track_id=np.zeros(n, np.int64))
+    friend = p["id"] == "friend"
     options = FusionOptions(sigma_range_m=SIGMA_RANGE_M, sigma_azimuth_rad=math.radians(1.0),
                             sigma_range_rate_mps=SIGMA_RATE_MPS, target_up_m=50.0)
     off = math.radians(FRIEND_STD_DEG) * np.random.default_rng(5).standard_normal(3)
