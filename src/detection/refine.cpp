@@ -569,8 +569,8 @@ struct Fit {
 constexpr double kInfluenceBins = 16.0;
 constexpr std::size_t kReservedFits = 64;
 constexpr double kExtendedLinkBins = 4.0;  // fits linked within this many bins: one object
-constexpr double kSettledFraction =
-    0.01;  // of a fit's standard deviation: a move below it settles it
+// A move below this fraction of a fit's standard deviation settles it (refine_one).
+constexpr double kSettledFraction = 0.01;
 
 // Joint Levenberg-Marquardt (Gauss-Newton) on all targets at once: frequencies and complex
 // amplitudes of r = y - sum_k b_k P u~_k (u~ with centred indices, b_k = a_k exp(j w_k.c)). The
