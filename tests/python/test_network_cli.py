@@ -131,6 +131,24 @@ def test_network_on_dask_writes_the_same_outputs(simulated, tmp_path):
     assert (out / "map.png").stat().st_size > 10000
 
 
+def test_network_registers_the_norths_unless_told_not_to(simulated, tmp_path):
+    """corrections.json's registration section: per radar the fused north within 3 std of the
+    truth and no wider than the friend calibration's; --no-registration leaves it out."""
+    sim, res, stdout = simulated
+    truth = json.loads((sim / "truth.json").read_text())
+    reg = json.loads((res / "corrections.json").read_text())["registration"]["radars"]
+    for r, t in zip(reg, truth["radars"]):
+        assert abs(-r["correction_deg"] - t["bias_deg"]) < 3 * r["std_deg"], (r, t)
+        assert r["std_deg"] <= r["friend_std_deg"] + 1e-12, r
+    assert any(line.startswith("register ") for line in stdout.splitlines())
+    out = tmp_path / "plain"
+    stdout = _fmcwnet("network", sim, "-o", out, "--drone-track", sim / "friend_gnss.csv", "--no-progress",
+                      "--no-registration")
+    assert "registration" not in json.loads((out / "corrections.json").read_text())
+    assert not any(line.startswith("register ") for line in stdout.splitlines())
+    assert "calibrate + fuse)" in stdout  # the chain's stages as run
+
+
 def test_network_in_zoom_mode_recovers_the_heading_errors(simulated, tmp_path):
     sim, _, _ = simulated
     out = tmp_path / "zoom"

@@ -70,10 +70,6 @@ class Corrections:
     clock_offset_s: np.ndarray
     range_bias_m: np.ndarray
     correction_std_rad: Optional[np.ndarray] = None
-    # The clock offsets' and range biases' standard errors (NaN or None: not estimated; not used by
-    # the fusion, by the registration on targets of opportunity).
-    clock_offset_std_s: Optional[np.ndarray] = None
-    range_bias_std_m: Optional[np.ndarray] = None
 
     @classmethod
     def none(cls, n: int) -> "Corrections":
@@ -83,12 +79,10 @@ class Corrections:
     def from_calibration(cls, calibration: Any) -> "Corrections":
         """From a :class:`~fmcwnet.calibration.BatchCalibration` (a clock offset or range bias
         not estimated: 0)."""
-        clock = np.asarray(calibration.clock_offset_s, float)
-        rbias = np.asarray(calibration.range_bias_m, float)
-        return cls(np.asarray(calibration.correction_rad, float), np.nan_to_num(clock), np.nan_to_num(rbias),
-                   np.asarray(calibration.std_rad, float),
-                   np.where(np.isfinite(clock), np.asarray(calibration.clock_offset_std_s, float), np.nan),
-                   np.where(np.isfinite(rbias), np.asarray(calibration.range_bias_std_m, float), np.nan))
+        return cls(np.asarray(calibration.correction_rad, float),
+                   np.nan_to_num(np.asarray(calibration.clock_offset_s, float)),
+                   np.nan_to_num(np.asarray(calibration.range_bias_m, float)),
+                   np.asarray(calibration.std_rad, float))
 
     def usable(self) -> np.ndarray:
         """Per radar: True where its north is known (a finite correction)."""

@@ -79,7 +79,7 @@ class NetworkRun:
         total = sum(w for name, w in self.stages.items() if name in CHAIN_STAGES)
         lines.append(f"{'chain':<16}{total:>9.2f}{(self.recording_s / total if total else math.inf):>13.1f}"
                      f"   ({self.recording_s:.0f} s of recording, {len(self.sites)} radars; "
-                     f"{' + '.join(CHAIN_STAGES)})")
+                     f"{' + '.join(s for s in CHAIN_STAGES if s in self.stages)})")
         return "\n".join(lines)
 
 

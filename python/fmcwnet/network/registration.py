@@ -238,8 +238,7 @@ def register_on_targets(sites: Any, plots: Any, friend: np.ndarray, corrections:
         elif not calibrated:  # registered by the targets alone
             combined[i], combined_std[i] = estimate[i], std
     out = Corrections(combined, np.asarray(corrections.clock_offset_s, float),
-                      np.asarray(corrections.range_bias_m, float), combined_std,
-                      corrections.clock_offset_std_s, corrections.range_bias_std_m)
+                      np.asarray(corrections.range_bias_m, float), combined_std)
     return Registration(radar=list(sites.radar), friend_correction_rad=c0, friend_std_rad=s0,
                         targets_correction_rad=estimate, targets_std_rad=estimate_std, plots_used=used,
                         corrections=out, options=o)
