@@ -13,19 +13,18 @@
 #include <variant>
 
 #include "calibration_args.hpp"
+#include "calibration_fields.hpp"
 #include "fmcwnet/calibration/batch.hpp"
 #include "fmcwnet/calibration/faults.hpp"
 #include "fmcwnet/calibration/faults_montecarlo.hpp"
 #include "fmcwnet/calibration/layout.hpp"
 #include "fmcwnet/core/error.hpp"
 #include "layout_arg.hpp"
-#include "calibration_fields.hpp"
 
 namespace py = pybind11;
 
 namespace fmcwnet::python {
 namespace {
-
 
 fc::DroneTrack make_track(const std::optional<Vec>& time_s, const std::optional<RowsX3>& enu,
                           const char* what) {
@@ -48,8 +47,9 @@ void bind_options(py::module_& m) {
   py::class_<fc::BatchOptions>(m, "BatchOptions",
                                "Options of the batch maximum-likelihood calibration.")
       .def(py::init<>())
-      .def("validate", [](const fc::BatchOptions& o) { fc::validate(o); },
-           "The options' own checks: fmcwnet.InputError (source 'options', field).")
+      .def(
+          "validate", [](const fc::BatchOptions& o) { fc::validate(o); },
+          "The options' own checks: fmcwnet.InputError (source 'options', field).")
       .def_readwrite("knot_spacing_s", &fc::BatchOptions::knot_spacing_s)
       .def_readwrite("acceleration_sigma_mps2", &fc::BatchOptions::acceleration_sigma_mps2)
       .def_readwrite("acceleration_huber_k", &fc::BatchOptions::acceleration_huber_k)
@@ -65,6 +65,7 @@ void bind_options(py::module_& m) {
       .def_readwrite("track_sigma_m", &fc::BatchOptions::track_sigma_m)
       .def_readwrite("track_sigma_up_m", &fc::BatchOptions::track_sigma_up_m)
       .def_readwrite("warn_probability", &fc::BatchOptions::warn_probability)
+      .def_readwrite("separation_radial_speed_mps", &fc::BatchOptions::separation_radial_speed_mps)
       .def_readwrite("consistency_segments", &fc::BatchOptions::consistency_segments)
       .def_readwrite("max_iterations", &fc::BatchOptions::max_iterations)
       .def_readwrite("max_outer_iterations", &fc::BatchOptions::max_outer_iterations)

@@ -44,7 +44,9 @@ inline auto batch_only_radar_fields() {
       field("plots_used", &S::plots_used), field("rejected_gate", &S::rejected_gate),
       field("rejected_outside_track", &S::rejected_outside_track),
       field("residual_chi2", &S::residual_chi2), field("residual_chi2_dof", &S::residual_chi2_dof),
-      field("drift_chi2", &S::drift_chi2), field("drift_dof", &S::drift_dof));
+      field("drift_chi2", &S::drift_chi2), field("drift_dof", &S::drift_dof),
+      field("min_radial_speed_mps", &S::min_radial_speed_mps),
+      field("max_radial_speed_mps", &S::max_radial_speed_mps));
 }
 inline auto paper_radar_fields() {
   return std::tuple_cat(common_radar_fields(), paper_only_radar_fields());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "calibration/batch_init.hpp"
@@ -33,35 +34,38 @@ constexpr std::size_t kSettledFlips = 2;  // ... and plots changing gate status 
 
 void validate(const BatchOptions& o) {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  FMCWNET_REQUIRE_AT(positive(o.knot_spacing_s), "options", InvalidInput::kNoIndex, "knot_spacing_s",
-                     "must be positive");
-  FMCWNET_REQUIRE_AT(positive(o.acceleration_sigma_mps2), "options", InvalidInput::kNoIndex, "acceleration_sigma_mps2",
-                     "must be positive");
+  FMCWNET_REQUIRE_AT(positive(o.knot_spacing_s), "options", InvalidInput::kNoIndex,
+                     "knot_spacing_s", "must be positive");
+  FMCWNET_REQUIRE_AT(positive(o.acceleration_sigma_mps2), "options", InvalidInput::kNoIndex,
+                     "acceleration_sigma_mps2", "must be positive");
   FMCWNET_REQUIRE_AT(positive(o.max_speed_mps), "options", InvalidInput::kNoIndex, "max_speed_mps",
                      "must be positive");
-  FMCWNET_REQUIRE_AT(std::isfinite(o.site_sigma_m) && o.site_sigma_m >= 0, "options", InvalidInput::kNoIndex, "site_sigma_m",
-                     "must be finite and >= 0");
-  FMCWNET_REQUIRE_AT(std::isfinite(o.huber_k) && o.huber_k >= 0, "options", InvalidInput::kNoIndex, "huber_k",
-                     "must be >= 0 (0 = least squares)");
-  FMCWNET_REQUIRE_AT(std::isfinite(o.acceleration_huber_k) && o.acceleration_huber_k >= 0, "options", InvalidInput::kNoIndex, "acceleration_huber_k",
+  FMCWNET_REQUIRE_AT(std::isfinite(o.site_sigma_m) && o.site_sigma_m >= 0, "options",
+                     InvalidInput::kNoIndex, "site_sigma_m", "must be finite and >= 0");
+  FMCWNET_REQUIRE_AT(std::isfinite(o.huber_k) && o.huber_k >= 0, "options", InvalidInput::kNoIndex,
+                     "huber_k", "must be >= 0 (0 = least squares)");
+  FMCWNET_REQUIRE_AT(std::isfinite(o.acceleration_huber_k) && o.acceleration_huber_k >= 0,
+                     "options", InvalidInput::kNoIndex, "acceleration_huber_k",
                      "must be >= 0 (0 = Gaussian)");
   FMCWNET_REQUIRE_AT(positive(o.gate_sigma), "options", InvalidInput::kNoIndex, "gate_sigma",
                      "must be positive");
   FMCWNET_REQUIRE(positive(o.track_sigma_m) && positive(o.track_sigma_up_m),
                   "options: track_sigma_m and track_sigma_up_m must be positive");
-  FMCWNET_REQUIRE_AT(o.warn_probability > 0 && o.warn_probability < 1, "options", InvalidInput::kNoIndex, "warn_probability",
-                     "must be in (0, 1)");
-  FMCWNET_REQUIRE_AT(o.consistency_segments >= 2, "options", InvalidInput::kNoIndex, "consistency_segments",
-                     "must be >= 2");
+  FMCWNET_REQUIRE_AT(o.warn_probability > 0 && o.warn_probability < 1, "options",
+                     InvalidInput::kNoIndex, "warn_probability", "must be in (0, 1)");
+  FMCWNET_REQUIRE_AT(positive(o.separation_radial_speed_mps), "options", InvalidInput::kNoIndex,
+                     "separation_radial_speed_mps", "must be positive");
+  FMCWNET_REQUIRE_AT(o.consistency_segments >= 2, "options", InvalidInput::kNoIndex,
+                     "consistency_segments", "must be >= 2");
   FMCWNET_REQUIRE(o.max_iterations >= 1 && o.max_outer_iterations >= 1,
                   "options: max_iterations and max_outer_iterations must be >= 1");
-  FMCWNET_REQUIRE_AT(std::isnan(o.drone_height_m) || std::isfinite(o.drone_height_m), "options", InvalidInput::kNoIndex, "drone_height_m",
-                     "must be finite or NaN");
-  FMCWNET_REQUIRE_AT(std::isfinite(o.assumed_elevation_rad) &&
-                         std::abs(o.assumed_elevation_rad) < deg_to_rad(89.0),
-                     "options", InvalidInput::kNoIndex, "assumed_elevation_rad",
-                     "must be below 89 deg in magnitude, got " << rad_to_deg(o.assumed_elevation_rad)
-                                                              << " deg");
+  FMCWNET_REQUIRE_AT(std::isnan(o.drone_height_m) || std::isfinite(o.drone_height_m), "options",
+                     InvalidInput::kNoIndex, "drone_height_m", "must be finite or NaN");
+  FMCWNET_REQUIRE_AT(
+      std::isfinite(o.assumed_elevation_rad) &&
+          std::abs(o.assumed_elevation_rad) < deg_to_rad(89.0),
+      "options", InvalidInput::kNoIndex, "assumed_elevation_rad",
+      "must be below 89 deg in magnitude, got " << rad_to_deg(o.assumed_elevation_rad) << " deg");
 }
 
 namespace {
@@ -75,11 +79,10 @@ void validate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plot
   validate(o);
   const auto [lo, hi] = std::minmax_element(
       plots.begin(), plots.end(), [](const Plot& a, const Plot& b) { return a.time_s < b.time_s; });
-  FMCWNET_REQUIRE_AT((hi->time_s - lo->time_s) / o.knot_spacing_s < 2e6, "plots",
-                     InvalidInput::kNoIndex, "time_s",
-                     "the plots span " << hi->time_s - lo->time_s
-                                       << " s, more than the batch solve's limit of "
-                                       << 2e6 * o.knot_spacing_s << " s (2e6 trajectory knots)");
+  FMCWNET_REQUIRE_AT(
+      (hi->time_s - lo->time_s) / o.knot_spacing_s < 2e6, "plots", InvalidInput::kNoIndex, "time_s",
+      "the plots span " << hi->time_s - lo->time_s << " s, more than the batch solve's limit of "
+                        << 2e6 * o.knot_spacing_s << " s (2e6 trajectory knots)");
   FMCWNET_REQUIRE_AT(track.enu_m.rows() == track.time_s.size(), "drone track",
                      InvalidInput::kNoIndex, "enu_m",
                      track.time_s.size() << " times but " << track.enu_m.rows() << " positions");
@@ -99,9 +102,9 @@ void validate(const std::vector<RadarSite>& sites, const std::vector<Plot>& plot
     return key(a) < key(b) || (key(a) == key(b) && a < b);
   });
   for (std::size_t k = 1; k < order.size(); ++k)
-    FMCWNET_REQUIRE_AT(key(order[k]) != key(order[k - 1]), "plots", order[k], "",
-                       "repeats the plot at index " << order[k - 1]
-                                                    << " (same radar, time, range and azimuth)");
+    FMCWNET_REQUIRE_AT(
+        key(order[k]) != key(order[k - 1]), "plots", order[k], "",
+        "repeats the plot at index " << order[k - 1] << " (same radar, time, range and azimuth)");
 }
 
 // The part of a drone track that can matter: within kTrackMargin of the plots' time span (clock
@@ -128,11 +131,10 @@ DroneTrack within_flight(const DroneTrack& track, const std::vector<Plot>& plots
       keep.size() < 2 ? 0.0
                       : std::min(out.time_s.maxCoeff(), t1) - std::max(out.time_s.minCoeff(), t0);
   FMCWNET_REQUIRE_AT(covered >= 0.5 * (t1 - t0), "drone track", InvalidInput::kNoIndex, "time_s",
-                  "covers "
-                      << std::max(covered, 0.0) << " s of the plots' " << t1 - t0 << " s (" << t0
-                      << " to " << t1 << " s); the track spans " << track.time_s.minCoeff()
-                      << " to " << track.time_s.maxCoeff()
-                      << " s: another time base, unit or flight?");
+                     "covers " << std::max(covered, 0.0) << " s of the plots' " << t1 - t0 << " s ("
+                               << t0 << " to " << t1 << " s); the track spans "
+                               << track.time_s.minCoeff() << " to " << track.time_s.maxCoeff()
+                               << " s: another time base, unit or flight?");
   return out;
 }
 
@@ -418,6 +420,18 @@ class Solver {
       if (status_[n] == PlotStatus::outside_track) ++r.rejected_outside_track;
       if (status_[n] != PlotStatus::used) continue;
       ++r.plots_used;
+      {  // radial speed of the fitted trajectory at the plot's true time
+        const double t = pl.time_s + state_.clock_s(pl.radar);
+        const Eigen::Vector2d d2 = state_.trajectory.position(t) - sites_[pl.radar].enu_m.head<2>();
+        const double up =
+            std::isfinite(state_.height_m) ? state_.height_m - sites_[pl.radar].enu_m.z() : 0.0;
+        const double rate =
+            d2.dot(state_.trajectory.velocity(t)) / std::max(std::hypot(d2.norm(), up), 1e-9);
+        r.min_radial_speed_mps =
+            std::isnan(r.min_radial_speed_mps) ? rate : std::min(r.min_radial_speed_mps, rate);
+        r.max_radial_speed_mps =
+            std::isnan(r.max_radial_speed_mps) ? rate : std::max(r.max_radial_speed_mps, rate);
+      }
       zr[pl.radar].push_back(res_r_[n] / sigma_r_(pl.radar));
       za[pl.radar].push_back(res_a_[n] / sigma_a_(pl.radar));
       lev[pl.radar] += leverage[2 * n] + leverage[2 * n + 1];
@@ -475,6 +489,19 @@ class Solver {
           << r.drift_dof << " dof): the radar may have moved, or its bias or clock changed";
       }
       if (!w.str().empty()) res.warnings.push_back(w.str());
+      if (opt_.estimate_clock_offset && opt_.estimate_range_bias && r.plots_used > 0 &&
+          !(r.min_radial_speed_mps <= -opt_.separation_radial_speed_mps &&
+            r.max_radial_speed_mps >= opt_.separation_radial_speed_mps)) {
+        std::ostringstream t;
+        t << std::fixed << std::setprecision(1) << name
+          << ": the friend was not both approached and receded from at "
+          << opt_.separation_radial_speed_mps << " m/s (radial speed " << r.min_radial_speed_mps
+          << " .. " << r.max_radial_speed_mps
+          << " m/s): its clock offset and range bias are barely separable on this flight, and they "
+             "and its bias may be off by more than their std (fly toward and away from it, or fit "
+             "the clock alone)";
+        res.warnings.push_back(t.str());
+      }
       const int span = r.plots - r.rejected_outside_track;
       if (span > 0 && r.rejected_gate > kMaxRejectedFraction * span)
         res.warnings.push_back(

@@ -5,6 +5,7 @@ calibration than before. Frames come from the core simulator (12-bit ADC, clutte
 pass through the real detector and per-radar tracker."""
 
 import csv
+from pathlib import Path
 import json
 
 import h5py
@@ -29,6 +30,20 @@ def _fmcwnet(*args):
                           timeout=900, env={**os.environ, "MPLBACKEND": "Agg"})
     assert proc.returncode == 0, proc.stdout + proc.stderr
     return proc.stdout
+
+
+def _fmcwnet_refused(*args):
+    """``fmcwnet ARGS`` that must refuse: exit 2 and one line on stderr (returned)."""
+    import os
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, "-m", "fmcwnet", *(str(a) for a in args)], capture_output=True, text=True,
+                          timeout=900, env={**os.environ, "MPLBACKEND": "Agg"})
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
+    return lines[0]
 
 
 @pytest.fixture(scope="module")
@@ -157,3 +172,38 @@ def test_network_in_zoom_mode_recovers_the_heading_errors(simulated, tmp_path):
     corrections = json.loads((out / "corrections.json").read_text())
     for r, t in zip(corrections["radars"], truth["radars"]):
         assert abs(r["bias_deg"] - t["bias_deg"]) < 3 * r["std_deg"], (r, t)
+
+
+def test_network_refuses_its_recordings_directory_and_leaves_nothing_behind_a_bad_recording(simulated, tmp_path):
+    """-o the recordings' own directory: refused naming -o, the recordings untouched; a truncated
+    recording: refused naming it, and no output folder is left behind."""
+    import hashlib
+    import shutil
+
+    sim, _, _ = simulated
+    digest = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sim.iterdir()}
+    line = _fmcwnet_refused("network", sim, "-o", sim, "--no-progress")
+    assert "-o" in line and "recordings' directory" in line, line
+    assert {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sim.iterdir()} == digest
+
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    for name in ("sites.csv", "R1.h5", "R2.h5", "R3.h5"):
+        shutil.copy(sim / name, bad / name)
+    with open(bad / "R2.h5", "r+b") as fh:
+        fh.truncate(1 << 20)
+    line = _fmcwnet_refused("network", bad, "-o", tmp_path / "out", "--no-progress")
+    assert "R2.h5" in line, line
+    assert not (tmp_path / "out").exists()
+
+
+def test_simulate_network_finds_its_bundled_preset_from_any_folder(tmp_path, monkeypatch):
+    """The default --radar is the network preset installed with the package, wherever the
+    command runs (not only from the repository root)."""
+    from fmcwnet.detection.radar import load_radar, preset_path
+
+    monkeypatch.chdir(tmp_path)
+    path = preset_path("network")
+    assert path != "data/radars/network.json"
+    assert json.loads(Path(path).read_text()) == json.loads((DATA / "radars" / "network.json").read_text())
+    load_radar(path)

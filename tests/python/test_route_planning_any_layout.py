@@ -1,7 +1,8 @@
-"""Route planning on layouts no candidate satisfies in full: an irregular 5-radar layout with one
-radar inside the others, and sector radars. The planner returns the best route found and lists the
-stretches that break a criterion; each listed stretch is checked against the route's geometry
-computed here from the waypoints (independent of the planner's sampling)."""
+"""Route planning on any layout: an irregular 5-radar layout with one radar inside the others (no
+loop centred on the sites meets the criteria; a moved one does), one no route can satisfy, and
+sector radars. Where none meets every criterion the planner returns the best route found and lists
+the stretches that break one; each listed stretch is checked against the route's geometry computed
+here from the waypoints (independent of the planner's sampling)."""
 
 import math
 
@@ -50,8 +51,26 @@ def irregular_sites(tmp_path_factory):
 
 
 @pytest.mark.parametrize("min_radial_speed_mps", [2.5, 0.5])
-def test_irregular_layout_gets_the_best_route_with_its_broken_stretches(irregular_sites, min_radial_speed_mps):
+def test_irregular_layout_gets_a_route_meeting_the_criteria(irregular_sites, min_radial_speed_mps):
+    """No loop centred on the sites meets the distance rule (R5 sits at the centroid): the planner
+    moves the centre and finds one that does; its distance and range, computed here from the
+    waypoints every second, hold for every radar."""
     plan = plan_route(irregular_sites, min_radial_speed_mps=min_radial_speed_mps)
+    assert plan.feasible > 0 and not plan.route.violations and not plan.route.stretches
+    assert math.isfinite(plan.route.worst_crb_rad)
+    for t in np.arange(0.0, plan.duration_s, 1.0):
+        p, _ = _route_state(plan.waypoints_en_m, plan.speed_mps, t)
+        d = np.hypot(*(p - irregular_sites.enu_m[:, :2]).T)
+        slant = np.hypot(d, plan.height_m - irregular_sites.enu_m[:, 2])
+        assert np.all(slant >= plan.min_distance_m - 1.0) and np.all(slant <= plan.detection_range_m)
+    assert "meets the criteria" in plan.format_report()
+
+
+def test_layout_no_route_satisfies_gets_the_best_route_with_its_broken_stretches(irregular_sites):
+    """A minimum distance no route over these sites can keep (1.2 km from every radar, R5 among
+    them): the best route found is planned, and every stretch it lists breaks its criterion by the
+    geometry computed here."""
+    plan = plan_route(irregular_sites, min_distance_m=1200.0)
     assert plan.waypoints_en_m.shape[0] >= 3 and math.isfinite(plan.route.worst_crb_rad)
     assert plan.feasible == 0 and plan.route.violations  # the case the planner used to refuse
     listed = {x["criterion"] for x in plan.route.stretches}

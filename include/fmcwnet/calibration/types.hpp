@@ -66,6 +66,10 @@ struct RadarCalibration {
   double residual_chi2_dof = kNaN;
   double drift_chi2 = kNaN;  // segment means of the normalized residuals (radar moved?)
   int drift_dof = 0;
+  // Radial speed of the fitted trajectory toward the radar at its used plots: the fastest approach
+  // (most negative) and recession (most positive), Nowak 2019 section 3, point 4.
+  double min_radial_speed_mps = kNaN;
+  double max_radial_speed_mps = kNaN;
 };
 
 }  // namespace fmcwnet::calibration

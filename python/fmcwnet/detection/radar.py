@@ -36,7 +36,7 @@ from ..limits import INT_MAX
 from .fftconfig import FftConfig, fft_config_from_dict
 from .zoomconfig import ZoomConfig, zoom_config_from_dict
 
-__all__ = ["Estimator", "Radar", "load_radar", "radar_from_dict"]
+__all__ = ["Estimator", "Radar", "load_radar", "radar_from_dict", "preset_path"]
 
 SPEED_OF_LIGHT = 299_792_458.0  # m/s, as kSpeedOfLight of the core
 MAX_GRID_POINTS = 1 << 26  # 64 Mi pseudo-spectrum values (512 MiB of doubles): refuse larger grids
@@ -110,6 +110,16 @@ class Radar:
         if model:
             doc["model"] = model
         return doc
+
+
+def preset_path(name: str) -> str:
+    """The bundled RADAR.json preset ``name`` (``choi2018``, ``network``, ``small``, ``ti_xwr18xx``):
+    ``data/radars/<name>.json`` where run from the repository, else the copy installed with the
+    package (``fmcwnet/radars/``)."""
+    here = os.path.join("data", "radars", f"{name}.json")
+    if os.path.isfile(here):
+        return here
+    return os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "radars", f"{name}.json")
 
 
 def load_radar(path: Union[str, os.PathLike]) -> Radar:

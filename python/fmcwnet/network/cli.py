@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import time
 from pathlib import Path
 
@@ -14,7 +13,7 @@ from ..streaming.frames import METHODS
 
 __all__ = ["register"]
 
-DEFAULT_RADAR = os.path.join("data", "radars", "network.json")
+DEFAULT_RADAR = "network"  # the bundled preset (detection.radar.preset_path)
 
 
 def register(sub: "argparse._SubParsersAction") -> None:
@@ -24,8 +23,8 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("--frame-period-s", type=float, default=0.5, metavar="P", help="frame period (default 0.5)")
     p.add_argument("--intruders", type=int, default=2, metavar="N", help="intruder drones (default 2)")
     p.add_argument("--seed", type=int, default=1, metavar="S", help="random seed (default 1)")
-    p.add_argument("--radar", default=DEFAULT_RADAR, metavar="RADAR.json",
-                   help=f"every radar's preset (default {DEFAULT_RADAR}, relative to the repository)")
+    p.add_argument("--radar", metavar="RADAR.json",
+                   help="every radar's preset (default: the bundled network preset, data/radars/network.json)")
     p.add_argument("-o", "--output", required=True, metavar="DIR")
 
     p = add_command(sub, "network", _network, "recordings -> plots -> calibration -> one fused air picture")
@@ -47,15 +46,15 @@ def _simulate_network(args: argparse.Namespace) -> int:
     (docs/network.md)."""
     from concurrent.futures import ProcessPoolExecutor
 
-    from ..detection.radar import load_radar
+    from ..detection.radar import load_radar, preset_path
     from .simulate import simulate_network
 
     if args.seed < 0:
         raise InputError(f"must be >= 0, got {args.seed}", field="--seed")
-    if not Path(args.radar).is_file():
-        raise InputError("radar preset not found: give --radar RADAR.json (data/radars/network.json in the "
-                         "repository)", source=args.radar, field="--radar")
-    radar = load_radar(args.radar)
+    radar_path = args.radar or preset_path(DEFAULT_RADAR)
+    if not Path(radar_path).is_file():
+        raise InputError("radar preset not found: give --radar RADAR.json", source=radar_path, field="--radar")
+    radar = load_radar(radar_path)
     start = time.perf_counter()
     with ProcessPoolExecutor(max_workers=2) as pool:
         summary = simulate_network(args.layout, args.output, radar, duration_s=args.duration_s,

@@ -165,7 +165,9 @@ def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional
             raise InputError("recording not found (one <radar>.h5 per radar of sites.csv)", source=p)
     inputs = [sites_path, *recordings] + ([Path(drone_track)] if drone_track is not None else [])
     out = check_output_dir(out_dir, OUTPUTS, inputs, field="-o")  # checked before any work
-    out.mkdir(parents=True, exist_ok=True)
+    if out.exists() and out.resolve() == src.resolve():
+        raise InputError("is the recordings' directory: write the outputs to another one", source=out, field="-o")
+    # The folder is made by the first output written (atomic_path), after the recordings were read.
     track = read_drone_track(drone_track, sites) if drone_track is not None else None
     stages: Dict[str, float] = {}
 

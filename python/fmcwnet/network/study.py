@@ -40,7 +40,7 @@ __all__ = ["run_case", "main", "layout_spec", "DEFAULT_LAYOUTS"]
 # and no range biases (a diagnostic: what the friend calibration's clocks and range biases cost)
 VARIANTS = ("before", "friend-only", "after", "true-clocks", "bias-free")
 DEFAULT_LAYOUTS = "triangle,square-network"
-LAYOUTS_DIR = os.path.join("data", "layouts")  # from the repository root, like the default --radar
+LAYOUTS_DIR = os.path.join("data", "layouts")  # from the repository root
 
 
 def layout_spec(name: str) -> str:
@@ -194,10 +194,14 @@ def main(argv: Sequence[str] = None) -> int:
     p.add_argument("--seeds", default="1-10", help="e.g. 1-10 (default) or 1,4,7")
     p.add_argument("--duration-s", type=float, default=120.0)
     p.add_argument("--frame-period-s", type=float, default=0.5)
-    p.add_argument("--radar", default=os.path.join("data", "radars", "network.json"))
+    p.add_argument("--radar", help="every radar's preset (default: the bundled network preset)")
     p.add_argument("--workers", type=int, default=2, help="cases run at once, one core each (default 2)")
     p.add_argument("-o", "--output", required=True)
     args = p.parse_args(argv)
+    if args.radar is None:
+        from ..detection.radar import preset_path
+
+        args.radar = preset_path("network")
     out = Path(args.output)
     out.mkdir(parents=True, exist_ok=True)
     todo = [(layout, seed) for seed in _seeds(args.seeds) for layout in args.layouts.split(",")]

@@ -41,7 +41,10 @@ TEST(BatchRecovery, NoiseFreeRecoversEveryParameterExactly) {
   const auto sites = batch_test::with_sigma(ff.sites, 1e-4, 1e-7);
   const fc::BatchResult r = fc::calibrate_batch(sites, ff.plots, estimate_all());
   ASSERT_TRUE(r.converged);
-  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  // The one straight leg only recedes from R1 and approaches R3: their clock-offset / range-bias
+  // separation is warned (BatchRobust.WarnsWhere...); nothing else (noise-free data).
+  for (const std::string& w : r.warnings)
+    EXPECT_NE(w.find("not both approached and receded"), std::string::npos) << w;
   EXPECT_NEAR(r.drone_height_m, ff.drone_height_m, 1e-4);
   for (int i = 0; i < 4; ++i) {
     const fc::RadarCalibration& x = r.radars[i];

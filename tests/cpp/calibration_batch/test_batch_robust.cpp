@@ -8,6 +8,7 @@
 
 #include "batch_test_flights.hpp"
 #include "fmcwnet/calibration/batch.hpp"
+#include "fmcwnet/core/error.hpp"
 #include "fmcwnet/core/random.hpp"
 
 namespace fc = fmcwnet::calibration;
@@ -130,4 +131,56 @@ TEST(BatchRobust, ChiSquareFlagsARadarThatMovedMidFlight) {
     const fc::BatchResult ok = fc::calibrate_batch(sites, a.plots);
     EXPECT_TRUE(ok.warnings.empty()) << ok.warnings.front();
   }
+}
+
+// Clock offset and range bias trade against each other (range + radial speed * clock) on a flight
+// whose radial speed toward a radar barely changes: one straight leg across the square passes two
+// of its radars (approached, then receded from) and only recedes from or approaches the other two,
+// and exactly those are warned, as the leg's radial speeds computed here from its waypoints say;
+// the square's own route, designed to approach and recede from every radar (Nowak 2019, section 3,
+// point 4), warns none.
+TEST(BatchRobust, WarnsWhereClockOffsetAndRangeBiasAreNotSeparable) {
+  fc::BatchOptions o;
+  o.estimate_clock_offset = true;
+  o.estimate_range_bias = true;
+  const fc::Layout straight = batch_test::straight_layout();
+  const fc::SimulatedFlight leg =
+      fc::simulate_flight(scenario(straight, 1.0, 1.0, 1.0, {3.0, -7.0, 11.0, -2.0}), 5);
+  const fc::BatchResult r = fc::calibrate_batch(straight.sites, leg.plots, o);
+  const Eigen::Vector2d a = straight.waypoints_en_m.col(0), b = straight.waypoints_en_m.col(1);
+  const Eigen::Vector2d v = (b - a).normalized() * straight.speed_mps;
+  int warned = 0;
+  for (std::size_t i = 0; i < straight.sites.size(); ++i) {
+    const fc::RadarSite& s = straight.sites[i];
+    double lo = 1e9, hi = -1e9;  // radial speed along the leg, every 1 % of it
+    for (int k = 0; k <= 100; ++k) {
+      const Eigen::Vector2d p = a + (b - a) * (k / 100.0);
+      const Eigen::Vector3d d(p.x() - s.enu_m.x(), p.y() - s.enu_m.y(),
+                              straight.height_m - s.enu_m.z());
+      const double rate = d.head<2>().dot(v) / d.norm();
+      lo = std::min(lo, rate);
+      hi = std::max(hi, rate);
+    }
+    const fc::RadarCalibration& c = r.radars[i];
+    EXPECT_GE(c.min_radial_speed_mps, lo - 0.5) << s.id;
+    EXPECT_LE(c.max_radial_speed_mps, hi + 0.5) << s.id;
+    const double sep = o.separation_radial_speed_mps;
+    const bool separable = lo <= -sep && hi >= sep;
+    warned += !separable;
+    EXPECT_EQ(mentions(r.warnings, s.id + ": the friend was not both approached and receded"),
+              !separable)
+        << s.id << " radial speed " << lo << " .. " << hi;
+  }
+  EXPECT_EQ(warned, 2);
+  const fc::Layout square = fc::builtin_layout("square");
+  const fc::SimulatedFlight full =
+      fc::simulate_flight(scenario(square, 1.0, 1.0, 1.0, {3.0, -7.0, 11.0, -2.0}), 5);
+  const fc::BatchResult ok = fc::calibrate_batch(square.sites, full.plots, o);
+  EXPECT_FALSE(mentions(ok.warnings, "not both approached and receded"));
+  for (const fc::RadarCalibration& c : ok.radars) {
+    EXPECT_LE(c.min_radial_speed_mps, -o.separation_radial_speed_mps);
+    EXPECT_GE(c.max_radial_speed_mps, o.separation_radial_speed_mps);
+  }
+  o.separation_radial_speed_mps = 0.0;
+  EXPECT_THROW(fc::calibrate_batch(square.sites, full.plots, o), fmcwnet::InvalidInput);
 }

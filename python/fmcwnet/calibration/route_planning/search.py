@@ -27,6 +27,11 @@ _TRUTH_STEP_S = 0.5  # true-trajectory samples handed to crb (knots every 1 s)
 _CHUNK = 48  # candidates per executor task (~0.1 s of work)
 _SEEDS = 3  # best candidates refined per round
 _ROUNDS = 2  # refinement rounds (the local step halves each round)
+# Where no candidate centred on the sites meets every criterion (a radar at the centroid breaks the
+# distance rule on every centred loop), the best _SHIFTED_SHAPES of them are tried again with their
+# centre moved by these fractions of the network scale, east and north.
+_CENTRE_SHIFTS = (-0.5, -0.25, 0.0, 0.25, 0.5)
+_SHIFTED_SHAPES = 16
 
 # Rejection reasons (bit flags of the worker's status).
 REASONS = (("coverage", "outside some radar's detection range or field of view (point 1)"),
@@ -319,7 +324,8 @@ def _ranking(res: np.ndarray) -> np.ndarray:
 # --- the search ------------------------------------------------------------------------------------
 
 def search(setup: SearchSetup, executor) -> Tuple[str, np.ndarray, int, int, Dict[str, int]]:
-    """Coarse grid of every family, then ``_ROUNDS`` rounds of a local grid (+-step, halving)
+    """Coarse grid of every family (where none meets every criterion, its best shapes again with
+    the centre moved, :data:`_CENTRE_SHIFTS`), then ``_ROUNDS`` rounds of a local grid (+-step, halving)
     around the ``_SEEDS`` best candidates (:func:`_ranking`: where none meets every criterion, the
     ones breaking them least). Ties: the earlier candidate (deterministic). Returns (family, best
     parameters, candidates, feasible, rejections per reason); the best is returned even when no
@@ -349,9 +355,22 @@ def search(setup: SearchSetup, executor) -> Tuple[str, np.ndarray, int, int, Dic
 
 
 def _search_rounds(setup, run, seen, fams, params, results):
-    """The body of :func:`search`: the coarse grids, then the refinement rounds."""
+    """The body of :func:`search`: the coarse grids (moved off the centroid where none of them
+    meets every criterion), then the refinement rounds."""
     for family, spec in FAMILIES.items():
         run(family, list(itertools.product(*spec["grid"])))
+    res = np.vstack(results)
+    if not np.any(res[:, 0] == 0):
+        for k in [int(i) for i in _ranking(res)[:_SHIFTED_SHAPES] if np.isfinite(res[i, 1])]:
+            names = FAMILIES[fams[k]]["names"]
+            east, north = names.index("center_east"), names.index("center_north")
+            grid = []
+            for de, dn in itertools.product(_CENTRE_SHIFTS, _CENTRE_SHIFTS):
+                p = np.array(params[k], dtype=float)
+                p[east] += de
+                p[north] += dn
+                grid.append(tuple(p))
+            run(fams[k], grid)
     for round_ in range(_ROUNDS):
         res = np.vstack(results)
         for k in [int(i) for i in _ranking(res)[:_SEEDS] if np.isfinite(res[i, 1])]:
