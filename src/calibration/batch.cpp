@@ -49,8 +49,10 @@ void validate(const BatchOptions& o) {
                      "must be >= 0 (0 = Gaussian)");
   FMCWNET_REQUIRE_AT(positive(o.gate_sigma), "options", InvalidInput::kNoIndex, "gate_sigma",
                      "must be positive");
-  FMCWNET_REQUIRE(positive(o.track_sigma_m) && positive(o.track_sigma_up_m),
-                  "options: track_sigma_m and track_sigma_up_m must be positive");
+  FMCWNET_REQUIRE_AT(positive(o.track_sigma_m), "options", InvalidInput::kNoIndex, "track_sigma_m",
+                     "must be positive");
+  FMCWNET_REQUIRE_AT(positive(o.track_sigma_up_m), "options", InvalidInput::kNoIndex,
+                     "track_sigma_up_m", "must be positive");
   FMCWNET_REQUIRE_AT(o.warn_probability > 0 && o.warn_probability < 1, "options",
                      InvalidInput::kNoIndex, "warn_probability", "must be in (0, 1)");
   FMCWNET_REQUIRE_AT(positive(o.separation_radial_speed_mps), "options", InvalidInput::kNoIndex,

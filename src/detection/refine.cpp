@@ -577,8 +577,10 @@ constexpr double kSettledFraction = 0.01;
 // normal matrix Re(D^H D) has closed-form entries (products over the axes of sums of x^q exp(j d
 // x), the slow-time factor projected), Re(D^H r) is the first-order moments of the residual at each
 // w_k: one pass per target. Polishes what cyclic RELAX converges to slowly when targets are closer
-// than the resolution.
-void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, double tol_bins) {
+// than the resolution. `residual`: ||r||^2 before it; returns ||r||^2 after it (tracked: no pass
+// over the residual for it).
+double joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, double tol_bins,
+                    double residual) {
   const int K = static_cast<int>(fits.size());
   int axes[3], na = 0;
   for (int i = 0; i < 3; ++i)
@@ -592,7 +594,7 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
   thread_local Eigen::VectorXd g, step;
   thread_local Eigen::MatrixXd H, A;
   thread_local Eigen::LDLT<Eigen::MatrixXd> ldlt;
-  if (K < 2 || na == 0) return;
+  if (K < 2 || na == 0) return residual;
   auto phase_c = [&](const Freq& w) {
     return w[0] * fit.centre(0) + w[1] * fit.centre(1) + w[2] * fit.centre(2);
   };
@@ -603,8 +605,8 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
       change.push_back({f.w, -f.a, true});
       f.migrating = true;
     }
-  double cost = change.empty() ? fit.residual_norm()
-                               : fit.add(change.data(), static_cast<int>(change.size()), true);
+  double cost =
+      change.empty() ? residual : fit.add(change.data(), static_cast<int>(change.size()), true);
   const int P = fit.size(1);
   double lambda = 1e-3;
   for (int it = 0; it < iterations; ++it) {
@@ -687,13 +689,15 @@ void joint_refine(ToneFitter& fit, std::vector<Fit>& fits, int iterations, doubl
         cost = fit.add(change.data(), static_cast<int>(change.size()), true);
         fits = trial;
         lambda = std::max(lambda / 3.0, 1e-9);
-        if (moved < tol_bins || before - cost < kNegligibleNoisePowers * cost / fit.dof()) return;
+        if (moved < tol_bins || before - cost < kNegligibleNoisePowers * cost / fit.dof())
+          return cost;
       } else {
         lambda *= 4.0;
       }
     }
-    if (!accepted) return;
+    if (!accepted) return cost;
   }
+  return cost;
 }
 
 }  // namespace
@@ -808,9 +812,9 @@ void refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& 
     ++step;
     for (Fit& f : fits) f.change_step = step;  // the residual changed: every fit is refitted
   };
+  // From the tracked ||r||^2 (every change of the residual returns it): no pass over the frame.
   auto noise_power = [&] {
-    return std::max(fit.residual_norm() / std::max(fit.dof(), 1.0),
-                    std::numeric_limits<double>::min());
+    return std::max(residual / std::max(fit.dof(), 1.0), std::numeric_limits<double>::min());
   };
   auto merge_one = [&] {  // drop the weaker of one pair that converged onto the same target
     for (std::size_t i = 0; i < fits.size(); ++i)
@@ -906,14 +910,13 @@ void refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& 
       members.clear();
       for (std::size_t j = 0; j < fits.size(); ++j)
         if (group[j] == static_cast<int>(i)) members.push_back(fits[j]);
-      joint_refine(fit, members, 4 * o.newton_iterations, o.tolerance_bins);
+      residual = joint_refine(fit, members, 4 * o.newton_iterations, o.tolerance_bins, residual);
       ++step;
       for (std::size_t j = 0, m = 0; j < fits.size(); ++j)
         if (group[j] == static_cast<int>(i)) {
           fits[j] = members[m++];
           fits[j].change_step = step;
         }
-      residual = fit.residual_norm();
     }
     if (!merge_one() && !drop_weakest()) break;
   }

@@ -207,3 +207,52 @@ def test_simulate_network_finds_its_bundled_preset_from_any_folder(tmp_path, mon
     assert path != "data/radars/network.json"
     assert json.loads(Path(path).read_text()) == json.loads((DATA / "radars" / "network.json").read_text())
     load_radar(path)
+
+
+def test_simulate_network_gnss_noise_is_an_option(tmp_path):
+    """--gnss-sigma-m scales the friend's GNSS log noise (the same seed draws the same unit noise:
+    the logs' errors against the truth differ by the ratio) and leaves the recordings as they are;
+    a value out of range is refused naming it."""
+    import hashlib
+
+    logs = {}
+    for sigma in (1.0, 0.02):
+        out = tmp_path / f"s{sigma}"
+        _fmcwnet("simulate-network", "--layout", "triangle", "--duration-s", 2, "--seed", 5, "--gnss-sigma-m", sigma,
+                 "-o", out)
+        truth = json.loads((out / "truth.json").read_text())
+        with open(out / "friend_gnss.csv", newline="") as fh:
+            rows = list(csv.DictReader(fh))
+        t = np.array([float(r["time_s"]) for r in rows])
+        err = np.column_stack([np.array([float(r[k]) for r in rows]) - np.interp(t, truth["friend"]["time_s"],
+                                                                                 truth["friend"][k])
+                               for k in ("east_m", "north_m", "up_m")])
+        logs[sigma] = err, hashlib.sha256((out / "R1.h5").read_bytes()).hexdigest()
+    (a, ha), (b, hb) = logs[1.0], logs[0.02]
+    assert ha == hb
+    assert np.allclose(b, 0.02 * a, atol=2e-3)  # the log's 1 mm rounding
+    assert np.std(a[:, :2]) > 0.3 and np.std(a[:, 2]) > 2 * 0.3
+    line = _fmcwnet_refused("simulate-network", "--layout", "triangle", "--duration-s", 2, "--gnss-sigma-m", "nan",
+                            "-o", tmp_path / "bad")
+    assert "--gnss-sigma-m" in line, line
+
+
+def test_network_takes_the_gnss_accuracy_of_the_drone_track(simulated, tmp_path):
+    """--drone-track-sigma-m: the calibration's track prior is the receiver's accuracy. The
+    simulated log has 1 m noise; told so (instead of the default 2 m), every clock offset's std
+    shrinks and each clock stays within 3 std of the truth. Bad values and the flag without a
+    track are refused naming it."""
+    sim, res, _ = simulated
+    truth = {r["radar"]: r for r in json.loads((sim / "truth.json").read_text())["radars"]}
+    out = tmp_path / "sigma1"
+    _fmcwnet("network", sim, "-o", out, "--drone-track", sim / "friend_gnss.csv", "--drone-track-sigma-m", 1.0,
+             "--no-progress", "--no-registration")
+    told = json.loads((out / "corrections.json").read_text())["radars"]
+    default = json.loads((res / "corrections.json").read_text())["radars"]
+    for r, d in zip(told, default):
+        assert r["clock_offset_std_s"] < 0.8 * d["clock_offset_std_s"], (r, d)
+        assert abs(r["clock_offset_s"] - truth[r["radar"]]["clock_offset_s"]) < 3 * r["clock_offset_std_s"], r
+    for args in (["--drone-track", sim / "friend_gnss.csv", "--drone-track-sigma-m", -1],
+                 ["--drone-track-sigma-m", 1.0]):
+        line = _fmcwnet_refused("network", sim, "-o", tmp_path / "bad", *args)
+        assert "--drone-track-sigma-m" in line, line

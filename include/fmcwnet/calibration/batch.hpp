@@ -57,7 +57,9 @@ struct BatchOptions {
   double huber_k = 3.0;
   double gate_sigma = 5.0;
 
-  // Drone track prior (when a track is given): per-axis standard deviations.
+  // Drone track prior (when a track is given): per-axis standard deviations, the receiver's
+  // (a drone's single-frequency GNSS ~1-2 m, RTK ~0.02 m). The clock offsets are absolute through
+  // it: their precision follows it (docs/calibration.md).
   double track_sigma_m = 2.0;
   double track_sigma_up_m = 4.0;
 

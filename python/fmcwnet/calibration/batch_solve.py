@@ -23,7 +23,7 @@ from .._core import wrap_angle
 from .per_radar import PerRadar
 from .report import TRUTH_HEAD, deg_text, num, table, truth_cells
 from .io import DroneTrack, Plots, Sites
-from .solve import check_drone_height, in_files
+from .solve import check_drone_height, in_files, set_track_sigma
 
 __all__ = ["BatchCalibration", "calibrate_batch", "make_batch_options", "default_fit", "parse_fit", "FIT_TERMS",
            "RANGE_BIAS_EQ5_WARNING"]
@@ -65,13 +65,15 @@ RANGE_BIAS_EQ5_WARNING = "range biases in the assumed-elevation mode also absorb
 
 def make_batch_options(sites: Sites, *, fit: Optional[Sequence[str]] = None,
                        assumed_elevation_rad: Optional[float] = None, drone_height_m: Optional[float] = None,
-                       site_sigma_m: float = 0.0) -> "_core.BatchOptions":
+                       site_sigma_m: float = 0.0, track_sigma_m: Optional[float] = None) -> "_core.BatchOptions":
     """``BatchOptions`` for ``fit`` (terms of :data:`FIT_TERMS`; None: :func:`default_fit`) and the
     drone height mode: a known ``drone_height_m`` (sites' vertical datum) is fixed;
     ``assumed_elevation_rad`` selects eq. (5) (horizontal distance = range cos E); neither = one
     constant height estimated. ``site_sigma_m``
     (e.g. 0.5 for SBAS-surveyed sites): the sites' east/north are uncertain by this much; their
-    offsets are fitted under that prior and the standard errors and bounds include them."""
+    offsets are fitted under that prior and the standard errors and bounds include them.
+    ``track_sigma_m``: the drone track's GNSS accuracy (:func:`~fmcwnet.calibration.solve.set_track_sigma`;
+    None: the core's 2 m)."""
     if assumed_elevation_rad is not None and drone_height_m is not None:
         raise ValueError("give either assumed_elevation_rad or drone_height_m, not both")
     if fit is None:
@@ -83,6 +85,8 @@ def make_batch_options(sites: Sites, *, fit: Optional[Sequence[str]] = None,
     o.estimate_clock_offset = "clock" in fit
     o.estimate_range_bias = "range-bias" in fit
     o.site_sigma_m = float(site_sigma_m)
+    if track_sigma_m is not None:
+        set_track_sigma(o, track_sigma_m)
     if drone_height_m is not None:
         o.estimate_height = False
         o.drone_height_m = float(drone_height_m) + _up_offset(sites)
@@ -220,7 +224,7 @@ def _pm(value: float, std: float, digits: int) -> str:
 def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTrack] = None,
                     options: Optional["_core.BatchOptions"] = None, fit: Optional[Sequence[str]] = None,
                     assumed_elevation_rad: Optional[float] = None, drone_height_m: Optional[float] = None,
-                    site_sigma_m: float = 0.0) -> BatchCalibration:
+                    site_sigma_m: float = 0.0, track_sigma_m: Optional[float] = None) -> BatchCalibration:
     """Calibrate the network of ``sites`` from the friend drone's ``plots`` in one batch solve.
 
     ``fit``: the optional unknowns (default ``("clock", "range-bias")``: a field log has unknown
@@ -229,7 +233,8 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
     ``drone_height_m`` (sites' vertical datum) fixes the height, ``assumed_elevation_rad`` selects eq. (5); neither = height estimated. Or ``options``
     (:func:`make_batch_options`, a ``_core.BatchOptions``) for all settings. With ``drone_track``
     (:func:`~fmcwnet.calibration.read_drone_track`) the trajectory has a GNSS prior and clock
-    offsets are absolute. ``site_sigma_m``: see :func:`make_batch_options`. The sites' sigmas
+    offsets are absolute; ``track_sigma_m`` its receiver's accuracy (default 2 m; the clocks'
+    precision follows it). ``site_sigma_m``: see :func:`make_batch_options`. The sites' sigmas
     are used where given (NaN: estimated). Raises
     :class:`~fmcwnet.InputError` naming the file (and row) on bad input or when too few plots of
     two or more radars agree on one target.
@@ -237,9 +242,11 @@ def calibrate_batch(sites: Sites, plots: Plots, *, drone_track: Optional[DroneTr
     if options is None:
         options = make_batch_options(sites, fit=fit,
                                      assumed_elevation_rad=assumed_elevation_rad, drone_height_m=drone_height_m,
-                                     site_sigma_m=site_sigma_m)
-    elif fit is not None or assumed_elevation_rad is not None or drone_height_m is not None or site_sigma_m:
-        raise ValueError("give either options or fit/assumed_elevation_rad/drone_height_m/site_sigma_m, not both")
+                                     site_sigma_m=site_sigma_m, track_sigma_m=track_sigma_m)
+    elif (fit is not None or assumed_elevation_rad is not None or drone_height_m is not None or site_sigma_m
+          or track_sigma_m is not None):
+        raise ValueError("give either options or fit/assumed_elevation_rad/drone_height_m/site_sigma_m/"
+                         "track_sigma_m, not both")
     if drone_height_m is not None:
         check_drone_height(sites, plots, drone_height_m)
     track = {} if drone_track is None else {"track_time_s": drone_track.time_s, "track_enu_m": drone_track.enu_m}

@@ -59,6 +59,9 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("--drone-track", metavar="GNSS.csv",
                    help="batch: the friend drone's GNSS log, time_s,lat_deg,lon_deg,height_m (or "
                         "time_s,east_m,north_m,up_m for ENU sites); clock offsets become absolute")
+    p.add_argument("--drone-track-sigma-m", metavar="S", type=float,
+                   help="batch: the GNSS log's horizontal accuracy, 1 sigma (up: twice it; default 2, a drone's "
+                        "single-frequency receiver ~1-2, RTK ~0.02): the clock offsets' precision follows it")
     p.add_argument("--fit", metavar="LIST",
                    help="batch: per-radar unknowns besides the bias, a comma list of clock,range-bias or none "
                         "(default clock,range-bias; clock with --assumed-elevation-deg, eq. (5), where a range "
@@ -131,14 +134,16 @@ def _calibrate(args: argparse.Namespace) -> int:
 
     if args.method == "paper":
         for flag, value in (("--drone-track", args.drone_track), ("--fit", args.fit),
-                            ("--site-sigma-m", args.site_sigma_m)):
+                            ("--site-sigma-m", args.site_sigma_m), ("--drone-track-sigma-m", args.drone_track_sigma_m)):
             if value is not None:
                 raise InputError("only with --method batch (the paper's method has no such model)", field=flag)
     fit = None if args.fit is None else parse_fit(args.fit)  # None: default_fit (clock only in eq. (5) mode)
     elevation = None if args.assumed_elevation_deg is None else math.radians(args.assumed_elevation_deg)
     site_sigma = 0.0 if args.site_sigma_m is None else args.site_sigma_m
     # The options' own checks (the core's, once) before reading anything: errors name the flag.
-    check_calibration_flags(args.method, elevation, args.drone_height_m, site_sigma)
+    check_calibration_flags(args.method, elevation, args.drone_height_m, site_sigma, args.drone_track_sigma_m)
+    if args.drone_track_sigma_m is not None and args.drone_track is None:
+        raise InputError("only with --drone-track (the accuracy of its GNSS log)", field="--drone-track-sigma-m")
     inputs = [args.sites, args.plots, args.truth, args.drone_track]
     check_distinct([("-o", args.output), ("--plot", args.plot)])
     if args.output is not None:  # refuse before the work, writing nothing
@@ -153,7 +158,8 @@ def _calibrate(args: argparse.Namespace) -> int:
         result = calibrate(sites, plots, assumed_elevation_rad=elevation, drone_height_m=args.drone_height_m)
     else:
         result = calibrate_batch(sites, plots, drone_track=track, fit=fit, assumed_elevation_rad=elevation,
-                                 drone_height_m=args.drone_height_m, site_sigma_m=site_sigma)
+                                 drone_height_m=args.drone_height_m, site_sigma_m=site_sigma,
+                                 track_sigma_m=args.drone_track_sigma_m)
     print(result.format_table(None if truth is None else truth["bias_rad"]))
     for w in result.warnings:  # also on stderr: a failed assumption must not pass unseen in a pipe
         print(f"fmcwnet calibrate: warning: {w}", file=sys.stderr)

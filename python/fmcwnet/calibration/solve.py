@@ -93,11 +93,12 @@ class Calibration(PerRadar):
 
 # The options' fields -> the calibrate command's flags.
 CALIBRATE_FLAGS = {"assumed_elevation_rad": "--assumed-elevation-deg", "drone_height_m": "--drone-height-m",
-                   "site_sigma_m": "--site-sigma-m"}
+                   "site_sigma_m": "--site-sigma-m", "track_sigma_m": "--drone-track-sigma-m",
+                   "track_sigma_up_m": "--drone-track-sigma-m"}
 
 
 def check_calibration_flags(method: str, assumed_elevation_rad: Optional[float], drone_height_m: Optional[float],
-                            site_sigma_m: float) -> None:
+                            site_sigma_m: float, track_sigma_m: Optional[float] = None) -> None:
     """The command line's calibration settings through the core's own option checks
     (``CalibrationOptions.validate`` / ``BatchOptions.validate``), before any file is read; the
     error names the flag."""
@@ -112,9 +113,18 @@ def check_calibration_flags(method: str, assumed_elevation_rad: Optional[float],
             if drone_height_m is not None:
                 o.drone_height_m = float(drone_height_m)
             o.site_sigma_m = float(site_sigma_m)
+            if track_sigma_m is not None:
+                set_track_sigma(o, track_sigma_m)
             o.validate()
     except InputError as exc:
         raise InputError(exc.reason, field=CALIBRATE_FLAGS.get(exc.field or "", exc.field)) from None
+
+
+def set_track_sigma(options: "_core.BatchOptions", sigma_m: float) -> None:
+    """The drone track prior of ``options`` from the GNSS receiver's horizontal accuracy
+    ``sigma_m`` (1 sigma): east and north, and twice it up (BatchOptions' own 2 m / 4 m)."""
+    options.track_sigma_m = float(sigma_m)
+    options.track_sigma_up_m = 2.0 * float(sigma_m)
 
 
 # The core's field names -> the files' column names (docs/calibration.md).

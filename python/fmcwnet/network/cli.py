@@ -23,6 +23,8 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("--frame-period-s", type=float, default=0.5, metavar="P", help="frame period (default 0.5)")
     p.add_argument("--intruders", type=int, default=2, metavar="N", help="intruder drones (default 2)")
     p.add_argument("--seed", type=int, default=1, metavar="S", help="random seed (default 1)")
+    p.add_argument("--gnss-sigma-m", type=float, metavar="S",
+                   help="the friend's GNSS log: horizontal noise, up twice it (default 1; ~0.02 for RTK)")
     p.add_argument("--radar", metavar="RADAR.json",
                    help="every radar's preset (default: the bundled network preset, data/radars/network.json)")
     p.add_argument("-o", "--output", required=True, metavar="DIR")
@@ -32,6 +34,8 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("-o", "--output", required=True, metavar="OUT")
     p.add_argument("--drone-track", metavar="GNSS.csv", help="the friend drone's own GNSS log (time_s + the sites' "
                                                              "coordinates): identifies its plots, absolute clocks")
+    p.add_argument("--drone-track-sigma-m", metavar="S", type=float,
+                   help="the GNSS log's horizontal accuracy, 1 sigma (up: twice it; default 2; RTK ~0.02)")
     p.add_argument("--method", choices=METHODS, default="music",
                    help="detector: music = MUSIC in each radar's estimator.mode (default), zoom = zoom mode, fft")
     p.add_argument("--dask", metavar="ADDRESS", help="run the radars on the Dask scheduler at ADDRESS (fmcwnet[dask])")
@@ -47,7 +51,7 @@ def _simulate_network(args: argparse.Namespace) -> int:
     from concurrent.futures import ProcessPoolExecutor
 
     from ..detection.radar import load_radar, preset_path
-    from .simulate import simulate_network
+    from .simulate import GNSS_SIGMA_M, simulate_network
 
     if args.seed < 0:
         raise InputError(f"must be >= 0, got {args.seed}", field="--seed")
@@ -58,6 +62,7 @@ def _simulate_network(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     with ProcessPoolExecutor(max_workers=2) as pool:
         summary = simulate_network(args.layout, args.output, radar, duration_s=args.duration_s,
+                                   gnss_sigma_m=GNSS_SIGMA_M if args.gnss_sigma_m is None else args.gnss_sigma_m,
                                    frame_period_s=args.frame_period_s, intruders=args.intruders, seed=args.seed,
                                    executor=pool)
     s = summary["scenario"]
@@ -82,8 +87,8 @@ def _network(args: argparse.Namespace) -> int:
     from ..executors import executor_for
     from .pipeline import run_network
 
-    kw = dict(drone_track=args.drone_track, method=args.method, progress=not args.no_progress,
-              register=not args.no_registration)
+    kw = dict(drone_track=args.drone_track, drone_track_sigma_m=args.drone_track_sigma_m, method=args.method,
+              progress=not args.no_progress, register=not args.no_registration)
     with executor_for(args.dask) as dask:
         if dask is not None:
             run = run_network(args.directory, args.output, executor=dask, **kw)

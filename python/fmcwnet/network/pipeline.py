@@ -142,15 +142,17 @@ def _fuse(sites: Sites, plots: PlotTable, corrections: Corrections, options: Fus
 
 
 def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional[PathLike] = None,
-                executor=None, method: str = "music", progress: bool = False, threads: Optional[int] = None,
+                drone_track_sigma_m: Optional[float] = None, executor=None, method: str = "music", progress: bool = False, threads: Optional[int] = None,
                 fusion_options: Optional[FusionOptions] = None, figure: bool = True,
                 register: bool = True) -> NetworkRun:
     """The chain on ``directory`` (``sites.csv`` with ``heading_deg``, ``<radar>.h5`` per radar;
     ``truth.json`` drawn on the map when present); writes :data:`OUTPUTS` into ``out_dir``.
+    ``drone_track_sigma_m``: its GNSS accuracy (the batch solve's track prior; default 2 m).
     ``threads``: the detector's per radar (default: 1 on an executor, else every core).
     ``register``: refine the friend calibration's norths on the other targets
     (:mod:`.registration`; the fused picture uses the combined norths)."""
     from ..calibration.batch_solve import calibrate_batch
+    from ..calibration.solve import check_calibration_flags
     from ..streaming import write_plot_rows
 
     src = Path(directory)
@@ -163,6 +165,10 @@ def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional
     for p in recordings:
         if not p.is_file():
             raise InputError("recording not found (one <radar>.h5 per radar of sites.csv)", source=p)
+    if drone_track_sigma_m is not None:
+        if drone_track is None:
+            raise InputError("only with --drone-track (the accuracy of its GNSS log)", field="--drone-track-sigma-m")
+        check_calibration_flags("batch", None, None, 0.0, drone_track_sigma_m)
     inputs = [sites_path, *recordings] + ([Path(drone_track)] if drone_track is not None else [])
     out = check_output_dir(out_dir, OUTPUTS, inputs, field="-o")  # checked before any work
     if out.exists() and out.resolve() == src.resolve():
@@ -186,7 +192,8 @@ def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional
 
     start = time.perf_counter()
     friend = friend_plots(plots, sites, track)
-    calibration = calibrate_batch(sites, plots.subset(friend).as_calibration_plots(), drone_track=track)
+    calibration = calibrate_batch(sites, plots.subset(friend).as_calibration_plots(), drone_track=track,
+                                  track_sigma_m=drone_track_sigma_m)
     used = np.flatnonzero(friend)[np.asarray(calibration.plot_status) == 0]
     votes = np.zeros(len(plots), bool)
     votes[used] = True

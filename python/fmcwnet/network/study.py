@@ -30,7 +30,7 @@ import shutil
 import sys
 import time
 from pathlib import Path
-from typing import Any, Dict, List, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -66,21 +66,26 @@ def _truths(truth: Dict[str, Any]):
 
 
 def run_case(layout: str, seed: int, duration_s: float, frame_period_s: float, radar_path: str, work: Path,
-             executor=None, threads: int = 0) -> Tuple[Dict[str, Any], Any]:
-    """One layout and seed: the chain's corrections against the truth and the three fused pictures'
-    scores (a JSON-able dict), and the chain's :class:`~fmcwnet.network.pipeline.NetworkRun`."""
+             executor=None, threads: int = 0, gnss_sigma_m: Optional[float] = None) -> Tuple[Dict[str, Any], Any]:
+    """One layout and seed: the chain's corrections against the truth and the fused pictures'
+    scores (a JSON-able dict), and the chain's :class:`~fmcwnet.network.pipeline.NetworkRun`.
+    ``gnss_sigma_m``: the friend's GNSS log noise (default the simulator's)."""
     from ..detection.radar import load_radar
     from .fusion import Corrections
     from .pipeline import _fuse, run_network
     from .scoring import score_tracks
-    from .simulate import simulate_network
+    from .simulate import GNSS_SIGMA_M, simulate_network
 
     sim, out = work / "sim", work / "out"
+    gnss_sigma_m = GNSS_SIGMA_M if gnss_sigma_m is None else gnss_sigma_m
     start = time.perf_counter()
     simulate_network(layout_spec(layout), sim, load_radar(radar_path), duration_s=duration_s,
-                     frame_period_s=frame_period_s, intruders=2, seed=seed, executor=executor)
+                     frame_period_s=frame_period_s, intruders=2, seed=seed, gnss_sigma_m=gnss_sigma_m,
+                     executor=executor)
     simulate_s = time.perf_counter() - start
-    run = run_network(sim, out, drone_track=sim / "friend_gnss.csv", executor=executor, threads=threads, figure=False)
+    # The field team knows its receiver: the calibration's track prior is the simulated GNSS noise.
+    run = run_network(sim, out, drone_track=sim / "friend_gnss.csv", drone_track_sigma_m=gnss_sigma_m,
+                      executor=executor, threads=threads, figure=False)
     truth = json.loads((sim / "truth.json").read_text())
     bias = np.radians([r["bias_deg"] for r in truth["radars"]])
     clock = np.asarray([r["clock_offset_s"] for r in truth["radars"]])
@@ -90,7 +95,8 @@ def run_case(layout: str, seed: int, duration_s: float, frame_period_s: float, r
     true_clocks = _fuse(run.sites, run.plots, Corrections(reg.correction_rad, clock, np.zeros(len(bias)),
                                                           reg.correction_std_rad), run.options, False)
     friend, intruders = _truths(truth)
-    case: Dict[str, Any] = {"layout": layout, "seed": seed, "duration_s": duration_s, "simulate_s": simulate_s,
+    case: Dict[str, Any] = {"layout": layout, "seed": seed, "duration_s": duration_s, "gnss_sigma_m": gnss_sigma_m,
+                            "simulate_s": simulate_s,
                             "stages_s": dict(run.stages), "recording_s": run.recording_s}
     cal = run.calibration
     case["radars"] = [{"radar": r, "bias_deg": math.degrees(cal.bias_rad[i]), "std_deg": math.degrees(cal.std_rad[i]),
@@ -178,9 +184,10 @@ def summarize(cases: Sequence[Dict[str, Any]]) -> str:
 
 
 def _study_case(layout: str, seed: int, duration_s: float, frame_period_s: float, radar_path: str,
-                work: str) -> Dict[str, Any]:
+                work: str, gnss_sigma_m: Optional[float]) -> Dict[str, Any]:
     """One case on one core (a worker of the study's pool): the scores; the recordings removed."""
-    case, _ = run_case(layout, seed, duration_s, frame_period_s, radar_path, Path(work), threads=1)
+    case, _ = run_case(layout, seed, duration_s, frame_period_s, radar_path, Path(work), threads=1,
+                       gnss_sigma_m=gnss_sigma_m)
     shutil.rmtree(Path(work) / "sim", ignore_errors=True)  # the recordings are large
     return case
 
@@ -196,6 +203,7 @@ def main(argv: Sequence[str] = None) -> int:
     p.add_argument("--frame-period-s", type=float, default=0.5)
     p.add_argument("--radar", help="every radar's preset (default: the bundled network preset)")
     p.add_argument("--workers", type=int, default=2, help="cases run at once, one core each (default 2)")
+    p.add_argument("--gnss-sigma-m", type=float, help="the friend's GNSS log noise (default the simulator's, 1 m)")
     p.add_argument("-o", "--output", required=True)
     args = p.parse_args(argv)
     if args.radar is None:
@@ -209,7 +217,8 @@ def main(argv: Sequence[str] = None) -> int:
     start = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         futures = {pool.submit(_study_case, layout, seed, args.duration_s, args.frame_period_s, args.radar,
-                               os.fspath(out / f"{layout}-{seed}")): (layout, seed) for layout, seed in todo}
+                               os.fspath(out / f"{layout}-{seed}"), args.gnss_sigma_m): (layout, seed)
+                   for layout, seed in todo}
         for future in as_completed(futures):  # each finished case saved at once: an interrupted study keeps them
             case = future.result()
             cases.append(case)
