@@ -97,6 +97,11 @@ def test_sector_radars_are_planned_for(tmp_path):
     assert np.all(sector.route.plots <= omni.route.plots)
     for x in sector.route.stretches:
         _check_stretch(sector, sites, x, sector.height_m, heading, fov)
+    # the figure draws the sectors planned for, and the plan carries them
+    from fmcwnet.calibration.route_planning.figure import route_plan_figure
+
+    assert np.allclose(sector.heading_rad, heading) and np.allclose(sector.fov_rad, fov)
+    assert route_plan_figure(tmp_path / "route.png", sector).stat().st_size > 10000
 
 
 def _omni(tmp_path, enu):

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..plotting import _draw_sites, _figure, _save
 from .results import P99_SIGMAS, PAPER_FLIGHT_S, RoutePlan
+from .search import in_sector
 
 __all__ = ["route_plan_figure"]
 
@@ -30,7 +31,8 @@ def _draw_loop(ax, loop: np.ndarray, color: str, style: str, label: str) -> None
 
 def route_plan_figure(path: PathLike, plan: RoutePlan, inputs: Sequence[Optional[PathLike]] = ()) -> Path:
     """Three panels for a :class:`~fmcwnet.calibration.RoutePlan`: map (radars, detection
-    circles, common coverage shaded, one lap of the planned route with its direction and start,
+    circles or, for sector radars, sectors; common coverage shaded: within every radar's range and
+    field of view, one lap of the planned route with its direction and start,
     the comparison route dashed); the bias bound per radar at the flight length; the worst radar's
     bound against flight time (1/sqrt(T)) with the target at 1 sigma and at 99 % (2.576 sigma)."""
     fig = _figure(17.0, 5.6)
@@ -40,12 +42,22 @@ def route_plan_figure(path: PathLike, plan: RoutePlan, inputs: Sequence[Optional
     lo = enu[:, :2].min(axis=0) - 0.25 * det
     hi = enu[:, :2].max(axis=0) + 0.25 * det
     e, n = np.meshgrid(np.linspace(lo[0], hi[0], 240), np.linspace(lo[1], hi[1], 240))
-    margin = det - np.max(np.hypot(e[None] - enu[:, 0, None, None], n[None] - enu[:, 1, None, None]), axis=0)
+    de, dn = e[None] - enu[:, 0, None, None], n[None] - enu[:, 1, None, None]  # (radars, rows, cols)
+    margin = det - np.max(np.hypot(de, dn), axis=0)
+    if plan.heading_rad is not None and np.any(np.isfinite(plan.fov_rad)):  # sectors: outside = not covered
+        az = np.arctan2(de, dn).reshape(len(enu), -1).T  # (points, radars), frame azimuth
+        margin = np.where(np.all(in_sector(plan, az), axis=1).reshape(e.shape), margin, -1.0)
     ax_map.contourf(e, n, margin, levels=[0.0, np.inf], colors=["#dff0d8"])
     ax_map.contour(e, n, margin, levels=[0.0], colors=["#5cb85c"], linewidths=0.8)
-    t = np.linspace(0.0, 2.0 * np.pi, 361)
-    for x, y in enu[:, :2]:
-        ax_map.plot(x + det * np.cos(t), y + det * np.sin(t), color="0.8", lw=0.7)
+    for i, (x, y) in enumerate(enu[:, :2]):
+        sector = plan.fov_rad is not None and math.isfinite(plan.fov_rad[i])
+        if sector:  # boresight from true north: frame azimuth = heading + north offset
+            h = plan.heading_rad[i] + plan.north_offset_rad[i]
+            t = np.linspace(h - 0.5 * plan.fov_rad[i], h + 0.5 * plan.fov_rad[i], 91)
+            ax_map.plot(np.r_[x, x + det * np.sin(t), x], np.r_[y, y + det * np.cos(t), y], color="0.7", lw=0.7)
+        else:
+            t = np.linspace(0.0, 2.0 * np.pi, 361)
+            ax_map.plot(x + det * np.cos(t), y + det * np.sin(t), color="0.8", lw=0.7)
     routes = [(plan.route, "C0", "-")] + ([(plan.compare, "C1", "--")] if plan.compare is not None else [])
     for r, color, style in routes:
         lap = float(np.sum(np.linalg.norm(np.diff(r.loop_en_m, axis=0), axis=1)))

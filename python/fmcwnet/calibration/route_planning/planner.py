@@ -218,7 +218,8 @@ def plan_route(sites: Union[Sites, PathLike], *, max_length_m: float = DEFAULT_L
                      min_radial_speed_mps=setup.min_radial_speed_mps, min_distance_m=setup.min_distance_m,
                      turn_window_s=setup.turn_window_s, fit=tuple(t for t in FIT_TERMS if t in fit),
                      candidates=candidates, feasible=feasible, rejected=rejected,
-                     elapsed_s=time.perf_counter() - start, sources=[] if s.source is None else [s.source])
+                     elapsed_s=time.perf_counter() - start, sources=[] if s.source is None else [s.source],
+                     north_offset_rad=setup.north_offset_rad, heading_rad=setup.heading_rad, fov_rad=setup.fov_rad)
 
 
 def shortest_plan(sites: Union[Sites, PathLike], *, sigmas: float = 1.0, max_plans: int = 6,

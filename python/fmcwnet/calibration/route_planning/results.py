@@ -104,6 +104,10 @@ class RoutePlan:
     elapsed_s: float
     sources: List[str] = field(default_factory=list)
     waypoints_height_m: Optional[np.ndarray] = None  # (k,) ellipsoidal, geodetic sites only
+    # The sectors planned for (per radar, NaN = omnidirectional) and the sites' north offsets
+    north_offset_rad: Optional[np.ndarray] = None
+    heading_rad: Optional[np.ndarray] = None
+    fov_rad: Optional[np.ndarray] = None
 
     # The planned route's main figures, as attributes of the plan.
     @property
