@@ -49,10 +49,13 @@ void validate(const BatchOptions& o) {
                      "must be >= 0 (0 = Gaussian)");
   FMCWNET_REQUIRE_AT(positive(o.gate_sigma), "options", InvalidInput::kNoIndex, "gate_sigma",
                      "must be positive");
-  FMCWNET_REQUIRE_AT(positive(o.track_sigma_m), "options", InvalidInput::kNoIndex, "track_sigma_m",
-                     "must be positive");
-  FMCWNET_REQUIRE_AT(positive(o.track_sigma_up_m), "options", InvalidInput::kNoIndex,
-                     "track_sigma_up_m", "must be positive");
+  // A GNSS fix's accuracy: from RTK's millimetres to a poor fix's kilometres (1/sigma^2 weights
+  // stay finite).
+  auto gnss_sigma = [](double s) { return std::isfinite(s) && s >= 1e-3 && s <= 1e4; };
+  FMCWNET_REQUIRE_AT(gnss_sigma(o.track_sigma_m), "options", InvalidInput::kNoIndex,
+                     "track_sigma_m", "must be in [0.001, 10000] m");
+  FMCWNET_REQUIRE_AT(gnss_sigma(o.track_sigma_up_m), "options", InvalidInput::kNoIndex,
+                     "track_sigma_up_m", "must be in [0.001, 10000] m");
   FMCWNET_REQUIRE_AT(o.warn_probability > 0 && o.warn_probability < 1, "options",
                      InvalidInput::kNoIndex, "warn_probability", "must be in (0, 1)");
   FMCWNET_REQUIRE_AT(positive(o.separation_radial_speed_mps), "options", InvalidInput::kNoIndex,
@@ -422,18 +425,13 @@ class Solver {
       if (status_[n] == PlotStatus::outside_track) ++r.rejected_outside_track;
       if (status_[n] != PlotStatus::used) continue;
       ++r.plots_used;
-      {  // radial speed of the fitted trajectory at the plot's true time
-        const double t = pl.time_s + state_.clock_s(pl.radar);
-        const Eigen::Vector2d d2 = state_.trajectory.position(t) - sites_[pl.radar].enu_m.head<2>();
-        const double up =
-            std::isfinite(state_.height_m) ? state_.height_m - sites_[pl.radar].enu_m.z() : 0.0;
-        const double rate =
-            d2.dot(state_.trajectory.velocity(t)) / std::max(std::hypot(d2.norm(), up), 1e-9);
-        r.min_radial_speed_mps =
-            std::isnan(r.min_radial_speed_mps) ? rate : std::min(r.min_radial_speed_mps, rate);
-        r.max_radial_speed_mps =
-            std::isnan(r.max_radial_speed_mps) ? rate : std::max(r.max_radial_speed_mps, rate);
-      }
+      // The range rate of the fitted trajectory at the plot, as the model predicts it (eq. (5) mode
+      // and site offsets included).
+      const double rate = evaluate_plot(model_, state_, pl).range_rate;
+      r.min_radial_speed_mps =
+          std::isnan(r.min_radial_speed_mps) ? rate : std::min(r.min_radial_speed_mps, rate);
+      r.max_radial_speed_mps =
+          std::isnan(r.max_radial_speed_mps) ? rate : std::max(r.max_radial_speed_mps, rate);
       zr[pl.radar].push_back(res_r_[n] / sigma_r_(pl.radar));
       za[pl.radar].push_back(res_a_[n] / sigma_a_(pl.radar));
       lev[pl.radar] += leverage[2 * n] + leverage[2 * n + 1];

@@ -94,6 +94,7 @@ PlotRows evaluate_plot(const Model& model, const State& state, const Plot& plot)
   }
   range += state.range_bias_m(i);
   rows.r[0] = plot.range_m - range;
+  rows.range_rate = dr_de * v(0) + dr_dn * v(1);
   for (int j = 0; j < 4; ++j) {
     rows.jb[0][2 * j] = dr_de * b.w[j];
     rows.jb[0][2 * j + 1] = dr_dn * b.w[j];

@@ -6,8 +6,8 @@
 
 #include <vector>
 
-#include "fmcwnet/calibration/batch.hpp"
 #include "calibration/batch_normal_equations.hpp"
+#include "fmcwnet/calibration/batch.hpp"
 
 namespace fmcwnet::calibration::batch_detail {
 
@@ -61,6 +61,9 @@ struct PlotRows {
   int gi[2][5] = {};
   double jg[2][5] = {};
   int ng[2] = {0, 0};
+  // d(predicted range)/dt at the plot's true time: what a clock offset trades against a range bias
+  // (the clock's Jacobian), in every height mode
+  double range_rate = 0.0;
 };
 
 PlotRows evaluate_plot(const Model& model, const State& state, const Plot& plot);

@@ -65,8 +65,8 @@ struct BatchOptions {
 
   // Consistency check: warn when a chi-square exceeds its quantile at 1 - warn_probability.
   double warn_probability = 1e-4;
-  // Warn for a radar whose clock offset and range bias are both fitted when the friend neither
-  // approached nor receded from it at this radial speed (Nowak 2019, section 3, point 4: also the
+  // Warn for a radar whose clock offset and range bias are both fitted when the friend was not
+  // both approached and receded from at this radial speed (Nowak 2019, section 3, point 4: also the
   // route planner's criterion): with a near-constant radial speed the two trade against each other
   // (range + speed * clock), and range errors below the noise model's reach move them, and the
   // bias with them, by more than their standard errors.

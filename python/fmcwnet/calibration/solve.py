@@ -120,11 +120,14 @@ def check_calibration_flags(method: str, assumed_elevation_rad: Optional[float],
         raise InputError(exc.reason, field=CALIBRATE_FLAGS.get(exc.field or "", exc.field)) from None
 
 
+GNSS_UP_RATIO = 2.0  # a GNSS fix's vertical error against its horizontal (BatchOptions' own 4 m / 2 m)
+
+
 def set_track_sigma(options: "_core.BatchOptions", sigma_m: float) -> None:
     """The drone track prior of ``options`` from the GNSS receiver's horizontal accuracy
-    ``sigma_m`` (1 sigma): east and north, and twice it up (BatchOptions' own 2 m / 4 m)."""
+    ``sigma_m`` (1 sigma): east and north, and :data:`GNSS_UP_RATIO` times it up."""
     options.track_sigma_m = float(sigma_m)
-    options.track_sigma_up_m = 2.0 * float(sigma_m)
+    options.track_sigma_up_m = GNSS_UP_RATIO * float(sigma_m)
 
 
 # The core's field names -> the files' column names (docs/calibration.md).

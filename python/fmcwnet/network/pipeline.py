@@ -155,6 +155,10 @@ def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional
     from ..calibration.solve import check_calibration_flags
     from ..streaming import write_plot_rows
 
+    if drone_track_sigma_m is not None:
+        if drone_track is None:
+            raise InputError("only with --drone-track (the accuracy of its GNSS log)", field="--drone-track-sigma-m")
+        check_calibration_flags("batch", None, None, 0.0, drone_track_sigma_m)
     src = Path(directory)
     sites_path = src / "sites.csv"
     sites = read_sites(sites_path)
@@ -165,10 +169,6 @@ def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional
     for p in recordings:
         if not p.is_file():
             raise InputError("recording not found (one <radar>.h5 per radar of sites.csv)", source=p)
-    if drone_track_sigma_m is not None:
-        if drone_track is None:
-            raise InputError("only with --drone-track (the accuracy of its GNSS log)", field="--drone-track-sigma-m")
-        check_calibration_flags("batch", None, None, 0.0, drone_track_sigma_m)
     inputs = [sites_path, *recordings] + ([Path(drone_track)] if drone_track is not None else [])
     out = check_output_dir(out_dir, OUTPUTS, inputs, field="-o")  # checked before any work
     if out.exists() and out.resolve() == src.resolve():

@@ -66,14 +66,23 @@ def _simulate_radar(scenario: NetworkScenario, radar_doc: Dict[str, Any], i: int
     return {"radar": scenario.radar[i], "frames": frames, "frames_with_targets": seen_frames}
 
 
-GNSS_SIGMA_M = 1.0  # the friend's own GNSS log: east and north noise (standard deviation); up twice it
+GNSS_SIGMA_M = 1.0  # the friend's own GNSS log: east and north noise (standard deviation); up GNSS_UP_RATIO x
 GNSS_PERIOD_S = 1.0
+
+
+def check_gnss_sigma(sigma_m: Any) -> float:
+    """A simulated GNSS log's horizontal noise: in (0, 100] m (InputError naming --gnss-sigma-m)."""
+    if not (isinstance(sigma_m, (int, float)) and math.isfinite(sigma_m) and 0 < sigma_m <= 100):
+        raise InputError(f"must be in (0, 100] m, got {sigma_m!r}", field="--gnss-sigma-m")
+    return float(sigma_m)
 
 
 def _write_gnss_log(path: Path, scenario: NetworkScenario, span_s: float, seed: int, sigma_m: float) -> None:
     """The friend drone's GNSS log (true time, ENU with white GNSS noise of ``sigma_m`` east and
-    north, twice it up): ``--drone-track`` of ``network``. The same seed draws the same unit noise
-    at any ``sigma_m``."""
+    north, GNSS_UP_RATIO times it up): ``--drone-track`` of ``network``. The same seed draws the
+    same unit noise at any ``sigma_m``."""
+    from ..calibration.solve import GNSS_UP_RATIO
+
     import csv
 
     from ..outputs import atomic_write
@@ -84,7 +93,7 @@ def _write_gnss_log(path: Path, scenario: NetworkScenario, span_s: float, seed: 
         w = csv.writer(fh)
         w.writerow(["time_s", "east_m", "north_m", "up_m"])
         for t in times:
-            p = scenario.friend.state(float(t))[0] + rng.standard_normal(3) * (sigma_m, sigma_m, 2.0 * sigma_m)
+            p = scenario.friend.state(float(t))[0] + rng.standard_normal(3) * (sigma_m, sigma_m, GNSS_UP_RATIO * sigma_m)
             w.writerow([f"{t:.3f}", *(f"{x:.3f}" for x in p)])
 
 
@@ -103,8 +112,7 @@ def simulate_network(layout: PathLike, out_dir: PathLike, radar: Radar, *, durat
                          field="--frame-period-s")
     if duration_s is not None and not (math.isfinite(duration_s) and duration_s > 0):
         raise InputError(f"must be positive, got {duration_s!r}", field="--duration-s")
-    if not (isinstance(gnss_sigma_m, (int, float)) and math.isfinite(gnss_sigma_m) and 0 < gnss_sigma_m <= 100):
-        raise InputError(f"must be in (0, 100] m, got {gnss_sigma_m!r}", field="--gnss-sigma-m")
+    gnss_sigma_m = check_gnss_sigma(gnss_sigma_m)
     if isinstance(intruders, bool) or not isinstance(intruders, int) or not 0 <= intruders <= 20:
         raise InputError(f"must be an integer in 0 .. 20, got {intruders!r}", field="--intruders")
     scenario = draw_network(layout, intruders=intruders, seed=seed, duration_s=duration_s, waveform=w,
@@ -127,6 +135,6 @@ def simulate_network(layout: PathLike, out_dir: PathLike, radar: Radar, *, durat
                 fov_rad=scenario.fov_rad)
     times = np.arange(0.0, span + 1e-9, TRUTH_STEP_S)
     write_json(out / "truth.json", truth_document(scenario, times))
-    _write_gnss_log(out / "friend_gnss.csv", scenario, span, seed, float(gnss_sigma_m))
+    _write_gnss_log(out / "friend_gnss.csv", scenario, span, seed, gnss_sigma_m)
     return {"radars": summary, "frames": frames, "duration_s": span, "paths": [os.fspath(p) for p in paths],
             "scenario": scenario}

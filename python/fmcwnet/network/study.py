@@ -210,6 +210,10 @@ def main(argv: Sequence[str] = None) -> int:
         from ..detection.radar import preset_path
 
         args.radar = preset_path("network")
+    if args.gnss_sigma_m is not None:  # checked before any work (a worker's error would be a traceback)
+        from .simulate import check_gnss_sigma
+
+        check_gnss_sigma(args.gnss_sigma_m)
     out = Path(args.output)
     out.mkdir(parents=True, exist_ok=True)
     todo = [(layout, seed) for seed in _seeds(args.seeds) for layout in args.layouts.split(",")]
@@ -235,4 +239,10 @@ def main(argv: Sequence[str] = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from ..errors import InputError
+
+    try:
+        sys.exit(main())
+    except InputError as exc:  # bad input: one line, exit 2 (as the fmcwnet command line)
+        print(f"python -m fmcwnet.network.study: error: {exc}", file=sys.stderr)
+        sys.exit(2)

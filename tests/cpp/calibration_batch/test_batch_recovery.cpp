@@ -41,10 +41,13 @@ TEST(BatchRecovery, NoiseFreeRecoversEveryParameterExactly) {
   const auto sites = batch_test::with_sigma(ff.sites, 1e-4, 1e-7);
   const fc::BatchResult r = fc::calibrate_batch(sites, ff.plots, estimate_all());
   ASSERT_TRUE(r.converged);
-  // The one straight leg only recedes from R1 and approaches R3: their clock-offset / range-bias
-  // separation is warned (BatchRobust.WarnsWhere...); nothing else (noise-free data).
-  for (const std::string& w : r.warnings)
-    EXPECT_NE(w.find("not both approached and receded"), std::string::npos) << w;
+  // The one straight leg only recedes from R1 and approaches R3: exactly their clock-offset /
+  // range-bias separation is warned (BatchRobust.WarnsWhere...), nothing else (noise-free data).
+  ASSERT_EQ(r.warnings.size(), 2u);
+  EXPECT_EQ(r.warnings[0].rfind("radar R1: the friend was not both approached and receded", 0), 0u)
+      << r.warnings[0];
+  EXPECT_EQ(r.warnings[1].rfind("radar R3: the friend was not both approached and receded", 0), 0u)
+      << r.warnings[1];
   EXPECT_NEAR(r.drone_height_m, ff.drone_height_m, 1e-4);
   for (int i = 0; i < 4; ++i) {
     const fc::RadarCalibration& x = r.radars[i];

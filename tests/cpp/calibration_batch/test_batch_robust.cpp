@@ -152,9 +152,12 @@ TEST(BatchRobust, WarnsWhereClockOffsetAndRangeBiasAreNotSeparable) {
   int warned = 0;
   for (std::size_t i = 0; i < straight.sites.size(); ++i) {
     const fc::RadarSite& s = straight.sites[i];
-    double lo = 1e9, hi = -1e9;  // radial speed along the leg, every 1 % of it
-    for (int k = 0; k <= 100; ++k) {
-      const Eigen::Vector2d p = a + (b - a) * (k / 100.0);
+    // the true range rate at each used plot's time (constant speed from the leg's start)
+    double lo = 1e9, hi = -1e9;
+    for (std::size_t k = 0; k < leg.plots.size(); ++k) {
+      const fc::Plot& pl = leg.plots[k];
+      if (pl.radar != static_cast<int>(i) || r.plot_status[k] != fc::PlotStatus::used) continue;
+      const Eigen::Vector2d p = a + v * pl.time_s;
       const Eigen::Vector3d d(p.x() - s.enu_m.x(), p.y() - s.enu_m.y(),
                               straight.height_m - s.enu_m.z());
       const double rate = d.head<2>().dot(v) / d.norm();
@@ -162,8 +165,10 @@ TEST(BatchRobust, WarnsWhereClockOffsetAndRangeBiasAreNotSeparable) {
       hi = std::max(hi, rate);
     }
     const fc::RadarCalibration& c = r.radars[i];
-    EXPECT_GE(c.min_radial_speed_mps, lo - 0.5) << s.id;
-    EXPECT_LE(c.max_radial_speed_mps, hi + 0.5) << s.id;
+    // The fitted trajectory's extremes: they fall at the leg's ends, where the spline's velocity
+    // rests on one side's plots (1 m, 1 deg at 1 Hz, 1 s knots): measured 0.16-0.42 m/s off.
+    EXPECT_NEAR(c.min_radial_speed_mps, lo, 0.5) << s.id;
+    EXPECT_NEAR(c.max_radial_speed_mps, hi, 0.5) << s.id;
     const double sep = o.separation_radial_speed_mps;
     const bool separable = lo <= -sep && hi >= sep;
     warned += !separable;

@@ -27,9 +27,10 @@ _TRUTH_STEP_S = 0.5  # true-trajectory samples handed to crb (knots every 1 s)
 _CHUNK = 48  # candidates per executor task (~0.1 s of work)
 _SEEDS = 3  # best candidates refined per round
 _ROUNDS = 2  # refinement rounds (the local step halves each round)
-# Where no candidate centred on the sites meets every criterion (a radar at the centroid breaks the
-# distance rule on every centred loop), the best _SHIFTED_SHAPES of them are tried again with their
-# centre moved by these fractions of the network scale, east and north.
+# Where no candidate of the coarse grid meets every criterion (a radar at the centroid breaks the
+# distance rule on every loop centred near it), its best _SHIFTED_SHAPES are tried again with their
+# centre moved by these fractions of the network scale, east and north, before the rounds (which
+# then refine around the best of all).
 _CENTRE_SHIFTS = (-0.5, -0.25, 0.0, 0.25, 0.5)
 _SHIFTED_SHAPES = 16
 
@@ -324,10 +325,10 @@ def _ranking(res: np.ndarray) -> np.ndarray:
 # --- the search ------------------------------------------------------------------------------------
 
 def search(setup: SearchSetup, executor) -> Tuple[str, np.ndarray, int, int, Dict[str, int]]:
-    """Coarse grid of every family (where none meets every criterion, its best shapes again with
-    the centre moved, :data:`_CENTRE_SHIFTS`), then ``_ROUNDS`` rounds of a local grid (+-step, halving)
+    """Coarse grid of every family, then ``_ROUNDS`` rounds of a local grid (+-step, halving)
     around the ``_SEEDS`` best candidates (:func:`_ranking`: where none meets every criterion, the
-    ones breaking them least). Ties: the earlier candidate (deterministic). Returns (family, best
+    ones breaking them least); where no coarse candidate meets them, the best shapes with the
+    centre moved (:data:`_CENTRE_SHIFTS`) before the rounds. Ties: the earlier candidate (deterministic). Returns (family, best
     parameters, candidates, feasible, rejections per reason); the best is returned even when no
     candidate meets every criterion (feasible = 0)."""
     seen: Dict[Tuple[str, Tuple[float, ...]], int] = {}
@@ -354,9 +355,22 @@ def search(setup: SearchSetup, executor) -> Tuple[str, np.ndarray, int, int, Dic
         return _search_rounds(setup, run, seen, fams, params, results)
 
 
+def _refine(run, fams, params, results) -> None:
+    """``_ROUNDS`` rounds of a local grid (+-step, halving) around the ``_SEEDS`` best so far."""
+    for round_ in range(_ROUNDS):
+        res = np.vstack(results)
+        for k in [int(i) for i in _ranking(res)[:_SEEDS] if np.isfinite(res[i, 1])]:
+            family = fams[k]
+            steps = np.asarray(FAMILIES[family]["step"]) / 2 ** round_
+            offsets = itertools.product(*[(-s, 0.0, s) if s > 0 else (0.0,) for s in steps])
+            run(family, [tuple(params[k] + np.asarray(o)) for o in offsets])
+
+
 def _search_rounds(setup, run, seen, fams, params, results):
-    """The body of :func:`search`: the coarse grids (moved off the centroid where none of them
-    meets every criterion), then the refinement rounds."""
+    """The body of :func:`search`: the coarse grids (where none meets every criterion, their best
+    shapes again moved off the centroid), then the refinement rounds. The move only widens the
+    search where the coarse grid has no feasible candidate: it cannot change a layout's result
+    otherwise."""
     for family, spec in FAMILIES.items():
         run(family, list(itertools.product(*spec["grid"])))
     res = np.vstack(results)
@@ -371,13 +385,7 @@ def _search_rounds(setup, run, seen, fams, params, results):
                 p[north] += dn
                 grid.append(tuple(p))
             run(fams[k], grid)
-    for round_ in range(_ROUNDS):
-        res = np.vstack(results)
-        for k in [int(i) for i in _ranking(res)[:_SEEDS] if np.isfinite(res[i, 1])]:
-            family = fams[k]
-            steps = np.asarray(FAMILIES[family]["step"]) / 2 ** round_
-            offsets = itertools.product(*[(-s, 0.0, s) if s > 0 else (0.0,) for s in steps])
-            run(family, [tuple(params[k] + np.asarray(o)) for o in offsets])
+    _refine(run, fams, params, results)
     res = np.vstack(results)
     status = res[:, 0].astype(np.int64)
     rejected = {name: int(np.count_nonzero(status & (1 << b))) for b, (name, _) in enumerate(REASONS)}
