@@ -142,7 +142,8 @@ def _fuse(sites: Sites, plots: PlotTable, corrections: Corrections, options: Fus
 
 
 def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional[PathLike] = None,
-                drone_track_sigma_m: Optional[float] = None, executor=None, method: str = "music", progress: bool = False, threads: Optional[int] = None,
+                drone_track_sigma_m: Optional[float] = None, executor=None, method: str = "music",
+                progress: bool = False, threads: Optional[int] = None,
                 fusion_options: Optional[FusionOptions] = None, figure: bool = True,
                 register: bool = True) -> NetworkRun:
     """The chain on ``directory`` (``sites.csv`` with ``heading_deg``, ``<radar>.h5`` per radar;
