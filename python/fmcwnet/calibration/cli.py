@@ -141,9 +141,8 @@ def _calibrate(args: argparse.Namespace) -> int:
     elevation = None if args.assumed_elevation_deg is None else math.radians(args.assumed_elevation_deg)
     site_sigma = 0.0 if args.site_sigma_m is None else args.site_sigma_m
     # The options' own checks (the core's, once) before reading anything: errors name the flag.
-    check_calibration_flags(args.method, elevation, args.drone_height_m, site_sigma, args.drone_track_sigma_m)
-    if args.drone_track_sigma_m is not None and args.drone_track is None:
-        raise InputError("only with --drone-track (the accuracy of its GNSS log)", field="--drone-track-sigma-m")
+    check_calibration_flags(args.method, elevation, args.drone_height_m, site_sigma, args.drone_track_sigma_m,
+                            args.drone_track)
     inputs = [args.sites, args.plots, args.truth, args.drone_track]
     check_distinct([("-o", args.output), ("--plot", args.plot)])
     if args.output is not None:  # refuse before the work, writing nothing

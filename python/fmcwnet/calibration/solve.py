@@ -98,10 +98,13 @@ CALIBRATE_FLAGS = {"assumed_elevation_rad": "--assumed-elevation-deg", "drone_he
 
 
 def check_calibration_flags(method: str, assumed_elevation_rad: Optional[float], drone_height_m: Optional[float],
-                            site_sigma_m: float, track_sigma_m: Optional[float] = None) -> None:
+                            site_sigma_m: float, track_sigma_m: Optional[float] = None,
+                            drone_track: Optional[Any] = None) -> None:
     """The command line's calibration settings through the core's own option checks
     (``CalibrationOptions.validate`` / ``BatchOptions.validate``), before any file is read; the
-    error names the flag."""
+    error names the flag. ``track_sigma_m`` (``--drone-track-sigma-m``) only with a ``drone_track``."""
+    if track_sigma_m is not None and drone_track is None:
+        raise InputError("only with --drone-track (the accuracy of its GNSS log)", field="--drone-track-sigma-m")
     try:
         if method == "paper":
             make_options(assumed_elevation_rad=assumed_elevation_rad, drone_height_m=drone_height_m,

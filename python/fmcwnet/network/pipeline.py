@@ -156,10 +156,7 @@ def run_network(directory: PathLike, out_dir: PathLike, *, drone_track: Optional
     from ..calibration.solve import check_calibration_flags
     from ..streaming import write_plot_rows
 
-    if drone_track_sigma_m is not None:
-        if drone_track is None:
-            raise InputError("only with --drone-track (the accuracy of its GNSS log)", field="--drone-track-sigma-m")
-        check_calibration_flags("batch", None, None, 0.0, drone_track_sigma_m)
+    check_calibration_flags("batch", None, None, 0.0, drone_track_sigma_m, drone_track)  # before any work
     src = Path(directory)
     sites_path = src / "sites.csv"
     sites = read_sites(sites_path)
