@@ -7,7 +7,7 @@ import argparse
 import inspect
 from typing import Callable
 
-__all__ = ["add_command", "add_scene", "add_seed"]
+__all__ = ["add_command", "add_dask", "add_scene", "add_seed"]
 
 
 def add_command(sub: "argparse._SubParsersAction", name: str, handler: Callable[[argparse.Namespace], int],
@@ -31,3 +31,12 @@ def add_scene(p: argparse.ArgumentParser, target_snr_db: float, clutter_snr_db: 
 def add_seed(p: argparse.ArgumentParser, help: str = "random seed (default 1)", metavar: str = "N") -> None:
     """``--seed N`` (default 1)."""
     p.add_argument("--seed", type=int, default=1, metavar=metavar, help=help)
+
+
+def add_dask(p: argparse.ArgumentParser, what: str) -> None:
+    """``--dask ADDRESS`` and ``--dask-timeout-s S`` (:func:`fmcwnet.executors.executor_for`)."""
+    from .executors import DASK_TIMEOUT_S
+
+    p.add_argument("--dask", metavar="ADDRESS", help=f"run {what} on the Dask scheduler at ADDRESS (fmcwnet[dask])")
+    p.add_argument("--dask-timeout-s", type=float, default=DASK_TIMEOUT_S, metavar="S",
+                   help=f"give up connecting to the scheduler after S seconds (default {DASK_TIMEOUT_S:g})")

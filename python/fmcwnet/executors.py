@@ -11,12 +11,17 @@ from __future__ import annotations
 
 import concurrent.futures
 import contextlib
+import math
+import socket
 import sys
 from typing import Any, Callable, Iterator, List, Optional, Sequence, Tuple
 
 from .errors import InputError
 
-__all__ = ["chunk_ranges", "map_ordered", "executor_for"]
+__all__ = ["chunk_ranges", "map_ordered", "executor_for", "check_dask_timeout", "DASK_TIMEOUT_S"]
+
+DASK_TIMEOUT_S = 30.0  # --dask-timeout-s: how long a scheduler is waited for
+PROBE_TIMEOUT_S = 2.0  # a scheduler's port that refuses (or a host that does not resolve) fails at once
 
 
 def chunk_ranges(total: int, chunk: int) -> List[Tuple[int, int]]:
@@ -70,21 +75,48 @@ def progress_bar(total: int, unit: str, desc: str, enabled: Optional[bool] = Non
         yield bar.update
 
 
+def check_dask_timeout(timeout_s: float) -> float:
+    """``--dask-timeout-s``: finite and > 0 (InputError naming the flag)."""
+    if not (math.isfinite(timeout_s) and timeout_s > 0):
+        raise InputError(f"must be > 0, got {timeout_s:g}", field="--dask-timeout-s")
+    return float(timeout_s)
+
+
+def _probe_scheduler(address: str) -> None:
+    """Fail at once where the scheduler's TCP port refuses or its host does not resolve (a Dask
+    Client would retry until its timeout); a silent port is left to the Client's timeout."""
+    scheme, _, rest = address.rpartition("://")
+    if scheme not in ("", "tcp", "tls"):
+        return
+    host, sep, port = rest.rpartition(":")
+    if not sep or not port.isdigit():
+        return
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=PROBE_TIMEOUT_S).close()
+    except (ConnectionRefusedError, socket.gaierror) as exc:
+        raise InputError(f"cannot reach the Dask scheduler at {address!r}: {exc}", field="--dask") from None
+    except OSError:  # a timeout or an unreachable route: the Client's own timeout decides
+        return
+
+
 @contextlib.contextmanager
-def executor_for(dask_address: Optional[str], *, timeout_s: float = 30.0
+def executor_for(dask_address: Optional[str], *, timeout_s: float = DASK_TIMEOUT_S
                  ) -> Iterator[Optional[concurrent.futures.Executor]]:
     """``None`` for no address (run here), else an executor on the Dask scheduler at the address.
 
     Raises :class:`~fmcwnet.InputError` (field ``--dask``) when Dask is not installed (the
-    optional extra ``fmcwnet[dask]``) or the scheduler cannot be reached within ``timeout_s``.
+    optional extra ``fmcwnet[dask]``) or the scheduler cannot be reached within ``timeout_s``
+    (at once where its port refuses the connection).
     """
     if dask_address is None:
         yield None
         return
+    timeout_s = check_dask_timeout(timeout_s)
     try:
         from dask.distributed import Client
     except ImportError:
         raise InputError("needs Dask: pip install 'fmcwnet[dask]'", field="--dask") from None
+    _probe_scheduler(dask_address)
     try:
         client = Client(dask_address, timeout=timeout_s)
     except (OSError, TimeoutError, ValueError) as exc:

@@ -156,44 +156,76 @@ def _parse_float(cell: str, path: PathLike, row: int, field: str) -> float:
 MAX_JSON_INT_DIGITS = 18  # every JSON integer fits an int64; a longer one is refused, not overflowed
 
 
-def _json_int(path: PathLike):
-    def parse(text: str) -> int:
-        if len(text.lstrip("-")) > MAX_JSON_INT_DIGITS:
-            raise InputError(f"integer with {len(text.lstrip('-'))} digits is out of range (at most "
-                             f"{MAX_JSON_INT_DIGITS})", source=path)
+class _Refused:
+    """A JSON number or constant that :func:`read_json` refuses, kept in the document until its
+    place (the field to name) is known."""
+
+    __slots__ = ("message",)
+
+    def __init__(self, message: str) -> None:
+        self.message = message
+
+
+def _first_refused(doc: Any) -> "tuple[str, _Refused] | None":
+    """The path (``radars[0].east_m``) and value of the first refused value in ``doc``, in document
+    order, or None (iterative: a deep document cannot exhaust the stack)."""
+    stack = [("", doc)]
+    while stack:
+        where, v = stack.pop()
+        if isinstance(v, _Refused):
+            return where, v
+        if isinstance(v, dict):
+            stack.extend((f"{where}.{k}" if where else str(k), x) for k, x in reversed(list(v.items())))
+        elif isinstance(v, list):
+            stack.extend((f"{where}[{i}]", x) for i, x in reversed(list(enumerate(v))))
+    return None
+
+
+def _json_parsers(refused: List[_Refused]) -> Dict[str, Any]:
+    """json.loads' hooks: every integer within int64, every number finite, no NaN/Infinity; what is
+    refused is recorded in ``refused`` and left in the document for :func:`read_json` to place."""
+    def refuse(message: str) -> _Refused:
+        r = _Refused(message)
+        refused.append(r)
+        return r
+
+    def parse_int(text: str) -> Any:
+        digits = len(text.lstrip("-"))
+        if digits > MAX_JSON_INT_DIGITS:
+            return refuse(f"integer with {digits} digits is out of range (at most {MAX_JSON_INT_DIGITS})")
         return int(text)
-    return parse
 
-
-def _json_float(path: PathLike):
-    def parse(text: str) -> float:
+    def parse_float(text: str) -> Any:
         x = float(text)
-        if not math.isfinite(x):
-            raise InputError(f"number {text[:40]!r} is out of the double range", source=path)
-        return x
-    return parse
+        return x if math.isfinite(x) else refuse(f"number {text[:40]!r} is out of the double range")
 
+    def parse_constant(name: str) -> Any:
+        return refuse(f"invalid JSON: {name} is not a JSON value (use null for a missing number)")
 
-def _json_constant(path: PathLike):
-    def parse(name: str) -> None:
-        raise InputError(f"invalid JSON: {name} is not a JSON value (use null for a missing number)", source=path)
-    return parse
+    return {"parse_int": parse_int, "parse_float": parse_float, "parse_constant": parse_constant}
 
 
 def read_json(path: PathLike) -> Any:
     """Read a strict JSON file (no NaN/Infinity, integers within int64, finite numbers); errors
-    name the file and the line."""
+    name the file and the line, or the field (``radars[0].east_m``) of a refused value."""
     with open_input(path) as fh:
         text = _read_all(fh, path)
     if not text.strip():
         raise InputError("empty file", source=path)
+    refused: List[_Refused] = []
     try:
-        return json.loads(text, parse_int=_json_int(path), parse_float=_json_float(path),
-                          parse_constant=_json_constant(path))
+        doc = json.loads(text, **_json_parsers(refused))
     except json.JSONDecodeError as exc:
         raise InputError(f"invalid JSON: {exc.msg} (line {exc.lineno}, column {exc.colno})", source=path) from None
     except RecursionError:
         raise InputError("invalid JSON: nested too deeply", source=path) from None
+    if refused:
+        found = _first_refused(doc)
+        if found is None:  # overwritten by a later duplicate key: still in the file
+            raise InputError(refused[0].message, source=path)
+        where, value = found
+        raise InputError(value.message, source=path, field=where or None)
+    return doc
 
 
 def _read_all(fh, path: PathLike) -> str:

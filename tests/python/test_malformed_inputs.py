@@ -151,7 +151,7 @@ def test_400_digit_json_number(tmp_path, run_cli, assert_one_line_error):
     text = SMALL_RADAR.read_text().replace('"rx": 2', '"rx": ' + "9" * 400)
     radar = _write(tmp_path / "RADAR.json", text)
     assert_one_line_error(run_cli("simulate-frame", "--radar", radar, "--target", "100,0,0", "-o", tmp_path / "c"),
-                          "RADAR.json", "400 digits")
+                          "RADAR.json", "waveform.rx", "400 digits")
 
 
 def test_json_nan_and_infinity_are_refused(tmp_path, run_cli, assert_one_line_error):
@@ -159,7 +159,33 @@ def test_json_nan_and_infinity_are_refused(tmp_path, run_cli, assert_one_line_er
         text = SMALL_RADAR.read_text().replace('"rx": 2', f'"rx": {token}')
         radar = _write(tmp_path / "RADAR.json", text)
         assert_one_line_error(run_cli("simulate-frame", "--radar", radar, "--target", "100,0,0",
-                                      "-o", tmp_path / "c"), "RADAR.json")
+                                      "-o", tmp_path / "c"), "RADAR.json", "waveform.rx")
+
+
+def test_json_nan_in_a_layout_names_its_field(tmp_path, run_cli, assert_one_line_error):
+    text = (DATA / "layouts" / "triangle.json").read_text()
+    doc = json.loads(text)
+    doc["radars"][1]["north_m"] = "@"
+    layout = _write(tmp_path / "layout.json", json.dumps(doc).replace('"@"', "NaN"))
+    proc = run_cli("simulate-flight", "--layout", layout, "-o", tmp_path / "out", timeout=60)
+    assert_one_line_error(proc, "layout.json", "radars[1].north_m", "NaN")
+    assert not (tmp_path / "out").exists()
+
+
+def test_read_json_places_the_first_refused_value(tmp_path):
+    from fmcwnet.files import read_json
+
+    path = _write(tmp_path / "doc.json", '{"a": [1, {"b": Infinity}], "c": NaN, "d": ' + "9" * 30 + "}")
+    with pytest.raises(InputError) as exc:
+        read_json(path)
+    assert exc.value.field == "a[1].b" and "Infinity" in str(exc.value)
+    top = _write(tmp_path / "top.json", "NaN")
+    with pytest.raises(InputError) as exc:
+        read_json(top)
+    assert exc.value.field is None and "NaN" in str(exc.value)
+    duplicate = _write(tmp_path / "dup.json", '{"a": NaN, "a": 1}')  # overwritten: still refused
+    with pytest.raises(InputError, match="NaN"):
+        read_json(duplicate)
 
 
 def _npy_header(header: bytes) -> bytes:

@@ -197,6 +197,19 @@ def test_network_refuses_its_recordings_directory_and_leaves_nothing_behind_a_ba
     assert not (tmp_path / "out").exists()
 
 
+def test_network_refuses_a_dask_scheduler_that_refuses_at_once(simulated, tmp_path):
+    """A --dask port that refuses the connection fails at once (not after --dask-timeout-s, here far
+    beyond the subprocess' own timeout), naming --dask; a bad --dask-timeout-s names itself."""
+    pytest.importorskip("distributed")
+    sim, _, _ = simulated
+    line = _fmcwnet_refused("network", sim, "-o", tmp_path / "out", "--no-progress", "--dask", "tcp://127.0.0.1:1",
+                            "--dask-timeout-s", "100000")
+    assert "--dask" in line and "127.0.0.1:1" in line, line
+    line = _fmcwnet_refused("network", sim, "-o", tmp_path / "out", "--dask-timeout-s", "0")
+    assert "--dask-timeout-s" in line, line
+    assert not (tmp_path / "out").exists()
+
+
 def test_simulate_network_finds_its_bundled_preset_from_any_folder(tmp_path, monkeypatch):
     """The default --radar is the network preset installed with the package, wherever the
     command runs (not only from the repository root)."""

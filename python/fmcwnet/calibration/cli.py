@@ -23,10 +23,13 @@ import math
 import sys
 from pathlib import Path
 
-from ..arguments import add_command
+from ..arguments import add_command, add_dask
 from ..errors import InputError
+from ..executors import check_dask_timeout
 from ..limits import check_seed
 from ..outputs import check_distinct, check_output, check_output_dir
+from .route_planning.planner import MIN_RADIAL_SPEED_MPS
+from .solve import DRONE_TRACK_SIGMA_M
 
 __all__ = ["register"]
 
@@ -40,7 +43,8 @@ _ROUTE_SETTINGS = (
     ("--sigma-azimuth-deg", None, "S", "azimuth noise where the sites give none (default 1.4, the paper's worst)"),
     ("--scan-rate-hz", None, "F", "scan rate of every radar (default 0.5, the paper's slowest)"),
     ("--target-deg", 0.1, "D", "target for the worst radar's 1-sigma bias bound (default 0.1)"),
-    ("--min-radial-speed-mps", 2.5, "V", "lowest |radial speed| toward any radar outside the turns (default 2.5)"),
+    ("--min-radial-speed-mps", MIN_RADIAL_SPEED_MPS, "V",
+     f"lowest |radial speed| toward any radar outside the turns (default {MIN_RADIAL_SPEED_MPS:g})"),
     ("--min-distance-m", 100.0, "D", "closest approach (default 100)"),
     ("--turn-window-s", 5.0, "S", "radial speed not checked this long around a turn (default 5)"),
 )
@@ -60,7 +64,7 @@ def register(sub: "argparse._SubParsersAction") -> None:
                    help="batch: the friend drone's GNSS log, time_s,lat_deg,lon_deg,height_m (or "
                         "time_s,east_m,north_m,up_m for ENU sites); clock offsets become absolute")
     p.add_argument("--drone-track-sigma-m", metavar="S", type=float,
-                   help="batch: the GNSS log's horizontal accuracy, 1 sigma (up: twice it; default 2, a drone's "
+                   help=f"batch: the GNSS log's horizontal accuracy, 1 sigma (up: twice it; default {DRONE_TRACK_SIGMA_M:g}, a drone's "
                         "single-frequency receiver ~1-2, RTK ~0.02): the clock offsets' precision follows it")
     p.add_argument("--fit", metavar="LIST",
                    help="batch: per-radar unknowns besides the bias, a comma list of clock,range-bias or none "
@@ -94,7 +98,7 @@ def register(sub: "argparse._SubParsersAction") -> None:
                    help="threads per chunk, 0 = all cores (default here; 1 per chunk with --dask)")
     p.add_argument("--chunk-runs", type=int, metavar="K",
                    help="runs per chunk (default: one chunk here, 64 chunks with --dask)")
-    _add_dask(p, "the chunks")
+    add_dask(p, "the chunks")
     p.add_argument("-o", "--output", metavar="DIR", help="write summary.json and the figures here")
 
     p = add_command(sub, "plan-route", _plan_route, "plan the calibration route with the best worst-radar accuracy")
@@ -108,20 +112,13 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("--shortest", action="store_true",
                    help="also plan the shortest flights reaching the target at 1 sigma and for 99 %% (slower)")
     p.add_argument("-o", "--output", metavar="DIR", help="write route.csv, route_plan.json and route.png here")
-    _add_dask(p, "the sweep")
+    add_dask(p, "the sweep")
 
 
 def _add_study(p: argparse.ArgumentParser, layout_help: str, seed_help: str) -> None:
     """``--layout`` and ``--seed`` of the simulated studies (simulate-flight, montecarlo)."""
     p.add_argument("--layout", required=True, metavar="triangle|square|FILE.json", help=layout_help)
     p.add_argument("--seed", type=int, default=1, metavar="N", help=seed_help)
-
-
-def _add_dask(p: argparse.ArgumentParser, what: str) -> None:
-    """``--dask`` and ``--dask-timeout-s`` (checked by :func:`_check_dask_timeout`)."""
-    p.add_argument("--dask", metavar="ADDRESS", help=f"run {what} on the Dask scheduler at ADDRESS (fmcwnet[dask])")
-    p.add_argument("--dask-timeout-s", type=float, default=30.0, metavar="S",
-                   help="give up connecting to the scheduler after S seconds (default 30)")
 
 
 def _calibrate(args: argparse.Namespace) -> int:
@@ -195,11 +192,6 @@ FAULT_RUNS = 10000
 PAPER_RUNS = 95000  # the paper's study (section 3)
 
 
-def _check_dask_timeout(args: argparse.Namespace) -> None:
-    if not (math.isfinite(args.dask_timeout_s) and args.dask_timeout_s > 0):
-        raise InputError(f"must be > 0, got {args.dask_timeout_s:g}", field="--dask-timeout-s")
-
-
 def _montecarlo(args: argparse.Namespace) -> int:
     """Many simulated calibrations with noise, scan rates and initial errors drawn as in Nowak et
     al. 2019, section 3; prints Tables 1 and 2. With --faults: the realistic-fault study, paper's
@@ -214,7 +206,7 @@ def _montecarlo(args: argparse.Namespace) -> int:
     runs = args.runs if args.runs is not None else FAULT_RUNS if args.faults is not None else PAPER_RUNS
     chunks = dict(seed=args.seed, threads=args.threads, chunk_runs=args.chunk_runs)
     check_chunking(runs, **chunks)
-    _check_dask_timeout(args)
+    check_dask_timeout(args.dask_timeout_s)
     if args.faults is not None:
         try:
             _core.parse_faults(args.faults)
@@ -263,7 +255,7 @@ def _plan_route(args: argparse.Namespace) -> int:
     from .route_planning import (P99_SIGMAS, check_route_output, check_settings, load_route, plan_route,
                                  shortest_plan, write_route)
 
-    _check_dask_timeout(args)
+    check_dask_timeout(args.dask_timeout_s)
     fit = parse_fit(args.fit)
     sites = read_sites(args.sites)
     compare = load_route(args.compare) if args.compare else (None, None)

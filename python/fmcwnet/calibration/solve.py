@@ -123,7 +123,9 @@ def check_calibration_flags(method: str, assumed_elevation_rad: Optional[float],
         raise InputError(exc.reason, field=CALIBRATE_FLAGS.get(exc.field or "", exc.field)) from None
 
 
-GNSS_UP_RATIO = 2.0  # a GNSS fix's vertical error against its horizontal (BatchOptions' own 4 m / 2 m)
+DRONE_TRACK_SIGMA_M = _core.BatchOptions().track_sigma_m  # the GNSS log's accuracy where none is told
+# a GNSS fix's vertical error against its horizontal: BatchOptions' own defaults' ratio (4 m / 2 m)
+GNSS_UP_RATIO = _core.BatchOptions().track_sigma_up_m / DRONE_TRACK_SIGMA_M
 
 
 def set_track_sigma(options: "_core.BatchOptions", sigma_m: float) -> None:

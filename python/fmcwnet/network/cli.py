@@ -7,9 +7,11 @@ import math
 import time
 from pathlib import Path
 
-from ..arguments import add_command
+from ..arguments import add_command, add_dask
+from ..calibration.solve import DRONE_TRACK_SIGMA_M
 from ..errors import InputError
 from ..streaming.frames import METHODS
+from .simulate import GNSS_SIGMA_M
 
 __all__ = ["register"]
 
@@ -24,7 +26,7 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("--intruders", type=int, default=2, metavar="N", help="intruder drones (default 2)")
     p.add_argument("--seed", type=int, default=1, metavar="S", help="random seed (default 1)")
     p.add_argument("--gnss-sigma-m", type=float, metavar="S",
-                   help="the friend's GNSS log: horizontal noise, up twice it (default 1; ~0.02 for RTK)")
+                   help=f"the friend's GNSS log: horizontal noise, up twice it (default {GNSS_SIGMA_M:g}; ~0.02 for RTK)")
     p.add_argument("--radar", metavar="RADAR.json",
                    help="every radar's preset (default: the bundled network preset, data/radars/network.json)")
     p.add_argument("-o", "--output", required=True, metavar="DIR")
@@ -35,10 +37,10 @@ def register(sub: "argparse._SubParsersAction") -> None:
     p.add_argument("--drone-track", metavar="GNSS.csv", help="the friend drone's own GNSS log (time_s + the sites' "
                                                              "coordinates): identifies its plots, absolute clocks")
     p.add_argument("--drone-track-sigma-m", metavar="S", type=float,
-                   help="the GNSS log's horizontal accuracy, 1 sigma (up: twice it; default 2; RTK ~0.02)")
+                   help=f"the GNSS log's horizontal accuracy, 1 sigma (up: twice it; default {DRONE_TRACK_SIGMA_M:g}; RTK ~0.02)")
     p.add_argument("--method", choices=METHODS, default="music",
                    help="detector: music = MUSIC in each radar's estimator.mode (default), zoom = zoom mode, fft")
-    p.add_argument("--dask", metavar="ADDRESS", help="run the radars on the Dask scheduler at ADDRESS (fmcwnet[dask])")
+    add_dask(p, "the radars")
     p.add_argument("--no-registration", action="store_true",
                    help="fuse with the friend calibration's norths alone (default: refined on the other targets)")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
@@ -51,7 +53,7 @@ def _simulate_network(args: argparse.Namespace) -> int:
     from concurrent.futures import ProcessPoolExecutor
 
     from ..detection.radar import load_radar, preset_path
-    from .simulate import GNSS_SIGMA_M, simulate_network
+    from .simulate import simulate_network
 
     if args.seed < 0:
         raise InputError(f"must be >= 0, got {args.seed}", field="--seed")
@@ -84,12 +86,13 @@ def _network(args: argparse.Namespace) -> int:
     corrections.json, tracks.csv, tracks.geojson, map.png (docs/network.md)."""
     from concurrent.futures import ProcessPoolExecutor
 
-    from ..executors import executor_for
+    from ..executors import check_dask_timeout, executor_for
     from .pipeline import run_network
 
+    check_dask_timeout(args.dask_timeout_s)
     kw = dict(drone_track=args.drone_track, drone_track_sigma_m=args.drone_track_sigma_m, method=args.method,
               progress=not args.no_progress, register=not args.no_registration)
-    with executor_for(args.dask) as dask:
+    with executor_for(args.dask, timeout_s=args.dask_timeout_s) as dask:
         if dask is not None:
             run = run_network(args.directory, args.output, executor=dask, **kw)
         else:

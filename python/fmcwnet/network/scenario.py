@@ -122,14 +122,14 @@ class SeenTarget:
 def draw_network(layout: Any, *, intruders: int, seed: int, duration_s: Optional[float], waveform: Any,
                  fov_rad: float, margin_m: float = 150.0) -> NetworkScenario:
     """The truth of one network: the layout's sites and route (``load_layout`` spec), headings
-    from the layout (else toward the flight area), fields of view from the layout (else
+    from the layout (else toward the flight area, to 0.1 deg), fields of view from the layout (else
     ``fov_rad``), biases from the layout (else U(-15, 15) deg, the paper's), clock offsets,
     ``intruders`` straight tracks crossing the flight area, clutter; all drawn from ``seed``."""
     lay, sensors = load_layout(layout)
     rng = np.random.default_rng(seed)
     n = len(lay.radar_ids)
     enu = np.asarray(lay.site_enu_m, float)
-    toward = flight_area_heading_deg(lay)
+    toward = np.round(flight_area_heading_deg(lay), 1)  # set up as a person would: to 0.1 deg
     heading = np.deg2rad([s.get("heading_deg", toward[i]) for i, s in enumerate(sensors)])
     fov = np.array([math.radians(s["fov_deg"]) if "fov_deg" in s else fov_rad for s in sensors])
     drawn_bias = rng.uniform(-PAPER_MAX_BIAS_DEG, PAPER_MAX_BIAS_DEG, n)

@@ -203,7 +203,10 @@ def main(argv: Sequence[str] = None) -> int:
     p.add_argument("--frame-period-s", type=float, default=0.5)
     p.add_argument("--radar", help="every radar's preset (default: the bundled network preset)")
     p.add_argument("--workers", type=int, default=2, help="cases run at once, one core each (default 2)")
-    p.add_argument("--gnss-sigma-m", type=float, help="the friend's GNSS log noise (default the simulator's, 1 m)")
+    from .simulate import GNSS_SIGMA_M
+
+    p.add_argument("--gnss-sigma-m", type=float,
+                   help=f"the friend's GNSS log noise (default the simulator's, {GNSS_SIGMA_M:g} m)")
     p.add_argument("-o", "--output", required=True)
     args = p.parse_args(argv)
     if args.radar is None:

@@ -48,6 +48,9 @@ DEFAULT_SIGMA_RANGE_M = max(PAPER_SIGMA_RANGE_M)
 DEFAULT_SIGMA_AZIMUTH_RAD = math.radians(max(PAPER_SIGMA_AZIMUTH_DEG))
 DEFAULT_SCAN_RATE_HZ = min(PAPER_SCAN_RATES_HZ)
 DEFAULT_LENGTH_M = 6700.0  # the paper's 3-radar flight: 11 min 10 s at 10 m/s (section 3, point 3)
+# Nowak 2019, section 3, point 2: the radial speed that separates clock offset from range bias, the
+# batch solve's own (BatchOptions.separation_radial_speed_mps, which warns where a flight lacks it)
+MIN_RADIAL_SPEED_MPS = _core.BatchOptions().separation_radial_speed_mps
 MAX_FLIGHT_S = 4 * 3600.0  # longer flights are not planned (and not verified): no drone flies them
 
 
@@ -61,7 +64,7 @@ def _check_positive(name: str, value: float, allow_zero: bool = False) -> float:
 def _settings(sites: Sites, *, max_length_m: float = DEFAULT_LENGTH_M, speed_mps: float = 10.0,
               height_m: float = 20.0, detection_range_m: float = 2500.0, sigma_range_m: Optional[float] = None,
               sigma_azimuth_rad: Optional[float] = None, scan_rate_hz: Optional[float] = None,
-              target_rad: float = math.radians(0.1), min_radial_speed_mps: float = 2.5, min_distance_m: float = 100.0,
+              target_rad: float = math.radians(0.1), min_radial_speed_mps: float = MIN_RADIAL_SPEED_MPS, min_distance_m: float = 100.0,
               turn_window_s: float = 5.0, fit: Sequence[str] = FIT_TERMS) -> Tuple[SearchSetup, float]:
     """The validated settings of :func:`plan_route` (errors name the CLI option) -> (setup, target_rad)."""
     length = _check_positive("--max-length-m", max_length_m)
@@ -170,7 +173,7 @@ def evaluate_route(sites: Union[Sites, PathLike], route_en_m: np.ndarray, *, nam
 def plan_route(sites: Union[Sites, PathLike], *, max_length_m: float = DEFAULT_LENGTH_M, speed_mps: float = 10.0,
                height_m: float = 20.0, detection_range_m: float = 2500.0, sigma_range_m: Optional[float] = None,
                sigma_azimuth_rad: Optional[float] = None, scan_rate_hz: Optional[float] = None,
-               target_rad: float = math.radians(0.1), min_radial_speed_mps: float = 2.5,
+               target_rad: float = math.radians(0.1), min_radial_speed_mps: float = MIN_RADIAL_SPEED_MPS,
                min_distance_m: float = 100.0, turn_window_s: float = 5.0, fit: Sequence[str] = FIT_TERMS,
                compare_en_m: Optional[np.ndarray] = None, compare_name: str = "compare",
                executor=None) -> RoutePlan:
