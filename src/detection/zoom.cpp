@@ -145,48 +145,73 @@ void zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Decimatio
   FMCWNET_REQUIRE(sd.outputs >= 1 && (sd.outputs - 1) * sd.factor + sd.taps <= cube.P,
                   "zoom_window: the chirp decimation does not fit the " << cube.P << " chirps");
   const int L = cube.L, P = cube.P, N1 = fd.outputs, P1 = sd.outputs;
-  // The filters and the intermediate (L, P, N1) array: the calling thread's scratch, kept.
-  thread_local MixedFilter ff, sf;
-  thread_local std::vector<std::complex<T>> taps;
+  const int span = (N1 - 1) * fd.factor + fd.taps;  // the fast-time samples the outputs read
+  // The filters, the mixer and the intermediate (L, P, N1) array: this thread's scratch, kept.
+  thread_local MixedFilter sf;
+  thread_local std::vector<T> taps2, mixer, mixed;
   thread_local std::vector<cd> tmp;
-  mixed_filter(cached_lowpass_taps(fd.factor, A), fd, centre.fast, ff);
   mixed_filter(cached_lowpass_taps(sd.factor, A), sd, centre.slow, sf);
+  // (after the chirps' taps: a cache entry's reference lasts until the cache next grows)
+  const std::vector<double>& h = cached_lowpass_taps(fd.factor, A);
   FMCWNET_REQUIRE(
-      static_cast<int>(ff.taps.size()) == fd.taps && static_cast<int>(sf.taps.size()) == sd.taps,
+      static_cast<int>(h.size()) == fd.taps && static_cast<int>(sf.taps.size()) == sd.taps,
       "zoom_window: decimation plans do not match stopband_db");
-  // Fast time: (L, P, N) -> (L, P, N1), in the frame's precision T (float frames: float taps and
-  // sums, rounding 1e-4 below the window's own noise; the zoom accuracy study on complex64 frames,
-  // docs/detection-accuracy.md section 6, is the check).
-  taps.assign(ff.taps.begin(), ff.taps.end());
+  // Fast time: (L, P, N) -> (L, P, N1), in the frame's precision T (float frames: float mixer, taps
+  // and sums, rounding 1e-4 below the window's own noise; the zoom accuracy study on complex64
+  // frames, docs/detection-accuracy.md section 6, is the check). Each row is mixed down to the
+  // object, y[n] = x[n] exp(-j 2 pi nu n), then low-pass filtered and decimated by the real taps:
+  // out[m] = sum_t h[t] y[mD + t]: the mixed taps' sum, h[t] exp(-j 2 pi nu t) x[mD + t] times
+  // exp(-j 2 pi nu mD), at half the multiplications.
+  mixer.resize(2 * static_cast<std::size_t>(span));
+  {
+    // exp(-j 2 pi nu n) in blocks: a polar per block start and per in-block offset (the phase of
+    // nu n reduced to a turn first: exact for any row length).
+    constexpr int kBlock = 64;
+    cd step[kBlock];
+    for (int k = 0; k < kBlock; ++k) step[k] = std::polar(1.0, -2.0 * kPi * centre.fast * k);
+    for (int n0 = 0; n0 < span; n0 += kBlock) {
+      const double c = centre.fast * n0;
+      const cd base = std::polar(1.0, -2.0 * kPi * (c - std::round(c)));
+      for (int k = 0; k < kBlock && n0 + k < span; ++k) {
+        const cd e = base * step[k];
+        mixer[2 * (n0 + k)] = static_cast<T>(e.real());
+        mixer[2 * (n0 + k) + 1] = static_cast<T>(e.imag());
+      }
+    }
+  }
+  taps2.resize(2 * static_cast<std::size_t>(fd.taps));  // h[t] for the real and imaginary parts
+  for (int t = 0; t < fd.taps; ++t) taps2[2 * t] = taps2[2 * t + 1] = static_cast<T>(h[t]);
+  mixed.resize(2 * static_cast<std::size_t>(span));
   tmp.resize(static_cast<std::size_t>(L) * P * N1);
   for (int l = 0; l < L; ++l)
     for (int p = 0; p < P; ++p) {
-      const std::complex<T>* row = &cube(l, p, 0);
+      // Real arithmetic (no NaN checks in the products).
+      const T* x = reinterpret_cast<const T*>(&cube(l, p, 0));
+      const T* e = mixer.data();
+      T* y = mixed.data();
+      for (int n = 0; n < span; ++n) {
+        y[2 * n] = x[2 * n] * e[2 * n] - x[2 * n + 1] * e[2 * n + 1];
+        y[2 * n + 1] = x[2 * n] * e[2 * n + 1] + x[2 * n + 1] * e[2 * n];
+      }
       cd* out = &tmp[(static_cast<std::size_t>(l) * P + p) * N1];
+      const int len = 2 * fd.taps;
       for (int m = 0; m < N1; ++m) {
-        const T* x = reinterpret_cast<const T*>(row + static_cast<std::size_t>(m) * fd.factor);
-        const T* h = reinterpret_cast<const T*>(taps.data());
-        // Real arithmetic (no NaN checks in the product), kLanes independent partial sums added
-        // in lane order: the loop vectorises without reassociation.
+        const T* ym = y + 2 * static_cast<std::size_t>(m) * fd.factor;
+        const T* hh = taps2.data();
+        // kLanes independent partial sums added in lane order (the loop vectorises without
+        // reassociation; the same sum on any thread count): even lanes hold the real part.
         constexpr int kLanes = 8;
-        T sr[kLanes] = {}, si[kLanes] = {};
-        int t = 0;
-        for (; t + kLanes <= fd.taps; t += kLanes)
-          for (int j = 0; j < kLanes; ++j) {
-            const int u = t + j;
-            sr[j] += h[2 * u] * x[2 * u] - h[2 * u + 1] * x[2 * u + 1];
-            si[j] += h[2 * u] * x[2 * u + 1] + h[2 * u + 1] * x[2 * u];
-          }
-        for (int j = 0; t < fd.taps; ++t, ++j) {
-          sr[j] += h[2 * t] * x[2 * t] - h[2 * t + 1] * x[2 * t + 1];
-          si[j] += h[2 * t] * x[2 * t + 1] + h[2 * t + 1] * x[2 * t];
-        }
+        T sum[kLanes] = {};
+        int u = 0;
+        for (; u + kLanes <= len; u += kLanes)
+          for (int j = 0; j < kLanes; ++j) sum[j] += hh[u + j] * ym[u + j];
+        for (int j = 0; u < len; ++u, ++j) sum[j] += hh[u] * ym[u];
         double re = 0.0, im = 0.0;
-        for (int j = 0; j < kLanes; ++j) {
-          re += static_cast<double>(sr[j]);
-          im += static_cast<double>(si[j]);
+        for (int j = 0; j < kLanes; j += 2) {
+          re += static_cast<double>(sum[j]);
+          im += static_cast<double>(sum[j + 1]);
         }
-        out[m] = cd(re, im) * ff.phase[m];
+        out[m] = cd(re, im);
       }
     }
   // Chirps: (L, P, N1) -> (L, P1, N1).
