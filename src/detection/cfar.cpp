@@ -371,23 +371,29 @@ void cfar(const RangeDopplerMap& map, const CfarOptions& o, CfarWorkspace& ws, C
       }
     });
   }
+  // The range bins whose training extents reach R on both sides, [k_lo, k_hi), share one factor.
+  const int k_lo = std::min(R, K), k_hi = std::max(k_lo, K - R);
   parallel_for(static_cast<std::size_t>(Pf), o.threads, [&](std::size_t mi) {
     const int m = static_cast<int>(mi);
     const std::size_t row = static_cast<std::size_t>(m) * Nf;
+    const double* power = &map.power[row];
+    double* threshold = &res.threshold[row];
+    std::uint8_t* detected = &res.detected[row];
+    const bool ca = o.kind == CfarKind::kCellAveraging;  // the summed-area rows: CA only
+    const double* po = ca ? ws.outer_prefix.data() + mi * (K + 1) : nullptr;
+    const double* pg = ca ? ws.guard_prefix.data() + mi * (K + 1) : nullptr;
     std::vector<double> values, lo, hi;  // OS only
     double guess = 0.0;
-    for (int k = 0; k < K; ++k) {
+    auto test = [&](int k) {  // any bin: its own extents and factor
       const auto [alpha, M] = per_k[k];
       if (M == 0) {
-        res.threshold[row + k] = 0.0;
-        res.detected[row + k] = 0;
-        continue;
+        threshold[k] = 0.0;
+        detected[k] = 0;
+        return;
       }
       const int a = std::min(R, k), b = std::min(R, K - 1 - k);
       double stat;
-      if (o.kind == CfarKind::kCellAveraging) {
-        const double* po = &ws.outer_prefix[mi * (K + 1)];
-        const double* pg = &ws.guard_prefix[mi * (K + 1)];
+      if (ca) {
         const int ga = std::min(g.Gr, a), gb = std::min(g.Gr, b);
         const double s = (po[k + b + 1] - po[k - a]) - (pg[k + gb + 1] - pg[k - ga]);
         stat = std::max(s, 0.0) / M;
@@ -401,11 +407,27 @@ void cfar(const RangeDopplerMap& map, const CfarOptions& o, CfarWorkspace& ws, C
         const int rank = std::clamp(static_cast<int>(std::lround(o.os_rank_fraction * M)), 1, M);
         stat = guess = select_kth(values, lo, hi, rank - 1, guess);
       }
-      res.threshold[row + k] = alpha * stat;
-      res.detected[row + k] = map.power[row + k] > alpha * stat ? 1 : 0;
+      threshold[k] = alpha * stat;
+      detected[k] = power[k] > alpha * stat ? 1 : 0;
+    };
+    for (int k = 0; k < k_lo; ++k) test(k);
+    if (ca && k_hi > k_lo && per_k[k_lo].second > 0) {
+      // The interior of a CA row: the same arithmetic as test(k) with a = b = R, ga = gb = Gr,
+      // without its branches (the loop vectorises; the same bits).
+      const double alpha = per_k[k_lo].first, M = per_k[k_lo].second;
+      const int Gr = g.Gr;
+      for (int k = k_lo; k < k_hi; ++k) {
+        const double s = (po[k + R + 1] - po[k - R]) - (pg[k + Gr + 1] - pg[k - Gr]);
+        const double t = alpha * (std::max(s, 0.0) / M);
+        threshold[k] = t;
+        detected[k] = power[k] > t ? 1 : 0;
+      }
+    } else {
+      for (int k = k_lo; k < k_hi; ++k) test(k);
     }
-    std::fill(res.threshold.begin() + row + K, res.threshold.begin() + row + Nf, 0.0);
-    std::fill(res.detected.begin() + row + K, res.detected.begin() + row + Nf, 0);
+    for (int k = k_hi; k < K; ++k) test(k);
+    std::fill(threshold + K, threshold + Nf, 0.0);
+    std::fill(detected + K, detected + Nf, 0);
   });
 
   // Clusters of 8-connected detected cells (Doppler wraps): one peak each.

@@ -17,19 +17,20 @@ namespace {
 
 using cd = std::complex<double>;
 
-// Fraction of the energy of v (slow time, length P) within |nu| <= band (cycles per chirp), from a
-// 16x zero-padded DFT.
+// Fraction of the energy of v (slow time, length P) within |nu| <= band (cycles per chirp), on a
+// 16x zero-padded DFT: the bins within the band summed directly, the total by Parseval's theorem
+// (n sum_p |v_p|^2 for the n-point DFT), not by evaluating the other bins.
 double low_frequency_fraction(const Eigen::Ref<const Eigen::VectorXcd>& v, double band) {
   const int P = static_cast<int>(v.size()), n = 16 * P;
-  double inside = 0.0, total = 0.0;
+  double inside = 0.0;
   for (int k = 0; k < n; ++k) {
     const double nu = static_cast<double>(k) / n - (k >= n / 2 ? 1.0 : 0.0);
+    if (std::abs(nu) > band) continue;
     cd s = 0.0;
     for (int p = 0; p < P; ++p) s += v(p) * std::polar(1.0, -2.0 * kPi * nu * p);
-    const double e = std::norm(s);
-    total += e;
-    if (std::abs(nu) <= band) inside += e;
+    inside += std::norm(s);
   }
+  const double total = static_cast<double>(n) * v.squaredNorm();
   return total > 0.0 ? inside / total : 0.0;
 }
 

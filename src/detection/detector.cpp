@@ -74,7 +74,7 @@ constexpr std::size_t kReservedDetections = 256;
 struct Detector::Impl {
   Waveform waveform;
   DetectorOptions options;
-  std::optional<WorkerPool> pool;  // threads - 1 workers; none for one thread
+  std::optional<WorkerPool> pool;  // threads - 1 workers (none for one thread: all on the caller)
   ZoomPlan plan;                   // kZoom
   CubeF converted;                 // int16 frames as float
   RangeDopplerMap map;             // kFft, kZoom: reused frame after frame
@@ -106,7 +106,7 @@ struct Detector::Impl {
     const int threads = resolve_threads(options.threads);
     options.threads = options.estimator.threads = options.fft.cfar.threads =
         options.zoom.refine.threads = threads;
-    if (threads > 1) pool.emplace(threads);
+    pool.emplace(threads);
     // Room for the detections and CFAR clusters of a busy frame: no reallocation per frame below
     // this many.
     result.detections.reserve(kReservedDetections);
@@ -132,9 +132,8 @@ struct Detector::Impl {
 
   template <typename T>
   const DetectionResult& process(CubeView<T> frame) {
+    const PoolScope scope(*pool);  // every stage's loops on this Detector's threads, no others
     check_cube(frame, waveform, "frame");
-    std::optional<PoolScope> scope;
-    if (pool) scope.emplace(*pool);
     result.detections.clear();
     result.model_order = result.objects = result.windows_dropped = result.extended_fits = 0;
     switch (options.method) {

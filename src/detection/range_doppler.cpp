@@ -54,13 +54,23 @@ bool all_finite(CubeView<T> cube) {
       static_cast<Bits>(sizeof(T) == 4 ? 0x7f800000ull : 0x7ff0000000000000ull);
   const std::size_t n = 2 * cube.size();
   const unsigned char* bytes = reinterpret_cast<const unsigned char*>(cube.data);
-  Bits bad = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    Bits v;
-    std::memcpy(&v, bytes + i * sizeof(T), sizeof(T));
-    bad |= static_cast<Bits>((v & exponent) == exponent);
-  }
-  return bad == 0;
+  // In a fixed number of parts on the pool (nested in a parallel loop: serially), each its own
+  // flag.
+  constexpr std::size_t kParts = 8;
+  Bits bad[kParts] = {};
+  parallel_for(kParts, 0, [&](std::size_t part) {
+    const std::size_t end = n / kParts * (part + 1) + (part + 1 == kParts ? n % kParts : 0);
+    Bits b = 0;
+    for (std::size_t i = n / kParts * part; i < end; ++i) {
+      Bits v;
+      std::memcpy(&v, bytes + i * sizeof(T), sizeof(T));
+      b |= static_cast<Bits>((v & exponent) == exponent);
+    }
+    bad[part] = b;
+  });
+  Bits any = 0;
+  for (Bits b : bad) any |= b;
+  return any == 0;
 }
 
 }  // namespace
@@ -188,14 +198,20 @@ void range_doppler_map(CubeView<T> cube, const Waveform& w, const RangeDopplerOp
   });
   map.power.resize(plane);
   const double* spectrum = reinterpret_cast<const double*>(map.spectrum.data());
-  for (std::size_t i = 0; i < plane; ++i) {  // |X|^2 summed over the elements, in element order
-    double s = 0.0;
-    for (int l = 0; l < L; ++l) {
-      const double* x = spectrum + 2 * (l * plane + i);
-      s += x[0] * x[0] + x[1] * x[1];
+  // |X|^2 summed over the elements, in element order; cells in blocks on the pool (each cell its
+  // own sum: the same bits on any thread count).
+  constexpr std::size_t kBlock = 4096;
+  parallel_for((plane + kBlock - 1) / kBlock, 0, [&](std::size_t b) {
+    const std::size_t end = std::min(plane, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) {
+      double s = 0.0;
+      for (int l = 0; l < L; ++l) {
+        const double* x = spectrum + 2 * (l * plane + i);
+        s += x[0] * x[0] + x[1] * x[1];
+      }
+      map.power[i] = s;
     }
-    map.power[i] = s;
-  }
+  });
 }
 
 FractionalCell interpolate_peak(const RangeDopplerMap& map, int m, int k) {

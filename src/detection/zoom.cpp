@@ -199,8 +199,10 @@ void zoom_window(CubeView<T> cube, const NormalizedTone& centre, const Decimatio
         const T* ym = y + 2 * static_cast<std::size_t>(m) * fd.factor;
         const T* hh = taps2.data();
         // kLanes independent partial sums added in lane order (the loop vectorises without
-        // reassociation; the same sum on any thread count): even lanes hold the real part.
-        constexpr int kLanes = 8;
+        // reassociation; the same sum on any thread count): even lanes hold the real part. 64
+        // bytes of lanes: one AVX-512 register (two AVX2 ones); fewer let the compiler vectorise
+        // across iterations and add the halves lane by lane.
+        constexpr int kLanes = 64 / sizeof(T);
         T sum[kLanes] = {};
         int u = 0;
         for (; u + kLanes <= len; u += kLanes)

@@ -21,7 +21,8 @@
 //  - one Detector processes one frame at a time: process() on the same Detector from two threads
 //    at once is not allowed; different Detectors may run concurrently on different threads;
 //  - each Detector owns a persistent pool of `threads - 1` workers (started in the constructor,
-//    joined in the destructor); results are bit-identical for any thread count;
+//    joined in the destructor), and every stage of process() runs on that pool only (threads = 1:
+//    on the calling thread alone); results are bit-identical for any thread count;
 //  - FFTW planning: plans are made through one process-wide cache guarded by a mutex (dft.cpp,
 //    FFTW_ESTIMATE, never touching the arrays) and executed with the thread-safe new-array
 //    execute; every FFTW call of the library goes through that cache, so several Detectors may
