@@ -7,8 +7,9 @@
 
 namespace fmcwnet::detection {
 
-// data: [l][p][n], C order; the means summed in double. T = float or double.
-template <typename T>
-void remove_chirp_mean(std::complex<T>* data, int L, int P, int N);
+// in, out: [l][p][n], C order (out may be in); the means summed in double. (S, T) = (float,
+// float), (float, double) or (double, double).
+template <typename S, typename T>
+void remove_chirp_mean(const std::complex<S>* in, std::complex<T>* out, int L, int P, int N);
 
 }  // namespace fmcwnet::detection

@@ -36,24 +36,33 @@ double low_frequency_fraction(const Eigen::Ref<const Eigen::VectorXcd>& v, doubl
 
 }  // namespace
 
-template <typename T>
-void remove_chirp_mean(std::complex<T>* data, int L, int P, int N) {
-  thread_local std::vector<double> mean;  // re, im per sample: row by row (the thread's, kept)
-  mean.resize(2 * static_cast<std::size_t>(N));
-  for (int l = 0; l < L; ++l) {
-    T* plane = reinterpret_cast<T*>(data + static_cast<std::size_t>(l) * P * N);
-    std::fill(mean.begin(), mean.end(), 0.0);
+template <typename S, typename T>
+void remove_chirp_mean(const std::complex<S>* in, std::complex<T>* out, int L, int P, int N) {
+  // Tiles of kTile samples of an element on the pool, each with its means on the stack (no
+  // scratch to size per thread); every mean summed over the chirps in order: the same bits on any
+  // thread count.
+  constexpr int kTile = 256;
+  const int tiles = (N + kTile - 1) / kTile;
+  parallel_for(static_cast<std::size_t>(L) * tiles, 0, [&](std::size_t job) {
+    const int l = static_cast<int>(job / tiles), n0 = static_cast<int>(job % tiles) * kTile;
+    const int width = 2 * std::min(kTile, N - n0);  // re, im per sample
+    const std::size_t first = static_cast<std::size_t>(l) * P * N + n0;
+    const S* x = reinterpret_cast<const S*>(in + first);
+    T* y = reinterpret_cast<T*>(out + first);
+    double mean[2 * kTile] = {};
     for (int p = 0; p < P; ++p)
-      for (int i = 0; i < 2 * N; ++i) mean[i] += plane[static_cast<std::size_t>(p) * 2 * N + i];
-    for (double& m : mean) m /= P;
-    for (int p = 0; p < P; ++p)
-      for (int i = 0; i < 2 * N; ++i)
-        plane[static_cast<std::size_t>(p) * 2 * N + i] =
-            static_cast<T>(plane[static_cast<std::size_t>(p) * 2 * N + i] - mean[i]);
-  }
+      for (int i = 0; i < width; ++i) mean[i] += x[static_cast<std::size_t>(p) * 2 * N + i];
+    for (int i = 0; i < width; ++i) mean[i] /= P;
+    for (int p = 0; p < P; ++p)  // each sample read before it is written: in may be out
+      for (int i = 0; i < width; ++i) {
+        const std::size_t j = static_cast<std::size_t>(p) * 2 * N + i;
+        y[j] = static_cast<T>(static_cast<double>(x[j]) - mean[i]);
+      }
+  });
 }
-template void remove_chirp_mean(std::complex<float>*, int, int, int);
-template void remove_chirp_mean(std::complex<double>*, int, int, int);
+template void remove_chirp_mean(const std::complex<float>*, std::complex<float>*, int, int, int);
+template void remove_chirp_mean(const std::complex<float>*, std::complex<double>*, int, int, int);
+template void remove_chirp_mean(const std::complex<double>*, std::complex<double>*, int, int, int);
 
 template <typename T>
 ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& o) {
@@ -80,16 +89,19 @@ void mitigate_clutter(CubeView<T> cube, const ClutterOptions& o, ClutterResult<T
   r.cube.L = L;
   r.cube.P = P;
   r.cube.N = N;
-  r.cube.data.assign(cube.data, cube.data + cube.size());
   r.subspace_rank = 0;
   auto block = [&](int l) {
     return Eigen::Map<RowMatT>(&r.cube.data[static_cast<std::size_t>(l) * P * N], P, N);
   };
 
-  if (o.method != ClutterMitigation::kNone) {
+  // The frame copied, its chirp mean removed on the way (section 6.1).
+  if (o.method != ClutterMitigation::kNone)
     FMCWNET_REQUIRE(P >= 2, "clutter mitigation needs at least 2 chirps, got P = " << P);
-    remove_chirp_mean(r.cube.data.data(), L, P, N);
-  }
+  r.cube.data.resize(cube.size());
+  if (o.method != ClutterMitigation::kNone)
+    remove_chirp_mean(cube.data, r.cube.data.data(), L, P, N);
+  else
+    r.cube.data.assign(cube.data, cube.data + cube.size());
   if (o.method == ClutterMitigation::kSubspace) {  // eqs. (23)-(24) after Tivive et al. [30]
     // C = sum over (l, n) of x_{l,n} x_{l,n}^H: the lower triangle of fixed column chunks in
     // parallel (a chunk count independent of the threads: the same sum on any thread count).

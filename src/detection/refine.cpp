@@ -736,9 +736,18 @@ void refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& 
   thread_local std::vector<Fit> fits, members;
   thread_local std::vector<int> group, group_size;
   fit.reset(L, P, N, o.remove_chirp_mean, migration_per_doppler(wf), o.threads);
-  fit.r.assign(cube.data, cube.data + cube.size());  // as double, without a zero fill first
-  // Section 6.1 mean removal; the model is projected to match.
-  if (o.remove_chirp_mean) remove_chirp_mean(fit.r.data(), L, P, N);
+  // The residual starts as the cube in double, its chirp mean removed on the way where the model
+  // is projected (section 6.1); sized without a zero fill first.
+  std::vector<cd>& start = fit.r;  // the calling thread's: the loops run on the pool's threads
+  start.resize(cube.size());
+  if (o.remove_chirp_mean) {
+    remove_chirp_mean(cube.data, start.data(), L, P, N);
+  } else {
+    parallel_for(static_cast<std::size_t>(L) * P, o.threads, [&](std::size_t row) {
+      const std::size_t begin = row * static_cast<std::size_t>(N);
+      std::copy(cube.data + begin, cube.data + begin + N, start.begin() + begin);
+    });
+  }
 
   fits.clear();
   // The group lists grow with the fits only in frames with more than kReservedFits of them.
