@@ -37,13 +37,14 @@ double low_frequency_fraction(const Eigen::Ref<const Eigen::VectorXcd>& v, doubl
 }  // namespace
 
 template <typename S, typename T>
-void remove_chirp_mean(const std::complex<S>* in, std::complex<T>* out, int L, int P, int N) {
+void remove_chirp_mean(const std::complex<S>* in, std::complex<T>* out, int L, int P, int N,
+                       int threads) {
   // Tiles of kTile samples of an element on the pool, each with its means on the stack (no
   // scratch to size per thread); every mean summed over the chirps in order: the same bits on any
   // thread count.
   constexpr int kTile = 256;
   const int tiles = (N + kTile - 1) / kTile;
-  parallel_for(static_cast<std::size_t>(L) * tiles, 0, [&](std::size_t job) {
+  parallel_for(static_cast<std::size_t>(L) * tiles, threads, [&](std::size_t job) {
     const int l = static_cast<int>(job / tiles), n0 = static_cast<int>(job % tiles) * kTile;
     const int width = 2 * std::min(kTile, N - n0);  // re, im per sample
     const std::size_t first = static_cast<std::size_t>(l) * P * N + n0;
@@ -60,9 +61,12 @@ void remove_chirp_mean(const std::complex<S>* in, std::complex<T>* out, int L, i
       }
   });
 }
-template void remove_chirp_mean(const std::complex<float>*, std::complex<float>*, int, int, int);
-template void remove_chirp_mean(const std::complex<float>*, std::complex<double>*, int, int, int);
-template void remove_chirp_mean(const std::complex<double>*, std::complex<double>*, int, int, int);
+template void remove_chirp_mean(const std::complex<float>*, std::complex<float>*, int, int, int,
+                                int);
+template void remove_chirp_mean(const std::complex<float>*, std::complex<double>*, int, int, int,
+                                int);
+template void remove_chirp_mean(const std::complex<double>*, std::complex<double>*, int, int, int,
+                                int);
 
 template <typename T>
 ClutterResult<T> mitigate_clutter(CubeView<T> cube, const ClutterOptions& o) {
@@ -99,7 +103,7 @@ void mitigate_clutter(CubeView<T> cube, const ClutterOptions& o, ClutterResult<T
     FMCWNET_REQUIRE(P >= 2, "clutter mitigation needs at least 2 chirps, got P = " << P);
   r.cube.data.resize(cube.size());
   if (o.method != ClutterMitigation::kNone)
-    remove_chirp_mean(cube.data, r.cube.data.data(), L, P, N);
+    remove_chirp_mean(cube.data, r.cube.data.data(), L, P, N, threads);
   else
     r.cube.data.assign(cube.data, cube.data + cube.size());
   if (o.method == ClutterMitigation::kSubspace) {  // eqs. (23)-(24) after Tivive et al. [30]

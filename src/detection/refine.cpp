@@ -741,7 +741,7 @@ void refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& 
   std::vector<cd>& start = fit.r;  // the calling thread's: the loops run on the pool's threads
   start.resize(cube.size());
   if (o.remove_chirp_mean) {
-    remove_chirp_mean(cube.data, start.data(), L, P, N);
+    remove_chirp_mean(cube.data, start.data(), L, P, N, o.threads);
   } else {
     parallel_for(static_cast<std::size_t>(L) * P, o.threads, [&](std::size_t row) {
       const std::size_t begin = row * static_cast<std::size_t>(N);
