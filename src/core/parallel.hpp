@@ -97,6 +97,10 @@ void parallel_for(std::size_t n, int threads, F&& f) {
 template <typename F>
 void parallel_for_static(std::size_t n, int threads, F&& f) {
   if (n == 0) return;
+  if (n == 1 || threads == 1) {  // serial, without starting the process-wide pool
+    for (std::size_t i = 0; i < n; ++i) f(i);
+    return;
+  }
   WorkerPool& pool = current_pool();
   const int limit = threads > 0 ? std::min(threads, pool.threads()) : pool.threads();
   const int T = static_cast<int>(std::min<std::size_t>(n, static_cast<std::size_t>(limit)));

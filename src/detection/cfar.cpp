@@ -373,7 +373,9 @@ void cfar(const RangeDopplerMap& map, const CfarOptions& o, CfarWorkspace& ws, C
   }
   // The range bins whose training extents reach R on both sides, [k_lo, k_hi), share one factor.
   const int k_lo = std::min(R, K), k_hi = std::max(k_lo, K - R);
-  parallel_for(static_cast<std::size_t>(Pf), o.threads, [&](std::size_t mi) {
+  // A fixed schedule (row m on thread m mod T): each thread's OS scratch is sized in the first
+  // call.
+  parallel_for_static(static_cast<std::size_t>(Pf), o.threads, [&](std::size_t mi) {
     const int m = static_cast<int>(mi);
     const std::size_t row = static_cast<std::size_t>(m) * Nf;
     const double* power = &map.power[row];
@@ -382,7 +384,7 @@ void cfar(const RangeDopplerMap& map, const CfarOptions& o, CfarWorkspace& ws, C
     const bool ca = o.kind == CfarKind::kCellAveraging;  // the summed-area rows: CA only
     const double* po = ca ? ws.outer_prefix.data() + mi * (K + 1) : nullptr;
     const double* pg = ca ? ws.guard_prefix.data() + mi * (K + 1) : nullptr;
-    std::vector<double> values, lo, hi;  // OS only
+    thread_local std::vector<double> values, lo, hi;  // OS only: the running thread's, kept
     double guess = 0.0;
     auto test = [&](int k) {  // any bin: its own extents and factor
       const auto [alpha, M] = per_k[k];

@@ -7,9 +7,9 @@
 
 namespace fmcwnet::detection {
 
-// in, out: [l][p][n], C order (out may be in); the means summed in double, on up to `threads`
-// threads of the current pool (0 = all). (S, T) = (float, float), (float, double) or (double,
-// double).
+// in, out: [l][p][n], C order (out may be in where S = T); the means summed in double, on up to
+// `threads` threads of the current pool (0 = all). (S, T) = (float, float), (float, double) or
+// (double, double).
 template <typename S, typename T>
 void remove_chirp_mean(const std::complex<S>* in, std::complex<T>* out, int L, int P, int N,
                        int threads);

@@ -54,7 +54,7 @@ void remove_chirp_mean(const std::complex<S>* in, std::complex<T>* out, int L, i
     for (int p = 0; p < P; ++p)
       for (int i = 0; i < width; ++i) mean[i] += x[static_cast<std::size_t>(p) * 2 * N + i];
     for (int i = 0; i < width; ++i) mean[i] /= P;
-    for (int p = 0; p < P; ++p)  // each sample read before it is written: in may be out
+    for (int p = 0; p < P; ++p)  // each sample read before it is written: out may be in (S = T)
       for (int i = 0; i < width; ++i) {
         const std::size_t j = static_cast<std::size_t>(p) * 2 * N + i;
         y[j] = static_cast<T>(static_cast<double>(x[j]) - mean[i]);
@@ -84,6 +84,8 @@ void mitigate_clutter(CubeView<T> cube, const ClutterOptions& o, ClutterResult<T
       "clutter.band_cycles must be in [0, 0.5) cycles per chirp, got " << o.band_cycles);
   FMCWNET_REQUIRE(o.threads >= 0,
                   "clutter.threads must be >= 0 (0 = all cores), got " << o.threads);
+  FMCWNET_REQUIRE(o.method == ClutterMitigation::kNone || cube.P >= 2,
+                  "clutter mitigation needs at least 2 chirps, got P = " << cube.P);
   const int L = cube.L, P = cube.P, N = cube.N, threads = o.threads;
   // In the frame's precision (a float frame: float Gram and projection; docs/detection.md, "Where
   // the time goes"): the eigen-decomposition and the subspace choice in double.
@@ -99,8 +101,6 @@ void mitigate_clutter(CubeView<T> cube, const ClutterOptions& o, ClutterResult<T
   };
 
   // The frame copied, its chirp mean removed on the way (section 6.1).
-  if (o.method != ClutterMitigation::kNone)
-    FMCWNET_REQUIRE(P >= 2, "clutter mitigation needs at least 2 chirps, got P = " << P);
   r.cube.data.resize(cube.size());
   if (o.method != ClutterMitigation::kNone)
     remove_chirp_mean(cube.data, r.cube.data.data(), L, P, N, threads);
@@ -159,8 +159,12 @@ void mitigate_clutter(CubeView<T> cube, const ClutterOptions& o, ClutterResult<T
       if (low_frequency_fraction(vector(i), band) >= 0.5) chosen.push_back(i);
     r.subspace_rank = static_cast<int>(chosen.size());
     if (!chosen.empty()) {
-      Vc.resize(P, r.subspace_rank);
-      for (int i = 0; i < r.subspace_rank; ++i) Vc.col(i) = vector(chosen[i]).template cast<ct>();
+      // P columns once, the first `rank` used: a rank that changes from frame to frame reallocates
+      // nothing (here or in the coefficients below).
+      if (Vc.rows() != P || Vc.cols() != P) Vc.resize(P, P);
+      const int rank = r.subspace_rank;
+      for (int i = 0; i < rank; ++i) Vc.col(i) = vector(chosen[i]).template cast<ct>();
+      const auto V = Vc.leftCols(rank);
       parallel_for_static(static_cast<std::size_t>(L) * kChunks, threads, [&](std::size_t i) {
         const int l = static_cast<int>(i / kChunks), c = static_cast<int>(i % kChunks);
         const int begin = c * N / kChunks, end = (c + 1) * N / kChunks;
@@ -168,10 +172,10 @@ void mitigate_clutter(CubeView<T> cube, const ClutterOptions& o, ClutterResult<T
         for (int c0 = begin; c0 < end; c0 += step) {
           const int cols = std::min(step, end - c0);
           auto Y = block(l).middleCols(c0, cols);
-          coeff.resize(r.subspace_rank, step);
-          auto co = coeff.leftCols(cols);
-          co.noalias() = Vc.adjoint() * Y;
-          Y.noalias() -= Vc * co;  // P_c = I - Vc Vc^H
+          if (coeff.rows() != P || coeff.cols() != step) coeff.resize(P, step);
+          auto co = coeff.topLeftCorner(rank, cols);
+          co.noalias() = V.adjoint() * Y;
+          Y.noalias() -= V * co;  // P_c = I - Vc Vc^H
         }
       });
     }

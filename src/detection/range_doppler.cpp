@@ -48,7 +48,7 @@ double jacobsen(int elements, int n, Get get) {
 
 // Branch-free (vectorised) scan of the exponent bits: all ones is an infinity or a NaN.
 template <typename T>
-bool all_finite(CubeView<T> cube) {
+bool all_finite(CubeView<T> cube, int threads) {
   using Bits = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
   constexpr Bits exponent =
       static_cast<Bits>(sizeof(T) == 4 ? 0x7f800000ull : 0x7ff0000000000000ull);
@@ -58,7 +58,7 @@ bool all_finite(CubeView<T> cube) {
   // flag.
   constexpr std::size_t kParts = 8;
   Bits bad[kParts] = {};
-  parallel_for(kParts, 0, [&](std::size_t part) {
+  parallel_for(kParts, threads, [&](std::size_t part) {
     const std::size_t end = n / kParts * (part + 1) + (part + 1 == kParts ? n % kParts : 0);
     Bits b = 0;
     for (std::size_t i = n / kParts * part; i < end; ++i) {
@@ -99,7 +99,7 @@ std::vector<double> window_coefficients(Window window, int n) {
 }
 
 template <typename T>
-void check_cube(CubeView<T> cube, const Waveform& w, const char* where) {
+void check_cube(CubeView<T> cube, const Waveform& w, const char* where, int threads) {
   w.validate();
   FMCWNET_REQUIRE(cube.data != nullptr || cube.size() == 0, where << ": cube has no data");
   FMCWNET_REQUIRE(
@@ -107,7 +107,7 @@ void check_cube(CubeView<T> cube, const Waveform& w, const char* where) {
       where << ": cube shape (" << cube.L << ", " << cube.P << ", " << cube.N
             << ") does not match the waveform (rx, chirps_per_frame, samples_per_chirp) = ("
             << w.elements() << ", " << w.chirps_per_frame << ", " << w.samples_per_chirp << ")");
-  if (all_finite(cube)) return;  // the sample is located only on failure
+  if (all_finite(cube, threads)) return;  // the sample is located only on failure
   for (std::size_t i = 0; i < cube.size(); ++i) {
     const std::complex<T> y = cube.data[i];
     if (!std::isfinite(y.real()) || !std::isfinite(y.imag())) {
@@ -246,8 +246,8 @@ double phase_comparison_cycles(const RangeDopplerMap& map, int m, int k) {
   return acc == cd(0.0) ? 0.0 : std::arg(acc) / (2.0 * kPi);
 }
 
-template void check_cube<float>(CubeView<float>, const Waveform&, const char*);
-template void check_cube<double>(CubeView<double>, const Waveform&, const char*);
+template void check_cube<float>(CubeView<float>, const Waveform&, const char*, int);
+template void check_cube<double>(CubeView<double>, const Waveform&, const char*, int);
 template RangeDopplerMap range_doppler_map<float>(CubeView<float>, const Waveform&,
                                                   const RangeDopplerOptions&);
 template RangeDopplerMap range_doppler_map<double>(CubeView<double>, const Waveform&,

@@ -721,7 +721,7 @@ void check_refine_options(const RefineOptions& o) {
 template <typename T>
 void refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& initial,
             const RefineOptions& o, RefineResult& res) {
-  check_cube(cube, wf, "refine");
+  check_cube(cube, wf, "refine", o.threads);
   check_refine_options(o);
   for (std::size_t i = 0; i < initial.size(); ++i) {
     const Detection& d = initial[i];
@@ -737,7 +737,7 @@ void refine(CubeView<T> cube, const Waveform& wf, const std::vector<Detection>& 
   thread_local std::vector<int> group, group_size;
   fit.reset(L, P, N, o.remove_chirp_mean, migration_per_doppler(wf), o.threads);
   // The residual starts as the cube in double, its chirp mean removed on the way where the model
-  // is projected (section 6.1); sized without a zero fill first.
+  // is projected (section 6.1); its storage kept between frames.
   std::vector<cd>& start = fit.r;  // the calling thread's: the loops run on the pool's threads
   start.resize(cube.size());
   if (o.remove_chirp_mean) {

@@ -48,9 +48,10 @@ struct RangeDopplerMap {
   double slow_cycles(double m) const { return (m - doppler_bins / 2) / doppler_bins; }
 };
 
-// Throws InvalidInput unless the cube has the waveform's shape (L, P, N) and finite samples.
+// Throws InvalidInput unless the cube has the waveform's shape (L, P, N) and finite samples. The
+// samples are scanned on up to `threads` threads of the current pool (0 = all of them).
 template <typename T>
-void check_cube(CubeView<T> cube, const Waveform& waveform, const char* where);
+void check_cube(CubeView<T> cube, const Waveform& waveform, const char* where, int threads = 0);
 
 // Throws InvalidInput naming the field (paddings in [1, 64]).
 void check_range_doppler_options(const RangeDopplerOptions& options);

@@ -169,6 +169,17 @@ TEST(DetectorAllocations, FftChainAllocatesNothingPerFrame) {
   EXPECT_EQ(small_radar(DetectionMethod::kFft, 2), 0.0);
 }
 
+// Ordered-statistic CFAR: its per-cell training lists are the running thread's, kept.
+TEST(DetectorAllocations, FftChainWithOrderedStatisticCfarAllocatesNothingPerFrame) {
+  for (int threads : {1, 2}) {
+    DetectorOptions o;
+    o.method = DetectionMethod::kFft;
+    o.fft.cfar.kind = CfarKind::kOrderedStatistic;
+    EXPECT_EQ(allocations_per_frame(small_waveform(), o, threads, 20), 0.0)
+        << threads << " threads";
+  }
+}
+
 TEST(DetectorAllocations, PaperMethodAllocatesNothingPerFrame) {
   EXPECT_EQ(small_radar(DetectionMethod::kMusic, 1), 0.0);
   EXPECT_EQ(small_radar(DetectionMethod::kMusic, 2), 0.0);
