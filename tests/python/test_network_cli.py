@@ -205,8 +205,9 @@ def test_network_refuses_a_dask_scheduler_that_refuses_at_once(simulated, tmp_pa
     line = _fmcwnet_refused("network", sim, "-o", tmp_path / "out", "--no-progress", "--dask", "tcp://127.0.0.1:1",
                             "--dask-timeout-s", "100000")
     assert "--dask" in line and "127.0.0.1:1" in line, line
-    line = _fmcwnet_refused("network", sim, "-o", tmp_path / "out", "--dask-timeout-s", "0")
-    assert "--dask-timeout-s" in line, line
+    for bad in ("0", "-1", "nan", "inf"):
+        line = _fmcwnet_refused("network", sim, "-o", tmp_path / "out", "--dask-timeout-s", bad)
+        assert "--dask-timeout-s" in line, (bad, line)
     assert not (tmp_path / "out").exists()
 
 
